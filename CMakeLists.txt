@@ -1,0 +1,44 @@
+cmake_minimum_required(VERSION 3.25)
+project(hapfem VERSION 0.1.0 LANGUAGES CXX)
+
+# Real-time soft-body simulation server for haptics and VR. See README.md.
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(HAPFEM_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(HAPFEM_WERROR "Treat warnings in project code as errors" ON)
+set(HAPFEM_SANITIZE "" CACHE STRING "Sanitizers to build with: '', 'address,undefined' or 'thread'")
+
+# Warnings for project code only; third-party headers come in as SYSTEM.
+add_library(hapfem_warnings INTERFACE)
+target_compile_options(hapfem_warnings INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Woverloaded-virtual
+  $<$<BOOL:${HAPFEM_WERROR}>:-Werror>
+  # GCC 12 reports false -Wrestrict positives inside std::string concatenation at -O2+
+  # (GCC bug 105329); the warning is off for GCC until the fixed compiler ships in Debian.
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
+
+if(HAPFEM_SANITIZE)
+  add_compile_options(-fsanitize=${HAPFEM_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${HAPFEM_SANITIZE})
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(tomlplusplus 3 REQUIRED)
+find_package(CLI11 2 REQUIRED)
+
+add_subdirectory(solver)
+add_subdirectory(solver/io)
+add_subdirectory(solver/demo)
+
+if(HAPFEM_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

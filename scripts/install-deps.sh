@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# Installs every Debian package hapfem needs to build, test and run, and nothing else.
+# Idempotent: checks each package first and calls apt-get only for what is missing.
+# Usage: scripts/install-deps.sh   (as root, or with sudo available)
+set -euo pipefail
+
+packages=(
+  # toolchain
+  g++ cmake ninja-build pkg-config clang-format
+  # libraries (headers come from the -dev packages)
+  libeigen3-dev       # dense/sparse linear algebra
+  libasio-dev         # standalone Asio (networking)
+  libflatbuffers-dev flatbuffers-compiler   # wire format + flatc
+  libspdlog-dev libfmt-dev                  # logging
+  libgtest-dev libgmock-dev                 # tests
+  libbenchmark-dev                          # micro-benchmarks
+  libtomlplusplus-dev                       # scene and daemon config
+  libcli11-dev                              # command-line flags
+  libmetis-dev                              # graph partitioning
+  libsuitesparse-dev                        # CHOLMOD sparse Cholesky
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed'; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+echo "install-deps: installing ${missing[*]}"
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,91 @@
+#pragma once
+// Typed, checked access to a TOML config (toml++). Every key read is remembered with its line,
+// so that a value rejected later (by the solver's validation) is reported at its line; keys
+// never asked for are errors ("unknown key") listing the keys the section allows.
+
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <set>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <toml++/toml.h>
+
+#include "solver/types.h"
+
+namespace hapfem::io {
+
+/// Where each key of a config file was set: dotted key ("material.poisson_ratio",
+/// "boundary.nodal_force[1].node") -> line.
+class KeyLines {
+ public:
+  void Record(const std::string& key, int line) { lines_[key] = line; }
+  /// Line of the key, or of its array ("a.b[2]" -> "a.b"), or 0 if never set.
+  int LineOf(const std::string& key) const;
+
+ private:
+  std::map<std::string, int> lines_;
+};
+
+/// A parsed config document; owns the TOML tree that its sections point into.
+class ConfigDocument {
+ public:
+  /// @throws InputError "source:line: <toml syntax error>".
+  ConfigDocument(std::string_view text, std::string source);
+  ~ConfigDocument();
+  ConfigDocument(const ConfigDocument&) = delete;
+  ConfigDocument& operator=(const ConfigDocument&) = delete;
+
+  const std::string& source() const { return source_; }
+  const toml::table& root() const { return root_; }
+  KeyLines& key_lines() { return key_lines_; }
+
+ private:
+  std::string source_;
+  toml::table root_;
+  KeyLines key_lines_;
+};
+
+class ConfigSection {
+ public:
+  /// The document's top-level table.
+  explicit ConfigSection(ConfigDocument* document);
+
+  /// Optional values: nullopt when the key is absent; an error when present with the wrong type.
+  std::optional<double> Real(std::string_view key);
+  std::optional<long long> Integer(std::string_view key);
+  std::optional<std::string> String(std::string_view key);
+  std::optional<Vec3> Vector3(std::string_view key);
+  std::optional<std::vector<long long>> IntegerList(std::string_view key);
+  std::optional<ConfigSection> Section(std::string_view key);
+  /// An array of tables ([[key]]); empty when absent.
+  std::vector<ConfigSection> SectionList(std::string_view key);
+
+  /// Required values: an error naming the key and `meaning` (e.g. "Pa, > 0") when absent.
+  double RequiredReal(std::string_view key, const std::string& meaning);
+  ConfigSection RequiredSection(std::string_view key, const std::string& meaning);
+
+  bool Has(std::string_view key) const;
+  /// Errors on the first key of this section that no getter asked for.
+  void RejectUnknownKeys() const;
+
+  /// "source:line: <section.key>: message" (line of the key when it is set).
+  [[noreturn]] void Fail(std::string_view key, const std::string& message) const;
+  /// Dotted path of a key in this section.
+  std::string PathOf(std::string_view key) const;
+
+ private:
+  ConfigSection(ConfigDocument* document, const toml::table* table, std::string path);
+  const toml::node* Find(std::string_view key);  // marks the key as asked; null if absent
+  [[noreturn]] void FailType(std::string_view key, const toml::node& node,
+                             const std::string& expected) const;
+
+  ConfigDocument* document_;
+  const toml::table* table_;
+  std::string path_;  // "" for the root, "boundary", "boundary.nodal_force[2]"
+  std::set<std::string, std::less<>> asked_;
+};
+
+}  // namespace hapfem::io

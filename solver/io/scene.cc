@@ -1,0 +1,196 @@
+#include "solver/io/scene.h"
+
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+
+#include "solver/io/input_error.h"
+#include "solver/io/mesh_file.h"
+#include "solver/validation.h"
+
+namespace hapfem::io {
+namespace {
+
+// Narrowing of TOML integers to int, with the key in the message.
+int ToInt(ConfigSection& section, std::string_view key, long long value) {
+  if (value < INT32_MIN || value > INT32_MAX) section.Fail(key, "integer out of range");
+  return static_cast<int>(value);
+}
+
+void ReadMesh(ConfigSection& root, SceneConfig* scene, const std::filesystem::path& base_dir) {
+  ConfigSection mesh = root.RequiredSection("mesh", "a [mesh.box] or a mesh file");
+  std::optional<ConfigSection> box = mesh.Section("box");
+  const std::optional<std::string> file = mesh.String("file");
+  if (box.has_value() == file.has_value()) {
+    mesh.Fail("file", "give exactly one of [mesh.box] and mesh.file");
+  }
+  if (box) {
+    BoxMeshSpec spec;
+    if (auto cells = box->IntegerList("cells")) {
+      if (cells->size() != 3) box->Fail("cells", "expected an array of 3 integers");
+      for (int a = 0; a < 3; ++a) spec.cells[a] = ToInt(*box, "cells", (*cells)[a]);
+    }
+    if (auto size = box->Vector3("size_m")) spec.size_m = *size;
+    if (auto origin = box->Vector3("origin_m")) spec.origin_m = *origin;
+    if (auto split = box->Integer("tets_per_cell")) spec.tets_per_cell = ToInt(*box, "tets_per_cell", *split);
+    box->RejectUnknownKeys();
+    scene->box = spec;
+  } else {
+    scene->mesh_file = base_dir / *file;
+    if (auto unit = mesh.Real("length_unit_m")) scene->length_unit_m = *unit;
+  }
+  mesh.RejectUnknownKeys();
+}
+
+void ReadMaterial(ConfigSection& root, SceneConfig* scene) {
+  ConfigSection m = root.RequiredSection("material", "the body's material");
+  scene->material.youngs_modulus_pa = m.RequiredReal("youngs_modulus_pa", "Young's modulus, Pa");
+  scene->material.poisson_ratio = m.RequiredReal("poisson_ratio", "in (-1, 0.5)");
+  scene->material.density_kg_per_m3 = m.RequiredReal("density_kg_per_m3", "kg/m^3");
+  m.RejectUnknownKeys();
+  if (auto d = root.Section("damping")) {
+    if (auto alpha = d->Real("alpha_per_s")) scene->damping.alpha_per_s = *alpha;
+    if (auto beta = d->Real("beta_s")) scene->damping.beta_s = *beta;
+    d->RejectUnknownKeys();
+  }
+}
+
+void ReadBoundary(ConfigSection& root, SceneConfig* scene) {
+  std::optional<ConfigSection> b = root.Section("boundary");
+  if (!b) return;
+  if (auto g = b->Vector3("gravity_m_per_s2")) scene->boundary.gravity_m_per_s2 = *g;
+  if (auto nodes = b->IntegerList("fixed_nodes")) {
+    for (long long n : *nodes) scene->boundary.fixed_nodes.push_back(ToInt(*b, "fixed_nodes", n));
+  }
+  for (ConfigSection& box : b->SectionList("fixed_box")) {
+    AxisAlignedBox aabb;
+    const auto lo = box.Vector3("min_m");
+    const auto hi = box.Vector3("max_m");
+    if (!lo || !hi) box.Fail(lo ? "max_m" : "min_m", "missing (box corner, m)");
+    aabb.min_m = *lo;
+    aabb.max_m = *hi;
+    if (!(aabb.min_m.array() <= aabb.max_m.array()).all()) {
+      box.Fail("max_m", "must be >= min_m in every coordinate");
+    }
+    box.RejectUnknownKeys();
+    scene->fixed_boxes.push_back(aabb);
+  }
+  for (ConfigSection& f : b->SectionList("nodal_force")) {
+    NodalForce force;
+    const auto node = f.Integer("node");
+    const auto value = f.Vector3("force_n");
+    if (!node || !value) f.Fail(node ? "force_n" : "node", "missing (node index and force, N)");
+    force.node = ToInt(f, "node", *node);
+    force.force_n = *value;
+    f.RejectUnknownKeys();
+    scene->boundary.nodal_forces.push_back(force);
+  }
+  b->RejectUnknownKeys();
+}
+
+void ReadSolver(ConfigSection& root, SceneConfig* scene) {
+  ReferenceSolverSettings& s = scene->reference;
+  if (auto time = root.Section("time")) {
+    if (auto dt = time->Real("timestep_s")) s.timestep_s = *dt;
+    time->RejectUnknownKeys();
+  }
+  std::optional<ConfigSection> r = root.Section("reference_solver");
+  if (!r) return;
+  if (auto f = r->String("formulation")) {
+    if (*f == "corotated") {
+      s.formulation = Formulation::kCorotated;
+    } else if (*f == "linear") {
+      s.formulation = Formulation::kLinear;
+    } else {
+      r->Fail("formulation", "'" + *f + "': must be \"corotated\" or \"linear\"");
+    }
+  }
+  if (auto tol = r->Real("pcg_relative_tolerance")) s.pcg.relative_tolerance = *tol;
+  if (auto it = r->Integer("pcg_max_iterations")) {
+    s.pcg.max_iterations = ToInt(*r, "pcg_max_iterations", *it);
+  }
+  if (auto tol = r->Real("static_relative_tolerance")) s.static_relative_tolerance = *tol;
+  if (auto it = r->Integer("static_max_iterations")) {
+    s.static_max_iterations = ToInt(*r, "static_max_iterations", *it);
+  }
+  r->RejectUnknownKeys();
+}
+
+// Runs a validation and reports a ValidationError at the line of the key it names.
+template <typename Check>
+void AtKeyLine(const SceneConfig& scene, Check check) {
+  try {
+    check();
+  } catch (const ValidationError& e) {
+    ThrowInputError(scene.source, scene.key_lines.LineOf(e.field()), e.what());
+  }
+}
+
+}  // namespace
+
+SceneConfig ParseSceneConfig(std::string_view toml_text, const std::string& source,
+                             const std::filesystem::path& base_dir) {
+  ConfigDocument document(toml_text, source);
+  ConfigSection root(&document);
+  SceneConfig scene;
+  scene.source = source;
+  ReadMesh(root, &scene, base_dir);
+  ReadMaterial(root, &scene);
+  ReadBoundary(root, &scene);
+  ReadSolver(root, &scene);
+  root.RejectUnknownKeys();
+  scene.key_lines = document.key_lines();
+
+  // Values whose ranges the solver defines; checked here to report them at their line.
+  AtKeyLine(scene, [&] { ValidateMaterial(scene.material); });
+  AtKeyLine(scene, [&] { ValidateDamping(scene.damping); });
+  AtKeyLine(scene, [&] { ValidateReferenceSolverSettings(scene.reference); });
+  AtKeyLine(scene, [&] {
+    RequireValue(scene.length_unit_m > 0, "mesh.length_unit_m", scene.length_unit_m, "> 0");
+  });
+  return scene;
+}
+
+SceneConfig ReadSceneConfig(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) ThrowInputError(path.string(), 0, "cannot open scene file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return ParseSceneConfig(text.str(), path.string(), path.parent_path());
+}
+
+Scene BuildScene(SceneConfig config) {
+  Scene scene;
+  std::optional<TetMesh> mesh;
+  if (config.box) {
+    AtKeyLine(config, [&] { mesh = GenerateBoxMesh(*config.box); });
+  } else {
+    mesh = ReadMeshFile(config.mesh_file, config.length_unit_m, &scene.warnings);
+  }
+
+  BoundaryConditions boundary = config.boundary;
+  for (size_t i = 0; i < config.fixed_boxes.size(); ++i) {
+    const std::vector<int> nodes = NodesInBox(*mesh, config.fixed_boxes[i]);
+    const std::string key = "boundary.fixed_box[" + std::to_string(i) + "]";
+    if (nodes.empty()) {
+      ThrowInputError(config.source, config.key_lines.LineOf(key + ".min_m"),
+                      key + " selects no node of the mesh");
+    }
+    boundary.fixed_nodes.insert(boundary.fixed_nodes.end(), nodes.begin(), nodes.end());
+  }
+  AtKeyLine(config, [&] { ValidateBoundary(boundary, *mesh); });
+  std::sort(boundary.fixed_nodes.begin(), boundary.fixed_nodes.end());
+  boundary.fixed_nodes.erase(std::unique(boundary.fixed_nodes.begin(), boundary.fixed_nodes.end()),
+                             boundary.fixed_nodes.end());
+
+  AtKeyLine(config, [&] {
+    scene.model = std::make_unique<FemModel>(std::move(*mesh), config.material, config.damping,
+                                             boundary);
+  });
+  scene.config = std::move(config);
+  return scene;
+}
+
+Scene LoadScene(const std::filesystem::path& path) { return BuildScene(ReadSceneConfig(path)); }
+
+}  // namespace hapfem::io

@@ -1,0 +1,51 @@
+#pragma once
+// Scene files (TOML, configs/*.toml): mesh, material, damping, boundary, time step and solver
+// settings. Every key carries its unit in its name; docs/CONFIG.md lists them all.
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "solver/box_mesh.h"
+#include "solver/fem_model.h"
+#include "solver/io/config_table.h"
+#include "solver/reference_solver.h"
+
+namespace hapfem::io {
+
+/// A scene as written in its file, checked for syntax, types and unknown keys.
+struct SceneConfig {
+  std::string source;                      // file name (or label), for messages
+  std::optional<BoxMeshSpec> box;          // [mesh.box]; exclusive with mesh_file
+  std::filesystem::path mesh_file;         // [mesh] file, resolved against the scene's folder
+  double length_unit_m = 1.0;              // [mesh] length_unit_m: file length unit, m
+  Material material;
+  RayleighDamping damping;
+  std::vector<AxisAlignedBox> fixed_boxes;  // [[boundary.fixed_box]]
+  BoundaryConditions boundary;              // fixed_nodes (list only), gravity, nodal forces
+  ReferenceSolverSettings reference;        // [time] and [reference_solver]
+  KeyLines key_lines;                       // where each key was set
+};
+
+/// Parses a scene. @param source names the text in errors; @param base_dir resolves a
+/// relative mesh file. @throws InputError "source:line: key: what is wrong".
+SceneConfig ParseSceneConfig(std::string_view toml_text, const std::string& source,
+                             const std::filesystem::path& base_dir);
+SceneConfig ReadSceneConfig(const std::filesystem::path& path);
+
+/// A scene ready to simulate.
+struct Scene {
+  SceneConfig config;
+  std::unique_ptr<FemModel> model;
+  std::vector<std::string> warnings;  // mesh warnings, for the caller to log
+};
+
+/// Builds the mesh and the model, and validates every value (material, boundary, solver
+/// settings), reporting a bad one at the line that set it.
+/// @throws InputError.
+Scene BuildScene(SceneConfig config);
+Scene LoadScene(const std::filesystem::path& path);
+
+}  // namespace hapfem::io

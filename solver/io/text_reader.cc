@@ -1,0 +1,90 @@
+#include "solver/io/text_reader.h"
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace hapfem::io {
+namespace {
+
+bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
+
+}  // namespace
+
+TextReader TextReader::Open(const std::filesystem::path& path, char comment_char) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) ThrowInputError(path.string(), 0, "cannot open file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return TextReader(path.string(), text.str(), comment_char);
+}
+
+TextReader::TextReader(std::string source, std::string text, char comment_char)
+    : source_(std::move(source)), text_(std::move(text)), comment_char_(comment_char) {}
+
+bool TextReader::NextLine() {
+  while (position_ < text_.size()) {
+    const size_t end = std::min(text_.find('\n', position_), text_.size());
+    std::string_view raw(text_.data() + position_, end - position_);
+    position_ = end + 1;
+    ++line_number_;
+    if (comment_char_ != '\0') raw = raw.substr(0, raw.find(comment_char_));
+    tokens_.clear();
+    size_t i = 0;
+    while (i < raw.size()) {
+      while (i < raw.size() && IsSpace(raw[i])) ++i;
+      const size_t start = i;
+      while (i < raw.size() && !IsSpace(raw[i])) ++i;
+      if (i > start) tokens_.push_back(raw.substr(start, i - start));
+    }
+    if (!tokens_.empty()) {
+      line_ = std::string_view(tokens_.front().data(),
+                               tokens_.back().data() + tokens_.back().size() - tokens_.front().data());
+      return true;
+    }
+  }
+  tokens_.clear();
+  line_ = {};
+  return false;
+}
+
+void TextReader::RequireLine(const std::string& what) {
+  if (!NextLine()) ThrowInputError(source_, line_number_, "expected " + what + ", got end of file");
+}
+
+long long TextReader::Integer(size_t i, const std::string& what) const {
+  if (i >= tokens_.size()) Fail(what);
+  const std::string_view t = tokens_[i];
+  long long value = 0;
+  const auto [end, error] = std::from_chars(t.data(), t.data() + t.size(), value);
+  if (error != std::errc() || end != t.data() + t.size()) {
+    FailWith("expected " + what + " (an integer), got '" + std::string(t) + "'");
+  }
+  return value;
+}
+
+double TextReader::Real(size_t i, const std::string& what) const {
+  if (i >= tokens_.size()) Fail(what);
+  const std::string_view t = tokens_[i];
+  double value = 0;
+  const auto [end, error] = std::from_chars(t.data(), t.data() + t.size(), value);
+  if (error != std::errc() || end != t.data() + t.size() || !std::isfinite(value)) {
+    FailWith("expected " + what + " (a finite number), got '" + std::string(t) + "'");
+  }
+  return value;
+}
+
+void TextReader::RequireTokens(size_t n, const std::string& what) const {
+  if (tokens_.size() < n) Fail(what);
+}
+
+void TextReader::Fail(const std::string& expected) const {
+  FailWith("expected " + expected + ", got '" + std::string(line_) + "'");
+}
+
+void TextReader::FailWith(const std::string& message) const {
+  ThrowInputError(source_, line_number_, message);
+}
+
+}  // namespace hapfem::io

@@ -1,0 +1,177 @@
+#include "solver/reference_solver.h"
+
+#include <cmath>
+#include <string>
+
+#include <Eigen/SparseCholesky>
+
+#include "solver/validation.h"
+
+namespace hapfem {
+namespace {
+
+// Backtracking halvings allowed per static iteration before the step is taken anyway.
+constexpr int kMaxStaticBacktracks = 8;
+
+}  // namespace
+
+void ValidateReferenceSolverSettings(const ReferenceSolverSettings& s) {
+  RequireValue(s.timestep_s > 0, "time.timestep_s", s.timestep_s, "> 0");
+  RequireValue(s.pcg.relative_tolerance > 0 && s.pcg.relative_tolerance < 1,
+               "reference_solver.pcg_relative_tolerance", s.pcg.relative_tolerance, "in (0, 1)");
+  RequireValue(s.pcg.max_iterations >= 1, "reference_solver.pcg_max_iterations",
+               s.pcg.max_iterations, ">= 1");
+  RequireValue(s.static_relative_tolerance > 0 && s.static_relative_tolerance < 1,
+               "reference_solver.static_relative_tolerance", s.static_relative_tolerance,
+               "in (0, 1)");
+  RequireValue(s.static_max_iterations >= 1, "reference_solver.static_max_iterations",
+               s.static_max_iterations, ">= 1");
+}
+
+ReferenceSolver::ReferenceSolver(const FemModel* model, const ReferenceSolverSettings& settings)
+    : model_(model),
+      settings_(settings),
+      system_(model->mesh()),
+      pcg_(model->num_nodes()),
+      rotations_(model->elements().size(), Mat3::Identity()),
+      force_(model->num_dofs()),
+      rhs_(model->num_dofs()),
+      next_velocity_(model->num_dofs()),
+      next_position_(model->num_dofs()),
+      step_(model->num_dofs()) {
+  ValidateReferenceSolverSettings(settings);
+}
+
+void ReferenceSolver::UpdateRotations(const Eigen::VectorXd& x) {
+  const auto& elements = model_->elements();
+  for (size_t e = 0; e < elements.size(); ++e) {
+    rotations_[e] = ElementRotation(settings_.formulation, elements[e], x);
+  }
+}
+
+void ReferenceSolver::ComputeElasticForces(const Eigen::VectorXd& x,
+                                           Eigen::VectorXd* force_n) noexcept {
+  UpdateRotations(x);
+  force_n->setZero();
+  const auto& elements = model_->elements();
+  for (size_t e = 0; e < elements.size(); ++e) {
+    const TetElement& el = elements[e];
+    const Vec12 f = CorotatedElementForce(el, rotations_[e], GatherElement(el, x),
+                                          GatherElement(el, model_->rest_positions_m()));
+    for (int a = 0; a < 4; ++a) NodeOf(*force_n, el.nodes[a]) += f.segment<3>(3 * a);
+  }
+}
+
+void ReferenceSolver::ComputeResidualForce(const Eigen::VectorXd& x, Eigen::VectorXd* force_n) {
+  ComputeElasticForces(x, force_n);
+  *force_n += model_->external_force_n();
+  for (int i = 0; i < model_->num_nodes(); ++i)
+    if (model_->is_fixed()[i]) NodeOf(*force_n, i).setZero();
+}
+
+void ReferenceSolver::AssembleSystem(double mass_coefficient, double stiffness_coefficient) {
+  system_.SetZero();
+  const auto& elements = model_->elements();
+  for (size_t e = 0; e < elements.size(); ++e) {
+    system_.AddElementMatrix(static_cast<int>(e),
+                             stiffness_coefficient * WarpedStiffness(elements[e], rotations_[e]));
+  }
+  if (mass_coefficient != 0.0) {
+    for (int i = 0; i < model_->num_nodes(); ++i)
+      system_.AddToDiagonal(i, mass_coefficient * model_->node_mass_kg()[i]);
+  }
+}
+
+double ReferenceSolver::FreeNorm(const Eigen::VectorXd& v) const {
+  double sum = 0.0;
+  for (int i = 0; i < model_->num_nodes(); ++i)
+    if (!model_->is_fixed()[i]) sum += NodeOf(v, i).squaredNorm();
+  return std::sqrt(sum);
+}
+
+StepReport ReferenceSolver::Step(BodyState* state) noexcept {
+  const double dt = settings_.timestep_s;
+  const RayleighDamping& damping = model_->damping();
+  const Eigen::VectorXd& x = state->positions_m;
+  const Eigen::VectorXd& v = state->velocities_m_per_s;
+
+  // Right-hand side M v^i + dt (f_ext + f_el(x^i)), with the rotations of x^i.
+  ComputeResidualForce(x, &force_);
+  for (int i = 0; i < model_->num_nodes(); ++i)
+    NodeOf(rhs_, i) = model_->node_mass_kg()[i] * NodeOf(v, i) + dt * NodeOf(force_, i);
+
+  // (M + dt alpha M + dt beta K' + dt^2 K') v^{i+1} = rhs, warm-started from v^i.
+  AssembleSystem(1.0 + dt * damping.alpha_per_s, dt * damping.beta_s + dt * dt);
+  next_velocity_ = v;
+  StepReport report;
+  report.pcg = pcg_.Solve(system_, rhs_, model_->is_fixed(), settings_.pcg, &next_velocity_);
+  next_position_ = x + dt * next_velocity_;
+
+  if (!next_position_.allFinite() || !next_velocity_.allFinite()) {
+    report.outcome = StepOutcome::kNonFinite;
+    return report;
+  }
+  state->velocities_m_per_s = next_velocity_;
+  state->positions_m = next_position_;
+  report.outcome = report.pcg.converged ? StepOutcome::kOk : StepOutcome::kNotConverged;
+  return report;
+}
+
+StaticReport ReferenceSolver::SolveStatic(BodyState* state) noexcept {
+  StaticReport report;
+  if (!model_->has_fixed_nodes()) return report;  // K' is singular without supports
+
+  Eigen::VectorXd& x = state->positions_m;
+  for (int i = 0; i < model_->num_nodes(); ++i)
+    if (model_->is_fixed()[i]) NodeOf(x, i) = NodeOf(model_->rest_positions_m(), i);
+  state->velocities_m_per_s.setZero();
+
+  ComputeResidualForce(x, &force_);
+  double residual = FreeNorm(force_);
+  const double scale = std::max(FreeNorm(model_->external_force_n()), residual);
+  if (scale == 0.0) {
+    report.converged = true;
+    return report;
+  }
+
+  // Quasi-Newton on the corotated equilibrium f_ext + f_el(x) = 0: solve K'(x) dx = residual
+  // with the rotations of x held fixed, then backtrack if the residual grew. The solve is a
+  // sparse Cholesky factorisation: static problems are ill-conditioned (slender bodies), where
+  // CG's true residual stalls at about machine epsilon times the condition number.
+  const std::vector<uint8_t>& fixed = model_->is_fixed();
+  Eigen::SimplicialLLT<Eigen::SparseMatrix<double>> cholesky;
+  Eigen::VectorXd free_rhs;
+  while (report.iterations < settings_.static_max_iterations) {
+    if (residual <= settings_.static_relative_tolerance * scale) {
+      report.converged = true;
+      break;
+    }
+    ++report.iterations;
+    AssembleSystem(0.0, 1.0);
+    cholesky.compute(system_.ToSparse(fixed));
+    if (cholesky.info() != Eigen::Success) break;
+    free_rhs.resize(cholesky.rows());
+    for (int i = 0, k = 0; i < model_->num_nodes(); ++i)
+      if (!fixed[i]) free_rhs.segment<3>(3 * k++) = NodeOf(force_, i);
+    const Eigen::VectorXd free_step = cholesky.solve(free_rhs);
+    for (int i = 0, k = 0; i < model_->num_nodes(); ++i)
+      NodeOf(step_, i) = fixed[i] ? Vec3::Zero() : Vec3(free_step.segment<3>(3 * k++));
+    double step_scale = 1.0;
+    for (int k = 0; k <= kMaxStaticBacktracks; ++k) {
+      next_position_ = x + step_scale * step_;
+      ComputeResidualForce(next_position_, &force_);
+      const double next_residual = FreeNorm(force_);
+      if (next_residual < residual || k == kMaxStaticBacktracks) {
+        residual = next_residual;
+        break;
+      }
+      step_scale *= 0.5;
+    }
+    if (!std::isfinite(residual)) break;  // keep the last finite positions
+    x = next_position_;
+  }
+  report.relative_residual = residual / scale;
+  return report;
+}
+
+}  // namespace hapfem

@@ -1,0 +1,87 @@
+#pragma once
+// The reference solver: ordinary corotated linear FEM with one rotation per element
+// ([Mueller & Gross 2004], see corotated_element.h), implicit Euler, solved every step by
+// block-Jacobi preconditioned conjugate gradients; plus a static mode that iterates to
+// equilibrium (each iteration solved exactly by sparse Cholesky). It is the accuracy reference
+// and the speed baseline for the grouped solver.
+//
+// Implicit Euler in velocity form, with the elastic force linearised about x^i through the
+// warped stiffness K' = sum_e R_e K_e R_e^T and Rayleigh damping C = alpha M + beta K':
+//   (M + dt C + dt^2 K') v^{i+1} = M v^i + dt (f_ext + f_el(x^i)),   x^{i+1} = x^i + dt v^{i+1}.
+// Fixed nodes keep v = 0 and x = X.
+
+#include <vector>
+
+#include "solver/block_sparse_matrix.h"
+#include "solver/body_state.h"
+#include "solver/corotated_element.h"
+#include "solver/fem_model.h"
+#include "solver/pcg.h"
+
+namespace hapfem {
+
+struct ReferenceSolverSettings {
+  Formulation formulation = Formulation::kCorotated;
+  double timestep_s = 1e-3;                   // s, > 0
+  PcgSettings pcg;                            // per dynamic step
+  double static_relative_tolerance = 1e-6;    // |residual force| / |external force|
+  int static_max_iterations = 100;            // quasi-Newton iterations, >= 1
+};
+
+/// @throws ValidationError naming the setting (keys as in the scene config).
+void ValidateReferenceSolverSettings(const ReferenceSolverSettings& settings);
+
+enum class StepOutcome {
+  kOk,
+  kNotConverged,  // PCG hit its iteration cap; the (inexact) step was applied
+  kNonFinite,     // the step produced NaN/Inf; the state was left unchanged
+};
+
+struct StepReport {
+  StepOutcome outcome = StepOutcome::kOk;
+  PcgResult pcg;
+};
+
+struct StaticReport {
+  bool converged = false;
+  int iterations = 0;              // quasi-Newton iterations (one sparse Cholesky each)
+  double relative_residual = 0.0;  // |f_ext + f_el| / |f_ext| on the free DOFs
+};
+
+class ReferenceSolver {
+ public:
+  /// @param model must outlive the solver.
+  /// @throws ValidationError for settings out of range.
+  ReferenceSolver(const FemModel* model, const ReferenceSolverSettings& settings);
+
+  /// Advances the state by one time step. Realtime-safe: allocates nothing.
+  StepReport Step(BodyState* state) noexcept;
+
+  /// Iterates to static equilibrium under the external loads, starting from `state`'s
+  /// positions; velocities are zeroed. Needs fixed nodes (returns unconverged otherwise).
+  StaticReport SolveStatic(BodyState* state) noexcept;
+
+  /// Elastic force on every node at positions x, N, (3 * num_nodes). Realtime-safe.
+  void ComputeElasticForces(const Eigen::VectorXd& x, Eigen::VectorXd* force_n) noexcept;
+
+  const ReferenceSolverSettings& settings() const { return settings_; }
+  const FemModel& model() const { return *model_; }
+
+ private:
+  void UpdateRotations(const Eigen::VectorXd& x);
+  // Elastic force at x with the current rotations, plus external force, fixed DOFs zeroed.
+  void ComputeResidualForce(const Eigen::VectorXd& x, Eigen::VectorXd* force_n);
+  // A = mass_coefficient M + stiffness_coefficient K' with the current rotations.
+  void AssembleSystem(double mass_coefficient, double stiffness_coefficient);
+  double FreeNorm(const Eigen::VectorXd& v) const;
+
+  const FemModel* model_;
+  ReferenceSolverSettings settings_;
+  BlockSparseMatrix3 system_;
+  PcgSolver pcg_;
+  // Scratch, sized at construction.
+  std::vector<Mat3> rotations_;
+  Eigen::VectorXd force_, rhs_, next_velocity_, next_position_, step_;
+};
+
+}  // namespace hapfem

@@ -1,0 +1,5 @@
+# One test executable per module, files mirroring the code they test.
+include(GoogleTest)
+
+add_subdirectory(solver)
+#add_subdirectory(io)

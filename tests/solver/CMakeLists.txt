@@ -1,0 +1,13 @@
+add_executable(hapfem_solver_tests
+  allocation_counter.cc
+  block_sparse_matrix_test.cc
+  box_mesh_test.cc
+  fem_model_test.cc
+  pcg_test.cc
+  polar_decomposition_test.cc
+  reference_solver_test.cc
+  tet_element_test.cc
+  tet_mesh_test.cc
+)
+target_link_libraries(hapfem_solver_tests PRIVATE hapfem_solver GTest::gtest_main hapfem_warnings)
+gtest_discover_tests(hapfem_solver_tests DISCOVERY_TIMEOUT 60)
