@@ -2,4 +2,4 @@
 include(GoogleTest)
 
 add_subdirectory(solver)
-#add_subdirectory(io)
+add_subdirectory(io)

@@ -1,6 +1,7 @@
 #include "solver/io/config_table.h"
 
 #include <cmath>
+#include <limits>
 
 #include "solver/io/input_error.h"
 
@@ -48,8 +49,9 @@ ConfigDocument::~ConfigDocument() = default;
 ConfigSection::ConfigSection(ConfigDocument* document)
     : ConfigSection(document, &document->root(), "") {}
 
-ConfigSection::ConfigSection(ConfigDocument* document, const toml::table* table, std::string path)
-    : document_(document), table_(table), path_(std::move(path)) {}
+ConfigSection::ConfigSection(ConfigDocument* document, const toml::table* table, std::string path,
+                             bool placeholder)
+    : document_(document), table_(table), path_(std::move(path)), placeholder_(placeholder) {}
 
 std::string ConfigSection::PathOf(std::string_view key) const {
   return path_.empty() ? std::string(key) : path_ + "." + std::string(key);
@@ -148,19 +150,35 @@ std::vector<ConfigSection> ConfigSection::SectionList(std::string_view key) {
   return sections;
 }
 
+template <typename T>
+T ConfigSection::OrMissing(std::optional<T> value, std::string_view key, const std::string& meaning,
+                           T absent) {
+  if (value) return *value;
+  missing_.emplace_back(key, "missing (" + meaning + ")");
+  return absent;
+}
+
 double ConfigSection::RequiredReal(std::string_view key, const std::string& meaning) {
-  const std::optional<double> value = Real(key);
-  if (!value) Fail(key, "missing (" + meaning + ")");
-  return *value;
+  return OrMissing(Real(key), key, meaning, std::numeric_limits<double>::quiet_NaN());
+}
+
+long long ConfigSection::RequiredInteger(std::string_view key, const std::string& meaning) {
+  return OrMissing(Integer(key), key, meaning, 0LL);
+}
+
+Vec3 ConfigSection::RequiredVector3(std::string_view key, const std::string& meaning) {
+  return OrMissing(Vector3(key), key, meaning, Vec3(Vec3::Constant(std::numeric_limits<double>::quiet_NaN())));
 }
 
 ConfigSection ConfigSection::RequiredSection(std::string_view key, const std::string& meaning) {
   std::optional<ConfigSection> section = Section(key);
-  if (!section) Fail(key, "missing section [" + PathOf(key) + "] (" + meaning + ")");
-  return *section;
+  if (section) return *section;
+  missing_.emplace_back(key, "missing section [" + PathOf(key) + "] (" + meaning + ")");
+  static const toml::table kEmpty;
+  return ConfigSection(document_, &kEmpty, PathOf(key), /*placeholder=*/true);
 }
 
-void ConfigSection::RejectUnknownKeys() const {
+void ConfigSection::Finish() const {
   for (auto&& [key, node] : *table_) {
     if (asked_.count(key.str())) continue;
     std::string allowed;
@@ -169,6 +187,7 @@ void ConfigSection::RejectUnknownKeys() const {
     ThrowInputError(document_->source(), LineOfNode(node),
                     "unknown key '" + PathOf(key.str()) + "'; allowed " + where + ": " + allowed);
   }
+  if (!placeholder_ && !missing_.empty()) Fail(missing_.front().first, missing_.front().second);
 }
 
 }  // namespace hapfem::io

@@ -1,7 +1,8 @@
 #pragma once
 // Typed, checked access to a TOML config (toml++). Every key read is remembered with its line,
-// so that a value rejected later (by the solver's validation) is reported at its line; keys
-// never asked for are errors ("unknown key") listing the keys the section allows.
+// so that a value rejected later (by the solver's validation) is reported at its line. When a
+// section is finished, keys no getter asked for are errors ("unknown key", listing the keys the
+// section allows), reported before missing required keys: a misspelt key explains both.
 
 #include <filesystem>
 #include <map>
@@ -63,13 +64,19 @@ class ConfigSection {
   /// An array of tables ([[key]]); empty when absent.
   std::vector<ConfigSection> SectionList(std::string_view key);
 
-  /// Required values: an error naming the key and `meaning` (e.g. "Pa, > 0") when absent.
+  /// Required values. When absent, the error (naming the key and `meaning`, e.g. "kg/m^3") is
+  /// raised by Finish(); until then the value is NaN / an empty section.
   double RequiredReal(std::string_view key, const std::string& meaning);
+  long long RequiredInteger(std::string_view key, const std::string& meaning);
+  Vec3 RequiredVector3(std::string_view key, const std::string& meaning);
   ConfigSection RequiredSection(std::string_view key, const std::string& meaning);
+  /// False for the stand-in of a missing required section.
+  bool present() const { return !placeholder_; }
 
   bool Has(std::string_view key) const;
-  /// Errors on the first key of this section that no getter asked for.
-  void RejectUnknownKeys() const;
+  /// Errors on the first key of this section that no getter asked for, then on the first
+  /// missing required key. Call after every getter of the section.
+  void Finish() const;
 
   /// "source:line: <section.key>: message" (line of the key when it is set).
   [[noreturn]] void Fail(std::string_view key, const std::string& message) const;
@@ -77,15 +84,21 @@ class ConfigSection {
   std::string PathOf(std::string_view key) const;
 
  private:
-  ConfigSection(ConfigDocument* document, const toml::table* table, std::string path);
+  ConfigSection(ConfigDocument* document, const toml::table* table, std::string path,
+                bool placeholder = false);
   const toml::node* Find(std::string_view key);  // marks the key as asked; null if absent
   [[noreturn]] void FailType(std::string_view key, const toml::node& node,
                              const std::string& expected) const;
+  // Returns the value, or records the key as missing and returns `absent`.
+  template <typename T>
+  T OrMissing(std::optional<T> value, std::string_view key, const std::string& meaning, T absent);
 
   ConfigDocument* document_;
   const toml::table* table_;
   std::string path_;  // "" for the root, "boundary", "boundary.nodal_force[2]"
   std::set<std::string, std::less<>> asked_;
+  std::vector<std::pair<std::string, std::string>> missing_;  // key, message
+  bool placeholder_;  // stands in for a missing required section: reports nothing missing
 };
 
 }  // namespace hapfem::io

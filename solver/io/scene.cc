@@ -19,6 +19,7 @@ int ToInt(ConfigSection& section, std::string_view key, long long value) {
 
 void ReadMesh(ConfigSection& root, SceneConfig* scene, const std::filesystem::path& base_dir) {
   ConfigSection mesh = root.RequiredSection("mesh", "a [mesh.box] or a mesh file");
+  if (!mesh.present()) return;  // reported by root.Finish()
   std::optional<ConfigSection> box = mesh.Section("box");
   const std::optional<std::string> file = mesh.String("file");
   if (box.has_value() == file.has_value()) {
@@ -33,13 +34,13 @@ void ReadMesh(ConfigSection& root, SceneConfig* scene, const std::filesystem::pa
     if (auto size = box->Vector3("size_m")) spec.size_m = *size;
     if (auto origin = box->Vector3("origin_m")) spec.origin_m = *origin;
     if (auto split = box->Integer("tets_per_cell")) spec.tets_per_cell = ToInt(*box, "tets_per_cell", *split);
-    box->RejectUnknownKeys();
+    box->Finish();
     scene->box = spec;
   } else {
     scene->mesh_file = base_dir / *file;
     if (auto unit = mesh.Real("length_unit_m")) scene->length_unit_m = *unit;
   }
-  mesh.RejectUnknownKeys();
+  mesh.Finish();
 }
 
 void ReadMaterial(ConfigSection& root, SceneConfig* scene) {
@@ -47,11 +48,11 @@ void ReadMaterial(ConfigSection& root, SceneConfig* scene) {
   scene->material.youngs_modulus_pa = m.RequiredReal("youngs_modulus_pa", "Young's modulus, Pa");
   scene->material.poisson_ratio = m.RequiredReal("poisson_ratio", "in (-1, 0.5)");
   scene->material.density_kg_per_m3 = m.RequiredReal("density_kg_per_m3", "kg/m^3");
-  m.RejectUnknownKeys();
+  m.Finish();
   if (auto d = root.Section("damping")) {
     if (auto alpha = d->Real("alpha_per_s")) scene->damping.alpha_per_s = *alpha;
     if (auto beta = d->Real("beta_s")) scene->damping.beta_s = *beta;
-    d->RejectUnknownKeys();
+    d->Finish();
   }
 }
 
@@ -64,35 +65,29 @@ void ReadBoundary(ConfigSection& root, SceneConfig* scene) {
   }
   for (ConfigSection& box : b->SectionList("fixed_box")) {
     AxisAlignedBox aabb;
-    const auto lo = box.Vector3("min_m");
-    const auto hi = box.Vector3("max_m");
-    if (!lo || !hi) box.Fail(lo ? "max_m" : "min_m", "missing (box corner, m)");
-    aabb.min_m = *lo;
-    aabb.max_m = *hi;
+    aabb.min_m = box.RequiredVector3("min_m", "box corner, m");
+    aabb.max_m = box.RequiredVector3("max_m", "box corner, m");
+    box.Finish();
     if (!(aabb.min_m.array() <= aabb.max_m.array()).all()) {
       box.Fail("max_m", "must be >= min_m in every coordinate");
     }
-    box.RejectUnknownKeys();
     scene->fixed_boxes.push_back(aabb);
   }
   for (ConfigSection& f : b->SectionList("nodal_force")) {
     NodalForce force;
-    const auto node = f.Integer("node");
-    const auto value = f.Vector3("force_n");
-    if (!node || !value) f.Fail(node ? "force_n" : "node", "missing (node index and force, N)");
-    force.node = ToInt(f, "node", *node);
-    force.force_n = *value;
-    f.RejectUnknownKeys();
+    force.node = ToInt(f, "node", f.RequiredInteger("node", "node index"));
+    force.force_n = f.RequiredVector3("force_n", "force, N");
+    f.Finish();
     scene->boundary.nodal_forces.push_back(force);
   }
-  b->RejectUnknownKeys();
+  b->Finish();
 }
 
 void ReadSolver(ConfigSection& root, SceneConfig* scene) {
   ReferenceSolverSettings& s = scene->reference;
   if (auto time = root.Section("time")) {
     if (auto dt = time->Real("timestep_s")) s.timestep_s = *dt;
-    time->RejectUnknownKeys();
+    time->Finish();
   }
   std::optional<ConfigSection> r = root.Section("reference_solver");
   if (!r) return;
@@ -113,7 +108,7 @@ void ReadSolver(ConfigSection& root, SceneConfig* scene) {
   if (auto it = r->Integer("static_max_iterations")) {
     s.static_max_iterations = ToInt(*r, "static_max_iterations", *it);
   }
-  r->RejectUnknownKeys();
+  r->Finish();
 }
 
 // Runs a validation and reports a ValidationError at the line of the key it names.
@@ -138,7 +133,7 @@ SceneConfig ParseSceneConfig(std::string_view toml_text, const std::string& sour
   ReadMaterial(root, &scene);
   ReadBoundary(root, &scene);
   ReadSolver(root, &scene);
-  root.RejectUnknownKeys();
+  root.Finish();
   scene.key_lines = document.key_lines();
 
   // Values whose ranges the solver defines; checked here to report them at their line.

@@ -10,4 +10,4 @@ add_executable(hapfem_solver_tests
   tet_mesh_test.cc
 )
 target_link_libraries(hapfem_solver_tests PRIVATE hapfem_solver GTest::gtest_main hapfem_warnings)
-gtest_discover_tests(hapfem_solver_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(hapfem_solver_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)

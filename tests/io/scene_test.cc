@@ -1,0 +1,174 @@
+#include "solver/io/scene.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "solver/io/input_error.h"
+#include "temp_file.h"
+
+namespace hapfem::io {
+namespace {
+
+using ::testing::HasSubstr;
+
+const std::string kConfigsDir = HAPFEM_CONFIGS_DIR;
+const std::string kDataDir = HAPFEM_TEST_DATA_DIR;
+
+// A valid scene; line numbers matter to the tests below.
+const std::string kValid =
+    "[mesh.box]\n"                                   // 1
+    "cells = [4, 1, 1]\n"                            // 2
+    "size_m = [0.4, 0.1, 0.1]\n"                     // 3
+    "[material]\n"                                   // 4
+    "youngs_modulus_pa = 1.0e5\n"                    // 5
+    "poisson_ratio = 0.3\n"                          // 6
+    "density_kg_per_m3 = 1000.0\n"                   // 7
+    "[boundary]\n"                                   // 8
+    "gravity_m_per_s2 = [0.0, 0.0, -9.81]\n"         // 9
+    "fixed_nodes = [0, 5]\n"                         // 10
+    "[[boundary.fixed_box]]\n"                       // 11
+    "min_m = [-0.01, -1.0, -1.0]\n"                  // 12
+    "max_m = [0.01, 1.0, 1.0]\n"                     // 13
+    "[[boundary.nodal_force]]\n"                     // 14
+    "node = 3\n"                                     // 15
+    "force_n = [0.0, 0.0, -1.0]\n"                   // 16
+    "[time]\n"                                       // 17
+    "timestep_s = 0.001\n"                           // 18
+    "[reference_solver]\n"                           // 19
+    "formulation = \"corotated\"\n"                  // 20
+    "pcg_max_iterations = 500\n"                     // 21
+    "[damping]\n"                                    // 22
+    "alpha_per_s = 1.0\n";                           // 23
+
+std::string WithLine(int line, const std::string& replacement) {
+  std::string text = kValid;
+  size_t start = 0;
+  for (int i = 1; i < line; ++i) start = text.find('\n', start) + 1;
+  text.replace(start, text.find('\n', start) - start, replacement);
+  return text;
+}
+
+std::string LoadError(const std::string& text) {
+  try {
+    BuildScene(ParseSceneConfig(text, "scene.toml", "."));
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(SceneTest, ValidSceneBuildsItsModel) {
+  const Scene scene = BuildScene(ParseSceneConfig(kValid, "scene.toml", "."));
+  const FemModel& model = *scene.model;
+  EXPECT_EQ(model.mesh().num_tets(), 4 * 5);
+  // Box nodes at x = 0 (4 nodes: 0, 5, 10, 15) plus node 5 from the list, merged.
+  EXPECT_EQ(model.boundary().fixed_nodes, (std::vector<int>{0, 5, 10, 15}));
+  EXPECT_EQ(scene.config.reference.pcg.max_iterations, 500);
+  EXPECT_DOUBLE_EQ(model.damping().alpha_per_s, 1.0);
+  EXPECT_NEAR(model.total_mass_kg(), 4.0, 1e-12);
+}
+
+TEST(SceneTest, ShippedScenesLoad) {
+  for (const char* name : {"beam.toml", "cube.toml", "beam_fine.toml"}) {
+    EXPECT_NO_THROW(LoadScene(kConfigsDir + "/" + name)) << name;
+  }
+}
+
+TEST(SceneTest, MeshFileIsResolvedBesideTheScene) {
+  const testing::TempDir dir;
+  std::string text = WithLine(1, "[mesh]\nfile = \"" + kDataDir + "/cube_v22.msh\"\nlength_unit_m = 0.1");
+  text = text.substr(0, text.find("cells")) + text.substr(text.find("[material]"));
+  const auto path = dir.Write("s.toml", text);
+  const Scene scene = LoadScene(path);
+  EXPECT_EQ(scene.model->mesh().num_tets(), 5);
+  EXPECT_NEAR(scene.model->mesh().total_rest_volume(), 1e-3, 1e-15);
+}
+
+struct ErrorCase {
+  int line;
+  std::string replacement;
+  std::string message;
+};
+
+class SceneErrorTest : public ::testing::TestWithParam<ErrorCase> {};
+
+TEST_P(SceneErrorTest, NamesTheKeyTheLineAndWhatIsAllowed) {
+  const ErrorCase& c = GetParam();
+  EXPECT_EQ(LoadError(WithLine(c.line, c.replacement)), c.message);
+}
+
+// Every error documented in docs/CONFIG.md.
+INSTANTIATE_TEST_SUITE_P(
+    DocumentedErrors, SceneErrorTest,
+    ::testing::Values(
+        ErrorCase{5, "youngs_modulus_pa = ",
+                  "scene.toml:5: TOML syntax error: Error while parsing key-value pair: expected "
+                  "value, saw '\\n'"},
+        ErrorCase{5, "youngs_modulus = 1e5",
+                  "scene.toml:5: unknown key 'material.youngs_modulus'; allowed in [material]: "
+                  "density_kg_per_m3, poisson_ratio, youngs_modulus_pa"},
+        ErrorCase{22, "[solver]",
+                  "scene.toml:22: unknown key 'solver'; allowed at top level: boundary, damping, "
+                  "material, mesh, reference_solver, time"},
+        ErrorCase{6, "poisson_ratio = \"0.3\"",
+                  "scene.toml:6: material.poisson_ratio: expected a number, got a string"},
+        ErrorCase{7, "", "scene.toml: material.density_kg_per_m3: missing (kg/m^3)"},
+        ErrorCase{5, "youngs_modulus_pa = -3.0",
+                  "scene.toml:5: material.youngs_modulus_pa = -3: must be > 0"},
+        ErrorCase{6, "poisson_ratio = 0.5",
+                  "scene.toml:6: material.poisson_ratio = 0.5: must be in (-1, 0.5)"},
+        ErrorCase{6, "poisson_ratio = nan", "scene.toml:6: material.poisson_ratio: must be finite"},
+        ErrorCase{2, "cells = [4, 1]", "scene.toml:2: mesh.box.cells: expected an array of 3 integers"},
+        ErrorCase{2, "cells = [4, 0, 1]", "scene.toml:2: mesh.box.cells[1] = 0: must be >= 1"},
+        ErrorCase{3, "tets_per_cell = 4", "scene.toml:3: mesh.box.tets_per_cell = 4: must be 5 or 6"},
+        ErrorCase{1, "[mesh]\nfile = \"x.msh\"\n[mesh.box]",
+                  "scene.toml:2: mesh.file: give exactly one of [mesh.box] and mesh.file"},
+        ErrorCase{9, "gravity_m_per_s2 = [0.0, -9.81]",
+                  "scene.toml:9: boundary.gravity_m_per_s2: expected an array of 3 numbers"},
+        ErrorCase{10, "fixed_nodes = [0, 99]",
+                  "scene.toml:10: boundary.fixed_nodes[1] = 99: must be a node index in [0, 20)"},
+        ErrorCase{10, "fixed_nodes = [0, 99999999999]",
+                  "scene.toml:10: boundary.fixed_nodes: integer out of range"},
+        ErrorCase{12, "min_m = [5.0, 5.0, 5.0]",
+                  "scene.toml:13: boundary.fixed_box[0].max_m: must be >= min_m in every coordinate"},
+        ErrorCase{13, "max_m = [-0.005, 1.0, 1.0]",
+                  "scene.toml:12: boundary.fixed_box[0] selects no node of the mesh"},
+        ErrorCase{15, "nod = 3",
+                  "scene.toml:15: unknown key 'boundary.nodal_force[0].nod'; allowed in "
+                  "[boundary.nodal_force[0]]: force_n, node"},
+        ErrorCase{15, "", "scene.toml: boundary.nodal_force[0].node: missing (node index)"},
+        ErrorCase{15, "node = 20",
+                  "scene.toml:15: boundary.nodal_force[0].node = 20: must be a node index in [0, 20)"},
+        ErrorCase{18, "timestep_s = 0", "scene.toml:18: time.timestep_s = 0: must be > 0"},
+        ErrorCase{20, "formulation = \"grouped\"",
+                  "scene.toml:20: reference_solver.formulation: 'grouped': must be \"corotated\" or \"linear\""},
+        ErrorCase{21, "pcg_max_iterations = 0",
+                  "scene.toml:21: reference_solver.pcg_max_iterations = 0: must be >= 1"},
+        ErrorCase{21, "pcg_relative_tolerance = 2.0",
+                  "scene.toml:21: reference_solver.pcg_relative_tolerance = 2: must be in (0, 1)"},
+        ErrorCase{23, "alpha_per_s = -1.0", "scene.toml:23: damping.alpha_per_s = -1: must be >= 0"},
+        ErrorCase{4, "[materials]",
+                  "scene.toml:4: unknown key 'materials'; allowed at top level: boundary, damping, "
+                  "material, mesh, reference_solver, time"}));
+
+TEST(SceneTest, MissingSectionsAndFilesAreNamed) {
+  EXPECT_EQ(LoadError("[mesh.box]\n"), "scene.toml: material: missing section [material] (the body's material)");
+  EXPECT_EQ(LoadError(kValid.substr(kValid.find("[material]"))),
+            "scene.toml: mesh: missing section [mesh] (a [mesh.box] or a mesh file)");
+  std::string with_file = WithLine(1, "[mesh]\nfile = \"no/such.msh\"\nlength_unit_m = 0.0");
+  with_file = with_file.substr(0, with_file.find("cells")) + with_file.substr(with_file.find("[material]"));
+  EXPECT_EQ(LoadError(with_file), "scene.toml:3: mesh.length_unit_m = 0: must be > 0");
+  with_file.replace(with_file.find("0.0"), 3, "1.0");
+  EXPECT_EQ(LoadError(with_file), "./no/such.msh: cannot open file");
+  EXPECT_THAT([] {
+    try {
+      LoadScene("/no/such/scene.toml");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  }(), HasSubstr("/no/such/scene.toml: cannot open scene file"));
+}
+
+}  // namespace
+}  // namespace hapfem::io
