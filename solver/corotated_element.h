@@ -27,4 +27,12 @@ Vec12 CorotatedElementForce(const TetElement& element, const Mat3& r, const Vec1
 /// Warped stiffness R K_e R^T (R applied to every 3x3 block), N/m. Realtime-safe.
 Mat12 WarpedStiffness(const TetElement& element, const Mat3& r);
 
+/// Consistent tangent stiffness -d f / d x_e of the corotated element force, including the
+/// derivative of the polar rotation: with F = R S and G = tr(S) I - S, a variation dF rotates
+/// R by dR = R [w]x, w = G^-1 axial(R^T dF - dF^T R). Not symmetric in general. Where G is
+/// singular (an element inverted or flat) the rotation term is dropped, leaving the warped
+/// stiffness. N/m.
+Mat12 CorotatedTangentStiffness(const TetElement& element, const Mat3& r, const Vec12& x_e,
+                                const Vec12& rest_e);
+
 }  // namespace hapfem

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <string>
 
-#include <Eigen/SparseCholesky>
+#include <Eigen/SparseLU>
 
 #include "solver/validation.h"
 
@@ -82,6 +82,18 @@ void ReferenceSolver::AssembleSystem(double mass_coefficient, double stiffness_c
   }
 }
 
+void ReferenceSolver::AssembleTangent(const Eigen::VectorXd& x) {
+  if (settings_.formulation == Formulation::kLinear) return AssembleSystem(0.0, 1.0);
+  system_.SetZero();
+  const auto& elements = model_->elements();
+  for (size_t e = 0; e < elements.size(); ++e) {
+    const TetElement& el = elements[e];
+    system_.AddElementMatrix(static_cast<int>(e),
+                             CorotatedTangentStiffness(el, rotations_[e], GatherElement(el, x),
+                                                       GatherElement(el, model_->rest_positions_m())));
+  }
+}
+
 double ReferenceSolver::FreeNorm(const Eigen::VectorXd& v) const {
   double sum = 0.0;
   for (int i = 0; i < model_->num_nodes(); ++i)
@@ -134,12 +146,13 @@ StaticReport ReferenceSolver::SolveStatic(BodyState* state) noexcept {
     return report;
   }
 
-  // Quasi-Newton on the corotated equilibrium f_ext + f_el(x) = 0: solve K'(x) dx = residual
-  // with the rotations of x held fixed, then backtrack if the residual grew. The solve is a
-  // sparse Cholesky factorisation: static problems are ill-conditioned (slender bodies), where
-  // CG's true residual stalls at about machine epsilon times the condition number.
+  // Newton on the equilibrium f_ext + f_el(x) = 0: solve K_T(x) dx = residual with the
+  // consistent tangent (rotation derivative included, see CorotatedTangentStiffness), then
+  // backtrack if the residual grew. The solve is a sparse LU factorisation: K_T is not
+  // symmetric, and static problems are ill-conditioned (slender bodies), where an iterative
+  // solver's true residual stalls at about machine epsilon times the condition number.
   const std::vector<uint8_t>& fixed = model_->is_fixed();
-  Eigen::SimplicialLLT<Eigen::SparseMatrix<double>> cholesky;
+  Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
   Eigen::VectorXd free_rhs;
   while (report.iterations < settings_.static_max_iterations) {
     if (residual <= settings_.static_relative_tolerance * scale) {
@@ -147,13 +160,15 @@ StaticReport ReferenceSolver::SolveStatic(BodyState* state) noexcept {
       break;
     }
     ++report.iterations;
-    AssembleSystem(0.0, 1.0);
-    cholesky.compute(system_.ToSparse(fixed));
-    if (cholesky.info() != Eigen::Success) break;
-    free_rhs.resize(cholesky.rows());
+    AssembleTangent(x);
+    const Eigen::SparseMatrix<double> tangent = system_.ToSparse(fixed);
+    if (report.iterations == 1) lu.analyzePattern(tangent);
+    lu.factorize(tangent);
+    if (lu.info() != Eigen::Success) break;
+    free_rhs.resize(tangent.rows());
     for (int i = 0, k = 0; i < model_->num_nodes(); ++i)
       if (!fixed[i]) free_rhs.segment<3>(3 * k++) = NodeOf(force_, i);
-    const Eigen::VectorXd free_step = cholesky.solve(free_rhs);
+    const Eigen::VectorXd free_step = lu.solve(free_rhs);
     for (int i = 0, k = 0; i < model_->num_nodes(); ++i)
       NodeOf(step_, i) = fixed[i] ? Vec3::Zero() : Vec3(free_step.segment<3>(3 * k++));
     double step_scale = 1.0;

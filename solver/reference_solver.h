@@ -2,8 +2,8 @@
 // The reference solver: ordinary corotated linear FEM with one rotation per element
 // ([Mueller & Gross 2004], see corotated_element.h), implicit Euler, solved every step by
 // block-Jacobi preconditioned conjugate gradients; plus a static mode that iterates to
-// equilibrium (each iteration solved exactly by sparse Cholesky). It is the accuracy reference
-// and the speed baseline for the grouped solver.
+// equilibrium (Newton with the consistent tangent, each iteration solved by sparse LU). It is
+// the accuracy reference and the speed baseline for the grouped solver.
 //
 // Implicit Euler in velocity form, with the elastic force linearised about x^i through the
 // warped stiffness K' = sum_e R_e K_e R_e^T and Rayleigh damping C = alpha M + beta K':
@@ -25,7 +25,7 @@ struct ReferenceSolverSettings {
   double timestep_s = 1e-3;                   // s, > 0
   PcgSettings pcg;                            // per dynamic step
   double static_relative_tolerance = 1e-6;    // |residual force| / |external force|
-  int static_max_iterations = 100;            // quasi-Newton iterations, >= 1
+  int static_max_iterations = 100;            // Newton iterations, >= 1
 };
 
 /// @throws ValidationError naming the setting (keys as in the scene config).
@@ -44,7 +44,7 @@ struct StepReport {
 
 struct StaticReport {
   bool converged = false;
-  int iterations = 0;              // quasi-Newton iterations (one sparse Cholesky each)
+  int iterations = 0;              // Newton iterations (one sparse LU each)
   double relative_residual = 0.0;  // |f_ext + f_el| / |f_ext| on the free DOFs
 };
 
@@ -73,6 +73,8 @@ class ReferenceSolver {
   void ComputeResidualForce(const Eigen::VectorXd& x, Eigen::VectorXd* force_n);
   // A = mass_coefficient M + stiffness_coefficient K' with the current rotations.
   void AssembleSystem(double mass_coefficient, double stiffness_coefficient);
+  // A = consistent tangent stiffness at x (rotations must be those of x).
+  void AssembleTangent(const Eigen::VectorXd& x);
   double FreeNorm(const Eigen::VectorXd& v) const;
 
   const FemModel* model_;

@@ -1,6 +1,7 @@
 add_executable(hapfem_solver_tests
   allocation_counter.cc
   block_sparse_matrix_test.cc
+  corotated_element_test.cc
   box_mesh_test.cc
   fem_model_test.cc
   pcg_test.cc
