@@ -50,7 +50,8 @@ void BlockSparseMatrix3::Multiply(const Eigen::VectorXd& x, Eigen::VectorXd* y) 
   }
 }
 
-Eigen::SparseMatrix<double> BlockSparseMatrix3::ToSparse(const std::vector<uint8_t>& exclude) const {
+Eigen::SparseMatrix<double> BlockSparseMatrix3::ToSparse(
+    const std::vector<uint8_t>& exclude) const {
   const int n = num_block_rows();
   std::vector<int> free_index(n, -1);
   int free_count = 0;

@@ -23,7 +23,9 @@ class BlockSparseMatrix3 {
   /// Adds the 12x12 element matrix of tet t (node-major DOFs) to its 16 blocks. Realtime-safe.
   void AddElementMatrix(int t, const Mat12& k);
   /// Adds value * I to the diagonal block of node i. Realtime-safe.
-  void AddToDiagonal(int i, double value) { blocks_[diagonal_index_[i]].diagonal().array() += value; }
+  void AddToDiagonal(int i, double value) {
+    blocks_[diagonal_index_[i]].diagonal().array() += value;
+  }
   const Mat3& diagonal_block(int i) const { return blocks_[diagonal_index_[i]]; }
 
   /// y = A x for (3 * num_block_rows) vectors; y must not alias x. Realtime-safe.

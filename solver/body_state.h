@@ -8,7 +8,7 @@ namespace hapfem {
 class FemModel;
 
 struct BodyState {
-  Eigen::VectorXd positions_m;        // m, (3 * num_nodes), world frame
+  Eigen::VectorXd positions_m;         // m, (3 * num_nodes), world frame
   Eigen::VectorXd velocities_m_per_s;  // m/s, (3 * num_nodes)
 };
 

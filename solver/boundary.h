@@ -18,9 +18,9 @@ struct NodalForce {
 };
 
 struct BoundaryConditions {
-  std::vector<int> fixed_nodes;             // nodes held at their rest position
-  Vec3 gravity_m_per_s2 = Vec3::Zero();     // m/s^2, world frame
-  std::vector<NodalForce> nodal_forces;     // constant external forces
+  std::vector<int> fixed_nodes;          // nodes held at their rest position
+  Vec3 gravity_m_per_s2 = Vec3::Zero();  // m/s^2, world frame
+  std::vector<NodalForce> nodal_forces;  // constant external forces
 };
 
 /// Nodes whose rest position lies inside the box (bounds inclusive), ascending.

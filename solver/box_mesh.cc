@@ -14,10 +14,10 @@ constexpr int kSixTets[6][4] = {{0, 1, 3, 7}, {0, 1, 5, 7}, {0, 2, 3, 7},
                                 {0, 2, 6, 7}, {0, 4, 5, 7}, {0, 4, 6, 7}};
 // Five tets: four corner tets and a central one. Cells of odd parity use the mirrored split
 // (the other four corners), which puts the same diagonal on every shared face.
-constexpr int kFiveTetsEven[5][4] = {{0, 3, 5, 6}, {1, 0, 3, 5}, {2, 0, 3, 6},
-                                     {4, 0, 5, 6}, {7, 3, 5, 6}};
-constexpr int kFiveTetsOdd[5][4] = {{1, 2, 4, 7}, {0, 1, 2, 4}, {3, 1, 2, 7},
-                                    {5, 1, 4, 7}, {6, 2, 4, 7}};
+constexpr int kFiveTetsEven[5][4] = {
+    {0, 3, 5, 6}, {1, 0, 3, 5}, {2, 0, 3, 6}, {4, 0, 5, 6}, {7, 3, 5, 6}};
+constexpr int kFiveTetsOdd[5][4] = {
+    {1, 2, 4, 7}, {0, 1, 2, 4}, {3, 1, 2, 7}, {5, 1, 4, 7}, {6, 2, 4, 7}};
 
 }  // namespace
 
@@ -38,9 +38,8 @@ TetMesh GenerateBoxMesh(const BoxMeshSpec& spec) {
   for (int k = 0; k <= nz; ++k)
     for (int j = 0; j <= ny; ++j)
       for (int i = 0; i <= nx; ++i)
-        positions.push_back(spec.origin_m +
-                            Vec3(spec.size_m[0] * i / nx, spec.size_m[1] * j / ny,
-                                 spec.size_m[2] * k / nz));
+        positions.push_back(spec.origin_m + Vec3(spec.size_m[0] * i / nx, spec.size_m[1] * j / ny,
+                                                 spec.size_m[2] * k / nz));
 
   std::vector<Tet> tets;
   tets.reserve(static_cast<size_t>(nx) * ny * nz * spec.tets_per_cell);

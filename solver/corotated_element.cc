@@ -16,9 +16,8 @@ Vec12 CorotatedDisplacement(const Mat3& r, const Vec12& x_e, const Vec12& rest_e
   // arithmetic, but it keeps a body far from the origin free of round-off in the translation.
   Vec12 u;
   for (int a = 0; a < 4; ++a) {
-    u.segment<3>(3 * a).noalias() =
-        r.transpose() * (x_e.segment<3>(3 * a) - x_e.segment<3>(0)) -
-        (rest_e.segment<3>(3 * a) - rest_e.segment<3>(0));
+    u.segment<3>(3 * a).noalias() = r.transpose() * (x_e.segment<3>(3 * a) - x_e.segment<3>(0)) -
+                                    (rest_e.segment<3>(3 * a) - rest_e.segment<3>(0));
   }
   return u;
 }
@@ -67,13 +66,13 @@ Mat12 CorotatedTangentStiffness(const TetElement& element, const Mat3& r, const 
       // d f = -dR K u - R K (dR^T (x_b - x_0)); the R K R^T dx part is the warped stiffness.
       Vec12 du;
       for (int b = 0; b < 4; ++b) {
-        du.segment<3>(3 * b).noalias() = dr.transpose() * (x_e.segment<3>(3 * b) - x_e.segment<3>(0));
+        du.segment<3>(3 * b).noalias() =
+            dr.transpose() * (x_e.segment<3>(3 * b) - x_e.segment<3>(0));
       }
       const Vec12 k_du = element.stiffness * du;
       Vec12 column;
       for (int b = 0; b < 4; ++b) {
-        column.segment<3>(3 * b).noalias() =
-            dr * ku.segment<3>(3 * b) + r * k_du.segment<3>(3 * b);
+        column.segment<3>(3 * b).noalias() = dr * ku.segment<3>(3 * b) + r * k_du.segment<3>(3 * b);
       }
       tangent.col(3 * a + k) += column;
     }

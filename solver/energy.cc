@@ -4,7 +4,8 @@ namespace hapfem {
 
 double KineticEnergy(const FemModel& model, const Eigen::VectorXd& v) {
   double sum = 0.0;
-  for (int i = 0; i < model.num_nodes(); ++i) sum += model.node_mass_kg()[i] * NodeOf(v, i).squaredNorm();
+  for (int i = 0; i < model.num_nodes(); ++i)
+    sum += model.node_mass_kg()[i] * NodeOf(v, i).squaredNorm();
   return 0.5 * sum;
 }
 

@@ -4,9 +4,9 @@
 namespace hapfem {
 
 struct Material {
-  double youngs_modulus_pa = 0.0;   // Pa, > 0 (no usable default: every scene sets it)
-  double poisson_ratio = 0.0;       // dimensionless, in (-1, 0.5)
-  double density_kg_per_m3 = 0.0;   // kg/m^3, > 0
+  double youngs_modulus_pa = 0.0;  // Pa, > 0 (no usable default: every scene sets it)
+  double poisson_ratio = 0.0;      // dimensionless, in (-1, 0.5)
+  double density_kg_per_m3 = 0.0;  // kg/m^3, > 0
 };
 
 /// Lame parameters, Pa.

@@ -88,9 +88,10 @@ void ReferenceSolver::AssembleTangent(const Eigen::VectorXd& x) {
   const auto& elements = model_->elements();
   for (size_t e = 0; e < elements.size(); ++e) {
     const TetElement& el = elements[e];
-    system_.AddElementMatrix(static_cast<int>(e),
-                             CorotatedTangentStiffness(el, rotations_[e], GatherElement(el, x),
-                                                       GatherElement(el, model_->rest_positions_m())));
+    system_.AddElementMatrix(
+        static_cast<int>(e),
+        CorotatedTangentStiffness(el, rotations_[e], GatherElement(el, x),
+                                  GatherElement(el, model_->rest_positions_m())));
   }
 }
 

@@ -22,10 +22,10 @@ namespace hapfem {
 
 struct ReferenceSolverSettings {
   Formulation formulation = Formulation::kCorotated;
-  double timestep_s = 1e-3;                   // s, > 0
-  PcgSettings pcg;                            // per dynamic step
-  double static_relative_tolerance = 1e-6;    // |residual force| / |external force|
-  int static_max_iterations = 100;            // Newton iterations, >= 1
+  double timestep_s = 1e-3;                 // s, > 0
+  PcgSettings pcg;                          // per dynamic step
+  double static_relative_tolerance = 1e-6;  // |residual force| / |external force|
+  int static_max_iterations = 100;          // Newton iterations, >= 1
 };
 
 /// @throws ValidationError naming the setting (keys as in the scene config).

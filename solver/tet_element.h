@@ -11,9 +11,9 @@ namespace hapfem {
 struct TetElement {
   Tet nodes;
   double volume_m3;
-  Mat3 rest_edges_inv;           // D_m^-1, with D_m = [X1-X0, X2-X0, X3-X0], 1/m
-  std::array<Vec3, 4> grad_n;    // gradients of the shape functions N_a, 1/m (sum to zero)
-  Mat12 stiffness;               // K_e = V B^T D B, N/m
+  Mat3 rest_edges_inv;         // D_m^-1, with D_m = [X1-X0, X2-X0, X3-X0], 1/m
+  std::array<Vec3, 4> grad_n;  // gradients of the shape functions N_a, 1/m (sum to zero)
+  Mat12 stiffness;             // K_e = V B^T D B, N/m
 };
 
 using StrainDisplacement = Eigen::Matrix<double, 6, 12>;

@@ -48,9 +48,8 @@ void CheckNodesAndIndices(const std::vector<Vec3>& x, const std::vector<Tet>& te
       }
       for (int l = 0; l < k; ++l) {
         if (tets[t][l] == v) {
-          throw MeshError("tet " + std::to_string(t) + ": node " + std::to_string(v) +
-                              " appears twice",
-                          t);
+          throw MeshError(
+              "tet " + std::to_string(t) + ": node " + std::to_string(v) + " appears twice", t);
         }
       }
     }
@@ -203,9 +202,9 @@ TetMesh TetMesh::Build(std::vector<Vec3> rest_positions_m, std::vector<Tet> tets
       mesh.tet_neighbors_[f.tet][f.local] = faces[i + 1].tet;
       mesh.tet_neighbors_[faces[i + 1].tet][faces[i + 1].local] = f.tet;
     } else {
-      throw MeshError("face (" + std::to_string(f.key[0]) + ", " + std::to_string(f.key[1]) +
-                          ", " + std::to_string(f.key[2]) + ") is shared by " +
-                          std::to_string(j - i) + " tets (at most 2 allowed)",
+      throw MeshError("face (" + std::to_string(f.key[0]) + ", " + std::to_string(f.key[1]) + ", " +
+                          std::to_string(f.key[2]) + ") is shared by " + std::to_string(j - i) +
+                          " tets (at most 2 allowed)",
                       faces[i + 2].tet);
     }
     i = j;
@@ -224,8 +223,7 @@ TetMesh TetMesh::Build(std::vector<Vec3> rest_positions_m, std::vector<Tet> tets
     l.erase(std::unique(l.begin(), l.end()), l.end());
   }
   BuildCsr(num_nodes, node_tets, &mesh.node_tet_offsets_, &mesh.node_tet_indices_);
-  BuildCsr(num_nodes, node_neighbors, &mesh.node_neighbor_offsets_,
-           &mesh.node_neighbor_indices_);
+  BuildCsr(num_nodes, node_neighbors, &mesh.node_neighbor_offsets_, &mesh.node_neighbor_indices_);
 
   mesh.bounds_min_ = mesh.bounds_max_ = mesh.rest_positions_[0];
   for (const Vec3& p : mesh.rest_positions_) {

@@ -56,20 +56,20 @@ void WriteFrame(const Options& options, const hapfem::FemModel& model, const Bod
   const Eigen::VectorXd displacement = state.positions_m - model.rest_positions_m();
   char name[64];
   std::snprintf(name, sizeof name, "frame_%06d.vtu", frame);
-  hapfem::io::WriteVtu(std::filesystem::path(options.vtk_dir) / name, model.mesh(),
-                       state.positions_m,
-                       {{"displacement_m", &displacement}, {"velocity_m_per_s", &state.velocities_m_per_s}});
+  hapfem::io::WriteVtu(
+      std::filesystem::path(options.vtk_dir) / name, model.mesh(), state.positions_m,
+      {{"displacement_m", &displacement}, {"velocity_m_per_s", &state.velocities_m_per_s}});
 }
 
-void PrintState(const char* label, const hapfem::FemModel& model,
-                hapfem::Formulation formulation, const BodyState& state,
-                const std::vector<int>& tip) {
+void PrintState(const char* label, const hapfem::FemModel& model, hapfem::Formulation formulation,
+                const BodyState& state, const std::vector<int>& tip) {
   const Vec3 d = MeanDisplacement(model, state, tip);
   const double kinetic = hapfem::KineticEnergy(model, state.velocities_m_per_s);
   const double elastic = hapfem::ElasticEnergy(model, formulation, state.positions_m);
   const double load = hapfem::LoadPotential(model, state.positions_m);
-  std::printf("%-10s tip_m=(% .6e, % .6e, % .6e)  E_kin=%.6e J  E_el=%.6e J  E_load=% .6e J  E=% .6e J\n",
-              label, d.x(), d.y(), d.z(), kinetic, elastic, load, kinetic + elastic + load);
+  std::printf(
+      "%-10s tip_m=(% .6e, % .6e, % .6e)  E_kin=%.6e J  E_el=%.6e J  E_load=% .6e J  E=% .6e J\n",
+      label, d.x(), d.y(), d.z(), kinetic, elastic, load, kinetic + elastic + load);
 }
 
 int Run(const Options& options) {
@@ -78,12 +78,13 @@ int Run(const Options& options) {
   const hapfem::FemModel& model = *scene.model;
   const hapfem::ReferenceSolverSettings& settings = scene.config.reference;
   const std::vector<int> tip = TipNodes(model.mesh());
-  std::printf("scene %s: %d nodes, %d tets, %zu surface triangles, %.6g kg, %zu fixed nodes, "
-              "%zu tip nodes, dt %.6g s, %s\n",
-              options.scene.c_str(), model.num_nodes(), model.mesh().num_tets(),
-              model.mesh().surface().size(), model.total_mass_kg(),
-              model.boundary().fixed_nodes.size(), tip.size(), settings.timestep_s,
-              settings.formulation == hapfem::Formulation::kCorotated ? "corotated" : "linear");
+  std::printf(
+      "scene %s: %d nodes, %d tets, %zu surface triangles, %.6g kg, %zu fixed nodes, "
+      "%zu tip nodes, dt %.6g s, %s\n",
+      options.scene.c_str(), model.num_nodes(), model.mesh().num_tets(),
+      model.mesh().surface().size(), model.total_mass_kg(), model.boundary().fixed_nodes.size(),
+      tip.size(), settings.timestep_s,
+      settings.formulation == hapfem::Formulation::kCorotated ? "corotated" : "linear");
 
   hapfem::ReferenceSolver solver(&model, settings);
   BodyState state = hapfem::RestState(model);
@@ -91,7 +92,8 @@ int Run(const Options& options) {
   if (options.solve_static) {
     const auto start = std::chrono::steady_clock::now();
     const hapfem::StaticReport r = solver.SolveStatic(&state);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::printf("static: %s after %d iterations, relative residual %.3e, %.3f s\n",
                 r.converged ? "converged" : "NOT converged", r.iterations, r.relative_residual,
                 seconds);
@@ -118,12 +120,14 @@ int Run(const Options& options) {
       const std::string label = "step " + std::to_string(step);
       PrintState(label.c_str(), model, settings.formulation, state, tip);
     }
-    if (options.vtk_every > 0 && step % options.vtk_every == 0) WriteFrame(options, model, state, step);
+    if (options.vtk_every > 0 && step % options.vtk_every == 0)
+      WriteFrame(options, model, state, step);
   }
   if (options.vtk_every == 0) WriteFrame(options, model, state, options.steps);
-  std::printf("%d steps: mean %.3f ms/step (wall clock, this machine), max PCG iterations %d, "
-              "%d steps hit the PCG cap\n",
-              options.steps, 1e3 * step_seconds / std::max(options.steps, 1), max_pcg, not_converged);
+  std::printf(
+      "%d steps: mean %.3f ms/step (wall clock, this machine), max PCG iterations %d, "
+      "%d steps hit the PCG cap\n",
+      options.steps, 1e3 * step_seconds / std::max(options.steps, 1), max_pcg, not_converged);
   return 0;
 }
 
@@ -133,10 +137,14 @@ int main(int argc, char** argv) {
   Options options;
   CLI::App app{"hapfem-sim: step a scene with the reference corotated FEM solver"};
   app.add_option("scene", options.scene, "scene file (TOML)")->capture_default_str();
-  app.add_option("--steps", options.steps, "time steps to run")->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_option("--steps", options.steps, "time steps to run")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   app.add_option("--print-every", options.print_every, "print the state every N steps (0: never)")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
-  app.add_flag("--static", options.solve_static, "solve the static equilibrium instead of stepping");
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_flag("--static", options.solve_static,
+               "solve the static equilibrium instead of stepping");
   app.add_option("--vtk-dir", options.vtk_dir, "write .vtu frames into this folder");
   app.add_option("--vtk-every", options.vtk_every, "write a frame every N steps (0: final only)")
       ->check(CLI::NonNegativeNumber);

@@ -12,13 +12,20 @@ int LineOfNode(const toml::node& node) { return static_cast<int>(node.source().b
 
 const char* TypeName(const toml::node& node) {
   switch (node.type()) {
-    case toml::node_type::table: return "a table";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a number";
-    case toml::node_type::boolean: return "a boolean";
-    default: return "a date or time";
+    case toml::node_type::table:
+      return "a table";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a number";
+    case toml::node_type::boolean:
+      return "a boolean";
+    default:
+      return "a date or time";
   }
 }
 
@@ -68,8 +75,7 @@ bool ConfigSection::Has(std::string_view key) const { return table_->contains(ke
 
 void ConfigSection::Fail(std::string_view key, const std::string& message) const {
   const toml::node* node = table_->get(key);
-  ThrowInputError(document_->source(), node ? LineOfNode(*node) : 0,
-                  PathOf(key) + ": " + message);
+  ThrowInputError(document_->source(), node ? LineOfNode(*node) : 0, PathOf(key) + ": " + message);
 }
 
 void ConfigSection::FailType(std::string_view key, const toml::node& node,
@@ -144,8 +150,8 @@ std::vector<ConfigSection> ConfigSection::SectionList(std::string_view key) {
   for (size_t i = 0; i < array->size(); ++i) {
     const toml::node& item = *array->get(i);
     if (!item.is_table()) Fail(key, "expected an array of tables ([[" + PathOf(key) + "]])");
-    sections.push_back(ConfigSection(document_, item.as_table(),
-                                     PathOf(key) + "[" + std::to_string(i) + "]"));
+    sections.push_back(
+        ConfigSection(document_, item.as_table(), PathOf(key) + "[" + std::to_string(i) + "]"));
   }
   return sections;
 }
@@ -167,7 +173,8 @@ long long ConfigSection::RequiredInteger(std::string_view key, const std::string
 }
 
 Vec3 ConfigSection::RequiredVector3(std::string_view key, const std::string& meaning) {
-  return OrMissing(Vector3(key), key, meaning, Vec3(Vec3::Constant(std::numeric_limits<double>::quiet_NaN())));
+  return OrMissing(Vector3(key), key, meaning,
+                   Vec3(Vec3::Constant(std::numeric_limits<double>::quiet_NaN())));
 }
 
 ConfigSection ConfigSection::RequiredSection(std::string_view key, const std::string& meaning) {

@@ -32,8 +32,7 @@ void ExpectLine(TextReader& r, const std::string& word) {
 
 Version ReadFormat(TextReader& r) {
   ExpectLine(r, "$MeshFormat");
-  r.RequireLine("the format line 'version file-type data-size'");
-  r.RequireTokens(3, "the format line 'version file-type data-size'");
+  r.RequireLine("the format line 'version file-type data-size'", 3);
   const std::string_view version = r.token(0);
   if (r.Integer(1, "file-type") != 0) {
     r.FailWith("binary .msh is not supported: save the mesh as ASCII (gmsh option -bin 0)");
@@ -52,7 +51,8 @@ Version ReadFormat(TextReader& r) {
 
 // Records the node coordinates x y z found at tokens first.. of the current line.
 void AddPosition(TextReader& r, GmshContent* c, size_t first) {
-  c->positions.emplace_back(r.Real(first, "node x coordinate"), r.Real(first + 1, "node y coordinate"),
+  c->positions.emplace_back(r.Real(first, "node x coordinate"),
+                            r.Real(first + 1, "node y coordinate"),
                             r.Real(first + 2, "node z coordinate"));
   c->node_lines.push_back(r.line_number());
 }
@@ -72,8 +72,7 @@ void ReadNodes2(TextReader& r, GmshContent* c) {
   r.RequireLine("the number of nodes");
   const long long n = r.Integer(0, "the number of nodes");
   for (long long i = 0; i < n; ++i) {
-    r.RequireLine("a node line 'tag x y z'");
-    r.RequireTokens(4, "a node line 'tag x y z'");
+    r.RequireLine("a node line 'tag x y z'", 4);
     c->node_tags.push_back(r.Integer(0, "node tag"));
     AddPosition(r, c, 1);
   }
@@ -84,8 +83,7 @@ void ReadElements2(TextReader& r, GmshContent* c) {
   r.RequireLine("the number of elements");
   const long long n = r.Integer(0, "the number of elements");
   for (long long i = 0; i < n; ++i) {
-    r.RequireLine("an element line 'tag type num-tags tags... nodes...'");
-    r.RequireTokens(3, "an element line 'tag type num-tags tags... nodes...'");
+    r.RequireLine("an element line 'tag type num-tags tags... nodes...'", 3);
     const long long num_tags = r.Integer(2, "number of tags");
     if (num_tags < 0) r.Fail("a non-negative number of tags");
     AddElement(r, c, r.Integer(1, "element type"), 3 + static_cast<size_t>(num_tags));
@@ -94,20 +92,17 @@ void ReadElements2(TextReader& r, GmshContent* c) {
 }
 
 void ReadNodes41(TextReader& r, GmshContent* c) {
-  r.RequireLine("'num-entity-blocks num-nodes min-tag max-tag'");
-  r.RequireTokens(4, "'num-entity-blocks num-nodes min-tag max-tag'");
+  r.RequireLine("'num-entity-blocks num-nodes min-tag max-tag'", 4);
   const long long blocks = r.Integer(0, "the number of entity blocks");
   for (long long b = 0; b < blocks; ++b) {
-    r.RequireLine("a node block header 'entity-dim entity-tag parametric num-nodes'");
-    r.RequireTokens(4, "a node block header 'entity-dim entity-tag parametric num-nodes'");
+    r.RequireLine("a node block header 'entity-dim entity-tag parametric num-nodes'", 4);
     const long long count = r.Integer(3, "the number of nodes in the block");
     for (long long i = 0; i < count; ++i) {
       r.RequireLine("a node tag");
       c->node_tags.push_back(r.Integer(0, "node tag"));
     }
     for (long long i = 0; i < count; ++i) {
-      r.RequireLine("node coordinates 'x y z'");
-      r.RequireTokens(3, "node coordinates 'x y z'");
+      r.RequireLine("node coordinates 'x y z'", 3);
       AddPosition(r, c, 0);
     }
   }
@@ -115,12 +110,10 @@ void ReadNodes41(TextReader& r, GmshContent* c) {
 }
 
 void ReadElements41(TextReader& r, GmshContent* c) {
-  r.RequireLine("'num-entity-blocks num-elements min-tag max-tag'");
-  r.RequireTokens(4, "'num-entity-blocks num-elements min-tag max-tag'");
+  r.RequireLine("'num-entity-blocks num-elements min-tag max-tag'", 4);
   const long long blocks = r.Integer(0, "the number of entity blocks");
   for (long long b = 0; b < blocks; ++b) {
-    r.RequireLine("an element block header 'entity-dim entity-tag type num-elements'");
-    r.RequireTokens(4, "an element block header 'entity-dim entity-tag type num-elements'");
+    r.RequireLine("an element block header 'entity-dim entity-tag type num-elements'", 4);
     const long long type = r.Integer(2, "element type");
     const long long count = r.Integer(3, "the number of elements in the block");
     for (long long i = 0; i < count; ++i) {

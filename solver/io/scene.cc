@@ -33,7 +33,8 @@ void ReadMesh(ConfigSection& root, SceneConfig* scene, const std::filesystem::pa
     }
     if (auto size = box->Vector3("size_m")) spec.size_m = *size;
     if (auto origin = box->Vector3("origin_m")) spec.origin_m = *origin;
-    if (auto split = box->Integer("tets_per_cell")) spec.tets_per_cell = ToInt(*box, "tets_per_cell", *split);
+    if (auto split = box->Integer("tets_per_cell"))
+      spec.tets_per_cell = ToInt(*box, "tets_per_cell", *split);
     box->Finish();
     scene->box = spec;
   } else {
@@ -179,8 +180,8 @@ Scene BuildScene(SceneConfig config) {
                              boundary.fixed_nodes.end());
 
   AtKeyLine(config, [&] {
-    scene.model = std::make_unique<FemModel>(std::move(*mesh), config.material, config.damping,
-                                             boundary);
+    scene.model =
+        std::make_unique<FemModel>(std::move(*mesh), config.material, config.damping, boundary);
   });
   scene.config = std::move(config);
   return scene;

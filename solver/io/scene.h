@@ -17,10 +17,10 @@ namespace hapfem::io {
 
 /// A scene as written in its file, checked for syntax, types and unknown keys.
 struct SceneConfig {
-  std::string source;                      // file name (or label), for messages
-  std::optional<BoxMeshSpec> box;          // [mesh.box]; exclusive with mesh_file
-  std::filesystem::path mesh_file;         // [mesh] file, resolved against the scene's folder
-  double length_unit_m = 1.0;              // [mesh] length_unit_m: file length unit, m
+  std::string source;               // file name (or label), for messages
+  std::optional<BoxMeshSpec> box;   // [mesh.box]; exclusive with mesh_file
+  std::filesystem::path mesh_file;  // [mesh] file, resolved against the scene's folder
+  double length_unit_m = 1.0;       // [mesh] length_unit_m: file length unit, m
   Material material;
   RayleighDamping damping;
   std::vector<AxisAlignedBox> fixed_boxes;  // [[boundary.fixed_box]]

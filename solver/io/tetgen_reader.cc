@@ -16,15 +16,13 @@ MeshFileData ReadTetgen(const std::filesystem::path& path) {
 
   MeshFileData data;
   TextReader nodes = TextReader::Open(node_path, '#');
-  nodes.RequireLine("the header '<#points> <dimension> <#attributes> <#markers>'");
-  nodes.RequireTokens(2, "the header '<#points> <dimension> <#attributes> <#markers>'");
+  nodes.RequireLine("the header '<#points> <dimension> <#attributes> <#markers>'", 2);
   const long long num_points = nodes.Integer(0, "the number of points");
   if (num_points < 1) nodes.Fail("a positive number of points");
   if (nodes.Integer(1, "the dimension") != 3) nodes.Fail("dimension 3");
   long long first_index = 0;
   for (long long i = 0; i < num_points; ++i) {
-    nodes.RequireLine("a point line '<index> <x> <y> <z>'");
-    nodes.RequireTokens(4, "a point line '<index> <x> <y> <z>'");
+    nodes.RequireLine("a point line '<index> <x> <y> <z>'", 4);
     const long long index = nodes.Integer(0, "point index");
     if (i == 0) first_index = index;
     if (index != first_index + i || (first_index != 0 && first_index != 1)) {
@@ -38,8 +36,7 @@ MeshFileData ReadTetgen(const std::filesystem::path& path) {
   }
 
   TextReader ele = TextReader::Open(ele_path, '#');
-  ele.RequireLine("the header '<#tetrahedra> <nodes per tetrahedron> <#attributes>'");
-  ele.RequireTokens(2, "the header '<#tetrahedra> <nodes per tetrahedron> <#attributes>'");
+  ele.RequireLine("the header '<#tetrahedra> <nodes per tetrahedron> <#attributes>'", 2);
   const long long num_tets = ele.Integer(0, "the number of tetrahedra");
   const long long per_tet = ele.Integer(1, "nodes per tetrahedron");
   if (per_tet != 4 && per_tet != 10) ele.Fail("4 or 10 nodes per tetrahedron");
@@ -51,8 +48,8 @@ MeshFileData ReadTetgen(const std::filesystem::path& path) {
       const long long v = ele.Integer(1 + k, "node index");
       if (v < first_index || v >= first_index + num_points) {
         ele.FailWith("node index " + std::to_string(v) + " out of range [" +
-                     std::to_string(first_index) + ", " +
-                     std::to_string(first_index + num_points) + ")");
+                     std::to_string(first_index) + ", " + std::to_string(first_index + num_points) +
+                     ")");
       }
       tet[k] = static_cast<int32_t>(v - first_index);
     }

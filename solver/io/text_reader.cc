@@ -39,8 +39,9 @@ bool TextReader::NextLine() {
       if (i > start) tokens_.push_back(raw.substr(start, i - start));
     }
     if (!tokens_.empty()) {
-      line_ = std::string_view(tokens_.front().data(),
-                               tokens_.back().data() + tokens_.back().size() - tokens_.front().data());
+      line_ =
+          std::string_view(tokens_.front().data(),
+                           tokens_.back().data() + tokens_.back().size() - tokens_.front().data());
       return true;
     }
   }
@@ -49,8 +50,9 @@ bool TextReader::NextLine() {
   return false;
 }
 
-void TextReader::RequireLine(const std::string& what) {
+void TextReader::RequireLine(const std::string& what, size_t min_tokens) {
   if (!NextLine()) ThrowInputError(source_, line_number_, "expected " + what + ", got end of file");
+  RequireTokens(min_tokens, what);
 }
 
 long long TextReader::Integer(size_t i, const std::string& what) const {

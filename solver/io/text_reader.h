@@ -21,8 +21,9 @@ class TextReader {
 
   /// Advances to the next line that has at least one token. False at end of file.
   bool NextLine();
-  /// Like NextLine, but end of file is an error: "expected <what>, got end of file".
-  void RequireLine(const std::string& what);
+  /// Like NextLine, but end of file, or a line with fewer than min_tokens tokens, is an error
+  /// naming `what`: "expected <what>, got end of file".
+  void RequireLine(const std::string& what, size_t min_tokens = 1);
 
   const std::string& source() const { return source_; }
   int line_number() const { return line_number_; }

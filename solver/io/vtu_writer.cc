@@ -25,8 +25,8 @@ void WriteVtu(const std::filesystem::path& path, const TetMesh& mesh,
   out << "<?xml version=\"1.0\"?>\n"
       << "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\">\n"
       << "<UnstructuredGrid>\n"
-      << "<Piece NumberOfPoints=\"" << mesh.num_nodes() << "\" NumberOfCells=\""
-      << mesh.num_tets() << "\">\n";
+      << "<Piece NumberOfPoints=\"" << mesh.num_nodes() << "\" NumberOfCells=\"" << mesh.num_tets()
+      << "\">\n";
   out << "<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
   WriteVectors(out, positions_m);
   out << "</DataArray>\n</Points>\n";

@@ -12,8 +12,8 @@
 namespace hapfem::io {
 
 struct VtuPointField {
-  std::string name;                 // e.g. "displacement_m"
-  const Eigen::VectorXd* values;    // (3 * num_nodes), not owned
+  std::string name;               // e.g. "displacement_m"
+  const Eigen::VectorXd* values;  // (3 * num_nodes), not owned
 };
 
 /// Writes the mesh's tets at the given positions (3 * num_nodes, m) with point fields.

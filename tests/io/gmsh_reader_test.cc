@@ -64,25 +64,29 @@ TEST(GmshReaderTest, RejectsBrokenFilesNamingTheLine) {
   const std::string file = (dir.path() / "m.msh").string();
   EXPECT_EQ(error(7, "2 1 zero 0"),
             file + ":7: expected node y coordinate (a finite number), got 'zero'");
-  EXPECT_EQ(error(2, "2.2 1 8"), file +
-            ":2: binary .msh is not supported: save the mesh as ASCII (gmsh option -bin 0)");
+  EXPECT_EQ(error(2, "2.2 1 8"),
+            file + ":2: binary .msh is not supported: save the mesh as ASCII (gmsh option -bin 0)");
   EXPECT_EQ(error(2, "3.0 0 8"), file + ":2: unsupported .msh version 3.0: expected 2.2 or 4.1");
   EXPECT_EQ(error(10, "$EndNode"), file + ":10: expected $EndNodes, got '$EndNode'");
   EXPECT_EQ(error(13, "1 4 2 0 1 1 2 3 9"),
             file + ":13: tetrahedron uses node tag 9, which $Nodes does not define");
-  EXPECT_EQ(error(13, "1 4 2 0 1 1 2 3"), file + ":13: expected 4 node tags of a tetrahedron, got '1 4 2 0 1 1 2 3'");
+  EXPECT_EQ(error(13, "1 4 2 0 1 1 2 3"),
+            file + ":13: expected 4 node tags of a tetrahedron, got '1 4 2 0 1 1 2 3'");
   EXPECT_EQ(error(13, "1 2 2 0 1 1 2 3"),
             file + ": no tetrahedra (element type 4 or 11) in $Elements");
   EXPECT_EQ(error(13, "1 4 2 0 1 1 3 2 4"),  // a single tet, inverted: re-oriented, accepted
             "no error");
   EXPECT_EQ(error(6, "1 0 0 0 extra"), "no error");  // trailing tokens are ignored
-  EXPECT_EQ(error(9, "4 0 1 0"), file + ":13: tet 0: degenerate (volume 0 m^3, longest edge 1.414 m)");
+  EXPECT_EQ(error(9, "4 0 1 0"),
+            file + ":13: tet 0: degenerate (volume 0 m^3, longest edge 1.414 m)");
 }
 
 TEST(GmshReaderTest, RejectsTruncatedFileAndUnknownFormat) {
   const testing::TempDir dir;
-  const auto truncated = dir.Write("t.msh", "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n4\n1 0 0 0\n");
-  EXPECT_EQ(ReadError(truncated), truncated.string() + ":6: expected a node line 'tag x y z', got end of file");
+  const auto truncated =
+      dir.Write("t.msh", "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n4\n1 0 0 0\n");
+  EXPECT_EQ(ReadError(truncated),
+            truncated.string() + ":6: expected a node line 'tag x y z', got end of file");
   EXPECT_THAT(ReadError(dir.Write("t.obj", "v 0 0 0\n")), HasSubstr("unknown mesh format '.obj'"));
   EXPECT_THAT(ReadError(dir.path() / "missing.msh"), HasSubstr("missing.msh: cannot open file"));
 }

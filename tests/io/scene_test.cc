@@ -16,29 +16,29 @@ const std::string kDataDir = HAPFEM_TEST_DATA_DIR;
 
 // A valid scene; line numbers matter to the tests below.
 const std::string kValid =
-    "[mesh.box]\n"                                   // 1
-    "cells = [4, 1, 1]\n"                            // 2
-    "size_m = [0.4, 0.1, 0.1]\n"                     // 3
-    "[material]\n"                                   // 4
-    "youngs_modulus_pa = 1.0e5\n"                    // 5
-    "poisson_ratio = 0.3\n"                          // 6
-    "density_kg_per_m3 = 1000.0\n"                   // 7
-    "[boundary]\n"                                   // 8
-    "gravity_m_per_s2 = [0.0, 0.0, -9.81]\n"         // 9
-    "fixed_nodes = [0, 5]\n"                         // 10
-    "[[boundary.fixed_box]]\n"                       // 11
-    "min_m = [-0.01, -1.0, -1.0]\n"                  // 12
-    "max_m = [0.01, 1.0, 1.0]\n"                     // 13
-    "[[boundary.nodal_force]]\n"                     // 14
-    "node = 3\n"                                     // 15
-    "force_n = [0.0, 0.0, -1.0]\n"                   // 16
-    "[time]\n"                                       // 17
-    "timestep_s = 0.001\n"                           // 18
-    "[reference_solver]\n"                           // 19
-    "formulation = \"corotated\"\n"                  // 20
-    "pcg_max_iterations = 500\n"                     // 21
-    "[damping]\n"                                    // 22
-    "alpha_per_s = 1.0\n";                           // 23
+    "[mesh.box]\n"                            // 1
+    "cells = [4, 1, 1]\n"                     // 2
+    "size_m = [0.4, 0.1, 0.1]\n"              // 3
+    "[material]\n"                            // 4
+    "youngs_modulus_pa = 1.0e5\n"             // 5
+    "poisson_ratio = 0.3\n"                   // 6
+    "density_kg_per_m3 = 1000.0\n"            // 7
+    "[boundary]\n"                            // 8
+    "gravity_m_per_s2 = [0.0, 0.0, -9.81]\n"  // 9
+    "fixed_nodes = [0, 5]\n"                  // 10
+    "[[boundary.fixed_box]]\n"                // 11
+    "min_m = [-0.01, -1.0, -1.0]\n"           // 12
+    "max_m = [0.01, 1.0, 1.0]\n"              // 13
+    "[[boundary.nodal_force]]\n"              // 14
+    "node = 3\n"                              // 15
+    "force_n = [0.0, 0.0, -1.0]\n"            // 16
+    "[time]\n"                                // 17
+    "timestep_s = 0.001\n"                    // 18
+    "[reference_solver]\n"                    // 19
+    "formulation = \"corotated\"\n"           // 20
+    "pcg_max_iterations = 500\n"              // 21
+    "[damping]\n"                             // 22
+    "alpha_per_s = 1.0\n";                    // 23
 
 std::string WithLine(int line, const std::string& replacement) {
   std::string text = kValid;
@@ -76,7 +76,8 @@ TEST(SceneTest, ShippedScenesLoad) {
 
 TEST(SceneTest, MeshFileIsResolvedBesideTheScene) {
   const testing::TempDir dir;
-  std::string text = WithLine(1, "[mesh]\nfile = \"" + kDataDir + "/cube_v22.msh\"\nlength_unit_m = 0.1");
+  std::string text =
+      WithLine(1, "[mesh]\nfile = \"" + kDataDir + "/cube_v22.msh\"\nlength_unit_m = 0.1");
   text = text.substr(0, text.find("cells")) + text.substr(text.find("[material]"));
   const auto path = dir.Write("s.toml", text);
   const Scene scene = LoadScene(path);
@@ -118,9 +119,11 @@ INSTANTIATE_TEST_SUITE_P(
         ErrorCase{6, "poisson_ratio = 0.5",
                   "scene.toml:6: material.poisson_ratio = 0.5: must be in (-1, 0.5)"},
         ErrorCase{6, "poisson_ratio = nan", "scene.toml:6: material.poisson_ratio: must be finite"},
-        ErrorCase{2, "cells = [4, 1]", "scene.toml:2: mesh.box.cells: expected an array of 3 integers"},
+        ErrorCase{2, "cells = [4, 1]",
+                  "scene.toml:2: mesh.box.cells: expected an array of 3 integers"},
         ErrorCase{2, "cells = [4, 0, 1]", "scene.toml:2: mesh.box.cells[1] = 0: must be >= 1"},
-        ErrorCase{3, "tets_per_cell = 4", "scene.toml:3: mesh.box.tets_per_cell = 4: must be 5 or 6"},
+        ErrorCase{3, "tets_per_cell = 4",
+                  "scene.toml:3: mesh.box.tets_per_cell = 4: must be 5 or 6"},
         ErrorCase{1, "[mesh]\nfile = \"x.msh\"\n[mesh.box]",
                   "scene.toml:2: mesh.file: give exactly one of [mesh.box] and mesh.file"},
         ErrorCase{9, "gravity_m_per_s2 = [0.0, -9.81]",
@@ -129,45 +132,53 @@ INSTANTIATE_TEST_SUITE_P(
                   "scene.toml:10: boundary.fixed_nodes[1] = 99: must be a node index in [0, 20)"},
         ErrorCase{10, "fixed_nodes = [0, 99999999999]",
                   "scene.toml:10: boundary.fixed_nodes: integer out of range"},
-        ErrorCase{12, "min_m = [5.0, 5.0, 5.0]",
-                  "scene.toml:13: boundary.fixed_box[0].max_m: must be >= min_m in every coordinate"},
+        ErrorCase{
+            12, "min_m = [5.0, 5.0, 5.0]",
+            "scene.toml:13: boundary.fixed_box[0].max_m: must be >= min_m in every coordinate"},
         ErrorCase{13, "max_m = [-0.005, 1.0, 1.0]",
                   "scene.toml:12: boundary.fixed_box[0] selects no node of the mesh"},
         ErrorCase{15, "nod = 3",
                   "scene.toml:15: unknown key 'boundary.nodal_force[0].nod'; allowed in "
                   "[boundary.nodal_force[0]]: force_n, node"},
         ErrorCase{15, "", "scene.toml: boundary.nodal_force[0].node: missing (node index)"},
-        ErrorCase{15, "node = 20",
-                  "scene.toml:15: boundary.nodal_force[0].node = 20: must be a node index in [0, 20)"},
+        ErrorCase{
+            15, "node = 20",
+            "scene.toml:15: boundary.nodal_force[0].node = 20: must be a node index in [0, 20)"},
         ErrorCase{18, "timestep_s = 0", "scene.toml:18: time.timestep_s = 0: must be > 0"},
         ErrorCase{20, "formulation = \"grouped\"",
-                  "scene.toml:20: reference_solver.formulation: 'grouped': must be \"corotated\" or \"linear\""},
+                  "scene.toml:20: reference_solver.formulation: 'grouped': must be \"corotated\" "
+                  "or \"linear\""},
         ErrorCase{21, "pcg_max_iterations = 0",
                   "scene.toml:21: reference_solver.pcg_max_iterations = 0: must be >= 1"},
         ErrorCase{21, "pcg_relative_tolerance = 2.0",
                   "scene.toml:21: reference_solver.pcg_relative_tolerance = 2: must be in (0, 1)"},
-        ErrorCase{23, "alpha_per_s = -1.0", "scene.toml:23: damping.alpha_per_s = -1: must be >= 0"},
+        ErrorCase{23, "alpha_per_s = -1.0",
+                  "scene.toml:23: damping.alpha_per_s = -1: must be >= 0"},
         ErrorCase{4, "[materials]",
                   "scene.toml:4: unknown key 'materials'; allowed at top level: boundary, damping, "
                   "material, mesh, reference_solver, time"}));
 
 TEST(SceneTest, MissingSectionsAndFilesAreNamed) {
-  EXPECT_EQ(LoadError("[mesh.box]\n"), "scene.toml: material: missing section [material] (the body's material)");
+  EXPECT_EQ(LoadError("[mesh.box]\n"),
+            "scene.toml: material: missing section [material] (the body's material)");
   EXPECT_EQ(LoadError(kValid.substr(kValid.find("[material]"))),
             "scene.toml: mesh: missing section [mesh] (a [mesh.box] or a mesh file)");
   std::string with_file = WithLine(1, "[mesh]\nfile = \"no/such.msh\"\nlength_unit_m = 0.0");
-  with_file = with_file.substr(0, with_file.find("cells")) + with_file.substr(with_file.find("[material]"));
+  with_file =
+      with_file.substr(0, with_file.find("cells")) + with_file.substr(with_file.find("[material]"));
   EXPECT_EQ(LoadError(with_file), "scene.toml:3: mesh.length_unit_m = 0: must be > 0");
   with_file.replace(with_file.find("0.0"), 3, "1.0");
   EXPECT_EQ(LoadError(with_file), "./no/such.msh: cannot open file");
-  EXPECT_THAT([] {
-    try {
-      LoadScene("/no/such/scene.toml");
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  }(), HasSubstr("/no/such/scene.toml: cannot open scene file"));
+  EXPECT_THAT(
+      [] {
+        try {
+          LoadScene("/no/such/scene.toml");
+        } catch (const InputError& e) {
+          return std::string(e.what());
+        }
+        return std::string();
+      }(),
+      HasSubstr("/no/such/scene.toml: cannot open scene file"));
 }
 
 }  // namespace

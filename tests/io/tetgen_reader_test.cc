@@ -36,14 +36,16 @@ TEST(TetgenReaderTest, RejectsBrokenFilesNamingFileAndLine) {
   const std::string node_file = (dir.path() / "m.node").string();
   const std::string ele_file = (dir.path() / "m.ele").string();
   EXPECT_EQ(error(nodes, "1 4 0\n0 0 1 2 3\n"), "no error");
-  EXPECT_EQ(error(nodes, "1 4 0\n0 0 1 2 4\n"),
-            ele_file + ":2: node index 4 out of range [0, 4)");
+  EXPECT_EQ(error(nodes, "1 4 0\n0 0 1 2 4\n"), ele_file + ":2: node index 4 out of range [0, 4)");
   EXPECT_EQ(error("4 2 0 0\n", "1 4 0\n"), node_file + ":1: expected dimension 3, got '4 2 0 0'");
-  EXPECT_EQ(error("4 3 0 0\n0 0 0 0\n2 1 0 0\n", "1 4 0\n"),
-            node_file + ":3: point index 2: expected 1 (points are numbered consecutively from 0 or 1)");
-  EXPECT_EQ(error(nodes, "1 6 0\n"), ele_file + ":1: expected 4 or 10 nodes per tetrahedron, got '1 6 0'");
-  EXPECT_EQ(error(nodes, "2 4 0\n0 0 1 2 3\n"),
-            ele_file + ":2: expected a tetrahedron line '<index> <n1> <n2> <n3> <n4>', got end of file");
+  EXPECT_EQ(
+      error("4 3 0 0\n0 0 0 0\n2 1 0 0\n", "1 4 0\n"),
+      node_file + ":3: point index 2: expected 1 (points are numbered consecutively from 0 or 1)");
+  EXPECT_EQ(error(nodes, "1 6 0\n"),
+            ele_file + ":1: expected 4 or 10 nodes per tetrahedron, got '1 6 0'");
+  EXPECT_EQ(
+      error(nodes, "2 4 0\n0 0 1 2 3\n"),
+      ele_file + ":2: expected a tetrahedron line '<index> <n1> <n2> <n3> <n4>', got end of file");
   EXPECT_EQ(error(nodes + "4 5 5 5\n", "1 4 0\n0 0 1 2 3\n"),
             "no error");  // the header's count rules: the extra line is never read
 }

@@ -27,7 +27,9 @@ int64_t ThreadAllocationCount() { return g_allocations; }
 void* operator new(std::size_t size) { return CountedAllocate(size); }
 void* operator new[](std::size_t size) { return CountedAllocate(size); }
 void* operator new(std::size_t size, std::align_val_t a) { return CountedAlignedAllocate(size, a); }
-void* operator new[](std::size_t size, std::align_val_t a) { return CountedAlignedAllocate(size, a); }
+void* operator new[](std::size_t size, std::align_val_t a) {
+  return CountedAlignedAllocate(size, a);
+}
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete[](void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }

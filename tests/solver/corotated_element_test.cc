@@ -35,7 +35,8 @@ TEST(CorotatedElementTest, TangentStiffnessMatchesFiniteDifferencesOfTheForce) {
   // A large rotation plus a 10-20% stretch and shear.
   Mat3 deformation;
   deformation << 1.15, 0.1, -0.05, 0.02, 0.9, 0.12, -0.08, 0.03, 1.1;
-  const Mat3 rotation = Eigen::AngleAxisd(1.1, Vec3(0.2, -0.5, 0.8).normalized()).toRotationMatrix();
+  const Mat3 rotation =
+      Eigen::AngleAxisd(1.1, Vec3(0.2, -0.5, 0.8).normalized()).toRotationMatrix();
   Vec12 x;
   for (int a = 0; a < 4; ++a) x.segment<3>(3 * a) = rotation * deformation * rest_nodes[a];
 

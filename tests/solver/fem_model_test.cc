@@ -34,8 +34,9 @@ TEST(FemModelTest, RejectsNegativeDampingAndBadBoundary) {
   EXPECT_EQ(FieldOfError(ok, {0, -1}, {}).substr(0, 14), "damping.beta_s");
   BoundaryConditions b;
   b.fixed_nodes = {0, 27};
-  EXPECT_EQ(FieldOfError(ok, {}, b),
-            "boundary.fixed_nodes[1] | boundary.fixed_nodes[1] = 27: must be a node index in [0, 27)");
+  EXPECT_EQ(
+      FieldOfError(ok, {}, b),
+      "boundary.fixed_nodes[1] | boundary.fixed_nodes[1] = 27: must be a node index in [0, 27)");
   b = {};
   b.nodal_forces = {{3, Vec3(0, NAN, 0)}};
   EXPECT_EQ(FieldOfError(ok, {}, b).substr(0, 33), "boundary.nodal_force[0].force_n |");

@@ -12,9 +12,11 @@ TEST(PcgTest, SolvesTheFreeBlockAndZeroesFixedNodes) {
   const FemModel model(GenerateBoxMesh({{4, 2, 2}, Vec3(0.4, 0.1, 0.1), Vec3::Zero(), 6}),
                        {1e5, 0.3, 1000}, {}, {});
   BlockSparseMatrix3 a(model.mesh());
-  for (int t = 0; t < model.mesh().num_tets(); ++t) a.AddElementMatrix(t, model.elements()[t].stiffness);
+  for (int t = 0; t < model.mesh().num_tets(); ++t)
+    a.AddElementMatrix(t, model.elements()[t].stiffness);
   std::vector<uint8_t> fixed(model.num_nodes(), 0);
-  for (int i = 0; i < model.num_nodes(); ++i) fixed[i] = model.mesh().rest_positions()[i].x() < 1e-9;
+  for (int i = 0; i < model.num_nodes(); ++i)
+    fixed[i] = model.mesh().rest_positions()[i].x() < 1e-9;
 
   const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(model.num_dofs(), -1.0, 1.0);
   Eigen::VectorXd x = Eigen::VectorXd::Ones(model.num_dofs());  // nonzero guess, also on fixed

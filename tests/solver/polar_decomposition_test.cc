@@ -18,7 +18,8 @@ TEST(PolarDecompositionTest, RecoversRotationTimesSymmetricStretch) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int trial = 0; trial < 100; ++trial) {
-    const Mat3 r = Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized().toRotationMatrix();
+    const Mat3 r =
+        Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized().toRotationMatrix();
     Mat3 a = Mat3::NullaryExpr([&] { return u(rng); });
     const Mat3 s = a * a.transpose() + 0.1 * Mat3::Identity();  // symmetric positive definite
     const Mat3 extracted = PolarRotation(r * s);

@@ -38,7 +38,8 @@ Vec3 TipDisplacement(const FemModel& model, const BodyState& state, double lengt
 
 TEST(ReferenceSolverTest, RigidRotationProducesNoElasticForceUnlikeLinearFem) {
   const FemModel model(GenerateBoxMesh(SmallBeamSpec()), kRubber, {}, {});
-  const Mat3 rotation = Eigen::AngleAxisd(M_PI / 2, Vec3(0.3, 0.2, 1.0).normalized()).toRotationMatrix();
+  const Mat3 rotation =
+      Eigen::AngleAxisd(M_PI / 2, Vec3(0.3, 0.2, 1.0).normalized()).toRotationMatrix();
   Eigen::VectorXd x(model.num_dofs());
   for (int i = 0; i < model.num_nodes(); ++i)
     NodeOf(x, i) = rotation * model.mesh().rest_positions()[i] + Vec3(0.5, -0.2, 1.0);
@@ -65,7 +66,8 @@ TEST(ReferenceSolverTest, SmallDeflectionCantileverApproachesEulerBernoulli) {
   const Material steel_like{1e9, 0.3, 1000.0};
   const double q = steel_like.density_kg_per_m3 * 9.81 * h * h;  // N/m
   const double inertia = std::pow(h, 4) / 12.0;                  // m^4
-  const double euler_bernoulli = q * std::pow(length, 4) / (8 * steel_like.youngs_modulus_pa * inertia);
+  const double euler_bernoulli =
+      q * std::pow(length, 4) / (8 * steel_like.youngs_modulus_pa * inertia);
 
   double previous_error = INFINITY;
   std::printf("  cells (x,y,z)   tets    tip deflection m   Euler-Bernoulli m   ratio\n");

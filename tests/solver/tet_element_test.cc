@@ -22,7 +22,9 @@ std::array<Vec3, 4> IrregularTet() {
           Vec3(0.02, 0.03, 0.09)};
 }
 
-TetElement BuildIrregular() { return BuildTetElement({0, 1, 2, 3}, IrregularTet(), ToLame(kRubber)); }
+TetElement BuildIrregular() {
+  return BuildTetElement({0, 1, 2, 3}, IrregularTet(), ToLame(kRubber));
+}
 
 TEST(TetElementTest, StiffnessIsSymmetricPsdWithExactlySixZeroModes) {
   const TetElement e = BuildIrregular();
@@ -78,8 +80,8 @@ TEST(TetElementTest, LinearDisplacementFieldGivesItsConstantStrain) {
   const double typical_force = kRubber.youngs_modulus_pa * expected.norm() * 0.1 * 0.1;
   for (int i = 0; i < model.num_nodes(); ++i) {
     const Vec3& p = mesh.rest_positions()[i];
-    const bool interior = (p.array() > 1e-9).all() &&
-                          (p.array() < Vec3(0.3, 0.2, 0.25).array() - 1e-9).all();
+    const bool interior =
+        (p.array() > 1e-9).all() && (p.array() < Vec3(0.3, 0.2, 0.25).array() - 1e-9).all();
     if (interior) {
       EXPECT_LE(NodeOf(force, i).norm(), 1e-9 * typical_force) << "node " << i;
     }

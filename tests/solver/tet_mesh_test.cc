@@ -1,7 +1,7 @@
 #include "solver/tet_mesh.h"
 
-#include <gtest/gtest.h>
 #include <gmock/gmock.h>
+#include <gtest/gtest.h>
 
 #include "solver/box_mesh.h"
 
@@ -101,8 +101,8 @@ TEST(TetMeshTest, RejectsFaceSharedByThreeTets) {
 
 TEST(TetMeshTest, WarnsAboutNonManifoldSurfaceAndDisconnectedParts) {
   // Two tets touching along the edge 0-1 only.
-  const std::vector<Vec3> x = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1),
-                               Vec3(0, -1, 0), Vec3(0, 0, -1)};
+  const std::vector<Vec3> x = {Vec3(0, 0, 0), Vec3(1, 0, 0),  Vec3(0, 1, 0),
+                               Vec3(0, 0, 1), Vec3(0, -1, 0), Vec3(0, 0, -1)};
   std::vector<std::string> warnings;
   TetMesh::Build(x, {{0, 1, 2, 3}, {0, 1, 4, 5}}, &warnings);
   ASSERT_EQ(warnings.size(), 2u);
