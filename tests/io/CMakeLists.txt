@@ -13,7 +13,8 @@ gtest_discover_tests(hapfem_io_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
 
 # The demo runs the default scene end to end (a smoke test of the main job).
 add_test(NAME hapfem_sim_default_scene
-         COMMAND hapfem-sim ${PROJECT_SOURCE_DIR}/configs/beam.toml --steps 50 --print-every 25)
+         COMMAND hapfem-sim ${PROJECT_SOURCE_DIR}/configs/beam.toml --steps 50 --print-every 25
+                 --vtk-dir ${CMAKE_CURRENT_BINARY_DIR}/sim_frames --vtk-every 25)
 add_test(NAME hapfem_sim_rejects_bad_scene
          COMMAND hapfem-sim ${PROJECT_SOURCE_DIR}/tests/data/bad_scene.toml)
 set_tests_properties(hapfem_sim_rejects_bad_scene PROPERTIES
