@@ -7,13 +7,24 @@ add_library(hapfem_solver STATIC
   corotated_element.cc
   energy.cc
   fem_model.cc
+  group_system.cc
+  grouped_solver.cc
   material.cc
+  partition.cc
   pcg.cc
   polar_decomposition.cc
   validation.cc
+  worker_pool.cc
   reference_solver.cc
   tet_element.cc
   tet_mesh.cc
 )
 target_include_directories(hapfem_solver PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hapfem_solver PUBLIC Eigen3::Eigen PRIVATE hapfem_warnings)
+
+# METIS (Debian's libmetis-dev ships no CMake config): k-way partitioning of the tet dual graph.
+find_path(METIS_INCLUDE_DIR metis.h REQUIRED)
+find_library(METIS_LIBRARY metis REQUIRED)
+find_package(Threads REQUIRED)
+target_include_directories(hapfem_solver SYSTEM PRIVATE ${METIS_INCLUDE_DIR})
+target_link_libraries(hapfem_solver PRIVATE ${METIS_LIBRARY} PUBLIC Threads::Threads)

@@ -31,6 +31,13 @@ class BlockSparseMatrix3 {
   /// y = A x for (3 * num_block_rows) vectors; y must not alias x. Realtime-safe.
   void Multiply(const Eigen::VectorXd& x, Eigen::VectorXd* y) const;
 
+  /// Calls visit(row, column, block) for every stored block, row by row.
+  template <typename Visit>
+  void ForEachBlock(Visit visit) const {
+    for (int i = 0; i < num_block_rows(); ++i)
+      for (int32_t k = row_offsets_[i]; k < row_offsets_[i + 1]; ++k) visit(i, columns_[k], blocks_[k]);
+  }
+
   /// The matrix as dense (tests and diagnostics only; allocates).
   Eigen::MatrixXd ToDense() const;
 

@@ -11,4 +11,11 @@ namespace hapfem {
 /// R stays continuous through inversion. Realtime-safe (fixed-size SVD, no allocation).
 Mat3 PolarRotation(const Mat3& f);
 
+/// Rotation closest to A, by the iteration of Mueller, Bender, Chentanez & Macklin 2016,
+/// "A Robust Method to Extract the Rotational Part of Deformations" (eq. 7), warm-started from
+/// and written back to *q. Always returns a proper rotation, also for reflections and
+/// (near-)singular A, and changes continuously with A. Realtime-safe.
+/// @return the iterations used (<= max_iterations).
+int ExtractRotation(const Mat3& a, int max_iterations, Eigen::Quaterniond* q);
+
 }  // namespace hapfem

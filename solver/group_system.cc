@@ -1,0 +1,160 @@
+#include "solver/group_system.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "solver/block_sparse_matrix.h"
+#include "solver/polar_decomposition.h"
+
+namespace hapfem {
+
+GroupSystem::GroupSystem(const FemModel& model, const std::vector<int>& tets, double timestep_s)
+    : timestep_s_(timestep_s),
+      mass_coefficient_(1.0 + timestep_s * model.damping().alpha_per_s) {
+  // Local copies of the group's nodes, in ascending global order.
+  for (int t : tets)
+    for (int v : model.mesh().tets()[t]) nodes_.push_back(v);
+  std::sort(nodes_.begin(), nodes_.end());
+  nodes_.erase(std::unique(nodes_.begin(), nodes_.end()), nodes_.end());
+  const int n = num_nodes();
+  const auto local_of = [&](int global) {
+    return static_cast<int>(std::lower_bound(nodes_.begin(), nodes_.end(), global) - nodes_.begin());
+  };
+
+  std::vector<Vec3> local_positions(n);
+  for (int i = 0; i < n; ++i) local_positions[i] = model.mesh().rest_positions()[nodes_[i]];
+  std::vector<Tet> local_tets;
+  for (int t : tets) {
+    const Tet& g = model.mesh().tets()[t];
+    local_tets.push_back({local_of(g[0]), local_of(g[1]), local_of(g[2]), local_of(g[3])});
+  }
+  const TetMesh local_mesh = TetMesh::Build(local_positions, local_tets);
+
+  // Mass from this group's tets only; stiffness K_j assembled at rest.
+  mass_kg_ = Eigen::VectorXd::Zero(n);
+  BlockSparseMatrix3 k(local_mesh);
+  for (size_t e = 0; e < tets.size(); ++e) {
+    const TetElement& element = model.elements()[tets[e]];
+    k.AddElementMatrix(static_cast<int>(e), element.stiffness);
+    const double m = LumpedNodeMass(element, model.material().density_kg_per_m3);
+    for (int a : local_tets[e]) mass_kg_[a] += m;
+  }
+
+  rest_.resize(3 * n);
+  external_force_n_.resize(3 * n);
+  rest_centre_.setZero();
+  free_index_.assign(n, -1);
+  for (int i = 0; i < n; ++i) {
+    const int g = nodes_[i];
+    NodeOf(rest_, i) = local_positions[i];
+    rest_centre_ += mass_kg_[i] * local_positions[i];
+    // The copy carries its mass share of the node's external force (gravity and nodal loads).
+    NodeOf(external_force_n_, i) = (mass_kg_[i] / model.node_mass_kg()[g]) * NodeOf(model.external_force_n(), g);
+    if (!model.is_fixed()[g]) {
+      free_index_[i] = num_free_nodes();
+      free_nodes_.push_back(i);
+    }
+  }
+  rest_centre_ /= mass_kg_.sum();
+
+  // Constant right-hand side part dt^2 K X and the couplings of free rows to fixed columns.
+  const double dt2 = timestep_s * timestep_s;
+  Eigen::VectorXd k_rest(3 * n);
+  k.Multiply(rest_, &k_rest);
+  stiffness_rest_.resize(3 * num_free_nodes());
+  for (int f = 0; f < num_free_nodes(); ++f) stiffness_rest_.segment<3>(3 * f) = dt2 * NodeOf(k_rest, free_nodes_[f]);
+  k.ForEachBlock([&](int row, int col, const Mat3& block) {
+    if (free_index_[row] >= 0 && free_index_[col] < 0) {
+      fixed_coupling_.push_back({free_index_[row], col, dt2 * block});
+    }
+  });
+
+  // A_j = (1 + dt alpha) M_j + dt^2 K_j on the free DOFs, factored once.
+  BlockSparseMatrix3 a(local_mesh);
+  for (size_t e = 0; e < tets.size(); ++e) a.AddElementMatrix(static_cast<int>(e), dt2 * model.elements()[tets[e]].stiffness);
+  for (int i = 0; i < n; ++i) a.AddToDiagonal(i, mass_coefficient_ * mass_kg_[i]);
+  std::vector<uint8_t> fixed(n);
+  for (int i = 0; i < n; ++i) fixed[i] = free_index_[i] < 0;
+  if (num_free_nodes() > 0) {
+    factor_.compute(a.ToSparse(fixed));
+    if (factor_.info() != Eigen::Success) throw std::runtime_error("group system: factorization of A_j failed");
+  }
+}
+
+GroupWork GroupSystem::MakeWork() const {
+  GroupWork w;
+  const int n = num_nodes(), f = num_free_nodes();
+  w.x_bar = rest_;
+  w.x = rest_;
+  w.force = Eigen::VectorXd::Zero(3 * n);
+  w.rhs_base = Eigen::VectorXd::Zero(3 * f);
+  w.rhs = w.y = w.scratch = Eigen::VectorXd::Zero(3 * f);
+  return w;
+}
+
+void GroupSystem::Prepare(const Eigen::VectorXd& global_x, const Eigen::VectorXd& global_v,
+                          int rotation_iterations, GroupWork* w) const {
+  const double dt = timestep_s_;
+  const double c = mass_coefficient_;
+  // Paper eq. (6): x_bar = x + dt/(1 + dt alpha) v + dt^2/(1 + dt alpha) M^-1 f_ext.
+  Vec3 centre = Vec3::Zero();
+  for (int i = 0; i < num_nodes(); ++i) {
+    const int g = nodes_[i];
+    if (free_index_[i] < 0) {
+      NodeOf(w->x_bar, i) = NodeOf(rest_, i);
+    } else {
+      NodeOf(w->x_bar, i) = NodeOf(global_x, g) + (dt / c) * NodeOf(global_v, g) +
+                            (dt * dt / (c * mass_kg_[i])) * NodeOf(external_force_n_, i);
+    }
+    centre += mass_kg_[i] * NodeOf(w->x_bar, i);
+  }
+  centre /= mass_kg_.sum();
+
+  // Shape matching: A_pq = sum_i m_i (x_bar_i - x_cm)(X_i - X_cm)^T, R = rotation of A_pq.
+  Mat3 apq = Mat3::Zero();
+  for (int i = 0; i < num_nodes(); ++i) {
+    apq.noalias() += mass_kg_[i] * (NodeOf(w->x_bar, i) - centre) * (NodeOf(rest_, i) - rest_centre_).transpose();
+  }
+  w->rotation_iterations = ExtractRotation(apq, rotation_iterations, &w->rotation);
+  const Mat3 r = w->rotation.toRotationMatrix();
+
+  // rhs = (1 + dt alpha) M R^T x_bar + dt^2 K X - dt^2 K_fc R^T X_c on the free DOFs.
+  for (int f = 0; f < num_free_nodes(); ++f) {
+    const int i = free_nodes_[f];
+    w->rhs_base.segment<3>(3 * f).noalias() =
+        (c * mass_kg_[i]) * (r.transpose() * NodeOf(w->x_bar, i)) + stiffness_rest_.segment<3>(3 * f);
+  }
+  for (const FixedCoupling& fc : fixed_coupling_) {
+    w->rhs_base.segment<3>(3 * fc.free_node).noalias() -= fc.block * (r.transpose() * NodeOf(rest_, fc.local));
+  }
+}
+
+void GroupSystem::Solve(GroupWork* w) const {
+  const Mat3 r = w->rotation.toRotationMatrix();
+  const double dt2 = timestep_s_ * timestep_s_;
+  for (int f = 0; f < num_free_nodes(); ++f) {
+    w->rhs.segment<3>(3 * f).noalias() =
+        w->rhs_base.segment<3>(3 * f) + dt2 * (r.transpose() * NodeOf(w->force, free_nodes_[f]));
+  }
+  if (num_free_nodes() > 0) SolveFree(w->rhs, &w->y, &w->scratch);
+  // Paper eq. (10): back to the world frame.
+  for (int i = 0; i < num_nodes(); ++i) {
+    const int f = free_index_[i];
+    if (f < 0) {
+      NodeOf(w->x, i) = NodeOf(rest_, i);
+    } else {
+      NodeOf(w->x, i).noalias() = r * w->y.segment<3>(3 * f);
+    }
+  }
+}
+
+void GroupSystem::SolveFree(const Eigen::VectorXd& b, Eigen::VectorXd* y, Eigen::VectorXd* scratch) const {
+  // A = P^T L D L^T P.
+  scratch->noalias() = factor_.permutationP() * b;
+  factor_.matrixL().solveInPlace(*scratch);
+  scratch->array() /= factor_.vectorD().array();
+  factor_.matrixU().solveInPlace(*scratch);
+  y->noalias() = factor_.permutationPinv() * *scratch;
+}
+
+}  // namespace hapfem

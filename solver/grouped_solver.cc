@@ -1,0 +1,325 @@
+#include "solver/grouped_solver.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Eigenvalues>
+
+#include "solver/validation.h"
+
+namespace hapfem {
+namespace {
+
+// Power iterations for the sharp bind bound at load time (converges to a few digits; the
+// bound is reported, not used by the robust mode).
+constexpr int kPowerIterations = 300;
+
+double MaxNorm(const std::vector<Vec3>& v) {
+  double m = 0.0;
+  for (const Vec3& e : v) m = std::max(m, e.norm());
+  return m;
+}
+
+double Dot(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+  double s = 0.0;
+  for (size_t i = 0; i < a.size(); ++i) s += a[i].dot(b[i]);
+  return s;
+}
+
+}  // namespace
+
+void ValidateGroupedSolverSettings(const GroupedSolverSettings& s, const FemModel& model) {
+  RequireValue(s.timestep_s > 0, "time.timestep_s", s.timestep_s, "> 0");
+  RequireValue(model.damping().beta_s == 0.0, "damping.beta_s", model.damping().beta_s,
+               "0 for the grouped solver (C = alpha M keeps A_j constant)");
+  if (s.bind_mode == BindMode::kFaithful) {
+    RequireValue(s.bind_coefficient_n_per_m > 0, "grouped_solver.bind_coefficient_n_per_m",
+                 s.bind_coefficient_n_per_m, "> 0 in faithful mode");
+  }
+  RequireValue(s.bind_iterations >= 0, "grouped_solver.bind_iterations", s.bind_iterations, ">= 0");
+  RequireValue(s.gap_tolerance_rel > 0 && s.gap_tolerance_rel < 1, "grouped_solver.gap_tolerance_rel",
+               s.gap_tolerance_rel, "in (0, 1)");
+  RequireValue(s.robust_max_iterations >= 1, "grouped_solver.robust_max_iterations",
+               s.robust_max_iterations, ">= 1");
+  RequireValue(s.rotation_iterations >= 1, "grouped_solver.rotation_iterations",
+               s.rotation_iterations, ">= 1");
+  RequireValue(s.threads >= 1 && s.threads <= 256, "grouped_solver.threads", s.threads, "in [1, 256]");
+  RequireValue(s.max_speed_m_per_s > 0, "grouped_solver.max_speed_m_per_s", s.max_speed_m_per_s, "> 0");
+}
+
+GroupedSolver::GroupedSolver(const FemModel* model, const GroupedSolverSettings& settings)
+    : model_(model), settings_(settings) {
+  ValidateGroupedSolverSettings(settings, *model);
+  const TetMesh& mesh = model->mesh();
+  group_of_tet_ = PartitionTets(mesh, settings.partition);
+  const int num_groups = settings.partition.groups;
+  summary_ = SummarizeGroups(mesh, group_of_tet_, num_groups);
+  object_size_m_ = (mesh.bounds_max() - mesh.bounds_min()).norm();
+
+  std::vector<std::vector<int>> tets(num_groups);
+  for (int t = 0; t < mesh.num_tets(); ++t) tets[group_of_tet_[t]].push_back(t);
+  groups_.reserve(num_groups);
+  for (int g = 0; g < num_groups; ++g) {
+    groups_.push_back(std::make_unique<GroupSystem>(*model, tets[g], settings.timestep_s));
+    work_.push_back(groups_.back()->MakeWork());
+  }
+
+  BuildInterface();
+  ComputeBounds();
+  pool_ = std::make_unique<WorkerPool>(settings.threads);
+  sum_x_.resize(model->num_dofs());
+}
+
+GroupedSolver::~GroupedSolver() = default;
+
+void GroupedSolver::BuildInterface() {
+  // Copies of every free node used by more than one group (fixed copies coincide anyway).
+  const int count = num_groups();
+  std::vector<std::vector<std::pair<int, int>>> copies_of(model_->num_nodes());  // (group, local)
+  for (int g = 0; g < count; ++g)
+    for (int i = 0; i < groups_[g]->num_nodes(); ++i) copies_of[groups_[g]->nodes()[i]].push_back({g, i});
+  group_copies_.assign(count, {});
+  for (int node = 0; node < model_->num_nodes(); ++node) {
+    if (copies_of[node].size() < 2 || model_->is_fixed()[node]) continue;
+    shared_.push_back({node, static_cast<int>(copies_.size()), static_cast<int>(copies_of[node].size())});
+    for (auto [g, local] : copies_of[node]) {
+      copies_.push_back({g, local, static_cast<int>(group_copies_[g].size())});
+      group_copies_[g].push_back(static_cast<int>(copies_.size()) - 1);
+    }
+  }
+
+  // F_j = B_j A_j^-1 B_j^T: one solve per shared DOF of the group, at load.
+  interface_.resize(count);
+  slot_in_.resize(count);
+  slot_out_.resize(count);
+  for (int g = 0; g < count; ++g) {
+    const GroupSystem& group = *groups_[g];
+    const int s = static_cast<int>(group_copies_[g].size());
+    interface_[g].resize(3 * s, 3 * s);
+    slot_in_[g] = slot_out_[g] = Eigen::VectorXd::Zero(3 * s);
+    Eigen::VectorXd b = Eigen::VectorXd::Zero(3 * group.num_free_nodes()), y(b.size()), scratch(b.size());
+    for (int col = 0; col < 3 * s; ++col) {
+      const int free_col = group.free_index(copies_[group_copies_[g][col / 3]].local);
+      b.setZero();
+      b[3 * free_col + col % 3] = 1.0;
+      group.SolveFree(b, &y, &scratch);
+      for (int row = 0; row < s; ++row) {
+        const int free_row = group.free_index(copies_[group_copies_[g][row]].local);
+        interface_[g].block<3, 1>(3 * row, col) = y.segment<3>(3 * free_row);
+      }
+    }
+    interface_[g] = 0.5 * (interface_[g] + interface_[g].transpose()).eval();
+  }
+  const size_t n = copies_.size();
+  copy_x_.assign(n, Vec3::Zero());
+  lambda_ = residual_ = direction_ = q_ = product_ = copy_force_ = copy_x_;
+}
+
+void GroupedSolver::ComputeBounds() {
+  const double dt2 = settings_.timestep_s * settings_.timestep_s;
+  double largest = 0.0;
+  for (const Eigen::MatrixXd& f : interface_) {
+    if (f.size() == 0) continue;
+    largest = std::max(largest, Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(f, Eigen::EigenvaluesOnly)
+                                    .eigenvalues()
+                                    .maxCoeff());
+  }
+  if (largest == 0.0) return;  // one group, or nothing shared: no bind
+  bounds_.sufficient_n_per_m = 2.0 / (dt2 * largest);
+
+  // Power iteration on Q G Q (Q: subtract each node's mean over its copies) with R_j = I.
+  std::vector<Vec3> v(copies_.size()), gv(copies_.size());
+  for (size_t c = 0; c < v.size(); ++c) v[c] = Vec3(1.0 + 0.37 * c, -0.5 + 0.11 * (c % 7), 0.3 * (c % 3));
+  const auto project = [&](std::vector<Vec3>* x) {
+    for (const SharedNode& s : shared_) {
+      Vec3 mean = Vec3::Zero();
+      for (int c = 0; c < s.count; ++c) mean += (*x)[s.first_copy + c];
+      mean /= s.count;
+      for (int c = 0; c < s.count; ++c) (*x)[s.first_copy + c] -= mean;
+    }
+  };
+  double eigenvalue = 0.0;
+  for (int it = 0; it < kPowerIterations; ++it) {
+    project(&v);
+    const double norm = std::sqrt(Dot(v, v));
+    if (norm == 0.0) break;
+    for (Vec3& e : v) e /= norm;
+    for (int g = 0; g < num_groups(); ++g) {
+      for (size_t k = 0; k < group_copies_[g].size(); ++k) slot_in_[g].segment<3>(3 * k) = v[group_copies_[g][k]];
+      slot_out_[g].noalias() = dt2 * interface_[g] * slot_in_[g];
+      for (size_t k = 0; k < group_copies_[g].size(); ++k) gv[group_copies_[g][k]] = slot_out_[g].segment<3>(3 * k);
+    }
+    project(&gv);
+    eigenvalue = Dot(v, gv);
+    v = gv;
+  }
+  if (eigenvalue > 0) bounds_.sharp_at_rest_n_per_m = 2.0 / eigenvalue;
+}
+
+void GroupedSolver::PrepareAndSolveTask(void* self, int g) {
+  auto* s = static_cast<GroupedSolver*>(self);
+  s->groups_[g]->Prepare(s->stepping_->positions_m, s->stepping_->velocities_m_per_s,
+                        s->settings_.rotation_iterations, &s->work_[g]);
+  s->groups_[g]->Solve(&s->work_[g]);
+}
+
+void GroupedSolver::SolveTask(void* self, int g) {
+  auto* s = static_cast<GroupedSolver*>(self);
+  s->groups_[g]->Solve(&s->work_[g]);
+}
+
+void GroupedSolver::GatherCopyPositions() {
+  for (size_t c = 0; c < copies_.size(); ++c) copy_x_[c] = NodeOf(work_[copies_[c].group].x, copies_[c].local);
+}
+
+double GroupedSolver::MaxGap() const {
+  double gap = 0.0;
+  for (const SharedNode& s : shared_)
+    for (int a = 0; a < s.count; ++a)
+      for (int b = a + 1; b < s.count; ++b)
+        gap = std::max(gap, (copy_x_[s.first_copy + a] - copy_x_[s.first_copy + b]).norm());
+  return gap;
+}
+
+int GroupedSolver::BindFaithful() {
+  // Paper eq. (12): each copy is pulled toward the mean of the copies, k (mean - x_copy).
+  const double k = settings_.bind_coefficient_n_per_m;
+  for (int it = 0; it < settings_.bind_iterations; ++it) {
+    GatherCopyPositions();
+    for (const SharedNode& s : shared_) {
+      Vec3 mean = Vec3::Zero();
+      for (int c = 0; c < s.count; ++c) mean += copy_x_[s.first_copy + c];
+      mean /= s.count;
+      for (int c = 0; c < s.count; ++c) {
+        const Copy& copy = copies_[s.first_copy + c];
+        NodeOf(work_[copy.group].force, copy.local) += k * (mean - copy_x_[s.first_copy + c]);
+      }
+    }
+    pool_->Run(num_groups(), &SolveTask, this);
+  }
+  return settings_.bind_iterations;
+}
+
+void GroupedSolver::ApplyInterface(const std::vector<Vec3>& p, std::vector<Vec3>* q) {
+  // Forces B^T p on the copies: +p_c on copy c, -sum p_c on each node's first copy.
+  for (const SharedNode& s : shared_) {
+    Vec3 sum = Vec3::Zero();
+    for (int c = 1; c < s.count; ++c) {
+      copy_force_[s.first_copy + c] = p[s.first_copy + c];
+      sum += p[s.first_copy + c];
+    }
+    copy_force_[s.first_copy] = -sum;
+  }
+  // Displacements G f = dt^2 R_j F_j R_j^T f, group by group, into product_.
+  const double dt2 = settings_.timestep_s * settings_.timestep_s;
+  for (int g = 0; g < num_groups(); ++g) {
+    const std::vector<int>& slots = group_copies_[g];
+    if (slots.empty()) continue;
+    const Mat3 r = work_[g].rotation.toRotationMatrix();
+    for (size_t k = 0; k < slots.size(); ++k) slot_in_[g].segment<3>(3 * k).noalias() = r.transpose() * copy_force_[slots[k]];
+    slot_out_[g].noalias() = interface_[g] * slot_in_[g];
+    for (size_t k = 0; k < slots.size(); ++k) product_[slots[k]].noalias() = dt2 * (r * slot_out_[g].segment<3>(3 * k));
+  }
+  // Gap changes B G B^T p: copy minus the node's first copy.
+  for (const SharedNode& s : shared_) {
+    (*q)[s.first_copy].setZero();
+    for (int c = 1; c < s.count; ++c) (*q)[s.first_copy + c] = product_[s.first_copy + c] - product_[s.first_copy];
+  }
+}
+
+int GroupedSolver::BindRobust() {
+  // Conjugate gradients on S lambda = -g0, S = B G B^T (SPD). lambda starts at zero: the
+  // warm start is already in the forces the first solve used.
+  GatherCopyPositions();
+  for (const SharedNode& s : shared_) {
+    residual_[s.first_copy].setZero();
+    for (int c = 1; c < s.count; ++c) residual_[s.first_copy + c] = copy_x_[s.first_copy] - copy_x_[s.first_copy + c];
+  }
+  const double tolerance = settings_.gap_tolerance_rel * object_size_m_;
+  if (MaxNorm(residual_) <= tolerance) return 0;
+  std::fill(lambda_.begin(), lambda_.end(), Vec3::Zero());
+  direction_ = residual_;
+  double rr = Dot(residual_, residual_);
+  int it = 0;
+  while (it < settings_.robust_max_iterations) {
+    ++it;
+    ApplyInterface(direction_, &q_);
+    const double pq = Dot(direction_, q_);
+    if (!(pq > 0)) break;
+    const double alpha = rr / pq;
+    for (size_t c = 0; c < lambda_.size(); ++c) {
+      lambda_[c] += alpha * direction_[c];
+      residual_[c] -= alpha * q_[c];
+    }
+    if (MaxNorm(residual_) <= tolerance) break;
+    const double rr_next = Dot(residual_, residual_);
+    for (size_t c = 0; c < direction_.size(); ++c) direction_[c] = residual_[c] + (rr_next / rr) * direction_[c];
+    rr = rr_next;
+  }
+  // Add the forces B^T lambda to the copies and solve every group once more.
+  for (const SharedNode& s : shared_) {
+    Vec3 sum = Vec3::Zero();
+    for (int c = 1; c < s.count; ++c) {
+      const Copy& copy = copies_[s.first_copy + c];
+      NodeOf(work_[copy.group].force, copy.local) += lambda_[s.first_copy + c];
+      sum += lambda_[s.first_copy + c];
+    }
+    const Copy& first = copies_[s.first_copy];
+    NodeOf(work_[first.group].force, first.local) -= sum;
+  }
+  pool_->Run(num_groups(), &SolveTask, this);
+  return it;
+}
+
+bool GroupedSolver::Combine(BodyState* state) {
+  // Mass-weighted mean of the copies (the paper's final correction), then v = dx / dt.
+  sum_x_.setZero();
+  for (int g = 0; g < num_groups(); ++g) {
+    const GroupSystem& group = *groups_[g];
+    for (int i = 0; i < group.num_nodes(); ++i) {
+      NodeOf(sum_x_, group.nodes()[i]) += group.mass_kg()[i] * NodeOf(work_[g].x, i);
+    }
+  }
+  const double inv_dt = 1.0 / settings_.timestep_s;
+  const double max_speed_sq = settings_.max_speed_m_per_s * settings_.max_speed_m_per_s;
+  bool healthy = true;
+  for (int i = 0; i < model_->num_nodes(); ++i) {
+    const Vec3 x = NodeOf(sum_x_, i) / model_->node_mass_kg()[i];
+    const Vec3 v = (x - NodeOf(state->positions_m, i)) * inv_dt;
+    healthy = healthy && x.allFinite() && v.squaredNorm() <= max_speed_sq;
+    NodeOf(state->velocities_m_per_s, i) = v;
+    NodeOf(state->positions_m, i) = x;
+  }
+  return healthy;
+}
+
+void GroupedSolver::Reset(BodyState* state) {
+  state->positions_m = model_->rest_positions_m();
+  state->velocities_m_per_s.setZero();
+  for (GroupWork& w : work_) {
+    w.force.setZero();
+    w.rotation = Eigen::Quaterniond::Identity();
+  }
+  ++resets_;
+}
+
+GroupedStepReport GroupedSolver::Step(BodyState* state) noexcept {
+  GroupedStepReport report;
+  if (settings_.bind_mode == BindMode::kFaithful) {
+    for (GroupWork& w : work_) w.force.setZero();  // the paper starts every step from zero
+  }
+  stepping_ = state;
+  pool_->Run(num_groups(), &PrepareAndSolveTask, this);
+  report.bind_iterations = settings_.bind_mode == BindMode::kFaithful ? BindFaithful() : BindRobust();
+  GatherCopyPositions();
+  report.gap_m = MaxGap();
+  for (const GroupWork& w : work_) report.rotation_iterations_max = std::max(report.rotation_iterations_max, w.rotation_iterations);
+  if (!Combine(state) || !std::isfinite(report.gap_m)) {
+    Reset(state);
+    report.outcome = GroupedOutcome::kReset;
+  }
+  stepping_ = nullptr;
+  return report;
+}
+
+}  // namespace hapfem

@@ -1,0 +1,141 @@
+#pragma once
+// The grouped corotated FEM of [Local Volume FEM] (see group_system.h): the body is split into
+// groups, each with one rotation and a constant prefactored system, and the copies of nodes
+// shared by several groups are bound together by constraint forces found within the step.
+//
+// Two bind modes (docs/SOLVER.md explains the choice):
+// - faithful: the paper's eq. (11)-(12), f_c += k (mean of the copies - x_copy), starting from
+//   zero every step, with k and the iteration count from the config. Converges only for
+//   k dt^2 lambda_max(Q G Q) < 2; the bounds are computed at load (bind_bounds()).
+// - robust (default): the exact interface problem. With the interface compliance
+//   F_j = B_j A_j^-1 B_j^T of every group precomputed at load, the gaps depend linearly on the
+//   forces, g(lambda) = g0 + S lambda with S = B G B^T symmetric positive definite, and
+//   conjugate gradients on S find the forces that close them: no coefficient, monotone in the
+//   S-norm so it cannot diverge, warm-started from the last step's forces. Each group then
+//   needs exactly two back-substitutions per step.
+// After the bind, every shared node takes the mass-weighted mean of its copies (the paper's
+// final position and velocity correction), which conserves linear momentum.
+//
+// One group means one rotation for the whole body (shape matching of all nodes): right for
+// rigid motion and small deformation, not for bending, where more groups are needed.
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "solver/body_state.h"
+#include "solver/fem_model.h"
+#include "solver/group_system.h"
+#include "solver/partition.h"
+#include "solver/worker_pool.h"
+
+namespace hapfem {
+
+enum class BindMode { kRobust, kFaithful };
+
+struct GroupedSolverSettings {
+  double timestep_s = 1e-3;           // s, > 0
+  PartitionSettings partition;
+  BindMode bind_mode = BindMode::kRobust;
+  double bind_coefficient_n_per_m = 0.0;  // faithful: k of eq. (12), N/m, > 0 (no default)
+  int bind_iterations = 10;               // faithful: bind updates per step, >= 0
+  double gap_tolerance_rel = 1e-8;        // robust: stop when every gap <= this x object size
+  int robust_max_iterations = 50;         // robust: interface CG iterations per step, >= 1
+  int rotation_iterations = 20;           // shape-matching rotation iterations, >= 1
+  int threads = 1;                        // worker threads incl. the caller, >= 1
+  double max_speed_m_per_s = 100.0;       // health: faster nodes mean a runaway, > 0
+};
+
+/// @throws ValidationError naming the key (scene config names: grouped_solver.*, groups.*,
+///         damping.beta_s, which must be 0 here).
+void ValidateGroupedSolverSettings(const GroupedSolverSettings& settings, const FemModel& model);
+
+/// Stability bounds on the faithful bind coefficient k, N/m.
+struct BindBounds {
+  double sufficient_n_per_m = 0.0;     // 2 / (dt^2 max_j lambda_max(F_j)): safe at any rotation
+  double sharp_at_rest_n_per_m = 0.0;  // 2 / (dt^2 lambda_max(Q G Q)) with every R_j = I
+};
+
+enum class GroupedOutcome {
+  kOk,
+  kReset,  // NaN/Inf or a runaway speed: the body was reset to rest
+};
+
+struct GroupedStepReport {
+  GroupedOutcome outcome = GroupedOutcome::kOk;
+  int bind_iterations = 0;         // updates (faithful) or CG iterations (robust)
+  double gap_m = 0.0;              // largest distance between copies of a shared node, m
+  int rotation_iterations_max = 0;
+};
+
+class GroupedSolver {
+ public:
+  /// Partitions the mesh, builds and factors every group, precomputes the interface
+  /// compliances and the bind bounds. @param model must outlive the solver.
+  /// @throws ValidationError for bad settings or an impossible partition.
+  GroupedSolver(const FemModel* model, const GroupedSolverSettings& settings);
+  ~GroupedSolver();
+
+  /// Advances the state by one time step. Realtime-safe: allocates nothing, takes no lock.
+  /// Never leaves NaN in the state: on trouble it resets the body to rest (counted).
+  GroupedStepReport Step(BodyState* state) noexcept;
+
+  const GroupedSolverSettings& settings() const { return settings_; }
+  int num_groups() const { return static_cast<int>(groups_.size()); }
+  const std::vector<int>& group_of_tet() const { return group_of_tet_; }
+  const std::vector<GroupSummary>& group_summary() const { return summary_; }
+  const BindBounds& bind_bounds() const { return bounds_; }
+  /// Diagonal of the rest bounding box, m: the scale of the gap tolerances.
+  double object_size_m() const { return object_size_m_; }
+  int64_t resets() const { return resets_; }
+  /// The per-step data of a group: positions of its copies, constraint forces, rotation.
+  const GroupWork& work(int group) const { return work_[group]; }
+
+ private:
+  struct SharedNode {
+    int global;
+    int first_copy;
+    int count;
+  };
+  struct Copy {
+    int group;
+    int local;  // local node in the group
+    int slot;   // row block of the group's interface compliance
+  };
+
+  static void PrepareAndSolveTask(void* self, int group);
+  static void SolveTask(void* self, int group);
+  void BuildInterface();
+  void ComputeBounds();
+  void GatherCopyPositions();
+  double MaxGap() const;
+  int BindFaithful();
+  int BindRobust();
+  // q = S p for constraint vectors indexed by copy (entry of each node's first copy unused).
+  void ApplyInterface(const std::vector<Vec3>& p, std::vector<Vec3>* q);
+  bool Combine(BodyState* state);
+  void Reset(BodyState* state);
+
+  const FemModel* model_;
+  GroupedSolverSettings settings_;
+  std::vector<int> group_of_tet_;
+  std::vector<GroupSummary> summary_;
+  std::vector<std::unique_ptr<GroupSystem>> groups_;
+  std::vector<SharedNode> shared_;
+  std::vector<Copy> copies_;
+  std::vector<std::vector<int>> group_copies_;  // copy index of each slot, per group
+  std::vector<Eigen::MatrixXd> interface_;      // F_j, (3 slots)^2, s^2/kg
+  BindBounds bounds_;
+  double object_size_m_ = 0.0;
+  int64_t resets_ = 0;
+  std::unique_ptr<WorkerPool> pool_;
+
+  // Per-step scratch, sized at construction.
+  std::vector<GroupWork> work_;
+  const BodyState* stepping_ = nullptr;  // the state being stepped, for the tasks
+  std::vector<Vec3> copy_x_, lambda_, residual_, direction_, q_, product_, copy_force_;
+  std::vector<Eigen::VectorXd> slot_in_, slot_out_;
+  Eigen::VectorXd sum_x_;
+};
+
+}  // namespace hapfem

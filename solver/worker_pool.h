@@ -1,0 +1,45 @@
+#pragma once
+// Persistent worker threads for the groups of a step. The calling thread takes part, so a pool
+// of N threads starts N - 1 workers; N = 1 runs everything on the caller. Task i runs on
+// thread i mod N. Run() takes no lock and allocates nothing: workers sleep on an atomic
+// (futex) between batches, and the caller waits for every worker to report its batch done.
+
+#include <atomic>
+#include <thread>
+#include <vector>
+
+namespace hapfem {
+
+class WorkerPool {
+ public:
+  using Task = void (*)(void* context, int task);
+
+  /// @param threads >= 1, the caller included.
+  explicit WorkerPool(int threads);
+  ~WorkerPool();
+  WorkerPool(const WorkerPool&) = delete;
+  WorkerPool& operator=(const WorkerPool&) = delete;
+
+  int threads() const { return static_cast<int>(workers_.size()) + 1; }
+
+  /// Runs task(context, i) for i in [0, count) and returns when all are done. Call from one
+  /// thread at a time. Realtime-safe.
+  void Run(int count, Task task, void* context);
+
+ private:
+  void WorkerLoop(int worker);
+  void RunShare(int thread) const;
+
+  std::vector<std::thread> workers_;
+  // Batch description, written by Run before generation_ is bumped (release) and read by the
+  // workers after they see the bump (acquire).
+  int count_ = 0;
+  Task task_ = nullptr;
+  void* context_ = nullptr;
+  std::atomic<int> generation_{0};  // int: std::atomic<int>::wait is a futex on Linux
+  std::atomic<int> workers_done_{0};
+  std::atomic<bool> stop_{false};
+  static_assert(std::atomic<int>::is_always_lock_free);
+};
+
+}  // namespace hapfem
