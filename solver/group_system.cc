@@ -116,6 +116,11 @@ void GroupSystem::Prepare(const Eigen::VectorXd& global_x, const Eigen::VectorXd
     apq.noalias() += mass_kg_[i] * (NodeOf(w->x_bar, i) - centre) * (NodeOf(rest_, i) - rest_centre_).transpose();
   }
   w->rotation_iterations = ExtractRotation(apq, rotation_iterations, &w->rotation);
+  if (w->rotation_iterations == rotation_iterations) {
+    // Not converged from the warm start (a large jump, or an elongated group whose A_pq is
+    // badly conditioned): take the exact polar rotation, which maximises the same tr(R^T A).
+    w->rotation = Eigen::Quaterniond(PolarRotation(apq));
+  }
   const Mat3 r = w->rotation.toRotationMatrix();
 
   // rhs = (1 + dt alpha) M R^T x_bar + dt^2 K X - dt^2 K_fc R^T X_c on the free DOFs.

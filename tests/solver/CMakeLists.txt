@@ -4,11 +4,13 @@ add_executable(hapfem_solver_tests
   corotated_element_test.cc
   box_mesh_test.cc
   fem_model_test.cc
+  grouped_solver_test.cc
+  partition_test.cc
   pcg_test.cc
   polar_decomposition_test.cc
   reference_solver_test.cc
   tet_element_test.cc
   tet_mesh_test.cc
 )
-target_link_libraries(hapfem_solver_tests PRIVATE hapfem_solver GTest::gtest_main hapfem_warnings)
+target_link_libraries(hapfem_solver_tests PRIVATE hapfem_solver GTest::gmock GTest::gtest_main hapfem_warnings)
 gtest_discover_tests(hapfem_solver_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)

@@ -1,0 +1,152 @@
+#include "solver/grouped_solver.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include <gtest/gtest.h>
+
+#include "allocation_counter.h"
+#include "solver/box_mesh.h"
+#include "solver/energy.h"
+#include "solver/reference_solver.h"
+#include "solver/validation.h"
+
+namespace hapfem {
+namespace {
+
+const Material kRubber{5e5, 0.3, 1000.0};
+
+FemModel ClampedBeam(const Vec3& gravity, double alpha, const Material& material = kRubber) {
+  TetMesh mesh = GenerateBoxMesh({{16, 4, 4}, Vec3(0.4, 0.1, 0.1), Vec3(0, -0.05, -0.05), 5});
+  BoundaryConditions bc;
+  bc.gravity_m_per_s2 = gravity;
+  bc.fixed_nodes = NodesInBox(mesh, {Vec3(-1e-9, -1, -1), Vec3(1e-9, 1, 1)});
+  return FemModel(std::move(mesh), material, {alpha, 0.0}, bc);
+}
+
+GroupedSolverSettings Settings(int groups, BindMode mode = BindMode::kRobust) {
+  GroupedSolverSettings s;
+  s.partition.groups = groups;
+  s.bind_mode = mode;
+  return s;
+}
+
+TEST(GroupedSolverTest, RigidlyRotatedBodyStaysAtRest) {
+  const FemModel model(GenerateBoxMesh({{8, 2, 2}, Vec3(0.4, 0.1, 0.1), Vec3::Zero(), 5}), kRubber, {}, {});
+  const Mat3 rotation = Eigen::AngleAxisd(M_PI / 2, Vec3(0.2, 1.0, -0.4).normalized()).toRotationMatrix();
+  for (int groups : {1, 2, 4}) {
+    GroupedSolver solver(&model, Settings(groups));
+    BodyState state = RestState(model);
+    for (int i = 0; i < model.num_nodes(); ++i) NodeOf(state.positions_m, i) = rotation * model.mesh().rest_positions()[i];
+    const Eigen::VectorXd start = state.positions_m;
+    for (int step = 0; step < 20; ++step) ASSERT_EQ(solver.Step(&state).outcome, GroupedOutcome::kOk);
+    EXPECT_LE((state.positions_m - start).cwiseAbs().maxCoeff(), 1e-12) << groups << " groups";
+    EXPECT_LE(state.velocities_m_per_s.cwiseAbs().maxCoeff(), 1e-9) << groups << " groups";
+    EXPECT_LE(ElasticEnergy(model, Formulation::kCorotated, state.positions_m), 1e-15);
+  }
+}
+
+TEST(GroupedSolverTest, RobustBindKeepsCopiesTogetherInMotionAndAtRest) {
+  const FemModel model = ClampedBeam(Vec3(0, 0, -9.81), 5.0);
+  GroupedSolver solver(&model, Settings(4));
+  BodyState state = RestState(model);
+  double worst_motion = 0.0;
+  for (int step = 0; step < 300; ++step) worst_motion = std::max(worst_motion, solver.Step(&state).gap_m);
+  for (int step = 0; step < 3000; ++step) solver.Step(&state);
+  const double rest_gap = solver.Step(&state).gap_m;
+  const double size = solver.object_size_m();
+  std::printf("  gap / size: motion max %.3e, rest %.3e\n", worst_motion / size, rest_gap / size);
+  EXPECT_LE(worst_motion, 1e-4 * size);
+  EXPECT_LE(rest_gap, 1e-6 * size);
+  EXPECT_EQ(solver.resets(), 0);
+}
+
+TEST(GroupedSolverTest, ThreadCountDoesNotChangeResults) {
+  const FemModel model = ClampedBeam(Vec3(0, 0, -9.81), 1.0);
+  for (BindMode mode : {BindMode::kRobust, BindMode::kFaithful}) {
+    GroupedSolverSettings one = Settings(4, mode), two = Settings(4, mode);
+    one.bind_coefficient_n_per_m = two.bind_coefficient_n_per_m = 1e4;
+    two.threads = 2;
+    GroupedSolver a(&model, one), b(&model, two);
+    BodyState sa = RestState(model), sb = RestState(model);
+    for (int step = 0; step < 50; ++step) {
+      a.Step(&sa);
+      b.Step(&sb);
+    }
+    EXPECT_EQ(sa.positions_m, sb.positions_m);  // bit for bit
+    EXPECT_EQ(sa.velocities_m_per_s, sb.velocities_m_per_s);
+  }
+}
+
+TEST(GroupedSolverTest, StepDoesNotAllocate) {
+  const FemModel model = ClampedBeam(Vec3(0, 0, -9.81), 1.0);
+  for (BindMode mode : {BindMode::kRobust, BindMode::kFaithful}) {
+    GroupedSolverSettings settings = Settings(4, mode);
+    settings.bind_coefficient_n_per_m = 1e4;
+    settings.threads = 2;
+    GroupedSolver solver(&model, settings);
+    BodyState state = RestState(model);
+    solver.Step(&state);
+    testing::AllocationScope scope;
+    for (int step = 0; step < 10; ++step) solver.Step(&state);
+    EXPECT_EQ(scope.count(), 0);
+  }
+}
+
+TEST(GroupedSolverTest, NonFiniteStateIsResetToRestAndCounted) {
+  const FemModel model = ClampedBeam(Vec3(0, 0, -9.81), 1.0);
+  GroupedSolver solver(&model, Settings(2));
+  BodyState state = RestState(model);
+  state.velocities_m_per_s[40] = NAN;
+  EXPECT_EQ(solver.Step(&state).outcome, GroupedOutcome::kReset);
+  EXPECT_EQ(solver.resets(), 1);
+  EXPECT_EQ(state.positions_m, model.rest_positions_m());
+  EXPECT_TRUE(state.velocities_m_per_s.isZero());
+  EXPECT_EQ(solver.Step(&state).outcome, GroupedOutcome::kOk);
+}
+
+TEST(GroupedSolverTest, FaithfulBindDivergesAboveTheBoundAndRobustDoesNot) {
+  const FemModel model = ClampedBeam(Vec3(0, 0, -9.81), 1.0);
+  GroupedSolverSettings probe = Settings(4, BindMode::kFaithful);
+  probe.bind_coefficient_n_per_m = 1.0;
+  const BindBounds bounds = GroupedSolver(&model, probe).bind_bounds();
+  std::printf("  bind bound: sufficient %.4g N/m, sharp at rest %.4g N/m\n", bounds.sufficient_n_per_m,
+              bounds.sharp_at_rest_n_per_m);
+  ASSERT_GT(bounds.sharp_at_rest_n_per_m, 0);
+  EXPECT_LE(bounds.sufficient_n_per_m, bounds.sharp_at_rest_n_per_m * (1 + 1e-9));
+  const auto final_gap = [&](double k, BindMode mode, int64_t* resets) {
+    GroupedSolverSettings s = Settings(4, mode);
+    s.bind_coefficient_n_per_m = k;
+    s.bind_iterations = 30;
+    GroupedSolver solver(&model, s);
+    BodyState state = RestState(model);
+    double gap = 0.0;
+    for (int step = 0; step < 100; ++step) gap = solver.Step(&state).gap_m;
+    *resets = solver.resets();
+    return gap;
+  };
+  int64_t resets = 0;
+  const double below = final_gap(0.5 * bounds.sharp_at_rest_n_per_m, BindMode::kFaithful, &resets);
+  EXPECT_EQ(resets, 0);
+  const double above = final_gap(1.5 * bounds.sharp_at_rest_n_per_m, BindMode::kFaithful, &resets);
+  EXPECT_TRUE(resets > 0 || above > 1e3 * below) << "above " << above << " below " << below;
+  const double robust = final_gap(1.5 * bounds.sharp_at_rest_n_per_m, BindMode::kRobust, &resets);
+  EXPECT_EQ(resets, 0);
+  EXPECT_LE(robust, 1e-4 * 0.42);
+}
+
+TEST(GroupedSolverTest, RejectsStiffnessDampingAndMissingFaithfulCoefficient) {
+  TetMesh mesh = GenerateBoxMesh({{4, 1, 1}, Vec3(0.4, 0.1, 0.1), Vec3::Zero(), 5});
+  const FemModel damped(mesh, kRubber, {0.0, 0.01}, {});
+  EXPECT_THROW(GroupedSolver(&damped, Settings(2)), ValidationError);
+  const FemModel model(mesh, kRubber, {}, {});
+  try {
+    GroupedSolver solver(&model, Settings(2, BindMode::kFaithful));
+    FAIL();
+  } catch (const ValidationError& e) {
+    EXPECT_EQ(e.field(), "grouped_solver.bind_coefficient_n_per_m");
+  }
+}
+
+}  // namespace
+}  // namespace hapfem
