@@ -34,8 +34,10 @@ find_package(tomlplusplus 3 REQUIRED)
 find_package(CLI11 2 REQUIRED)
 
 add_subdirectory(solver)
+add_subdirectory(solver/experiments)
 add_subdirectory(solver/io)
 add_subdirectory(solver/demo)
+add_subdirectory(bench)
 
 if(HAPFEM_BUILD_TESTS)
   enable_testing()

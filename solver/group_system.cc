@@ -93,7 +93,7 @@ GroupWork GroupSystem::MakeWork() const {
 }
 
 void GroupSystem::Prepare(const Eigen::VectorXd& global_x, const Eigen::VectorXd& global_v,
-                          int rotation_iterations, GroupWork* w) const {
+                          double load_scale, int rotation_iterations, GroupWork* w) const {
   const double dt = timestep_s_;
   const double c = mass_coefficient_;
   // Paper eq. (6): x_bar = x + dt/(1 + dt alpha) v + dt^2/(1 + dt alpha) M^-1 f_ext.
@@ -104,7 +104,7 @@ void GroupSystem::Prepare(const Eigen::VectorXd& global_x, const Eigen::VectorXd
       NodeOf(w->x_bar, i) = NodeOf(rest_, i);
     } else {
       NodeOf(w->x_bar, i) = NodeOf(global_x, g) + (dt / c) * NodeOf(global_v, g) +
-                            (dt * dt / (c * mass_kg_[i])) * NodeOf(external_force_n_, i);
+                            (load_scale * dt * dt / (c * mass_kg_[i])) * NodeOf(external_force_n_, i);
     }
     centre += mass_kg_[i] * NodeOf(w->x_bar, i);
   }

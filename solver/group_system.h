@@ -49,8 +49,9 @@ class GroupSystem {
   /// Steps 1-3 of DESIGN.md 3.2 for this group: prediction with external forces (paper eq. 6),
   /// one rotation by shape matching ([4] of the paper: Mueller et al. 2005), warm-started,
   /// and the constant-force part of the right-hand side. Realtime-safe.
+  /// @param load_scale multiplies the external force (1: the model's loads).
   void Prepare(const Eigen::VectorXd& global_x, const Eigen::VectorXd& global_v,
-               int rotation_iterations, GroupWork* work) const;
+               double load_scale, int rotation_iterations, GroupWork* work) const;
 
   /// Solves for the group's positions with the constraint forces in work->force
   /// (paper eq. 11): y = A_j^-1 (rhs_base + dt^2 R^T f_c), x = R y; fixed copies at rest.

@@ -159,7 +159,7 @@ void GroupedSolver::ComputeBounds() {
 void GroupedSolver::PrepareAndSolveTask(void* self, int g) {
   auto* s = static_cast<GroupedSolver*>(self);
   s->groups_[g]->Prepare(s->stepping_->positions_m, s->stepping_->velocities_m_per_s,
-                        s->settings_.rotation_iterations, &s->work_[g]);
+                         s->load_scale_, s->settings_.rotation_iterations, &s->work_[g]);
   s->groups_[g]->Solve(&s->work_[g]);
 }
 

@@ -84,6 +84,8 @@ class GroupedSolver {
   int num_groups() const { return static_cast<int>(groups_.size()); }
   const std::vector<int>& group_of_tet() const { return group_of_tet_; }
   const std::vector<GroupSummary>& group_summary() const { return summary_; }
+  /// Scales the model's external loads from the next step on (1 by default). Realtime-safe.
+  void set_load_scale(double scale) { load_scale_ = scale; }
   const BindBounds& bind_bounds() const { return bounds_; }
   /// Diagonal of the rest bounding box, m: the scale of the gap tolerances.
   double object_size_m() const { return object_size_m_; }
@@ -128,6 +130,7 @@ class GroupedSolver {
   BindBounds bounds_;
   double object_size_m_ = 0.0;
   int64_t resets_ = 0;
+  double load_scale_ = 1.0;
   std::unique_ptr<WorkerPool> pool_;
 
   // Per-step scratch, sized at construction.

@@ -1,0 +1,2 @@
+# Programs that measure and print figures; never part of ctest's pass/fail.
+add_subdirectory(accuracy)

@@ -1,0 +1,274 @@
+// hapfem-accuracy: the paper's experiments as numbers (DESIGN.md section 5).
+//   Fig. 2  beam under 5x its weight at rest: grouped (1, 2, 4, 8 groups, both bind modes),
+//           the corotated reference and linear FEM, errors relative to the reference.
+//   Fig. 3  cube hanging under 200x its weight, released: recovery to rest.
+//   bind_sweep  faithful k from below to above its stability bound, and robust on the same scene.
+// Writes JSON (stdout, or --json FILE) and a Markdown report (--markdown FILE).
+//
+//   build/release/bench/accuracy/hapfem-accuracy --json accuracy.json --markdown docs/ACCURACY.md
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "solver/experiments/experiments.h"
+#include "solver/grouped_solver.h"
+#include "solver/reference_solver.h"
+
+namespace {
+
+using namespace hapfem;
+using experiments::BeamSpec;
+using experiments::CubeSpec;
+
+// At rest: every node slower than this, m/s (1e-6 of the tip deflection per second).
+constexpr double kRestSpeed = 1e-7;
+constexpr int kMaxRestSteps = 20000;
+// Faithful mode settings used where no sweep is done: the paper gives neither k nor the
+// iteration count; half the sufficient bound and 10 iterations converge on every scene here.
+constexpr double kFaithfulFractionOfBound = 0.5;
+constexpr int kFaithfulIterations = 10;
+
+const char* ModeName(BindMode m) { return m == BindMode::kRobust ? "grouped-robust" : "grouped-faithful"; }
+
+GroupedSolverSettings Grouped(int groups, BindMode mode, const FemModel& model) {
+  GroupedSolverSettings s;
+  s.partition.groups = groups;
+  s.bind_mode = mode;
+  if (mode == BindMode::kFaithful) {
+    GroupedSolverSettings probe = s;
+    probe.bind_coefficient_n_per_m = 1.0;
+    const double bound = GroupedSolver(&model, probe).bind_bounds().sufficient_n_per_m;
+    s.bind_coefficient_n_per_m = bound > 0 ? kFaithfulFractionOfBound * bound : 1.0;
+    s.bind_iterations = kFaithfulIterations;
+  }
+  return s;
+}
+
+struct Fig2Row {
+  std::string method;
+  int groups;
+  Vec3 tip;
+  double tip_error_rel, max_error_rel, rms_error_rel;
+  int steps;
+  bool settled;
+};
+
+std::vector<Fig2Row> RunFig2(const BeamSpec& spec, BodyState* reference_out) {
+  const FemModel model = experiments::MakeBeam(spec);
+  std::vector<Fig2Row> rows;
+  BodyState reference = RestState(model);
+  ReferenceSolver corotated(&model, {});
+  corotated.SolveStatic(&reference);
+  const Vec3 ref_tip = experiments::TipDisplacement(model, reference);
+  const auto add = [&](const std::string& method, int groups, const BodyState& s, int steps, bool settled) {
+    const Vec3 tip = experiments::TipDisplacement(model, s);
+    const experiments::NodeErrors e = experiments::CompareNodes(s, reference);
+    rows.push_back({method, groups, tip, (tip - ref_tip).norm() / ref_tip.norm(), e.max_m / ref_tip.norm(),
+                    e.rms_m / ref_tip.norm(), steps, settled});
+  };
+  add("corotated-reference", 0, reference, 0, true);
+
+  ReferenceSolverSettings linear_settings;
+  linear_settings.formulation = Formulation::kLinear;
+  ReferenceSolver linear(&model, linear_settings);
+  BodyState linear_state = RestState(model);
+  linear.SolveStatic(&linear_state);
+  add("linear", 0, linear_state, 0, true);
+
+  for (BindMode mode : {BindMode::kRobust, BindMode::kFaithful}) {
+    for (int groups : {1, 2, 4, 8}) {
+      GroupedSolver solver(&model, Grouped(groups, mode, model));
+      BodyState state = RestState(model);
+      bool settled = false;
+      const int steps = experiments::RunToRest([&](BodyState* s) { solver.Step(s); }, &state, kRestSpeed, 100,
+                                               kMaxRestSteps, &settled);
+      add(ModeName(mode), groups, state, steps, settled);
+    }
+  }
+  *reference_out = reference;
+  return rows;
+}
+
+struct Fig3Result {
+  std::string mode;
+  double max_distance_from_rest_rel, peak_distance_rel, seconds_to_recover;
+  bool nan_seen;
+};
+
+Fig3Result RunFig3(const CubeSpec& spec, BindMode mode, int groups) {
+  const FemModel model = experiments::MakeCube(spec);
+  GroupedSolver solver(&model, Grouped(groups, mode, model));
+  BodyState state = RestState(model);
+  const double dt = solver.settings().timestep_s;
+  const int load_steps = 300, release_steps = 3000;
+  double peak = 0.0;
+  for (int s = 0; s < load_steps; ++s) {
+    solver.Step(&state);
+    peak = std::max(peak, experiments::MaxDistanceFromRest(model, state));
+  }
+  solver.set_load_scale(0.0);
+  double recovered_at = -1.0;
+  for (int s = 0; s < release_steps; ++s) {
+    solver.Step(&state);
+    const double d = experiments::MaxDistanceFromRest(model, state);
+    if (d <= 0.01 * spec.edge_m) {
+      if (recovered_at < 0) recovered_at = (s + 1) * dt;
+    } else {
+      recovered_at = -1.0;  // recovered means: and stayed within 1% until the end
+    }
+  }
+  return {ModeName(mode), experiments::MaxDistanceFromRest(model, state) / spec.edge_m, peak / spec.edge_m,
+          recovered_at, solver.resets() > 0};
+}
+
+struct SweepRow {
+  double k, bound;
+  bool diverged_faithful, diverged_robust;
+  double final_gap_rel_faithful, final_gap_rel_robust;
+};
+
+std::vector<SweepRow> RunBindSweep(const BeamSpec& spec, int groups) {
+  const FemModel model = experiments::MakeBeam(spec);
+  GroupedSolverSettings probe = Grouped(groups, BindMode::kFaithful, model);
+  const BindBounds bounds = GroupedSolver(&model, probe).bind_bounds();
+  std::vector<SweepRow> rows;
+  const auto run = [&](GroupedSolverSettings s, double* gap_rel) {
+    GroupedSolver solver(&model, s);
+    BodyState state = RestState(model);
+    double gap = 0.0;
+    for (int step = 0; step < 300; ++step) gap = solver.Step(&state).gap_m;
+    *gap_rel = gap / solver.object_size_m();
+    // Diverged: the health check had to reset the body, or the copies drifted apart.
+    return solver.resets() > 0 || !(*gap_rel < 1e-2);
+  };
+  for (double fraction : {0.1, 0.5, 0.9, 1.1, 1.5, 3.0}) {
+    SweepRow row{};
+    row.k = fraction * bounds.sharp_at_rest_n_per_m;
+    row.bound = bounds.sharp_at_rest_n_per_m;
+    GroupedSolverSettings faithful = probe;
+    faithful.bind_coefficient_n_per_m = row.k;
+    faithful.bind_iterations = 30;
+    row.diverged_faithful = run(faithful, &row.final_gap_rel_faithful);
+    GroupedSolverSettings robust = faithful;
+    robust.bind_mode = BindMode::kRobust;
+    row.diverged_robust = run(robust, &row.final_gap_rel_robust);
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+std::string Json(const BeamSpec& beam, const std::vector<Fig2Row>& fig2, const std::vector<Fig3Result>& fig3,
+                 const std::vector<SweepRow>& sweep) {
+  std::ostringstream j;
+  j.precision(6);
+  j << "{\n  \"fig2_beam\": {\"size_m\": [" << beam.size_m.x() << ", " << beam.size_m.y() << ", " << beam.size_m.z()
+    << "], \"cells\": [" << beam.cells[0] << ", " << beam.cells[1] << ", " << beam.cells[2]
+    << "], \"youngs_modulus_pa\": " << beam.material.youngs_modulus_pa << ", \"poisson_ratio\": "
+    << beam.material.poisson_ratio << ", \"density_kg_per_m3\": " << beam.material.density_kg_per_m3
+    << ", \"load_factor\": " << beam.load_factor << "},\n  \"fig2\": [\n";
+  for (size_t i = 0; i < fig2.size(); ++i) {
+    const Fig2Row& r = fig2[i];
+    j << "    {\"method\": \"" << r.method << "\", \"groups\": " << r.groups << ", \"tip_displacement_m\": "
+      << r.tip.norm() << ", \"tip_error_rel\": " << r.tip_error_rel << ", \"max_error_rel\": " << r.max_error_rel
+      << ", \"rms_error_rel\": " << r.rms_error_rel << ", \"steps_to_rest\": " << r.steps
+      << ", \"settled\": " << (r.settled ? "true" : "false") << "}" << (i + 1 < fig2.size() ? "," : "") << "\n";
+  }
+  j << "  ],\n  \"fig3\": {\n";
+  for (size_t i = 0; i < fig3.size(); ++i) {
+    const Fig3Result& r = fig3[i];
+    j << "    \"" << r.mode << "\": {\"max_distance_from_rest_rel\": " << r.max_distance_from_rest_rel
+      << ", \"peak_distance_rel\": " << r.peak_distance_rel << ", \"seconds_to_recover\": " << r.seconds_to_recover
+      << ", \"nan_seen\": " << (r.nan_seen ? "true" : "false") << "}" << (i + 1 < fig3.size() ? "," : "") << "\n";
+  }
+  j << "  },\n  \"bind_sweep\": [\n";
+  for (size_t i = 0; i < sweep.size(); ++i) {
+    const SweepRow& r = sweep[i];
+    j << "    {\"k\": " << r.k << ", \"bound\": " << r.bound << ", \"diverged_faithful\": "
+      << (r.diverged_faithful ? "true" : "false") << ", \"diverged_robust\": " << (r.diverged_robust ? "true" : "false")
+      << ", \"final_gap_rel\": " << r.final_gap_rel_robust << ", \"final_gap_rel_faithful\": "
+      << r.final_gap_rel_faithful << "}" << (i + 1 < sweep.size() ? "," : "") << "\n";
+  }
+  j << "  ]\n}\n";
+  return j.str();
+}
+
+std::string Markdown(const BeamSpec& beam, const CubeSpec& cube, const std::vector<Fig2Row>& fig2,
+                     const std::vector<Fig3Result>& fig3, const std::vector<SweepRow>& sweep) {
+  std::ostringstream m;
+  char line[512];
+  m << "## Fig. 2: beam under " << beam.load_factor << "x its weight, at rest\n\n"
+    << "Beam " << beam.size_m.x() << " x " << beam.size_m.y() << " x " << beam.size_m.z() << " m, "
+    << beam.cells[0] << " x " << beam.cells[1] << " x " << beam.cells[2] << " cells x 5 tets, E = "
+    << beam.material.youngs_modulus_pa << " Pa, nu = " << beam.material.poisson_ratio << ", rho = "
+    << beam.material.density_kg_per_m3 << " kg/m^3, clamped at x = 0. Errors are relative to the reference "
+    << "tip deflection. Grouped runs are damped dynamics brought to rest (every node below " << kRestSpeed
+    << " m/s); the reference and linear FEM are static solves.\n\n"
+    << "| method | groups | tip displacement, m | tip error | max node error | RMS node error | steps to rest |\n"
+    << "|---|---|---|---|---|---|---|\n";
+  for (const Fig2Row& r : fig2) {
+    std::snprintf(line, sizeof line, "| %s | %s | %.5f | %.4f | %.4f | %.4f | %s |\n", r.method.c_str(),
+                  r.groups ? std::to_string(r.groups).c_str() : "-", r.tip.norm(), r.tip_error_rel, r.max_error_rel,
+                  r.rms_error_rel, r.groups ? (std::to_string(r.steps) + (r.settled ? "" : " (not settled)")).c_str() : "-");
+    m << line;
+  }
+  m << "\n## Fig. 3: cube under " << cube.load_factor << "x its weight, released\n\n"
+    << "Cube " << cube.edge_m << " m, " << cube.cells << "^3 cells x 5 tets, E = " << cube.material.youngs_modulus_pa
+    << " Pa, hanging from its clamped top face; loaded 0.3 s, then all load removed for 3 s.\n\n"
+    << "| mode | peak distance from rest / edge | final distance / edge | seconds to recover (<= 1% edge) | NaN or reset |\n"
+    << "|---|---|---|---|---|\n";
+  for (const Fig3Result& r : fig3) {
+    std::snprintf(line, sizeof line, "| %s | %.4f | %.2e | %.3f | %s |\n", r.mode.c_str(), r.peak_distance_rel,
+                  r.max_distance_from_rest_rel, r.seconds_to_recover, r.nan_seen ? "yes" : "no");
+    m << line;
+  }
+  m << "\n## The limitation: bind coefficient sweep (Fig. 2 beam, 4 groups, 30 iterations, 300 steps)\n\n"
+    << "| k, N/m | k / sharp bound | faithful diverged | faithful final gap / size | robust diverged | robust final gap / size |\n"
+    << "|---|---|---|---|---|---|\n";
+  for (const SweepRow& r : sweep) {
+    std::snprintf(line, sizeof line, "| %.4g | %.2f | %s | %.2e | %s | %.2e |\n", r.k, r.k / r.bound,
+                  r.diverged_faithful ? "yes" : "no", r.final_gap_rel_faithful, r.diverged_robust ? "yes" : "no",
+                  r.final_gap_rel_robust);
+    m << line;
+  }
+  return m.str();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string json_path, markdown_path;
+  CLI::App app{"hapfem-accuracy: the paper's experiments (Fig. 2, Fig. 3, the bind limitation) as numbers"};
+  app.add_option("--json", json_path, "write JSON here instead of stdout");
+  app.add_option("--markdown", markdown_path, "write the Markdown tables here");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    const BeamSpec beam;
+    const CubeSpec cube;
+    BodyState reference;
+    const auto start = std::chrono::steady_clock::now();
+    const std::vector<Fig2Row> fig2 = RunFig2(beam, &reference);
+    std::vector<Fig3Result> fig3;
+    for (BindMode mode : {BindMode::kRobust, BindMode::kFaithful}) fig3.push_back(RunFig3(cube, mode, 4));
+    const std::vector<SweepRow> sweep = RunBindSweep(beam, 4);
+    const std::string json = Json(beam, fig2, fig3, sweep);
+    if (json_path.empty()) {
+      std::fputs(json.c_str(), stdout);
+    } else {
+      std::ofstream(json_path) << json;
+    }
+    if (!markdown_path.empty()) std::ofstream(markdown_path) << Markdown(beam, cube, fig2, fig3, sweep);
+    std::fprintf(stderr, "hapfem-accuracy: done in %.1f s\n",
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hapfem-accuracy: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,82 @@
+#include "solver/experiments/experiments.h"
+
+#include <cmath>
+
+#include "solver/box_mesh.h"
+
+namespace hapfem::experiments {
+namespace {
+constexpr double kGravity = 9.81;  // m/s^2
+}
+
+FemModel MakeBeam(const BeamSpec& spec) {
+  TetMesh mesh = GenerateBoxMesh({spec.cells, spec.size_m, Vec3(0, -spec.size_m.y() / 2, -spec.size_m.z() / 2), 5});
+  BoundaryConditions bc;
+  bc.gravity_m_per_s2 = Vec3(0, 0, -spec.load_factor * kGravity);
+  const double slack = 1e-9 * spec.size_m.norm();
+  bc.fixed_nodes = NodesInBox(mesh, {Vec3(-slack, -1e9, -1e9), Vec3(slack, 1e9, 1e9)});
+  return FemModel(std::move(mesh), spec.material, {spec.alpha_per_s, 0.0}, bc);
+}
+
+FemModel MakeCube(const CubeSpec& spec) {
+  const double h = spec.edge_m;
+  TetMesh mesh = GenerateBoxMesh({{spec.cells, spec.cells, spec.cells}, Vec3::Constant(h), Vec3(-h / 2, -h / 2, -h), 5});
+  BoundaryConditions bc;
+  bc.gravity_m_per_s2 = Vec3(0, 0, -spec.load_factor * kGravity);
+  bc.fixed_nodes = NodesInBox(mesh, {Vec3(-1, -1, -1e-9 * h), Vec3(1, 1, 1)});
+  return FemModel(std::move(mesh), spec.material, {spec.alpha_per_s, 0.0}, bc);
+}
+
+int RunToRest(const std::function<void(BodyState*)>& step, BodyState* state, double speed_m_per_s,
+              int min_steps, int max_steps, bool* settled) {
+  *settled = false;
+  int steps = 0;
+  while (steps < max_steps) {
+    step(state);
+    ++steps;
+    if (steps >= min_steps) {
+      double fastest = 0.0;
+      for (Eigen::Index i = 0; i < state->velocities_m_per_s.size(); i += 3) {
+        fastest = std::max(fastest, state->velocities_m_per_s.segment<3>(i).norm());
+      }
+      if (fastest < speed_m_per_s) {
+        *settled = true;
+        break;
+      }
+    }
+  }
+  return steps;
+}
+
+Vec3 TipDisplacement(const FemModel& model, const BodyState& state) {
+  const TetMesh& mesh = model.mesh();
+  const double slack = 1e-9 * (mesh.bounds_max() - mesh.bounds_min()).norm();
+  const std::vector<int> tip = NodesInBox(
+      mesh, {Vec3(mesh.bounds_max().x() - slack, -1e9, -1e9), Vec3(1e9, 1e9, 1e9)});
+  Vec3 sum = Vec3::Zero();
+  for (int i : tip) sum += NodeOf(state.positions_m, i) - NodeOf(model.rest_positions_m(), i);
+  return sum / static_cast<double>(tip.size());
+}
+
+double MaxDistanceFromRest(const FemModel& model, const BodyState& state) {
+  double worst = 0.0;
+  for (int i = 0; i < model.num_nodes(); ++i) {
+    worst = std::max(worst, (NodeOf(state.positions_m, i) - NodeOf(model.rest_positions_m(), i)).norm());
+  }
+  return worst;
+}
+
+NodeErrors CompareNodes(const BodyState& state, const BodyState& reference) {
+  NodeErrors e;
+  const Eigen::Index n = state.positions_m.size() / 3;
+  double sum_sq = 0.0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double d = (state.positions_m.segment<3>(3 * i) - reference.positions_m.segment<3>(3 * i)).norm();
+    e.max_m = std::max(e.max_m, d);
+    sum_sq += d * d;
+  }
+  e.rms_m = std::sqrt(sum_sq / n);
+  return e;
+}
+
+}  // namespace hapfem::experiments

@@ -1,0 +1,56 @@
+#pragma once
+// The paper's experiments ([Local Volume FEM] section 4, DESIGN.md section 5) as reusable
+// pieces: the scenes, running a solver to rest, and the error measures. Used by the accuracy
+// program (bench/accuracy) and by the tests, so both measure the same thing.
+
+#include <functional>
+#include <vector>
+
+#include "solver/body_state.h"
+#include "solver/fem_model.h"
+
+namespace hapfem::experiments {
+
+/// Fig. 2: a cantilever beam along x clamped at x = 0, every node loaded by load_factor times
+/// its weight (gravity along -z scaled). E is chosen so the reference tip deflects by about
+/// 17% of the length under 5x weight: large rotation, where corotation matters.
+struct BeamSpec {
+  std::array<int, 3> cells = {16, 4, 4};
+  Vec3 size_m = Vec3(0.4, 0.1, 0.1);
+  Material material = {2.5e6, 0.3, 1000.0};
+  double load_factor = 5.0;
+  double alpha_per_s = 30.0;  // damping for bringing dynamic solvers to rest
+};
+FemModel MakeBeam(const BeamSpec& spec);
+
+/// Fig. 3: a cube hanging from its clamped top face, to be loaded by load_factor times its
+/// weight (downwards, stretching it) and then released with no load at all.
+struct CubeSpec {
+  int cells = 6;
+  double edge_m = 0.1;
+  Material material = {1e6, 0.3, 1000.0};
+  double load_factor = 200.0;
+  double alpha_per_s = 10.0;
+};
+/// The model carries load_factor x gravity; scale it to 0 to release.
+FemModel MakeCube(const CubeSpec& spec);
+
+/// Steps until every node is slower than speed_m_per_s (after at least min_steps) or
+/// max_steps. @return the steps taken; *settled tells which.
+int RunToRest(const std::function<void(BodyState*)>& step, BodyState* state, double speed_m_per_s,
+              int min_steps, int max_steps, bool* settled);
+
+/// Mean displacement of the nodes on the mesh's +x face (a beam's free end), m.
+Vec3 TipDisplacement(const FemModel& model, const BodyState& state);
+
+/// Largest distance of any node from its rest position, m.
+double MaxDistanceFromRest(const FemModel& model, const BodyState& state);
+
+struct NodeErrors {
+  double max_m = 0.0;
+  double rms_m = 0.0;
+};
+/// Distance of every node from the same node in `reference`.
+NodeErrors CompareNodes(const BodyState& state, const BodyState& reference);
+
+}  // namespace hapfem::experiments
