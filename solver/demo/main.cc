@@ -1,5 +1,6 @@
-// hapfem-sim: loads a scene, steps it with the reference solver (or solves the static
-// equilibrium), prints tip displacement and energy, and writes VTK frames.
+// hapfem-sim: loads a scene, steps it with the scene's solver (grouped or reference), or solves
+// the static equilibrium with the reference solver; prints tip displacement and energy, and
+// writes VTK frames.
 //
 //   hapfem-sim configs/beam.toml --steps 2000 --print-every 100 --vtk-dir out --vtk-every 100
 //   hapfem-sim configs/beam.toml --static
@@ -7,6 +8,8 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
+#include <memory>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -72,62 +75,114 @@ void PrintState(const char* label, const hapfem::FemModel& model, hapfem::Formul
       label, d.x(), d.y(), d.z(), kinetic, elastic, load, kinetic + elastic + load);
 }
 
+// What one step reports, whichever solver ran it.
+struct StepInfo {
+  bool fatal = false;     // the run cannot go on
+  bool counted = false;   // a step to count: PCG cap hit (reference) or a reset (grouped)
+  int iterations = 0;     // PCG (reference) or bind (grouped) iterations
+  double gap_m = 0.0;     // grouped: largest distance between copies of a shared node
+};
+
+void PrintGroupedSetup(const hapfem::GroupedSolver& solver) {
+  const hapfem::GroupedSolverSettings& s = solver.settings();
+  std::printf("grouped solver: %d groups (%s), %s bind, %d thread(s)\n%s", solver.num_groups(),
+              s.partition.method == hapfem::PartitionMethod::kSlabs ? "slabs" : "METIS",
+              s.bind_mode == hapfem::BindMode::kRobust ? "robust" : "faithful", s.threads,
+              hapfem::DescribeGroups(solver.group_summary()).c_str());
+  const hapfem::BindBounds& b = solver.bind_bounds();
+  if (b.sufficient_n_per_m > 0) {
+    std::printf("bind coefficient bound: k < %.6g N/m at any rotation (sufficient), k < %.6g N/m at rest (sharp)\n",
+                b.sufficient_n_per_m, b.sharp_at_rest_n_per_m);
+  }
+  if (s.bind_mode == hapfem::BindMode::kFaithful && s.bind_coefficient_n_per_m > b.sufficient_n_per_m) {
+    std::fprintf(stderr,
+                 "warning: grouped_solver.bind_coefficient_n_per_m = %.6g exceeds the stability bound %.6g N/m: "
+                 "the faithful bind iteration may diverge (robust mode has no such limit)\n",
+                 s.bind_coefficient_n_per_m, b.sufficient_n_per_m);
+  }
+}
+
+int RunStatic(const Options& options, const hapfem::io::Scene& scene, const std::vector<int>& tip) {
+  const hapfem::FemModel& model = *scene.model;
+  std::unique_ptr<hapfem::ReferenceSolver> solver = hapfem::io::MakeReferenceSolver(scene);
+  BodyState state = hapfem::RestState(model);
+  const auto start = std::chrono::steady_clock::now();
+  const hapfem::StaticReport r = solver->SolveStatic(&state);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::printf("static (reference solver): %s after %d iterations, relative residual %.3e, %.3f s\n",
+              r.converged ? "converged" : "NOT converged", r.iterations, r.relative_residual, seconds);
+  PrintState("static", model, scene.config.reference.formulation, state, tip);
+  WriteFrame(options, model, state, 0);
+  return r.converged ? 0 : 2;
+}
+
 int Run(const Options& options) {
   hapfem::io::Scene scene = hapfem::io::LoadScene(options.scene);
   for (const std::string& w : scene.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   const hapfem::FemModel& model = *scene.model;
-  const hapfem::ReferenceSolverSettings& settings = scene.config.reference;
+  const bool grouped = scene.config.method == hapfem::io::SolverMethod::kGrouped;
   const std::vector<int> tip = TipNodes(model.mesh());
-  std::printf(
-      "scene %s: %d nodes, %d tets, %zu surface triangles, %.6g kg, %zu fixed nodes, "
-      "%zu tip nodes, dt %.6g s, %s\n",
-      options.scene.c_str(), model.num_nodes(), model.mesh().num_tets(),
-      model.mesh().surface().size(), model.total_mass_kg(), model.boundary().fixed_nodes.size(),
-      tip.size(), settings.timestep_s,
-      settings.formulation == hapfem::Formulation::kCorotated ? "corotated" : "linear");
+  std::printf("scene %s: %d nodes, %d tets, %zu surface triangles, %.6g kg, %zu fixed nodes, "
+              "%zu tip nodes, dt %.6g s, %s solver\n",
+              options.scene.c_str(), model.num_nodes(), model.mesh().num_tets(), model.mesh().surface().size(),
+              model.total_mass_kg(), model.boundary().fixed_nodes.size(), tip.size(),
+              scene.config.reference.timestep_s, grouped ? "grouped" : "reference");
+  if (options.solve_static) return RunStatic(options, scene, tip);
 
-  hapfem::ReferenceSolver solver(&model, settings);
-  BodyState state = hapfem::RestState(model);
-
-  if (options.solve_static) {
-    const auto start = std::chrono::steady_clock::now();
-    const hapfem::StaticReport r = solver.SolveStatic(&state);
-    const double seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::printf("static: %s after %d iterations, relative residual %.3e, %.3f s\n",
-                r.converged ? "converged" : "NOT converged", r.iterations, r.relative_residual,
-                seconds);
-    PrintState("static", model, settings.formulation, state, tip);
-    WriteFrame(options, model, state, 0);
-    return r.converged ? 0 : 2;
+  // Energies are reported with the per-element corotated measure for both solvers.
+  const hapfem::Formulation measure = grouped ? hapfem::Formulation::kCorotated : scene.config.reference.formulation;
+  std::function<StepInfo(BodyState*)> step;
+  std::unique_ptr<hapfem::GroupedSolver> grouped_solver;
+  std::unique_ptr<hapfem::ReferenceSolver> reference_solver;
+  if (grouped) {
+    grouped_solver = hapfem::io::MakeGroupedSolver(scene);
+    PrintGroupedSetup(*grouped_solver);
+    step = [&](BodyState* s) {
+      const hapfem::GroupedStepReport r = grouped_solver->Step(s);
+      return StepInfo{false, r.outcome == hapfem::GroupedOutcome::kReset, r.bind_iterations, r.gap_m};
+    };
+  } else {
+    reference_solver = hapfem::io::MakeReferenceSolver(scene);
+    step = [&](BodyState* s) {
+      const hapfem::StepReport r = reference_solver->Step(s);
+      return StepInfo{r.outcome == hapfem::StepOutcome::kNonFinite, r.outcome == hapfem::StepOutcome::kNotConverged,
+                      r.pcg.iterations, 0.0};
+    };
   }
 
-  int not_converged = 0, max_pcg = 0;
-  double step_seconds = 0.0;
-  PrintState("step 0", model, settings.formulation, state, tip);
+  BodyState state = hapfem::RestState(model);
+  int counted = 0, max_iterations = 0;
+  double step_seconds = 0.0, max_gap = 0.0;
+  PrintState("step 0", model, measure, state, tip);
   WriteFrame(options, model, state, 0);
-  for (int step = 1; step <= options.steps; ++step) {
+  for (int i = 1; i <= options.steps; ++i) {
     const auto start = std::chrono::steady_clock::now();
-    const hapfem::StepReport r = solver.Step(&state);
+    const StepInfo info = step(&state);
     step_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (r.outcome == hapfem::StepOutcome::kNonFinite) {
-      std::fprintf(stderr, "step %d: non-finite state, stopping\n", step);
+    if (info.fatal) {
+      std::fprintf(stderr, "step %d: non-finite state, stopping\n", i);
       return 3;
     }
-    not_converged += r.outcome == hapfem::StepOutcome::kNotConverged;
-    max_pcg = std::max(max_pcg, r.pcg.iterations);
-    if (options.print_every > 0 && (step % options.print_every == 0 || step == options.steps)) {
-      const std::string label = "step " + std::to_string(step);
-      PrintState(label.c_str(), model, settings.formulation, state, tip);
+    counted += info.counted;
+    max_iterations = std::max(max_iterations, info.iterations);
+    max_gap = std::max(max_gap, info.gap_m);
+    if (options.print_every > 0 && (i % options.print_every == 0 || i == options.steps)) {
+      const std::string label = "step " + std::to_string(i);
+      PrintState(label.c_str(), model, measure, state, tip);
     }
-    if (options.vtk_every > 0 && step % options.vtk_every == 0)
-      WriteFrame(options, model, state, step);
+    if (options.vtk_every > 0 && i % options.vtk_every == 0) WriteFrame(options, model, state, i);
   }
   if (options.vtk_every == 0) WriteFrame(options, model, state, options.steps);
-  std::printf(
-      "%d steps: mean %.3f ms/step (wall clock, this machine), max PCG iterations %d, "
-      "%d steps hit the PCG cap\n",
-      options.steps, 1e3 * step_seconds / std::max(options.steps, 1), max_pcg, not_converged);
+  const double mean_ms = 1e3 * step_seconds / std::max(options.steps, 1);
+  if (grouped) {
+    const double size = grouped_solver->object_size_m();
+    std::printf("%d steps: mean %.3f ms/step (wall clock, this machine), max %d bind iterations, "
+                "max gap %.3e m (%.3e of the object size), %d resets\n",
+                options.steps, mean_ms, max_iterations, max_gap, max_gap / size, counted);
+  } else {
+    std::printf("%d steps: mean %.3f ms/step (wall clock, this machine), max PCG iterations %d, "
+                "%d steps hit the PCG cap\n", options.steps, mean_ms, max_iterations, counted);
+  }
   return 0;
 }
 
@@ -135,7 +190,7 @@ int Run(const Options& options) {
 
 int main(int argc, char** argv) {
   Options options;
-  CLI::App app{"hapfem-sim: step a scene with the reference corotated FEM solver"};
+  CLI::App app{"hapfem-sim: step a scene with the grouped or the reference corotated FEM solver"};
   app.add_option("scene", options.scene, "scene file (TOML)")->capture_default_str();
   app.add_option("--steps", options.steps, "time steps to run")
       ->check(CLI::NonNegativeNumber)
@@ -144,7 +199,7 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   app.add_flag("--static", options.solve_static,
-               "solve the static equilibrium instead of stepping");
+               "solve the static equilibrium (reference solver) instead of stepping");
   app.add_option("--vtk-dir", options.vtk_dir, "write .vtu frames into this folder");
   app.add_option("--vtk-every", options.vtk_every, "write a frame every N steps (0: final only)")
       ->check(CLI::NonNegativeNumber);

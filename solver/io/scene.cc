@@ -84,23 +84,61 @@ void ReadBoundary(ConfigSection& root, SceneConfig* scene) {
   b->Finish();
 }
 
+template <typename Enum>
+Enum Choice(ConfigSection& section, std::string_view key, Enum current,
+            std::initializer_list<std::pair<const char*, Enum>> choices) {
+  const std::optional<std::string> value = section.String(key);
+  if (!value) return current;
+  std::string allowed;
+  for (const auto& [name, e] : choices) {
+    if (*value == name) return e;
+    allowed += std::string(allowed.empty() ? "" : " or ") + "\"" + name + "\"";
+  }
+  section.Fail(key, "'" + *value + "': must be " + allowed);
+}
+
+void ReadGrouped(ConfigSection& root, SceneConfig* scene) {
+  GroupedSolverSettings& g = scene->grouped;
+  if (auto groups = root.Section("groups")) {
+    if (auto count = groups->Integer("count")) g.partition.groups = ToInt(*groups, "count", *count);
+    g.partition.method = Choice(*groups, "partition", g.partition.method,
+                                {{"slabs", PartitionMethod::kSlabs}, {"metis", PartitionMethod::kMetis}});
+    g.partition.slab_axis = Choice(*groups, "slab_axis", g.partition.slab_axis, {{"x", 0}, {"y", 1}, {"z", 2}});
+    groups->Finish();
+  }
+  std::optional<ConfigSection> s = root.Section("grouped_solver");
+  if (!s) return;
+  g.bind_mode = Choice(*s, "bind_mode", g.bind_mode, {{"robust", BindMode::kRobust}, {"faithful", BindMode::kFaithful}});
+  if (auto k = s->Real("bind_coefficient_n_per_m")) g.bind_coefficient_n_per_m = *k;
+  const auto read_int = [&](const char* key, int* out) {
+    if (auto v = s->Integer(key)) *out = ToInt(*s, key, *v);
+  };
+  read_int("bind_iterations", &g.bind_iterations);
+  read_int("robust_max_iterations", &g.robust_max_iterations);
+  read_int("rotation_iterations", &g.rotation_iterations);
+  read_int("threads", &g.threads);
+  if (auto tol = s->Real("gap_tolerance_rel")) g.gap_tolerance_rel = *tol;
+  if (auto v = s->Real("max_speed_m_per_s")) g.max_speed_m_per_s = *v;
+  s->Finish();
+}
+
 void ReadSolver(ConfigSection& root, SceneConfig* scene) {
   ReferenceSolverSettings& s = scene->reference;
   if (auto time = root.Section("time")) {
     if (auto dt = time->Real("timestep_s")) s.timestep_s = *dt;
     time->Finish();
   }
+  scene->grouped.timestep_s = s.timestep_s;
+  if (auto solver = root.Section("solver")) {
+    scene->method = Choice(*solver, "method", scene->method,
+                           {{"grouped", SolverMethod::kGrouped}, {"reference", SolverMethod::kReference}});
+    solver->Finish();
+  }
+  ReadGrouped(root, scene);
   std::optional<ConfigSection> r = root.Section("reference_solver");
   if (!r) return;
-  if (auto f = r->String("formulation")) {
-    if (*f == "corotated") {
-      s.formulation = Formulation::kCorotated;
-    } else if (*f == "linear") {
-      s.formulation = Formulation::kLinear;
-    } else {
-      r->Fail("formulation", "'" + *f + "': must be \"corotated\" or \"linear\"");
-    }
-  }
+  s.formulation = Choice(*r, "formulation", s.formulation,
+                         {{"corotated", Formulation::kCorotated}, {"linear", Formulation::kLinear}});
   if (auto tol = r->Real("pcg_relative_tolerance")) s.pcg.relative_tolerance = *tol;
   if (auto it = r->Integer("pcg_max_iterations")) {
     s.pcg.max_iterations = ToInt(*r, "pcg_max_iterations", *it);
@@ -183,8 +221,23 @@ Scene BuildScene(SceneConfig config) {
     scene.model =
         std::make_unique<FemModel>(std::move(*mesh), config.material, config.damping, boundary);
   });
+  if (config.method == SolverMethod::kGrouped) {
+    AtKeyLine(config, [&] { ValidateGroupedSolverSettings(config.grouped, *scene.model); });
+  }
   scene.config = std::move(config);
   return scene;
+}
+
+std::unique_ptr<GroupedSolver> MakeGroupedSolver(const Scene& scene) {
+  std::unique_ptr<GroupedSolver> solver;
+  AtKeyLine(scene.config, [&] { solver = std::make_unique<GroupedSolver>(scene.model.get(), scene.config.grouped); });
+  return solver;
+}
+
+std::unique_ptr<ReferenceSolver> MakeReferenceSolver(const Scene& scene) {
+  std::unique_ptr<ReferenceSolver> solver;
+  AtKeyLine(scene.config, [&] { solver = std::make_unique<ReferenceSolver>(scene.model.get(), scene.config.reference); });
+  return solver;
 }
 
 Scene LoadScene(const std::filesystem::path& path) { return BuildScene(ReadSceneConfig(path)); }

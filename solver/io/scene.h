@@ -10,10 +10,16 @@
 
 #include "solver/box_mesh.h"
 #include "solver/fem_model.h"
+#include "solver/grouped_solver.h"
 #include "solver/io/config_table.h"
 #include "solver/reference_solver.h"
 
 namespace hapfem::io {
+
+enum class SolverMethod {
+  kGrouped,    // the paper's grouped corotated FEM (GroupedSolver)
+  kReference,  // per-element corotated FEM (ReferenceSolver)
+};
 
 /// A scene as written in its file, checked for syntax, types and unknown keys.
 struct SceneConfig {
@@ -25,7 +31,9 @@ struct SceneConfig {
   RayleighDamping damping;
   std::vector<AxisAlignedBox> fixed_boxes;  // [[boundary.fixed_box]]
   BoundaryConditions boundary;              // fixed_nodes (list only), gravity, nodal forces
+  SolverMethod method = SolverMethod::kGrouped;  // [solver] method
   ReferenceSolverSettings reference;        // [time] and [reference_solver]
+  GroupedSolverSettings grouped;            // [time], [groups] and [grouped_solver]
   KeyLines key_lines;                       // where each key was set
 };
 
@@ -47,5 +55,10 @@ struct Scene {
 /// @throws InputError.
 Scene BuildScene(SceneConfig config);
 Scene LoadScene(const std::filesystem::path& path);
+
+/// The scene's solvers, with settings errors (an impossible partition, say) reported at the
+/// line of the key. @throws InputError.
+std::unique_ptr<GroupedSolver> MakeGroupedSolver(const Scene& scene);
+std::unique_ptr<ReferenceSolver> MakeReferenceSolver(const Scene& scene);
 
 }  // namespace hapfem::io

@@ -38,7 +38,12 @@ const std::string kValid =
     "formulation = \"corotated\"\n"           // 20
     "pcg_max_iterations = 500\n"              // 21
     "[damping]\n"                             // 22
-    "alpha_per_s = 1.0\n";                    // 23
+    "alpha_per_s = 1.0\n"                     // 23
+    "[groups]\n"                              // 24
+    "count = 2\n"                             // 25
+    "[grouped_solver]\n"                      // 26
+    "bind_mode = \"robust\"\n"                // 27
+    "threads = 1\n";                          // 28
 
 std::string WithLine(int line, const std::string& replacement) {
   std::string text = kValid;
@@ -57,8 +62,20 @@ std::string LoadError(const std::string& text) {
   return "no error";
 }
 
+// Errors found when the solver is built (the partition) also name their line.
+std::string SolverError(const std::string& text) {
+  try {
+    MakeGroupedSolver(BuildScene(ParseSceneConfig(text, "scene.toml", ".")));
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
 TEST(SceneTest, ValidSceneBuildsItsModel) {
   const Scene scene = BuildScene(ParseSceneConfig(kValid, "scene.toml", "."));
+  EXPECT_EQ(scene.config.method, SolverMethod::kGrouped);
+  EXPECT_EQ(MakeGroupedSolver(scene)->num_groups(), 2);
   const FemModel& model = *scene.model;
   EXPECT_EQ(model.mesh().num_tets(), 4 * 5);
   // Box nodes at x = 0 (4 nodes: 0, 5, 10, 15) plus node 5 from the list, merged.
@@ -109,8 +126,7 @@ INSTANTIATE_TEST_SUITE_P(
                   "scene.toml:5: unknown key 'material.youngs_modulus'; allowed in [material]: "
                   "density_kg_per_m3, poisson_ratio, youngs_modulus_pa"},
         ErrorCase{22, "[solver]",
-                  "scene.toml:22: unknown key 'solver'; allowed at top level: boundary, damping, "
-                  "material, mesh, reference_solver, time"},
+                  "scene.toml:23: unknown key 'solver.alpha_per_s'; allowed in [solver]: method"},
         ErrorCase{6, "poisson_ratio = \"0.3\"",
                   "scene.toml:6: material.poisson_ratio: expected a number, got a string"},
         ErrorCase{7, "", "scene.toml: material.density_kg_per_m3: missing (kg/m^3)"},
@@ -154,9 +170,28 @@ INSTANTIATE_TEST_SUITE_P(
                   "scene.toml:21: reference_solver.pcg_relative_tolerance = 2: must be in (0, 1)"},
         ErrorCase{23, "alpha_per_s = -1.0",
                   "scene.toml:23: damping.alpha_per_s = -1: must be >= 0"},
+        ErrorCase{25, "partition = \"kway\"",
+                  "scene.toml:25: groups.partition: 'kway': must be \"slabs\" or \"metis\""},
+        ErrorCase{27, "bind_mode = \"faithful\"",
+                  "scene.toml: grouped_solver.bind_coefficient_n_per_m = 0: must be > 0 in faithful mode"},
+        ErrorCase{28, "threads = 0", "scene.toml:28: grouped_solver.threads = 0: must be in [1, 256]"},
+        ErrorCase{23, "beta_s = 0.01",
+                  "scene.toml:23: damping.beta_s = 0.01: must be 0 for the grouped solver (C = alpha M "
+                  "keeps A_j constant)"},
         ErrorCase{4, "[materials]",
                   "scene.toml:4: unknown key 'materials'; allowed at top level: boundary, damping, "
-                  "material, mesh, reference_solver, time"}));
+                  "grouped_solver, groups, material, mesh, reference_solver, solver, time"}));
+
+TEST(SceneTest, ImpossiblePartitionsNameTheirLine) {
+  EXPECT_EQ(SolverError(WithLine(25, "count = 99")),
+            "scene.toml:25: groups.count = 99: must be in [1, 20] (the number of tets)");
+  EXPECT_EQ(SolverError(WithLine(25, "count = 0")),
+            "scene.toml:25: groups.count = 0: must be in [1, 20] (the number of tets)");
+  // Slabs narrower than a cell: some tets of a cell land in a neighbour's slab.
+  EXPECT_EQ(SolverError(WithLine(25, "count = 6")),
+            "scene.toml:25: groups.count = 6: group 1 falls into 2 parts not connected through faces");
+  EXPECT_THAT(SolverError(WithLine(25, "count = 20")), HasSubstr("would be empty (use fewer groups)"));
+}
 
 TEST(SceneTest, MissingSectionsAndFilesAreNamed) {
   EXPECT_EQ(LoadError("[mesh.box]\n"),
