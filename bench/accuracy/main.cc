@@ -7,7 +7,9 @@
 //
 //   build/release/bench/accuracy/hapfem-accuracy --json accuracy.json --markdown docs/ACCURACY.md
 
+#include <algorithm>
 #include <chrono>
+#include <memory>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -19,6 +21,7 @@
 
 #include "solver/experiments/experiments.h"
 #include "solver/grouped_solver.h"
+#include "solver/io/scene.h"
 #include "solver/reference_solver.h"
 
 namespace {
@@ -27,8 +30,10 @@ using namespace hapfem;
 using experiments::BeamSpec;
 using experiments::CubeSpec;
 
-// At rest: every node slower than this, m/s (1e-6 of the tip deflection per second).
-constexpr double kRestSpeed = 1e-7;
+// At rest: every node slower than this, m/s. The robust bind closes gaps to 1e-8 of the object
+// size per step, which moves nodes by up to ~4e-9 m per ms: a speed floor of a few 1e-6 m/s.
+// Creeping at 1e-5 m/s with the damping used leaves ~1e-6 m (1e-5 of the deflection) to go.
+constexpr double kRestSpeed = 1e-5;
 constexpr int kMaxRestSteps = 20000;
 // Faithful mode settings used where no sweep is done: the paper gives neither k nor the
 // iteration count; half the sufficient bound and 10 iterations converge on every scene here.
@@ -164,8 +169,81 @@ std::vector<SweepRow> RunBindSweep(const BeamSpec& spec, int groups) {
   return rows;
 }
 
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+// Cost of the bind at equal gap: the Fig. 2 beam released from rest, 300 steps, 4 groups.
+struct CostRow {
+  std::string mode;
+  int iterations;  // faithful: bind iterations; robust: max CG iterations seen
+  double median_step_ms, max_gap_rel;
+};
+
+std::vector<CostRow> RunBindCost(const BeamSpec& spec) {
+  const FemModel model = experiments::MakeBeam(spec);
+  const auto run = [&](const GroupedSolverSettings& s, int* max_iterations) {
+    GroupedSolver solver(&model, s);
+    BodyState state = RestState(model);
+    std::vector<double> ms;
+    double gap = 0.0;
+    *max_iterations = 0;
+    for (int step = 0; step < 300; ++step) {
+      const auto start = std::chrono::steady_clock::now();
+      const GroupedStepReport r = solver.Step(&state);
+      ms.push_back(1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+      gap = std::max(gap, r.gap_m);
+      *max_iterations = std::max(*max_iterations, r.bind_iterations);
+    }
+    return std::make_pair(Median(ms), gap / solver.object_size_m());
+  };
+  std::vector<CostRow> rows;
+  GroupedSolverSettings robust = Grouped(4, BindMode::kRobust, model);
+  int iterations = 0;
+  auto [robust_ms, robust_gap] = run(robust, &iterations);
+  rows.push_back({"grouped-robust", iterations, robust_ms, robust_gap});
+  GroupedSolverSettings faithful = Grouped(4, BindMode::kFaithful, model);
+  faithful.bind_coefficient_n_per_m = 0.9 * GroupedSolver(&model, faithful).bind_bounds().sharp_at_rest_n_per_m;
+  for (int n : {10, 40, 160, 640}) {
+    faithful.bind_iterations = n;
+    auto [ms, gap] = run(faithful, &iterations);
+    rows.push_back({"grouped-faithful", n, ms, gap});
+    if (gap <= robust_gap) break;
+  }
+  return rows;
+}
+
+// The robust bind's gap on every shipped scene, in motion and at rest.
+struct SceneGapRow {
+  std::string scene;
+  double motion_gap_rel, rest_gap_rel, median_step_ms;
+};
+
+std::vector<SceneGapRow> RunSceneGaps(const std::string& configs_dir) {
+  std::vector<SceneGapRow> rows;
+  for (const char* name : {"beam.toml", "beam_fine.toml", "cube.toml"}) {
+    const io::Scene scene = io::LoadScene(configs_dir + "/" + name);
+    std::unique_ptr<GroupedSolver> solver = io::MakeGroupedSolver(scene);
+    BodyState state = RestState(*scene.model);
+    std::vector<double> ms;
+    double motion = 0.0, rest = 0.0;
+    for (int s = 0; s < 500; ++s) {
+      const auto start = std::chrono::steady_clock::now();
+      motion = std::max(motion, solver->Step(&state).gap_m);
+      ms.push_back(1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    }
+    io::MakeReferenceSolver(scene)->SolveStatic(&state);  // start at equilibrium, then settle
+    for (int s = 0; s < 500; ++s) rest = solver->Step(&state).gap_m;
+    const double size = solver->object_size_m();
+    rows.push_back({name, motion / size, rest / size, Median(ms)});
+  }
+  return rows;
+}
+
 std::string Json(const BeamSpec& beam, const std::vector<Fig2Row>& fig2, const std::vector<Fig3Result>& fig3,
-                 const std::vector<SweepRow>& sweep) {
+                 const std::vector<SweepRow>& sweep, const std::vector<CostRow>& cost,
+                 const std::vector<SceneGapRow>& scenes) {
   std::ostringstream j;
   j.precision(6);
   j << "{\n  \"fig2_beam\": {\"size_m\": [" << beam.size_m.x() << ", " << beam.size_m.y() << ", " << beam.size_m.z()
@@ -195,12 +273,25 @@ std::string Json(const BeamSpec& beam, const std::vector<Fig2Row>& fig2, const s
       << ", \"final_gap_rel\": " << r.final_gap_rel_robust << ", \"final_gap_rel_faithful\": "
       << r.final_gap_rel_faithful << "}" << (i + 1 < sweep.size() ? "," : "") << "\n";
   }
+  j << "  ],\n  \"bind_cost\": [\n";
+  for (size_t i = 0; i < cost.size(); ++i) {
+    j << "    {\"method\": \"" << cost[i].mode << "\", \"iterations\": " << cost[i].iterations
+      << ", \"step_ms_median\": " << cost[i].median_step_ms << ", \"max_gap_rel\": " << cost[i].max_gap_rel << "}"
+      << (i + 1 < cost.size() ? "," : "") << "\n";
+  }
+  j << "  ],\n  \"scene_gaps\": [\n";
+  for (size_t i = 0; i < scenes.size(); ++i) {
+    j << "    {\"scene\": \"" << scenes[i].scene << "\", \"motion_gap_rel\": " << scenes[i].motion_gap_rel
+      << ", \"rest_gap_rel\": " << scenes[i].rest_gap_rel << ", \"step_ms_median\": " << scenes[i].median_step_ms
+      << "}" << (i + 1 < scenes.size() ? "," : "") << "\n";
+  }
   j << "  ]\n}\n";
   return j.str();
 }
 
 std::string Markdown(const BeamSpec& beam, const CubeSpec& cube, const std::vector<Fig2Row>& fig2,
-                     const std::vector<Fig3Result>& fig3, const std::vector<SweepRow>& sweep) {
+                     const std::vector<Fig3Result>& fig3, const std::vector<SweepRow>& sweep,
+                     const std::vector<CostRow>& cost, const std::vector<SceneGapRow>& scenes) {
   std::ostringstream m;
   char line[512];
   m << "## Fig. 2: beam under " << beam.load_factor << "x its weight, at rest\n\n"
@@ -237,16 +328,35 @@ std::string Markdown(const BeamSpec& beam, const CubeSpec& cube, const std::vect
                   r.final_gap_rel_robust);
     m << line;
   }
+  m << "\n## Cost of the bind at equal gap (Fig. 2 beam, 4 groups, released from rest, 300 steps)\n\n"
+    << "Faithful at k = 0.9 x the sharp bound (its fastest-converging safe setting), iterations doubled "
+    << "until its largest gap is no worse than the robust one. Wall-clock medians of one run on this machine.\n\n"
+    << "| mode | iterations | median step, ms | max gap / size |\n|---|---|---|---|\n";
+  for (const CostRow& r : cost) {
+    std::snprintf(line, sizeof line, "| %s | %d%s | %.3f | %.2e |\n", r.mode.c_str(), r.iterations,
+                  r.mode == "grouped-robust" ? " (max CG)" : "", r.median_step_ms, r.max_gap_rel);
+    m << line;
+  }
+  m << "\n## Robust bind on the shipped scenes (default settings)\n\n"
+    << "In motion: the first 500 steps from rest under gravity. At rest: 500 steps from the reference "
+    << "solver's static equilibrium.\n\n"
+    << "| scene | max gap / size in motion | gap / size at rest | median step, ms |\n|---|---|---|---|\n";
+  for (const SceneGapRow& r : scenes) {
+    std::snprintf(line, sizeof line, "| %s | %.2e | %.2e | %.3f |\n", r.scene.c_str(), r.motion_gap_rel,
+                  r.rest_gap_rel, r.median_step_ms);
+    m << line;
+  }
   return m.str();
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string json_path, markdown_path;
+  std::string json_path, markdown_path, configs_dir = "configs";
   CLI::App app{"hapfem-accuracy: the paper's experiments (Fig. 2, Fig. 3, the bind limitation) as numbers"};
   app.add_option("--json", json_path, "write JSON here instead of stdout");
   app.add_option("--markdown", markdown_path, "write the Markdown tables here");
+  app.add_option("--configs", configs_dir, "folder of the shipped scenes")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   try {
     const BeamSpec beam;
@@ -257,13 +367,15 @@ int main(int argc, char** argv) {
     std::vector<Fig3Result> fig3;
     for (BindMode mode : {BindMode::kRobust, BindMode::kFaithful}) fig3.push_back(RunFig3(cube, mode, 4));
     const std::vector<SweepRow> sweep = RunBindSweep(beam, 4);
-    const std::string json = Json(beam, fig2, fig3, sweep);
+    const std::vector<CostRow> cost = RunBindCost(beam);
+    const std::vector<SceneGapRow> scenes = RunSceneGaps(configs_dir);
+    const std::string json = Json(beam, fig2, fig3, sweep, cost, scenes);
     if (json_path.empty()) {
       std::fputs(json.c_str(), stdout);
     } else {
       std::ofstream(json_path) << json;
     }
-    if (!markdown_path.empty()) std::ofstream(markdown_path) << Markdown(beam, cube, fig2, fig3, sweep);
+    if (!markdown_path.empty()) std::ofstream(markdown_path) << Markdown(beam, cube, fig2, fig3, sweep, cost, scenes);
     std::fprintf(stderr, "hapfem-accuracy: done in %.1f s\n",
                  std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     return 0;

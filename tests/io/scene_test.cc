@@ -218,3 +218,36 @@ TEST(SceneTest, MissingSectionsAndFilesAreNamed) {
 
 }  // namespace
 }  // namespace hapfem::io
+
+namespace hapfem::io {
+namespace {
+
+// The robust bind's promise on every shipped scene: gaps between copies of shared nodes stay
+// <= 1e-4 of the object size in motion and <= 1e-6 of it at rest.
+class ShippedSceneGapTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ShippedSceneGapTest, RobustBindKeepsCopiesTogether) {
+  const Scene scene = LoadScene(kConfigsDir + "/" + GetParam());
+  std::unique_ptr<GroupedSolver> solver = MakeGroupedSolver(scene);
+  ASSERT_EQ(solver->settings().bind_mode, BindMode::kRobust);
+  BodyState state = RestState(*scene.model);
+  const double size = solver->object_size_m();
+  // In motion: released from rest under gravity (the beam_fine scene costs ~8 ms a step).
+  const int motion_steps = GetParam() == "beam_fine.toml" ? 60 : 300;
+  double motion_gap = 0.0;
+  for (int s = 0; s < motion_steps; ++s) motion_gap = std::max(motion_gap, solver->Step(&state).gap_m);
+  EXPECT_LE(motion_gap, 1e-4 * size);
+  EXPECT_EQ(solver->resets(), 0);
+  if (GetParam() == "beam_fine.toml") return;  // at rest: measured by hapfem-accuracy
+  // At rest: start from the reference solver's equilibrium and let the grouped solver settle.
+  ASSERT_TRUE(MakeReferenceSolver(scene)->SolveStatic(&state).converged);
+  double rest_gap = 0.0;
+  for (int s = 0; s < 200; ++s) rest_gap = solver->Step(&state).gap_m;
+  EXPECT_LE(rest_gap, 1e-6 * size);
+}
+
+INSTANTIATE_TEST_SUITE_P(Configs, ShippedSceneGapTest,
+                         ::testing::Values("beam.toml", "cube.toml", "beam_fine.toml"));
+
+}  // namespace
+}  // namespace hapfem::io

@@ -2,6 +2,7 @@ add_executable(hapfem_solver_tests
   allocation_counter.cc
   block_sparse_matrix_test.cc
   corotated_element_test.cc
+  experiments_test.cc
   box_mesh_test.cc
   fem_model_test.cc
   grouped_solver_test.cc
@@ -12,5 +13,5 @@ add_executable(hapfem_solver_tests
   tet_element_test.cc
   tet_mesh_test.cc
 )
-target_link_libraries(hapfem_solver_tests PRIVATE hapfem_solver GTest::gmock GTest::gtest_main hapfem_warnings)
+target_link_libraries(hapfem_solver_tests PRIVATE hapfem_experiments GTest::gmock GTest::gtest_main hapfem_warnings)
 gtest_discover_tests(hapfem_solver_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
