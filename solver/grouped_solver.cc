@@ -112,7 +112,12 @@ void GroupedSolver::BuildInterface() {
   }
   const size_t n = copies_.size();
   copy_x_.assign(n, Vec3::Zero());
-  lambda_ = residual_ = direction_ = q_ = product_ = copy_force_ = copy_x_;
+  lambda_ = residual_ = direction_ = q_ = product_ = copy_force_ = preconditioned_ = copy_x_;
+  copy_compliance_.assign(n, Mat3::Zero());
+  preconditioner_.assign(n, Mat3::Zero());  // zero for each node's first copy (no constraint)
+  for (int g = 0; g < count; ++g)
+    for (size_t k = 0; k < group_copies_[g].size(); ++k)
+      copy_compliance_[group_copies_[g][k]] = interface_[g].block<3, 3>(3 * k, 3 * k);
 }
 
 void GroupedSolver::ComputeBounds() {
@@ -227,9 +232,29 @@ void GroupedSolver::ApplyInterface(const std::vector<Vec3>& p, std::vector<Vec3>
   }
 }
 
+void GroupedSolver::UpdateInterfacePreconditioner() {
+  // Block Jacobi: the 3x3 diagonal block of S for constraint (copy c - first copy 0) of a
+  // node is dt^2 (R_c F_cc R_c^T + R_0 F_00 R_0^T).
+  const double dt2 = settings_.timestep_s * settings_.timestep_s;
+  for (const SharedNode& s : shared_) {
+    const Copy& first = copies_[s.first_copy];
+    const Mat3 r0 = work_[first.group].rotation.toRotationMatrix();
+    const Mat3 g0 = r0 * copy_compliance_[s.first_copy] * r0.transpose();
+    for (int c = 1; c < s.count; ++c) {
+      const Mat3 rc = work_[copies_[s.first_copy + c].group].rotation.toRotationMatrix();
+      preconditioner_[s.first_copy + c] =
+          (dt2 * (rc * copy_compliance_[s.first_copy + c] * rc.transpose() + g0)).inverse();
+    }
+  }
+}
+
+void GroupedSolver::Precondition(const std::vector<Vec3>& r, std::vector<Vec3>* z) const {
+  for (size_t c = 0; c < r.size(); ++c) (*z)[c].noalias() = preconditioner_[c] * r[c];
+}
+
 int GroupedSolver::BindRobust() {
-  // Conjugate gradients on S lambda = -g0, S = B G B^T (SPD). lambda starts at zero: the
-  // warm start is already in the forces the first solve used.
+  // Preconditioned conjugate gradients on S lambda = -g0, S = B G B^T (SPD). lambda starts at
+  // zero: the warm start is already in the forces the first solve used.
   GatherCopyPositions();
   for (const SharedNode& s : shared_) {
     residual_[s.first_copy].setZero();
@@ -238,23 +263,26 @@ int GroupedSolver::BindRobust() {
   const double tolerance = settings_.gap_tolerance_rel * object_size_m_;
   if (MaxNorm(residual_) <= tolerance) return 0;
   std::fill(lambda_.begin(), lambda_.end(), Vec3::Zero());
-  direction_ = residual_;
-  double rr = Dot(residual_, residual_);
+  UpdateInterfacePreconditioner();
+  Precondition(residual_, &preconditioned_);
+  direction_ = preconditioned_;
+  double rz = Dot(residual_, preconditioned_);
   int it = 0;
   while (it < settings_.robust_max_iterations) {
     ++it;
     ApplyInterface(direction_, &q_);
     const double pq = Dot(direction_, q_);
     if (!(pq > 0)) break;
-    const double alpha = rr / pq;
+    const double alpha = rz / pq;
     for (size_t c = 0; c < lambda_.size(); ++c) {
       lambda_[c] += alpha * direction_[c];
       residual_[c] -= alpha * q_[c];
     }
     if (MaxNorm(residual_) <= tolerance) break;
-    const double rr_next = Dot(residual_, residual_);
-    for (size_t c = 0; c < direction_.size(); ++c) direction_[c] = residual_[c] + (rr_next / rr) * direction_[c];
-    rr = rr_next;
+    Precondition(residual_, &preconditioned_);
+    const double rz_next = Dot(residual_, preconditioned_);
+    for (size_t c = 0; c < direction_.size(); ++c) direction_[c] = preconditioned_[c] + (rz_next / rz) * direction_[c];
+    rz = rz_next;
   }
   // Add the forces B^T lambda to the copies and solve every group once more.
   for (const SharedNode& s : shared_) {

@@ -11,8 +11,8 @@
 //   F_j = B_j A_j^-1 B_j^T of every group precomputed at load, the gaps depend linearly on the
 //   forces, g(lambda) = g0 + S lambda with S = B G B^T symmetric positive definite, and
 //   conjugate gradients on S find the forces that close them: no coefficient, monotone in the
-//   S-norm so it cannot diverge, warm-started from the last step's forces. Each group then
-//   needs exactly two back-substitutions per step.
+//   S-norm so it cannot diverge, warm-started from the last step's forces and block-Jacobi
+//   preconditioned. Each group needs exactly two back-substitutions per step.
 // After the bind, every shared node takes the mass-weighted mean of its copies (the paper's
 // final position and velocity correction), which conserves linear momentum.
 //
@@ -113,6 +113,8 @@ class GroupedSolver {
   double MaxGap() const;
   int BindFaithful();
   int BindRobust();
+  void UpdateInterfacePreconditioner();
+  void Precondition(const std::vector<Vec3>& r, std::vector<Vec3>* z) const;
   // q = S p for constraint vectors indexed by copy (entry of each node's first copy unused).
   void ApplyInterface(const std::vector<Vec3>& p, std::vector<Vec3>* q);
   bool Combine(BodyState* state);
@@ -136,7 +138,9 @@ class GroupedSolver {
   // Per-step scratch, sized at construction.
   std::vector<GroupWork> work_;
   const BodyState* stepping_ = nullptr;  // the state being stepped, for the tasks
-  std::vector<Vec3> copy_x_, lambda_, residual_, direction_, q_, product_, copy_force_;
+  std::vector<Vec3> copy_x_, lambda_, residual_, direction_, q_, product_, copy_force_, preconditioned_;
+  std::vector<Mat3> copy_compliance_;  // F_j's diagonal block of each copy, s^2/kg
+  std::vector<Mat3> preconditioner_;   // inverse diagonal blocks of S, per constraint
   std::vector<Eigen::VectorXd> slot_in_, slot_out_;
   Eigen::VectorXd sum_x_;
 };
