@@ -35,7 +35,8 @@ class BlockSparseMatrix3 {
   template <typename Visit>
   void ForEachBlock(Visit visit) const {
     for (int i = 0; i < num_block_rows(); ++i)
-      for (int32_t k = row_offsets_[i]; k < row_offsets_[i + 1]; ++k) visit(i, columns_[k], blocks_[k]);
+      for (int32_t k = row_offsets_[i]; k < row_offsets_[i + 1]; ++k)
+        visit(i, columns_[k], blocks_[k]);
   }
 
   /// The matrix as dense (tests and diagnostics only; allocates).

@@ -9,8 +9,7 @@
 namespace hapfem {
 
 GroupSystem::GroupSystem(const FemModel& model, const std::vector<int>& tets, double timestep_s)
-    : timestep_s_(timestep_s),
-      mass_coefficient_(1.0 + timestep_s * model.damping().alpha_per_s) {
+    : timestep_s_(timestep_s), mass_coefficient_(1.0 + timestep_s * model.damping().alpha_per_s) {
   // Local copies of the group's nodes, in ascending global order.
   for (int t : tets)
     for (int v : model.mesh().tets()[t]) nodes_.push_back(v);
@@ -18,7 +17,8 @@ GroupSystem::GroupSystem(const FemModel& model, const std::vector<int>& tets, do
   nodes_.erase(std::unique(nodes_.begin(), nodes_.end()), nodes_.end());
   const int n = num_nodes();
   const auto local_of = [&](int global) {
-    return static_cast<int>(std::lower_bound(nodes_.begin(), nodes_.end(), global) - nodes_.begin());
+    return static_cast<int>(std::lower_bound(nodes_.begin(), nodes_.end(), global) -
+                            nodes_.begin());
   };
 
   std::vector<Vec3> local_positions(n);
@@ -49,7 +49,8 @@ GroupSystem::GroupSystem(const FemModel& model, const std::vector<int>& tets, do
     NodeOf(rest_, i) = local_positions[i];
     rest_centre_ += mass_kg_[i] * local_positions[i];
     // The copy carries its mass share of the node's external force (gravity and nodal loads).
-    NodeOf(external_force_n_, i) = (mass_kg_[i] / model.node_mass_kg()[g]) * NodeOf(model.external_force_n(), g);
+    NodeOf(external_force_n_, i) =
+        (mass_kg_[i] / model.node_mass_kg()[g]) * NodeOf(model.external_force_n(), g);
     if (!model.is_fixed()[g]) {
       free_index_[i] = num_free_nodes();
       free_nodes_.push_back(i);
@@ -62,7 +63,8 @@ GroupSystem::GroupSystem(const FemModel& model, const std::vector<int>& tets, do
   Eigen::VectorXd k_rest(3 * n);
   k.Multiply(rest_, &k_rest);
   stiffness_rest_.resize(3 * num_free_nodes());
-  for (int f = 0; f < num_free_nodes(); ++f) stiffness_rest_.segment<3>(3 * f) = dt2 * NodeOf(k_rest, free_nodes_[f]);
+  for (int f = 0; f < num_free_nodes(); ++f)
+    stiffness_rest_.segment<3>(3 * f) = dt2 * NodeOf(k_rest, free_nodes_[f]);
   k.ForEachBlock([&](int row, int col, const Mat3& block) {
     if (free_index_[row] >= 0 && free_index_[col] < 0) {
       fixed_coupling_.push_back({free_index_[row], col, dt2 * block});
@@ -71,13 +73,15 @@ GroupSystem::GroupSystem(const FemModel& model, const std::vector<int>& tets, do
 
   // A_j = (1 + dt alpha) M_j + dt^2 K_j on the free DOFs, factored once.
   BlockSparseMatrix3 a(local_mesh);
-  for (size_t e = 0; e < tets.size(); ++e) a.AddElementMatrix(static_cast<int>(e), dt2 * model.elements()[tets[e]].stiffness);
+  for (size_t e = 0; e < tets.size(); ++e)
+    a.AddElementMatrix(static_cast<int>(e), dt2 * model.elements()[tets[e]].stiffness);
   for (int i = 0; i < n; ++i) a.AddToDiagonal(i, mass_coefficient_ * mass_kg_[i]);
   std::vector<uint8_t> fixed(n);
   for (int i = 0; i < n; ++i) fixed[i] = free_index_[i] < 0;
   if (num_free_nodes() > 0) {
     factor_.compute(a.ToSparse(fixed));
-    if (factor_.info() != Eigen::Success) throw std::runtime_error("group system: factorization of A_j failed");
+    if (factor_.info() != Eigen::Success)
+      throw std::runtime_error("group system: factorization of A_j failed");
   }
 }
 
@@ -103,8 +107,9 @@ void GroupSystem::Prepare(const Eigen::VectorXd& global_x, const Eigen::VectorXd
     if (free_index_[i] < 0) {
       NodeOf(w->x_bar, i) = NodeOf(rest_, i);
     } else {
-      NodeOf(w->x_bar, i) = NodeOf(global_x, g) + (dt / c) * NodeOf(global_v, g) +
-                            (load_scale * dt * dt / (c * mass_kg_[i])) * NodeOf(external_force_n_, i);
+      NodeOf(w->x_bar, i) =
+          NodeOf(global_x, g) + (dt / c) * NodeOf(global_v, g) +
+          (load_scale * dt * dt / (c * mass_kg_[i])) * NodeOf(external_force_n_, i);
     }
     centre += mass_kg_[i] * NodeOf(w->x_bar, i);
   }
@@ -113,7 +118,8 @@ void GroupSystem::Prepare(const Eigen::VectorXd& global_x, const Eigen::VectorXd
   // Shape matching: A_pq = sum_i m_i (x_bar_i - x_cm)(X_i - X_cm)^T, R = rotation of A_pq.
   Mat3 apq = Mat3::Zero();
   for (int i = 0; i < num_nodes(); ++i) {
-    apq.noalias() += mass_kg_[i] * (NodeOf(w->x_bar, i) - centre) * (NodeOf(rest_, i) - rest_centre_).transpose();
+    apq.noalias() += mass_kg_[i] * (NodeOf(w->x_bar, i) - centre) *
+                     (NodeOf(rest_, i) - rest_centre_).transpose();
   }
   w->rotation_iterations = ExtractRotation(apq, rotation_iterations, &w->rotation);
   if (w->rotation_iterations == rotation_iterations) {
@@ -127,10 +133,12 @@ void GroupSystem::Prepare(const Eigen::VectorXd& global_x, const Eigen::VectorXd
   for (int f = 0; f < num_free_nodes(); ++f) {
     const int i = free_nodes_[f];
     w->rhs_base.segment<3>(3 * f).noalias() =
-        (c * mass_kg_[i]) * (r.transpose() * NodeOf(w->x_bar, i)) + stiffness_rest_.segment<3>(3 * f);
+        (c * mass_kg_[i]) * (r.transpose() * NodeOf(w->x_bar, i)) +
+        stiffness_rest_.segment<3>(3 * f);
   }
   for (const FixedCoupling& fc : fixed_coupling_) {
-    w->rhs_base.segment<3>(3 * fc.free_node).noalias() -= fc.block * (r.transpose() * NodeOf(rest_, fc.local));
+    w->rhs_base.segment<3>(3 * fc.free_node).noalias() -=
+        fc.block * (r.transpose() * NodeOf(rest_, fc.local));
   }
 }
 
@@ -153,7 +161,8 @@ void GroupSystem::Solve(GroupWork* w) const {
   }
 }
 
-void GroupSystem::SolveFree(const Eigen::VectorXd& b, Eigen::VectorXd* y, Eigen::VectorXd* scratch) const {
+void GroupSystem::SolveFree(const Eigen::VectorXd& b, Eigen::VectorXd* y,
+                            Eigen::VectorXd* scratch) const {
   // A = P^T L D L^T P.
   scratch->noalias() = factor_.permutationP() * b;
   factor_.matrixL().solveInPlace(*scratch);

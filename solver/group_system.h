@@ -23,7 +23,7 @@ struct GroupWork {
   Eigen::VectorXd x;         // solved positions, m, (3 * nodes), world
   Eigen::VectorXd force;     // constraint force on each copy, N, (3 * nodes), world
   Eigen::VectorXd rhs_base;  // right-hand side without the constraint force, (3 * free nodes)
-  Eigen::VectorXd rhs, y, scratch;  // (3 * free nodes)
+  Eigen::VectorXd rhs, y, scratch;                               // (3 * free nodes)
   Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();  // R_j, warm start
   int rotation_iterations = 0;
 };
@@ -50,8 +50,8 @@ class GroupSystem {
   /// one rotation by shape matching ([4] of the paper: Mueller et al. 2005), warm-started,
   /// and the constant-force part of the right-hand side. Realtime-safe.
   /// @param load_scale multiplies the external force (1: the model's loads).
-  void Prepare(const Eigen::VectorXd& global_x, const Eigen::VectorXd& global_v,
-               double load_scale, int rotation_iterations, GroupWork* work) const;
+  void Prepare(const Eigen::VectorXd& global_x, const Eigen::VectorXd& global_v, double load_scale,
+               int rotation_iterations, GroupWork* work) const;
 
   /// Solves for the group's positions with the constraint forces in work->force
   /// (paper eq. 11): y = A_j^-1 (rhs_base + dt^2 R^T f_c), x = R y; fixed copies at rest.
@@ -69,8 +69,8 @@ class GroupSystem {
   std::vector<int> free_index_;
   std::vector<int> free_nodes_;  // local index of each free node
   Eigen::VectorXd mass_kg_;
-  Eigen::VectorXd rest_;          // X_j, m, (3 * nodes)
-  Vec3 rest_centre_;              // X_cm,j
+  Eigen::VectorXd rest_;              // X_j, m, (3 * nodes)
+  Vec3 rest_centre_;                  // X_cm,j
   Eigen::VectorXd external_force_n_;  // gravity on the copy's mass + its share of nodal forces
   Eigen::VectorXd stiffness_rest_;    // dt^2 (K_j X_j) on the free DOFs, N s^2 / ... (kg m)
   struct FixedCoupling {

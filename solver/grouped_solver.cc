@@ -37,14 +37,16 @@ void ValidateGroupedSolverSettings(const GroupedSolverSettings& s, const FemMode
                  s.bind_coefficient_n_per_m, "> 0 in faithful mode");
   }
   RequireValue(s.bind_iterations >= 0, "grouped_solver.bind_iterations", s.bind_iterations, ">= 0");
-  RequireValue(s.gap_tolerance_rel > 0 && s.gap_tolerance_rel < 1, "grouped_solver.gap_tolerance_rel",
-               s.gap_tolerance_rel, "in (0, 1)");
+  RequireValue(s.gap_tolerance_rel > 0 && s.gap_tolerance_rel < 1,
+               "grouped_solver.gap_tolerance_rel", s.gap_tolerance_rel, "in (0, 1)");
   RequireValue(s.robust_max_iterations >= 1, "grouped_solver.robust_max_iterations",
                s.robust_max_iterations, ">= 1");
   RequireValue(s.rotation_iterations >= 1, "grouped_solver.rotation_iterations",
                s.rotation_iterations, ">= 1");
-  RequireValue(s.threads >= 1 && s.threads <= 256, "grouped_solver.threads", s.threads, "in [1, 256]");
-  RequireValue(s.max_speed_m_per_s > 0, "grouped_solver.max_speed_m_per_s", s.max_speed_m_per_s, "> 0");
+  RequireValue(s.threads >= 1 && s.threads <= 256, "grouped_solver.threads", s.threads,
+               "in [1, 256]");
+  RequireValue(s.max_speed_m_per_s > 0, "grouped_solver.max_speed_m_per_s", s.max_speed_m_per_s,
+               "> 0");
 }
 
 GroupedSolver::GroupedSolver(const FemModel* model, const GroupedSolverSettings& settings)
@@ -77,11 +79,13 @@ void GroupedSolver::BuildInterface() {
   const int count = num_groups();
   std::vector<std::vector<std::pair<int, int>>> copies_of(model_->num_nodes());  // (group, local)
   for (int g = 0; g < count; ++g)
-    for (int i = 0; i < groups_[g]->num_nodes(); ++i) copies_of[groups_[g]->nodes()[i]].push_back({g, i});
+    for (int i = 0; i < groups_[g]->num_nodes(); ++i)
+      copies_of[groups_[g]->nodes()[i]].push_back({g, i});
   group_copies_.assign(count, {});
   for (int node = 0; node < model_->num_nodes(); ++node) {
     if (copies_of[node].size() < 2 || model_->is_fixed()[node]) continue;
-    shared_.push_back({node, static_cast<int>(copies_.size()), static_cast<int>(copies_of[node].size())});
+    shared_.push_back(
+        {node, static_cast<int>(copies_.size()), static_cast<int>(copies_of[node].size())});
     for (auto [g, local] : copies_of[node]) {
       copies_.push_back({g, local, static_cast<int>(group_copies_[g].size())});
       group_copies_[g].push_back(static_cast<int>(copies_.size()) - 1);
@@ -97,7 +101,8 @@ void GroupedSolver::BuildInterface() {
     const int s = static_cast<int>(group_copies_[g].size());
     interface_[g].resize(3 * s, 3 * s);
     slot_in_[g] = slot_out_[g] = Eigen::VectorXd::Zero(3 * s);
-    Eigen::VectorXd b = Eigen::VectorXd::Zero(3 * group.num_free_nodes()), y(b.size()), scratch(b.size());
+    Eigen::VectorXd b = Eigen::VectorXd::Zero(3 * group.num_free_nodes()), y(b.size()),
+                    scratch(b.size());
     for (int col = 0; col < 3 * s; ++col) {
       const int free_col = group.free_index(copies_[group_copies_[g][col / 3]].local);
       b.setZero();
@@ -125,16 +130,18 @@ void GroupedSolver::ComputeBounds() {
   double largest = 0.0;
   for (const Eigen::MatrixXd& f : interface_) {
     if (f.size() == 0) continue;
-    largest = std::max(largest, Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(f, Eigen::EigenvaluesOnly)
-                                    .eigenvalues()
-                                    .maxCoeff());
+    largest =
+        std::max(largest, Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(f, Eigen::EigenvaluesOnly)
+                              .eigenvalues()
+                              .maxCoeff());
   }
   if (largest == 0.0) return;  // one group, or nothing shared: no bind
   bounds_.sufficient_n_per_m = 2.0 / (dt2 * largest);
 
   // Power iteration on Q G Q (Q: subtract each node's mean over its copies) with R_j = I.
   std::vector<Vec3> v(copies_.size()), gv(copies_.size());
-  for (size_t c = 0; c < v.size(); ++c) v[c] = Vec3(1.0 + 0.37 * c, -0.5 + 0.11 * (c % 7), 0.3 * (c % 3));
+  for (size_t c = 0; c < v.size(); ++c)
+    v[c] = Vec3(1.0 + 0.37 * c, -0.5 + 0.11 * (c % 7), 0.3 * (c % 3));
   const auto project = [&](std::vector<Vec3>* x) {
     for (const SharedNode& s : shared_) {
       Vec3 mean = Vec3::Zero();
@@ -150,9 +157,11 @@ void GroupedSolver::ComputeBounds() {
     if (norm == 0.0) break;
     for (Vec3& e : v) e /= norm;
     for (int g = 0; g < num_groups(); ++g) {
-      for (size_t k = 0; k < group_copies_[g].size(); ++k) slot_in_[g].segment<3>(3 * k) = v[group_copies_[g][k]];
+      for (size_t k = 0; k < group_copies_[g].size(); ++k)
+        slot_in_[g].segment<3>(3 * k) = v[group_copies_[g][k]];
       slot_out_[g].noalias() = dt2 * interface_[g] * slot_in_[g];
-      for (size_t k = 0; k < group_copies_[g].size(); ++k) gv[group_copies_[g][k]] = slot_out_[g].segment<3>(3 * k);
+      for (size_t k = 0; k < group_copies_[g].size(); ++k)
+        gv[group_copies_[g][k]] = slot_out_[g].segment<3>(3 * k);
     }
     project(&gv);
     eigenvalue = Dot(v, gv);
@@ -174,7 +183,8 @@ void GroupedSolver::SolveTask(void* self, int g) {
 }
 
 void GroupedSolver::GatherCopyPositions() {
-  for (size_t c = 0; c < copies_.size(); ++c) copy_x_[c] = NodeOf(work_[copies_[c].group].x, copies_[c].local);
+  for (size_t c = 0; c < copies_.size(); ++c)
+    copy_x_[c] = NodeOf(work_[copies_[c].group].x, copies_[c].local);
 }
 
 double GroupedSolver::MaxGap() const {
@@ -221,14 +231,17 @@ void GroupedSolver::ApplyInterface(const std::vector<Vec3>& p, std::vector<Vec3>
     const std::vector<int>& slots = group_copies_[g];
     if (slots.empty()) continue;
     const Mat3 r = work_[g].rotation.toRotationMatrix();
-    for (size_t k = 0; k < slots.size(); ++k) slot_in_[g].segment<3>(3 * k).noalias() = r.transpose() * copy_force_[slots[k]];
+    for (size_t k = 0; k < slots.size(); ++k)
+      slot_in_[g].segment<3>(3 * k).noalias() = r.transpose() * copy_force_[slots[k]];
     slot_out_[g].noalias() = interface_[g] * slot_in_[g];
-    for (size_t k = 0; k < slots.size(); ++k) product_[slots[k]].noalias() = dt2 * (r * slot_out_[g].segment<3>(3 * k));
+    for (size_t k = 0; k < slots.size(); ++k)
+      product_[slots[k]].noalias() = dt2 * (r * slot_out_[g].segment<3>(3 * k));
   }
   // Gap changes B G B^T p: copy minus the node's first copy.
   for (const SharedNode& s : shared_) {
     (*q)[s.first_copy].setZero();
-    for (int c = 1; c < s.count; ++c) (*q)[s.first_copy + c] = product_[s.first_copy + c] - product_[s.first_copy];
+    for (int c = 1; c < s.count; ++c)
+      (*q)[s.first_copy + c] = product_[s.first_copy + c] - product_[s.first_copy];
   }
 }
 
@@ -258,7 +271,8 @@ int GroupedSolver::BindRobust() {
   GatherCopyPositions();
   for (const SharedNode& s : shared_) {
     residual_[s.first_copy].setZero();
-    for (int c = 1; c < s.count; ++c) residual_[s.first_copy + c] = copy_x_[s.first_copy] - copy_x_[s.first_copy + c];
+    for (int c = 1; c < s.count; ++c)
+      residual_[s.first_copy + c] = copy_x_[s.first_copy] - copy_x_[s.first_copy + c];
   }
   const double tolerance = settings_.gap_tolerance_rel * object_size_m_;
   if (MaxNorm(residual_) <= tolerance) return 0;
@@ -281,7 +295,8 @@ int GroupedSolver::BindRobust() {
     if (MaxNorm(residual_) <= tolerance) break;
     Precondition(residual_, &preconditioned_);
     const double rz_next = Dot(residual_, preconditioned_);
-    for (size_t c = 0; c < direction_.size(); ++c) direction_[c] = preconditioned_[c] + (rz_next / rz) * direction_[c];
+    for (size_t c = 0; c < direction_.size(); ++c)
+      direction_[c] = preconditioned_[c] + (rz_next / rz) * direction_[c];
     rz = rz_next;
   }
   // Add the forces B^T lambda to the copies and solve every group once more.
@@ -338,10 +353,13 @@ GroupedStepReport GroupedSolver::Step(BodyState* state) noexcept {
   }
   stepping_ = state;
   pool_->Run(num_groups(), &PrepareAndSolveTask, this);
-  report.bind_iterations = settings_.bind_mode == BindMode::kFaithful ? BindFaithful() : BindRobust();
+  report.bind_iterations =
+      settings_.bind_mode == BindMode::kFaithful ? BindFaithful() : BindRobust();
   GatherCopyPositions();
   report.gap_m = MaxGap();
-  for (const GroupWork& w : work_) report.rotation_iterations_max = std::max(report.rotation_iterations_max, w.rotation_iterations);
+  for (const GroupWork& w : work_)
+    report.rotation_iterations_max =
+        std::max(report.rotation_iterations_max, w.rotation_iterations);
   if (!Combine(state) || !std::isfinite(report.gap_m)) {
     Reset(state);
     report.outcome = GroupedOutcome::kReset;

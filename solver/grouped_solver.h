@@ -34,7 +34,7 @@ namespace hapfem {
 enum class BindMode { kRobust, kFaithful };
 
 struct GroupedSolverSettings {
-  double timestep_s = 1e-3;           // s, > 0
+  double timestep_s = 1e-3;  // s, > 0
   PartitionSettings partition;
   BindMode bind_mode = BindMode::kRobust;
   double bind_coefficient_n_per_m = 0.0;  // faithful: k of eq. (12), N/m, > 0 (no default)
@@ -63,8 +63,8 @@ enum class GroupedOutcome {
 
 struct GroupedStepReport {
   GroupedOutcome outcome = GroupedOutcome::kOk;
-  int bind_iterations = 0;         // updates (faithful) or CG iterations (robust)
-  double gap_m = 0.0;              // largest distance between copies of a shared node, m
+  int bind_iterations = 0;  // updates (faithful) or CG iterations (robust)
+  double gap_m = 0.0;       // largest distance between copies of a shared node, m
   int rotation_iterations_max = 0;
 };
 
@@ -138,7 +138,8 @@ class GroupedSolver {
   // Per-step scratch, sized at construction.
   std::vector<GroupWork> work_;
   const BodyState* stepping_ = nullptr;  // the state being stepped, for the tasks
-  std::vector<Vec3> copy_x_, lambda_, residual_, direction_, q_, product_, copy_force_, preconditioned_;
+  std::vector<Vec3> copy_x_, lambda_, residual_, direction_, q_, product_, copy_force_,
+      preconditioned_;
   std::vector<Mat3> copy_compliance_;  // F_j's diagonal block of each copy, s^2/kg
   std::vector<Mat3> preconditioner_;   // inverse diagonal blocks of S, per constraint
   std::vector<Eigen::VectorXd> slot_in_, slot_out_;

@@ -39,9 +39,9 @@ std::vector<int> MetisPartition(const TetMesh& mesh, int groups) {
   options[METIS_OPTION_CONTIG] = 1;  // every part connected
   options[METIS_OPTION_SEED] = 1;    // reproducible
   std::vector<idx_t> part(mesh.num_tets());
-  const int status = METIS_PartGraphKway(&vertices, &constraints, offsets.data(), adjacency.data(),
-                                         nullptr, nullptr, nullptr, &parts, nullptr, nullptr,
-                                         options, &cut, part.data());
+  const int status =
+      METIS_PartGraphKway(&vertices, &constraints, offsets.data(), adjacency.data(), nullptr,
+                          nullptr, nullptr, &parts, nullptr, nullptr, options, &cut, part.data());
   if (status != METIS_OK) {
     throw ValidationError("groups.count", "groups.count = " + std::to_string(groups) +
                                               ": METIS could not partition the mesh (status " +

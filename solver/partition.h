@@ -29,8 +29,8 @@ void ValidatePartition(const TetMesh& mesh, const std::vector<int>& group_of_tet
 
 struct GroupSummary {
   int tets = 0;
-  int nodes = 0;         // node copies the group holds
-  int shared_nodes = 0;  // of which also used by another group
+  int nodes = 0;               // node copies the group holds
+  int shared_nodes = 0;        // of which also used by another group
   std::vector<int> neighbors;  // groups it shares nodes with, ascending
 };
 

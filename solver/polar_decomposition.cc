@@ -22,7 +22,8 @@ int ExtractRotation(const Mat3& a, int max_iterations, Eigen::Quaterniond* q) {
   constexpr double kConverged = 1e-12;
   for (int i = 0; i < max_iterations; ++i) {
     const Mat3 r = q->toRotationMatrix();
-    const Vec3 torque = r.col(0).cross(a.col(0)) + r.col(1).cross(a.col(1)) + r.col(2).cross(a.col(2));
+    const Vec3 torque =
+        r.col(0).cross(a.col(0)) + r.col(1).cross(a.col(1)) + r.col(2).cross(a.col(2));
     const double alignment =
         std::abs(r.col(0).dot(a.col(0)) + r.col(1).dot(a.col(1)) + r.col(2).dot(a.col(2)));
     const Vec3 omega = torque / (alignment + 1e-300);

@@ -9,10 +9,10 @@
 
 #include <algorithm>
 #include <chrono>
-#include <memory>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -40,7 +40,9 @@ constexpr int kMaxRestSteps = 20000;
 constexpr double kFaithfulFractionOfBound = 0.5;
 constexpr int kFaithfulIterations = 10;
 
-const char* ModeName(BindMode m) { return m == BindMode::kRobust ? "grouped-robust" : "grouped-faithful"; }
+const char* ModeName(BindMode m) {
+  return m == BindMode::kRobust ? "grouped-robust" : "grouped-faithful";
+}
 
 GroupedSolverSettings Grouped(int groups, BindMode mode, const FemModel& model) {
   GroupedSolverSettings s;
@@ -72,11 +74,12 @@ std::vector<Fig2Row> RunFig2(const BeamSpec& spec, BodyState* reference_out) {
   ReferenceSolver corotated(&model, {});
   corotated.SolveStatic(&reference);
   const Vec3 ref_tip = experiments::TipDisplacement(model, reference);
-  const auto add = [&](const std::string& method, int groups, const BodyState& s, int steps, bool settled) {
+  const auto add = [&](const std::string& method, int groups, const BodyState& s, int steps,
+                       bool settled) {
     const Vec3 tip = experiments::TipDisplacement(model, s);
     const experiments::NodeErrors e = experiments::CompareNodes(s, reference);
-    rows.push_back({method, groups, tip, (tip - ref_tip).norm() / ref_tip.norm(), e.max_m / ref_tip.norm(),
-                    e.rms_m / ref_tip.norm(), steps, settled});
+    rows.push_back({method, groups, tip, (tip - ref_tip).norm() / ref_tip.norm(),
+                    e.max_m / ref_tip.norm(), e.rms_m / ref_tip.norm(), steps, settled});
   };
   add("corotated-reference", 0, reference, 0, true);
 
@@ -92,8 +95,8 @@ std::vector<Fig2Row> RunFig2(const BeamSpec& spec, BodyState* reference_out) {
       GroupedSolver solver(&model, Grouped(groups, mode, model));
       BodyState state = RestState(model);
       bool settled = false;
-      const int steps = experiments::RunToRest([&](BodyState* s) { solver.Step(s); }, &state, kRestSpeed, 100,
-                                               kMaxRestSteps, &settled);
+      const int steps = experiments::RunToRest([&](BodyState* s) { solver.Step(s); }, &state,
+                                               kRestSpeed, 100, kMaxRestSteps, &settled);
       add(ModeName(mode), groups, state, steps, settled);
     }
   }
@@ -129,8 +132,8 @@ Fig3Result RunFig3(const CubeSpec& spec, BindMode mode, int groups) {
       recovered_at = -1.0;  // recovered means: and stayed within 1% until the end
     }
   }
-  return {ModeName(mode), experiments::MaxDistanceFromRest(model, state) / spec.edge_m, peak / spec.edge_m,
-          recovered_at, solver.resets() > 0};
+  return {ModeName(mode), experiments::MaxDistanceFromRest(model, state) / spec.edge_m,
+          peak / spec.edge_m, recovered_at, solver.resets() > 0};
 }
 
 struct SweepRow {
@@ -192,7 +195,8 @@ std::vector<CostRow> RunBindCost(const BeamSpec& spec) {
     for (int step = 0; step < 300; ++step) {
       const auto start = std::chrono::steady_clock::now();
       const GroupedStepReport r = solver.Step(&state);
-      ms.push_back(1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+      ms.push_back(1e3 *
+                   std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
       gap = std::max(gap, r.gap_m);
       *max_iterations = std::max(*max_iterations, r.bind_iterations);
     }
@@ -204,7 +208,8 @@ std::vector<CostRow> RunBindCost(const BeamSpec& spec) {
   auto [robust_ms, robust_gap] = run(robust, &iterations);
   rows.push_back({"grouped-robust", iterations, robust_ms, robust_gap});
   GroupedSolverSettings faithful = Grouped(4, BindMode::kFaithful, model);
-  faithful.bind_coefficient_n_per_m = 0.9 * GroupedSolver(&model, faithful).bind_bounds().sharp_at_rest_n_per_m;
+  faithful.bind_coefficient_n_per_m =
+      0.9 * GroupedSolver(&model, faithful).bind_bounds().sharp_at_rest_n_per_m;
   for (int n : {10, 40, 160, 640}) {
     faithful.bind_iterations = n;
     auto [ms, gap] = run(faithful, &iterations);
@@ -231,7 +236,8 @@ std::vector<SceneGapRow> RunSceneGaps(const std::string& configs_dir) {
     for (int s = 0; s < 500; ++s) {
       const auto start = std::chrono::steady_clock::now();
       motion = std::max(motion, solver->Step(&state).gap_m);
-      ms.push_back(1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+      ms.push_back(1e3 *
+                   std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     }
     io::MakeReferenceSolver(scene)->SolveStatic(&state);  // start at equilibrium, then settle
     for (int s = 0; s < 500; ++s) rest = solver->Step(&state).gap_m;
@@ -241,49 +247,59 @@ std::vector<SceneGapRow> RunSceneGaps(const std::string& configs_dir) {
   return rows;
 }
 
-std::string Json(const BeamSpec& beam, const std::vector<Fig2Row>& fig2, const std::vector<Fig3Result>& fig3,
-                 const std::vector<SweepRow>& sweep, const std::vector<CostRow>& cost,
-                 const std::vector<SceneGapRow>& scenes) {
+std::string Json(const BeamSpec& beam, const std::vector<Fig2Row>& fig2,
+                 const std::vector<Fig3Result>& fig3, const std::vector<SweepRow>& sweep,
+                 const std::vector<CostRow>& cost, const std::vector<SceneGapRow>& scenes) {
   std::ostringstream j;
   j.precision(6);
-  j << "{\n  \"fig2_beam\": {\"size_m\": [" << beam.size_m.x() << ", " << beam.size_m.y() << ", " << beam.size_m.z()
-    << "], \"cells\": [" << beam.cells[0] << ", " << beam.cells[1] << ", " << beam.cells[2]
-    << "], \"youngs_modulus_pa\": " << beam.material.youngs_modulus_pa << ", \"poisson_ratio\": "
-    << beam.material.poisson_ratio << ", \"density_kg_per_m3\": " << beam.material.density_kg_per_m3
+  j << "{\n  \"fig2_beam\": {\"size_m\": [" << beam.size_m.x() << ", " << beam.size_m.y() << ", "
+    << beam.size_m.z() << "], \"cells\": [" << beam.cells[0] << ", " << beam.cells[1] << ", "
+    << beam.cells[2] << "], \"youngs_modulus_pa\": " << beam.material.youngs_modulus_pa
+    << ", \"poisson_ratio\": " << beam.material.poisson_ratio
+    << ", \"density_kg_per_m3\": " << beam.material.density_kg_per_m3
     << ", \"load_factor\": " << beam.load_factor << "},\n  \"fig2\": [\n";
   for (size_t i = 0; i < fig2.size(); ++i) {
     const Fig2Row& r = fig2[i];
-    j << "    {\"method\": \"" << r.method << "\", \"groups\": " << r.groups << ", \"tip_displacement_m\": "
-      << r.tip.norm() << ", \"tip_error_rel\": " << r.tip_error_rel << ", \"max_error_rel\": " << r.max_error_rel
-      << ", \"rms_error_rel\": " << r.rms_error_rel << ", \"steps_to_rest\": " << r.steps
-      << ", \"settled\": " << (r.settled ? "true" : "false") << "}" << (i + 1 < fig2.size() ? "," : "") << "\n";
+    j << "    {\"method\": \"" << r.method << "\", \"groups\": " << r.groups
+      << ", \"tip_displacement_m\": " << r.tip.norm() << ", \"tip_error_rel\": " << r.tip_error_rel
+      << ", \"max_error_rel\": " << r.max_error_rel << ", \"rms_error_rel\": " << r.rms_error_rel
+      << ", \"steps_to_rest\": " << r.steps << ", \"settled\": " << (r.settled ? "true" : "false")
+      << "}" << (i + 1 < fig2.size() ? "," : "") << "\n";
   }
   j << "  ],\n  \"fig3\": {\n";
   for (size_t i = 0; i < fig3.size(); ++i) {
     const Fig3Result& r = fig3[i];
-    j << "    \"" << r.mode << "\": {\"max_distance_from_rest_rel\": " << r.max_distance_from_rest_rel
-      << ", \"peak_distance_rel\": " << r.peak_distance_rel << ", \"seconds_to_recover\": " << r.seconds_to_recover
-      << ", \"nan_seen\": " << (r.nan_seen ? "true" : "false") << "}" << (i + 1 < fig3.size() ? "," : "") << "\n";
+    j << "    \"" << r.mode
+      << "\": {\"max_distance_from_rest_rel\": " << r.max_distance_from_rest_rel
+      << ", \"peak_distance_rel\": " << r.peak_distance_rel
+      << ", \"seconds_to_recover\": " << r.seconds_to_recover
+      << ", \"nan_seen\": " << (r.nan_seen ? "true" : "false") << "}"
+      << (i + 1 < fig3.size() ? "," : "") << "\n";
   }
   j << "  },\n  \"bind_sweep\": [\n";
   for (size_t i = 0; i < sweep.size(); ++i) {
     const SweepRow& r = sweep[i];
-    j << "    {\"k\": " << r.k << ", \"bound\": " << r.bound << ", \"diverged_faithful\": "
-      << (r.diverged_faithful ? "true" : "false") << ", \"diverged_robust\": " << (r.diverged_robust ? "true" : "false")
-      << ", \"final_gap_rel\": " << r.final_gap_rel_robust << ", \"final_gap_rel_faithful\": "
-      << r.final_gap_rel_faithful << "}" << (i + 1 < sweep.size() ? "," : "") << "\n";
+    j << "    {\"k\": " << r.k << ", \"bound\": " << r.bound
+      << ", \"diverged_faithful\": " << (r.diverged_faithful ? "true" : "false")
+      << ", \"diverged_robust\": " << (r.diverged_robust ? "true" : "false")
+      << ", \"final_gap_rel\": " << r.final_gap_rel_robust
+      << ", \"final_gap_rel_faithful\": " << r.final_gap_rel_faithful << "}"
+      << (i + 1 < sweep.size() ? "," : "") << "\n";
   }
   j << "  ],\n  \"bind_cost\": [\n";
   for (size_t i = 0; i < cost.size(); ++i) {
     j << "    {\"method\": \"" << cost[i].mode << "\", \"iterations\": " << cost[i].iterations
-      << ", \"step_ms_median\": " << cost[i].median_step_ms << ", \"max_gap_rel\": " << cost[i].max_gap_rel << "}"
-      << (i + 1 < cost.size() ? "," : "") << "\n";
+      << ", \"step_ms_median\": " << cost[i].median_step_ms
+      << ", \"max_gap_rel\": " << cost[i].max_gap_rel << "}" << (i + 1 < cost.size() ? "," : "")
+      << "\n";
   }
   j << "  ],\n  \"scene_gaps\": [\n";
   for (size_t i = 0; i < scenes.size(); ++i) {
-    j << "    {\"scene\": \"" << scenes[i].scene << "\", \"motion_gap_rel\": " << scenes[i].motion_gap_rel
-      << ", \"rest_gap_rel\": " << scenes[i].rest_gap_rel << ", \"step_ms_median\": " << scenes[i].median_step_ms
-      << "}" << (i + 1 < scenes.size() ? "," : "") << "\n";
+    j << "    {\"scene\": \"" << scenes[i].scene
+      << "\", \"motion_gap_rel\": " << scenes[i].motion_gap_rel
+      << ", \"rest_gap_rel\": " << scenes[i].rest_gap_rel
+      << ", \"step_ms_median\": " << scenes[i].median_step_ms << "}"
+      << (i + 1 < scenes.size() ? "," : "") << "\n";
   }
   j << "  ]\n}\n";
   return j.str();
@@ -294,43 +310,59 @@ std::string Markdown(const BeamSpec& beam, const CubeSpec& cube, const std::vect
                      const std::vector<CostRow>& cost, const std::vector<SceneGapRow>& scenes) {
   std::ostringstream m;
   char line[512];
+  m << "# Accuracy: the paper's experiments as numbers\n\n"
+    << "Generated by `build/release/bench/accuracy/hapfem-accuracy --markdown docs/ACCURACY.md` "
+    << "(Release build, this project's 2-core machine; timings vary about 30% between runs). "
+    << "docs/SOLVER.md discusses these results.\n\n";
   m << "## Fig. 2: beam under " << beam.load_factor << "x its weight, at rest\n\n"
     << "Beam " << beam.size_m.x() << " x " << beam.size_m.y() << " x " << beam.size_m.z() << " m, "
-    << beam.cells[0] << " x " << beam.cells[1] << " x " << beam.cells[2] << " cells x 5 tets, E = "
-    << beam.material.youngs_modulus_pa << " Pa, nu = " << beam.material.poisson_ratio << ", rho = "
-    << beam.material.density_kg_per_m3 << " kg/m^3, clamped at x = 0. Errors are relative to the reference "
-    << "tip deflection. Grouped runs are damped dynamics brought to rest (every node below " << kRestSpeed
-    << " m/s); the reference and linear FEM are static solves.\n\n"
-    << "| method | groups | tip displacement, m | tip error | max node error | RMS node error | steps to rest |\n"
+    << beam.cells[0] << " x " << beam.cells[1] << " x " << beam.cells[2]
+    << " cells x 5 tets, E = " << beam.material.youngs_modulus_pa
+    << " Pa, nu = " << beam.material.poisson_ratio << ", rho = " << beam.material.density_kg_per_m3
+    << " kg/m^3, clamped at x = 0. Errors are relative to the reference "
+    << "tip deflection. Grouped runs are damped dynamics brought to rest (every node below "
+    << kRestSpeed << " m/s); the reference and linear FEM are static solves.\n\n"
+    << "| method | groups | tip displacement, m | tip error | max node error | RMS node error | "
+       "steps to rest |\n"
     << "|---|---|---|---|---|---|---|\n";
   for (const Fig2Row& r : fig2) {
-    std::snprintf(line, sizeof line, "| %s | %s | %.5f | %.4f | %.4f | %.4f | %s |\n", r.method.c_str(),
-                  r.groups ? std::to_string(r.groups).c_str() : "-", r.tip.norm(), r.tip_error_rel, r.max_error_rel,
-                  r.rms_error_rel, r.groups ? (std::to_string(r.steps) + (r.settled ? "" : " (not settled)")).c_str() : "-");
+    std::snprintf(
+        line, sizeof line, "| %s | %s | %.5f | %.4f | %.4f | %.4f | %s |\n", r.method.c_str(),
+        r.groups ? std::to_string(r.groups).c_str() : "-", r.tip.norm(), r.tip_error_rel,
+        r.max_error_rel, r.rms_error_rel,
+        r.groups ? (std::to_string(r.steps) + (r.settled ? "" : " (not settled)")).c_str() : "-");
     m << line;
   }
   m << "\n## Fig. 3: cube under " << cube.load_factor << "x its weight, released\n\n"
-    << "Cube " << cube.edge_m << " m, " << cube.cells << "^3 cells x 5 tets, E = " << cube.material.youngs_modulus_pa
+    << "Cube " << cube.edge_m << " m, " << cube.cells
+    << "^3 cells x 5 tets, E = " << cube.material.youngs_modulus_pa
     << " Pa, hanging from its clamped top face; loaded 0.3 s, then all load removed for 3 s.\n\n"
-    << "| mode | peak distance from rest / edge | final distance / edge | seconds to recover (<= 1% edge) | NaN or reset |\n"
+    << "| mode | peak distance from rest / edge | final distance / edge | seconds to recover (<= "
+       "1% edge) | NaN or reset |\n"
     << "|---|---|---|---|---|\n";
   for (const Fig3Result& r : fig3) {
-    std::snprintf(line, sizeof line, "| %s | %.4f | %.2e | %.3f | %s |\n", r.mode.c_str(), r.peak_distance_rel,
-                  r.max_distance_from_rest_rel, r.seconds_to_recover, r.nan_seen ? "yes" : "no");
+    std::snprintf(line, sizeof line, "| %s | %.4f | %.2e | %.3f | %s |\n", r.mode.c_str(),
+                  r.peak_distance_rel, r.max_distance_from_rest_rel, r.seconds_to_recover,
+                  r.nan_seen ? "yes" : "no");
     m << line;
   }
-  m << "\n## The limitation: bind coefficient sweep (Fig. 2 beam, 4 groups, 30 iterations, 300 steps)\n\n"
-    << "| k, N/m | k / sharp bound | faithful diverged | faithful final gap / size | robust diverged | robust final gap / size |\n"
+  m << "\n## The limitation: bind coefficient sweep (Fig. 2 beam, 4 groups, 30 iterations, 300 "
+       "steps)\n\n"
+    << "| k, N/m | k / sharp bound | faithful diverged | faithful final gap / size | robust "
+       "diverged | robust final gap / size |\n"
     << "|---|---|---|---|---|---|\n";
   for (const SweepRow& r : sweep) {
-    std::snprintf(line, sizeof line, "| %.4g | %.2f | %s | %.2e | %s | %.2e |\n", r.k, r.k / r.bound,
-                  r.diverged_faithful ? "yes" : "no", r.final_gap_rel_faithful, r.diverged_robust ? "yes" : "no",
-                  r.final_gap_rel_robust);
+    std::snprintf(line, sizeof line, "| %.4g | %.2f | %s | %.2e | %s | %.2e |\n", r.k,
+                  r.k / r.bound, r.diverged_faithful ? "yes" : "no", r.final_gap_rel_faithful,
+                  r.diverged_robust ? "yes" : "no", r.final_gap_rel_robust);
     m << line;
   }
-  m << "\n## Cost of the bind at equal gap (Fig. 2 beam, 4 groups, released from rest, 300 steps)\n\n"
-    << "Faithful at k = 0.9 x the sharp bound (its fastest-converging safe setting), iterations doubled "
-    << "until its largest gap is no worse than the robust one. Wall-clock medians of one run on this machine.\n\n"
+  m << "\n## Cost of the bind at equal gap (Fig. 2 beam, 4 groups, released from rest, 300 "
+       "steps)\n\n"
+    << "Faithful at k = 0.9 x the sharp bound (its fastest-converging safe setting), iterations "
+       "doubled "
+    << "until its largest gap is no worse than the robust one. Wall-clock medians of one run on "
+       "this machine.\n\n"
     << "| mode | iterations | median step, ms | max gap / size |\n|---|---|---|---|\n";
   for (const CostRow& r : cost) {
     std::snprintf(line, sizeof line, "| %s | %d%s | %.3f | %.2e |\n", r.mode.c_str(), r.iterations,
@@ -338,12 +370,14 @@ std::string Markdown(const BeamSpec& beam, const CubeSpec& cube, const std::vect
     m << line;
   }
   m << "\n## Robust bind on the shipped scenes (default settings)\n\n"
-    << "In motion: the first 500 steps from rest under gravity. At rest: 500 steps from the reference "
+    << "In motion: the first 500 steps from rest under gravity. At rest: 500 steps from the "
+       "reference "
     << "solver's static equilibrium.\n\n"
-    << "| scene | max gap / size in motion | gap / size at rest | median step, ms |\n|---|---|---|---|\n";
+    << "| scene | max gap / size in motion | gap / size at rest | median step, ms "
+       "|\n|---|---|---|---|\n";
   for (const SceneGapRow& r : scenes) {
-    std::snprintf(line, sizeof line, "| %s | %.2e | %.2e | %.3f |\n", r.scene.c_str(), r.motion_gap_rel,
-                  r.rest_gap_rel, r.median_step_ms);
+    std::snprintf(line, sizeof line, "| %s | %.2e | %.2e | %.3f |\n", r.scene.c_str(),
+                  r.motion_gap_rel, r.rest_gap_rel, r.median_step_ms);
     m << line;
   }
   return m.str();
@@ -353,7 +387,8 @@ std::string Markdown(const BeamSpec& beam, const CubeSpec& cube, const std::vect
 
 int main(int argc, char** argv) {
   std::string json_path, markdown_path, configs_dir = "configs";
-  CLI::App app{"hapfem-accuracy: the paper's experiments (Fig. 2, Fig. 3, the bind limitation) as numbers"};
+  CLI::App app{
+      "hapfem-accuracy: the paper's experiments (Fig. 2, Fig. 3, the bind limitation) as numbers"};
   app.add_option("--json", json_path, "write JSON here instead of stdout");
   app.add_option("--markdown", markdown_path, "write the Markdown tables here");
   app.add_option("--configs", configs_dir, "folder of the shipped scenes")->capture_default_str();
@@ -365,7 +400,8 @@ int main(int argc, char** argv) {
     const auto start = std::chrono::steady_clock::now();
     const std::vector<Fig2Row> fig2 = RunFig2(beam, &reference);
     std::vector<Fig3Result> fig3;
-    for (BindMode mode : {BindMode::kRobust, BindMode::kFaithful}) fig3.push_back(RunFig3(cube, mode, 4));
+    for (BindMode mode : {BindMode::kRobust, BindMode::kFaithful})
+      fig3.push_back(RunFig3(cube, mode, 4));
     const std::vector<SweepRow> sweep = RunBindSweep(beam, 4);
     const std::vector<CostRow> cost = RunBindCost(beam);
     const std::vector<SceneGapRow> scenes = RunSceneGaps(configs_dir);
@@ -375,7 +411,8 @@ int main(int argc, char** argv) {
     } else {
       std::ofstream(json_path) << json;
     }
-    if (!markdown_path.empty()) std::ofstream(markdown_path) << Markdown(beam, cube, fig2, fig3, sweep, cost, scenes);
+    if (!markdown_path.empty())
+      std::ofstream(markdown_path) << Markdown(beam, cube, fig2, fig3, sweep, cost, scenes);
     std::fprintf(stderr, "hapfem-accuracy: done in %.1f s\n",
                  std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     return 0;

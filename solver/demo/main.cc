@@ -77,10 +77,10 @@ void PrintState(const char* label, const hapfem::FemModel& model, hapfem::Formul
 
 // What one step reports, whichever solver ran it.
 struct StepInfo {
-  bool fatal = false;     // the run cannot go on
-  bool counted = false;   // a step to count: PCG cap hit (reference) or a reset (grouped)
-  int iterations = 0;     // PCG (reference) or bind (grouped) iterations
-  double gap_m = 0.0;     // grouped: largest distance between copies of a shared node
+  bool fatal = false;    // the run cannot go on
+  bool counted = false;  // a step to count: PCG cap hit (reference) or a reset (grouped)
+  int iterations = 0;    // PCG (reference) or bind (grouped) iterations
+  double gap_m = 0.0;    // grouped: largest distance between copies of a shared node
 };
 
 void PrintGroupedSetup(const hapfem::GroupedSolver& solver) {
@@ -91,12 +91,16 @@ void PrintGroupedSetup(const hapfem::GroupedSolver& solver) {
               hapfem::DescribeGroups(solver.group_summary()).c_str());
   const hapfem::BindBounds& b = solver.bind_bounds();
   if (b.sufficient_n_per_m > 0) {
-    std::printf("bind coefficient bound: k < %.6g N/m at any rotation (sufficient), k < %.6g N/m at rest (sharp)\n",
-                b.sufficient_n_per_m, b.sharp_at_rest_n_per_m);
+    std::printf(
+        "bind coefficient bound: k < %.6g N/m at any rotation (sufficient), k < %.6g N/m at rest "
+        "(sharp)\n",
+        b.sufficient_n_per_m, b.sharp_at_rest_n_per_m);
   }
-  if (s.bind_mode == hapfem::BindMode::kFaithful && s.bind_coefficient_n_per_m > b.sufficient_n_per_m) {
+  if (s.bind_mode == hapfem::BindMode::kFaithful &&
+      s.bind_coefficient_n_per_m > b.sufficient_n_per_m) {
     std::fprintf(stderr,
-                 "warning: grouped_solver.bind_coefficient_n_per_m = %.6g exceeds the stability bound %.6g N/m: "
+                 "warning: grouped_solver.bind_coefficient_n_per_m = %.6g exceeds the stability "
+                 "bound %.6g N/m: "
                  "the faithful bind iteration may diverge (robust mode has no such limit)\n",
                  s.bind_coefficient_n_per_m, b.sufficient_n_per_m);
   }
@@ -108,9 +112,11 @@ int RunStatic(const Options& options, const hapfem::io::Scene& scene, const std:
   BodyState state = hapfem::RestState(model);
   const auto start = std::chrono::steady_clock::now();
   const hapfem::StaticReport r = solver->SolveStatic(&state);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf("static (reference solver): %s after %d iterations, relative residual %.3e, %.3f s\n",
-              r.converged ? "converged" : "NOT converged", r.iterations, r.relative_residual, seconds);
+              r.converged ? "converged" : "NOT converged", r.iterations, r.relative_residual,
+              seconds);
   PrintState("static", model, scene.config.reference.formulation, state, tip);
   WriteFrame(options, model, state, 0);
   return r.converged ? 0 : 2;
@@ -122,15 +128,17 @@ int Run(const Options& options) {
   const hapfem::FemModel& model = *scene.model;
   const bool grouped = scene.config.method == hapfem::io::SolverMethod::kGrouped;
   const std::vector<int> tip = TipNodes(model.mesh());
-  std::printf("scene %s: %d nodes, %d tets, %zu surface triangles, %.6g kg, %zu fixed nodes, "
-              "%zu tip nodes, dt %.6g s, %s solver\n",
-              options.scene.c_str(), model.num_nodes(), model.mesh().num_tets(), model.mesh().surface().size(),
-              model.total_mass_kg(), model.boundary().fixed_nodes.size(), tip.size(),
-              scene.config.reference.timestep_s, grouped ? "grouped" : "reference");
+  std::printf(
+      "scene %s: %d nodes, %d tets, %zu surface triangles, %.6g kg, %zu fixed nodes, "
+      "%zu tip nodes, dt %.6g s, %s solver\n",
+      options.scene.c_str(), model.num_nodes(), model.mesh().num_tets(),
+      model.mesh().surface().size(), model.total_mass_kg(), model.boundary().fixed_nodes.size(),
+      tip.size(), scene.config.reference.timestep_s, grouped ? "grouped" : "reference");
   if (options.solve_static) return RunStatic(options, scene, tip);
 
   // Energies are reported with the per-element corotated measure for both solvers.
-  const hapfem::Formulation measure = grouped ? hapfem::Formulation::kCorotated : scene.config.reference.formulation;
+  const hapfem::Formulation measure =
+      grouped ? hapfem::Formulation::kCorotated : scene.config.reference.formulation;
   std::function<StepInfo(BodyState*)> step;
   std::unique_ptr<hapfem::GroupedSolver> grouped_solver;
   std::unique_ptr<hapfem::ReferenceSolver> reference_solver;
@@ -139,14 +147,15 @@ int Run(const Options& options) {
     PrintGroupedSetup(*grouped_solver);
     step = [&](BodyState* s) {
       const hapfem::GroupedStepReport r = grouped_solver->Step(s);
-      return StepInfo{false, r.outcome == hapfem::GroupedOutcome::kReset, r.bind_iterations, r.gap_m};
+      return StepInfo{false, r.outcome == hapfem::GroupedOutcome::kReset, r.bind_iterations,
+                      r.gap_m};
     };
   } else {
     reference_solver = hapfem::io::MakeReferenceSolver(scene);
     step = [&](BodyState* s) {
       const hapfem::StepReport r = reference_solver->Step(s);
-      return StepInfo{r.outcome == hapfem::StepOutcome::kNonFinite, r.outcome == hapfem::StepOutcome::kNotConverged,
-                      r.pcg.iterations, 0.0};
+      return StepInfo{r.outcome == hapfem::StepOutcome::kNonFinite,
+                      r.outcome == hapfem::StepOutcome::kNotConverged, r.pcg.iterations, 0.0};
     };
   }
 
@@ -176,12 +185,15 @@ int Run(const Options& options) {
   const double mean_ms = 1e3 * step_seconds / std::max(options.steps, 1);
   if (grouped) {
     const double size = grouped_solver->object_size_m();
-    std::printf("%d steps: mean %.3f ms/step (wall clock, this machine), max %d bind iterations, "
-                "max gap %.3e m (%.3e of the object size), %d resets\n",
-                options.steps, mean_ms, max_iterations, max_gap, max_gap / size, counted);
+    std::printf(
+        "%d steps: mean %.3f ms/step (wall clock, this machine), max %d bind iterations, "
+        "max gap %.3e m (%.3e of the object size), %d resets\n",
+        options.steps, mean_ms, max_iterations, max_gap, max_gap / size, counted);
   } else {
-    std::printf("%d steps: mean %.3f ms/step (wall clock, this machine), max PCG iterations %d, "
-                "%d steps hit the PCG cap\n", options.steps, mean_ms, max_iterations, counted);
+    std::printf(
+        "%d steps: mean %.3f ms/step (wall clock, this machine), max PCG iterations %d, "
+        "%d steps hit the PCG cap\n",
+        options.steps, mean_ms, max_iterations, counted);
   }
   return 0;
 }

@@ -10,7 +10,8 @@ constexpr double kGravity = 9.81;  // m/s^2
 }
 
 FemModel MakeBeam(const BeamSpec& spec) {
-  TetMesh mesh = GenerateBoxMesh({spec.cells, spec.size_m, Vec3(0, -spec.size_m.y() / 2, -spec.size_m.z() / 2), 5});
+  TetMesh mesh = GenerateBoxMesh(
+      {spec.cells, spec.size_m, Vec3(0, -spec.size_m.y() / 2, -spec.size_m.z() / 2), 5});
   BoundaryConditions bc;
   bc.gravity_m_per_s2 = Vec3(0, 0, -spec.load_factor * kGravity);
   const double slack = 1e-9 * spec.size_m.norm();
@@ -20,7 +21,8 @@ FemModel MakeBeam(const BeamSpec& spec) {
 
 FemModel MakeCube(const CubeSpec& spec) {
   const double h = spec.edge_m;
-  TetMesh mesh = GenerateBoxMesh({{spec.cells, spec.cells, spec.cells}, Vec3::Constant(h), Vec3(-h / 2, -h / 2, -h), 5});
+  TetMesh mesh = GenerateBoxMesh(
+      {{spec.cells, spec.cells, spec.cells}, Vec3::Constant(h), Vec3(-h / 2, -h / 2, -h), 5});
   BoundaryConditions bc;
   bc.gravity_m_per_s2 = Vec3(0, 0, -spec.load_factor * kGravity);
   bc.fixed_nodes = NodesInBox(mesh, {Vec3(-1, -1, -1e-9 * h), Vec3(1, 1, 1)});
@@ -51,8 +53,8 @@ int RunToRest(const std::function<void(BodyState*)>& step, BodyState* state, dou
 Vec3 TipDisplacement(const FemModel& model, const BodyState& state) {
   const TetMesh& mesh = model.mesh();
   const double slack = 1e-9 * (mesh.bounds_max() - mesh.bounds_min()).norm();
-  const std::vector<int> tip = NodesInBox(
-      mesh, {Vec3(mesh.bounds_max().x() - slack, -1e9, -1e9), Vec3(1e9, 1e9, 1e9)});
+  const std::vector<int> tip =
+      NodesInBox(mesh, {Vec3(mesh.bounds_max().x() - slack, -1e9, -1e9), Vec3(1e9, 1e9, 1e9)});
   Vec3 sum = Vec3::Zero();
   for (int i : tip) sum += NodeOf(state.positions_m, i) - NodeOf(model.rest_positions_m(), i);
   return sum / static_cast<double>(tip.size());
@@ -61,7 +63,8 @@ Vec3 TipDisplacement(const FemModel& model, const BodyState& state) {
 double MaxDistanceFromRest(const FemModel& model, const BodyState& state) {
   double worst = 0.0;
   for (int i = 0; i < model.num_nodes(); ++i) {
-    worst = std::max(worst, (NodeOf(state.positions_m, i) - NodeOf(model.rest_positions_m(), i)).norm());
+    worst = std::max(worst,
+                     (NodeOf(state.positions_m, i) - NodeOf(model.rest_positions_m(), i)).norm());
   }
   return worst;
 }
@@ -71,7 +74,8 @@ NodeErrors CompareNodes(const BodyState& state, const BodyState& reference) {
   const Eigen::Index n = state.positions_m.size() / 3;
   double sum_sq = 0.0;
   for (Eigen::Index i = 0; i < n; ++i) {
-    const double d = (state.positions_m.segment<3>(3 * i) - reference.positions_m.segment<3>(3 * i)).norm();
+    const double d =
+        (state.positions_m.segment<3>(3 * i) - reference.positions_m.segment<3>(3 * i)).norm();
     e.max_m = std::max(e.max_m, d);
     sum_sq += d * d;
   }

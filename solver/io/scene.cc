@@ -101,14 +101,17 @@ void ReadGrouped(ConfigSection& root, SceneConfig* scene) {
   GroupedSolverSettings& g = scene->grouped;
   if (auto groups = root.Section("groups")) {
     if (auto count = groups->Integer("count")) g.partition.groups = ToInt(*groups, "count", *count);
-    g.partition.method = Choice(*groups, "partition", g.partition.method,
-                                {{"slabs", PartitionMethod::kSlabs}, {"metis", PartitionMethod::kMetis}});
-    g.partition.slab_axis = Choice(*groups, "slab_axis", g.partition.slab_axis, {{"x", 0}, {"y", 1}, {"z", 2}});
+    g.partition.method =
+        Choice(*groups, "partition", g.partition.method,
+               {{"slabs", PartitionMethod::kSlabs}, {"metis", PartitionMethod::kMetis}});
+    g.partition.slab_axis =
+        Choice(*groups, "slab_axis", g.partition.slab_axis, {{"x", 0}, {"y", 1}, {"z", 2}});
     groups->Finish();
   }
   std::optional<ConfigSection> s = root.Section("grouped_solver");
   if (!s) return;
-  g.bind_mode = Choice(*s, "bind_mode", g.bind_mode, {{"robust", BindMode::kRobust}, {"faithful", BindMode::kFaithful}});
+  g.bind_mode = Choice(*s, "bind_mode", g.bind_mode,
+                       {{"robust", BindMode::kRobust}, {"faithful", BindMode::kFaithful}});
   if (auto k = s->Real("bind_coefficient_n_per_m")) g.bind_coefficient_n_per_m = *k;
   const auto read_int = [&](const char* key, int* out) {
     if (auto v = s->Integer(key)) *out = ToInt(*s, key, *v);
@@ -130,15 +133,17 @@ void ReadSolver(ConfigSection& root, SceneConfig* scene) {
   }
   scene->grouped.timestep_s = s.timestep_s;
   if (auto solver = root.Section("solver")) {
-    scene->method = Choice(*solver, "method", scene->method,
-                           {{"grouped", SolverMethod::kGrouped}, {"reference", SolverMethod::kReference}});
+    scene->method =
+        Choice(*solver, "method", scene->method,
+               {{"grouped", SolverMethod::kGrouped}, {"reference", SolverMethod::kReference}});
     solver->Finish();
   }
   ReadGrouped(root, scene);
   std::optional<ConfigSection> r = root.Section("reference_solver");
   if (!r) return;
-  s.formulation = Choice(*r, "formulation", s.formulation,
-                         {{"corotated", Formulation::kCorotated}, {"linear", Formulation::kLinear}});
+  s.formulation =
+      Choice(*r, "formulation", s.formulation,
+             {{"corotated", Formulation::kCorotated}, {"linear", Formulation::kLinear}});
   if (auto tol = r->Real("pcg_relative_tolerance")) s.pcg.relative_tolerance = *tol;
   if (auto it = r->Integer("pcg_max_iterations")) {
     s.pcg.max_iterations = ToInt(*r, "pcg_max_iterations", *it);
@@ -230,13 +235,17 @@ Scene BuildScene(SceneConfig config) {
 
 std::unique_ptr<GroupedSolver> MakeGroupedSolver(const Scene& scene) {
   std::unique_ptr<GroupedSolver> solver;
-  AtKeyLine(scene.config, [&] { solver = std::make_unique<GroupedSolver>(scene.model.get(), scene.config.grouped); });
+  AtKeyLine(scene.config, [&] {
+    solver = std::make_unique<GroupedSolver>(scene.model.get(), scene.config.grouped);
+  });
   return solver;
 }
 
 std::unique_ptr<ReferenceSolver> MakeReferenceSolver(const Scene& scene) {
   std::unique_ptr<ReferenceSolver> solver;
-  AtKeyLine(scene.config, [&] { solver = std::make_unique<ReferenceSolver>(scene.model.get(), scene.config.reference); });
+  AtKeyLine(scene.config, [&] {
+    solver = std::make_unique<ReferenceSolver>(scene.model.get(), scene.config.reference);
+  });
   return solver;
 }
 

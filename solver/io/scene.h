@@ -29,12 +29,12 @@ struct SceneConfig {
   double length_unit_m = 1.0;       // [mesh] length_unit_m: file length unit, m
   Material material;
   RayleighDamping damping;
-  std::vector<AxisAlignedBox> fixed_boxes;  // [[boundary.fixed_box]]
-  BoundaryConditions boundary;              // fixed_nodes (list only), gravity, nodal forces
+  std::vector<AxisAlignedBox> fixed_boxes;       // [[boundary.fixed_box]]
+  BoundaryConditions boundary;                   // fixed_nodes (list only), gravity, nodal forces
   SolverMethod method = SolverMethod::kGrouped;  // [solver] method
-  ReferenceSolverSettings reference;        // [time] and [reference_solver]
-  GroupedSolverSettings grouped;            // [time], [groups] and [grouped_solver]
-  KeyLines key_lines;                       // where each key was set
+  ReferenceSolverSettings reference;             // [time] and [reference_solver]
+  GroupedSolverSettings grouped;                 // [time], [groups] and [grouped_solver]
+  KeyLines key_lines;                            // where each key was set
 };
 
 /// Parses a scene. @param source names the text in errors; @param base_dir resolves a

@@ -173,11 +173,14 @@ INSTANTIATE_TEST_SUITE_P(
         ErrorCase{25, "partition = \"kway\"",
                   "scene.toml:25: groups.partition: 'kway': must be \"slabs\" or \"metis\""},
         ErrorCase{27, "bind_mode = \"faithful\"",
-                  "scene.toml: grouped_solver.bind_coefficient_n_per_m = 0: must be > 0 in faithful mode"},
-        ErrorCase{28, "threads = 0", "scene.toml:28: grouped_solver.threads = 0: must be in [1, 256]"},
-        ErrorCase{23, "beta_s = 0.01",
-                  "scene.toml:23: damping.beta_s = 0.01: must be 0 for the grouped solver (C = alpha M "
-                  "keeps A_j constant)"},
+                  "scene.toml: grouped_solver.bind_coefficient_n_per_m = 0: must be > 0 in "
+                  "faithful mode"},
+        ErrorCase{28, "threads = 0",
+                  "scene.toml:28: grouped_solver.threads = 0: must be in [1, 256]"},
+        ErrorCase{
+            23, "beta_s = 0.01",
+            "scene.toml:23: damping.beta_s = 0.01: must be 0 for the grouped solver (C = alpha M "
+            "keeps A_j constant)"},
         ErrorCase{4, "[materials]",
                   "scene.toml:4: unknown key 'materials'; allowed at top level: boundary, damping, "
                   "grouped_solver, groups, material, mesh, reference_solver, solver, time"}));
@@ -188,9 +191,11 @@ TEST(SceneTest, ImpossiblePartitionsNameTheirLine) {
   EXPECT_EQ(SolverError(WithLine(25, "count = 0")),
             "scene.toml:25: groups.count = 0: must be in [1, 20] (the number of tets)");
   // Slabs narrower than a cell: some tets of a cell land in a neighbour's slab.
-  EXPECT_EQ(SolverError(WithLine(25, "count = 6")),
-            "scene.toml:25: groups.count = 6: group 1 falls into 2 parts not connected through faces");
-  EXPECT_THAT(SolverError(WithLine(25, "count = 20")), HasSubstr("would be empty (use fewer groups)"));
+  EXPECT_EQ(
+      SolverError(WithLine(25, "count = 6")),
+      "scene.toml:25: groups.count = 6: group 1 falls into 2 parts not connected through faces");
+  EXPECT_THAT(SolverError(WithLine(25, "count = 20")),
+              HasSubstr("would be empty (use fewer groups)"));
 }
 
 TEST(SceneTest, MissingSectionsAndFilesAreNamed) {
@@ -235,7 +240,8 @@ TEST_P(ShippedSceneGapTest, RobustBindKeepsCopiesTogether) {
   // In motion: released from rest under gravity (the beam_fine scene costs ~8 ms a step).
   const int motion_steps = GetParam() == "beam_fine.toml" ? 60 : 300;
   double motion_gap = 0.0;
-  for (int s = 0; s < motion_steps; ++s) motion_gap = std::max(motion_gap, solver->Step(&state).gap_m);
+  for (int s = 0; s < motion_steps; ++s)
+    motion_gap = std::max(motion_gap, solver->Step(&state).gap_m);
   EXPECT_LE(motion_gap, 1e-4 * size);
   EXPECT_EQ(solver->resets(), 0);
   if (GetParam() == "beam_fine.toml") return;  // at rest: measured by hapfem-accuracy

@@ -38,11 +38,12 @@ TEST(ExperimentsTest, GroupedSolverApproachesTheReferenceAsGroupsGrow) {
     GroupedSolver solver(&model, settings);
     BodyState state = RestState(model);
     bool settled = false;
-    experiments::RunToRest([&](BodyState* s) { solver.Step(s); }, &state, kRestSpeed, 100, 10000, &settled);
+    experiments::RunToRest([&](BodyState* s) { solver.Step(s); }, &state, kRestSpeed, 100, 10000,
+                           &settled);
     ASSERT_TRUE(settled) << groups << " groups";
     const double error = experiments::CompareNodes(state, reference).max_m / deflection;
-    std::printf("  %d groups: max node error %.4f of the tip deflection (linear FEM: %.4f)\n", groups, error,
-                linear_error);
+    std::printf("  %d groups: max node error %.4f of the tip deflection (linear FEM: %.4f)\n",
+                groups, error, linear_error);
     EXPECT_LT(error, previous) << groups << " groups";
     EXPECT_LT(error, 0.25 * linear_error) << groups << " groups";
     previous = error;
@@ -57,7 +58,8 @@ TEST(ExperimentsTest, CubeRecoversFromTwoHundredTimesItsWeight) {
     settings.partition = {PartitionMethod::kMetis, 4, 0};
     settings.bind_mode = mode;
     settings.bind_coefficient_n_per_m = 1.0;
-    settings.bind_coefficient_n_per_m = 0.5 * GroupedSolver(&model, settings).bind_bounds().sufficient_n_per_m;
+    settings.bind_coefficient_n_per_m =
+        0.5 * GroupedSolver(&model, settings).bind_bounds().sufficient_n_per_m;
     GroupedSolver solver(&model, settings);
     BodyState state = RestState(model);
     double peak = 0.0;

@@ -32,14 +32,18 @@ GroupedSolverSettings Settings(int groups, BindMode mode = BindMode::kRobust) {
 }
 
 TEST(GroupedSolverTest, RigidlyRotatedBodyStaysAtRest) {
-  const FemModel model(GenerateBoxMesh({{8, 2, 2}, Vec3(0.4, 0.1, 0.1), Vec3::Zero(), 5}), kRubber, {}, {});
-  const Mat3 rotation = Eigen::AngleAxisd(M_PI / 2, Vec3(0.2, 1.0, -0.4).normalized()).toRotationMatrix();
+  const FemModel model(GenerateBoxMesh({{8, 2, 2}, Vec3(0.4, 0.1, 0.1), Vec3::Zero(), 5}), kRubber,
+                       {}, {});
+  const Mat3 rotation =
+      Eigen::AngleAxisd(M_PI / 2, Vec3(0.2, 1.0, -0.4).normalized()).toRotationMatrix();
   for (int groups : {1, 2, 4}) {
     GroupedSolver solver(&model, Settings(groups));
     BodyState state = RestState(model);
-    for (int i = 0; i < model.num_nodes(); ++i) NodeOf(state.positions_m, i) = rotation * model.mesh().rest_positions()[i];
+    for (int i = 0; i < model.num_nodes(); ++i)
+      NodeOf(state.positions_m, i) = rotation * model.mesh().rest_positions()[i];
     const Eigen::VectorXd start = state.positions_m;
-    for (int step = 0; step < 20; ++step) ASSERT_EQ(solver.Step(&state).outcome, GroupedOutcome::kOk);
+    for (int step = 0; step < 20; ++step)
+      ASSERT_EQ(solver.Step(&state).outcome, GroupedOutcome::kOk);
     EXPECT_LE((state.positions_m - start).cwiseAbs().maxCoeff(), 1e-12) << groups << " groups";
     EXPECT_LE(state.velocities_m_per_s.cwiseAbs().maxCoeff(), 1e-9) << groups << " groups";
     EXPECT_LE(ElasticEnergy(model, Formulation::kCorotated, state.positions_m), 1e-15);
@@ -51,7 +55,8 @@ TEST(GroupedSolverTest, RobustBindKeepsCopiesTogetherInMotionAndAtRest) {
   GroupedSolver solver(&model, Settings(4));
   BodyState state = RestState(model);
   double worst_motion = 0.0;
-  for (int step = 0; step < 300; ++step) worst_motion = std::max(worst_motion, solver.Step(&state).gap_m);
+  for (int step = 0; step < 300; ++step)
+    worst_motion = std::max(worst_motion, solver.Step(&state).gap_m);
   for (int step = 0; step < 3000; ++step) solver.Step(&state);
   const double rest_gap = solver.Step(&state).gap_m;
   const double size = solver.object_size_m();
@@ -110,8 +115,8 @@ TEST(GroupedSolverTest, FaithfulBindDivergesAboveTheBoundAndRobustDoesNot) {
   GroupedSolverSettings probe = Settings(4, BindMode::kFaithful);
   probe.bind_coefficient_n_per_m = 1.0;
   const BindBounds bounds = GroupedSolver(&model, probe).bind_bounds();
-  std::printf("  bind bound: sufficient %.4g N/m, sharp at rest %.4g N/m\n", bounds.sufficient_n_per_m,
-              bounds.sharp_at_rest_n_per_m);
+  std::printf("  bind bound: sufficient %.4g N/m, sharp at rest %.4g N/m\n",
+              bounds.sufficient_n_per_m, bounds.sharp_at_rest_n_per_m);
   ASSERT_GT(bounds.sharp_at_rest_n_per_m, 0);
   EXPECT_LE(bounds.sufficient_n_per_m, bounds.sharp_at_rest_n_per_m * (1 + 1e-9));
   const auto final_gap = [&](double k, BindMode mode, int64_t* resets) {

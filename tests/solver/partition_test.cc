@@ -33,7 +33,8 @@ TEST(PartitionTest, SlabsSplitTheBeamIntoAChain) {
   EXPECT_EQ(s[1].nodes, 3 * 3 * 3);
   EXPECT_EQ(s[0].neighbors, std::vector<int>{1});
   EXPECT_EQ(s[2].neighbors, (std::vector<int>{1, 3}));
-  EXPECT_EQ(DescribeGroups(s).substr(0, 52), "group 0: 40 tets, 27 nodes (9 shared), neighbours 1\n");
+  EXPECT_EQ(DescribeGroups(s).substr(0, 52),
+            "group 0: 40 tets, 27 nodes (9 shared), neighbours 1\n");
 }
 
 TEST(PartitionTest, MetisGivesConnectedNonEmptyGroupsOfSimilarSize) {
@@ -52,7 +53,8 @@ TEST(PartitionTest, ImpossibleRequestsAreClearErrors) {
   const TetMesh mesh = Beam();
   EXPECT_EQ(PartitionError(mesh, {PartitionMethod::kSlabs, 0, 0}),
             "groups.count | groups.count = 0: must be in [1, 160] (the number of tets)");
-  EXPECT_THAT(PartitionError(mesh, {PartitionMethod::kMetis, 161, 0}), HasSubstr("must be in [1, 160]"));
+  EXPECT_THAT(PartitionError(mesh, {PartitionMethod::kMetis, 161, 0}),
+              HasSubstr("must be in [1, 160]"));
   EXPECT_EQ(PartitionError(mesh, {PartitionMethod::kSlabs, 2, 3}),
             "groups.slab_axis | groups.slab_axis = 3: must be 0, 1 or 2");
   // 8 cells along x cannot make 20 slabs without empty ones.
@@ -68,7 +70,8 @@ TEST(PartitionTest, DisconnectedGroupIsRejected) {
     ValidatePartition(mesh, group, 3);
     FAIL();
   } catch (const ValidationError& e) {
-    EXPECT_STREQ(e.what(), "groups.count = 3: group 0 falls into 2 parts not connected through faces");
+    EXPECT_STREQ(e.what(),
+                 "groups.count = 3: group 0 falls into 2 parts not connected through faces");
   }
 }
 
