@@ -1,2 +1,3 @@
 # Programs that measure and print figures; never part of ctest's pass/fail.
 add_subdirectory(accuracy)
+add_subdirectory(perf)

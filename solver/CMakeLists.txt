@@ -16,6 +16,7 @@ add_library(hapfem_solver STATIC
   validation.cc
   worker_pool.cc
   reference_solver.cc
+  sparse_cholesky.cc
   tet_element.cc
   tet_mesh.cc
 )
@@ -28,3 +29,9 @@ find_library(METIS_LIBRARY metis REQUIRED)
 find_package(Threads REQUIRED)
 target_include_directories(hapfem_solver SYSTEM PRIVATE ${METIS_INCLUDE_DIR})
 target_link_libraries(hapfem_solver PRIVATE ${METIS_LIBRARY} PUBLIC Threads::Threads)
+
+# CHOLMOD (SuiteSparse, Debian's libsuitesparse-dev): supernodal Cholesky of the group systems.
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+target_include_directories(hapfem_solver SYSTEM PRIVATE ${CHOLMOD_INCLUDE_DIR})
+target_link_libraries(hapfem_solver PRIVATE ${CHOLMOD_LIBRARY})

@@ -78,11 +78,7 @@ GroupSystem::GroupSystem(const FemModel& model, const std::vector<int>& tets, do
   for (int i = 0; i < n; ++i) a.AddToDiagonal(i, mass_coefficient_ * mass_kg_[i]);
   std::vector<uint8_t> fixed(n);
   for (int i = 0; i < n; ++i) fixed[i] = free_index_[i] < 0;
-  if (num_free_nodes() > 0) {
-    factor_.compute(a.ToSparse(fixed));
-    if (factor_.info() != Eigen::Success)
-      throw std::runtime_error("group system: factorization of A_j failed");
-  }
+  if (num_free_nodes() > 0) factor_ = std::make_unique<SparseCholesky>(a.ToSparse(fixed));
 }
 
 GroupWork GroupSystem::MakeWork() const {
@@ -92,7 +88,7 @@ GroupWork GroupSystem::MakeWork() const {
   w.x = rest_;
   w.force = Eigen::VectorXd::Zero(3 * n);
   w.rhs_base = Eigen::VectorXd::Zero(3 * f);
-  w.rhs = w.y = w.scratch = Eigen::VectorXd::Zero(3 * f);
+  w.rhs = w.y = Eigen::VectorXd::Zero(3 * f);
   return w;
 }
 
@@ -149,7 +145,7 @@ void GroupSystem::Solve(GroupWork* w) const {
     w->rhs.segment<3>(3 * f).noalias() =
         w->rhs_base.segment<3>(3 * f) + dt2 * (r.transpose() * NodeOf(w->force, free_nodes_[f]));
   }
-  if (num_free_nodes() > 0) SolveFree(w->rhs, &w->y, &w->scratch);
+  if (num_free_nodes() > 0) SolveFree(w->rhs, &w->y);
   // Paper eq. (10): back to the world frame.
   for (int i = 0; i < num_nodes(); ++i) {
     const int f = free_index_[i];
@@ -161,14 +157,6 @@ void GroupSystem::Solve(GroupWork* w) const {
   }
 }
 
-void GroupSystem::SolveFree(const Eigen::VectorXd& b, Eigen::VectorXd* y,
-                            Eigen::VectorXd* scratch) const {
-  // A = P^T L D L^T P.
-  scratch->noalias() = factor_.permutationP() * b;
-  factor_.matrixL().solveInPlace(*scratch);
-  scratch->array() /= factor_.vectorD().array();
-  factor_.matrixU().solveInPlace(*scratch);
-  y->noalias() = factor_.permutationPinv() * *scratch;
-}
+void GroupSystem::SolveFree(const Eigen::VectorXd& b, Eigen::VectorXd* y) const { factor_->Solve(b, y); }
 
 }  // namespace hapfem

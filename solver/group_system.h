@@ -8,12 +8,11 @@
 //
 // [Local Volume FEM]: "Local Volume Based Corotated FEM" (../shared/paper/).
 
+#include <memory>
 #include <vector>
 
-#include <Eigen/SparseCholesky>
-#include <Eigen/SparseCore>
-
 #include "solver/fem_model.h"
+#include "solver/sparse_cholesky.h"
 
 namespace hapfem {
 
@@ -23,7 +22,7 @@ struct GroupWork {
   Eigen::VectorXd x;         // solved positions, m, (3 * nodes), world
   Eigen::VectorXd force;     // constraint force on each copy, N, (3 * nodes), world
   Eigen::VectorXd rhs_base;  // right-hand side without the constraint force, (3 * free nodes)
-  Eigen::VectorXd rhs, y, scratch;                               // (3 * free nodes)
+  Eigen::VectorXd rhs, y;  // (3 * free nodes)
   Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();  // R_j, warm start
   int rotation_iterations = 0;
 };
@@ -58,9 +57,9 @@ class GroupSystem {
   /// Realtime-safe.
   void Solve(GroupWork* work) const;
 
-  /// y = A_j^-1 b over the free DOFs, through the LDL^T factor. Realtime-safe; y and scratch
-  /// must not alias b.
-  void SolveFree(const Eigen::VectorXd& b, Eigen::VectorXd* y, Eigen::VectorXd* scratch) const;
+  /// y = A_j^-1 b over the free DOFs, through the Cholesky factor. Realtime-safe; y must not
+  /// alias b. Not for concurrent calls on one group (the factor's workspace is shared).
+  void SolveFree(const Eigen::VectorXd& b, Eigen::VectorXd* y) const;
 
  private:
   double timestep_s_;
@@ -79,7 +78,7 @@ class GroupSystem {
     Mat3 block;     // dt^2 K_j block (free, fixed), kg
   };
   std::vector<FixedCoupling> fixed_coupling_;
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> factor_;
+  std::unique_ptr<SparseCholesky> factor_;  // of A_j; null when every node is fixed
 };
 
 }  // namespace hapfem

@@ -101,13 +101,12 @@ void GroupedSolver::BuildInterface() {
     const int s = static_cast<int>(group_copies_[g].size());
     interface_[g].resize(3 * s, 3 * s);
     slot_in_[g] = slot_out_[g] = Eigen::VectorXd::Zero(3 * s);
-    Eigen::VectorXd b = Eigen::VectorXd::Zero(3 * group.num_free_nodes()), y(b.size()),
-                    scratch(b.size());
+    Eigen::VectorXd b = Eigen::VectorXd::Zero(3 * group.num_free_nodes()), y(b.size());
     for (int col = 0; col < 3 * s; ++col) {
       const int free_col = group.free_index(copies_[group_copies_[g][col / 3]].local);
       b.setZero();
       b[3 * free_col + col % 3] = 1.0;
-      group.SolveFree(b, &y, &scratch);
+      group.SolveFree(b, &y);
       for (int row = 0; row < s; ++row) {
         const int free_row = group.free_index(copies_[group_copies_[g][row]].local);
         interface_[g].block<3, 1>(3 * row, col) = y.segment<3>(3 * free_row);

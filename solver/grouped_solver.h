@@ -92,6 +92,8 @@ class GroupedSolver {
   int64_t resets() const { return resets_; }
   /// The per-step data of a group: positions of its copies, constraint forces, rotation.
   const GroupWork& work(int group) const { return work_[group]; }
+  /// A group's constant system (benchmarks time its bare substitution: the floor).
+  const GroupSystem& group(int g) const { return *groups_[g]; }
 
  private:
   struct SharedNode {

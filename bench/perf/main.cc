@@ -1,0 +1,256 @@
+// hapfem-bench: step time of the grouped solver against mesh size, group count, bind mode and
+// threads (the paper's Fig. 1 and more), the per-element corotated reference on the same
+// meshes, and the floor: one bare substitution over the same groups, timed in the same run.
+// Prints a table, writes JSON (--json FILE); docs/PERFORMANCE.md explains the figures.
+//
+//   build/release/bench/perf/hapfem-bench --json bench.json      # full sweep (tens of minutes)
+//   build/release/bench/perf/hapfem-bench --quick                # < 2 minutes
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "solver/box_mesh.h"
+#include "solver/experiments/experiments.h"
+#include "solver/grouped_solver.h"
+#include "solver/reference_solver.h"
+
+namespace {
+
+using namespace hapfem;
+using Clock = std::chrono::steady_clock;
+
+constexpr double kBudgetMs = 0.9;  // p99 step that holds 1 kHz with room for the rest of a tick
+
+struct Options {
+  bool quick = false;
+  int steps = 1000;            // measured steps per grouped row (after warm-up)
+  int warmup = 50;
+  int reference_steps = 30;    // the reference is slow: fewer steps
+  double row_seconds = 30.0;   // cap on the measured time of one row
+  std::string json;
+};
+
+// The beam: 0.4 x 0.1 x 0.1 m, 6 tets per cube, clamped at x = 0, under gravity.
+// Resolution k gives 4k x k x k cells, 24 k^3 tets.
+FemModel Beam(int k) {
+  TetMesh mesh = GenerateBoxMesh({{4 * k, k, k}, Vec3(0.4, 0.1, 0.1), Vec3(0, -0.05, -0.05), 6});
+  BoundaryConditions bc;
+  bc.gravity_m_per_s2 = Vec3(0, 0, -9.81);
+  bc.fixed_nodes = NodesInBox(mesh, {Vec3(-1e-9, -1, -1), Vec3(1e-9, 1, 1)});
+  return FemModel(std::move(mesh), {5e5, 0.3, 1000.0}, {2.0, 0.0}, bc);
+}
+
+struct Timing {
+  double median_ms = 0, p99_ms = 0, max_ms = 0;
+  int steps = 0;
+};
+
+Timing Summarize(std::vector<double> ms) {
+  Timing t;
+  if (ms.empty()) return t;
+  std::sort(ms.begin(), ms.end());
+  t.steps = static_cast<int>(ms.size());
+  t.median_ms = ms[ms.size() / 2];
+  t.p99_ms = ms[std::min(ms.size() - 1, static_cast<size_t>(0.99 * ms.size()))];
+  t.max_ms = ms.back();
+  return t;
+}
+
+double Ms(Clock::time_point a, Clock::time_point b) { return 1e3 * std::chrono::duration<double>(b - a).count(); }
+
+long ResidentKb() {
+  std::ifstream status("/proc/self/status");
+  std::string key;
+  long value = 0;
+  while (status >> key) {
+    if (key == "VmRSS:") {
+      status >> value;
+      return value;
+    }
+    status.ignore(1 << 20, '\n');
+  }
+  return 0;
+}
+
+struct Row {
+  std::string method, mode;
+  int k, tets, groups, threads;
+  Timing step;
+  double floor_ms, gap_rel, tip_z_m;
+  long rss_kb;
+};
+
+// One bare substitution over all groups (forward + backward with each group's factor).
+double FloorMs(const GroupedSolver& solver, int repetitions) {
+  std::vector<Eigen::VectorXd> b, y;
+  for (int g = 0; g < solver.num_groups(); ++g) {
+    const int n = 3 * solver.group(g).num_free_nodes();
+    b.push_back(Eigen::VectorXd::LinSpaced(n, -1.0, 1.0));
+    y.push_back(Eigen::VectorXd::Zero(n));
+  }
+  std::vector<double> ms;
+  for (int r = 0; r < repetitions; ++r) {
+    const auto start = Clock::now();
+    for (int g = 0; g < solver.num_groups(); ++g) {
+      if (b[g].size() > 0) solver.group(g).SolveFree(b[g], &y[g]);
+    }
+    ms.push_back(Ms(start, Clock::now()));
+  }
+  return Summarize(ms).median_ms;
+}
+
+Row RunGrouped(const Options& o, const FemModel& model, int k, int groups, BindMode mode, int threads) {
+  GroupedSolverSettings s;
+  s.partition.groups = groups;
+  s.bind_mode = mode;
+  s.threads = threads;
+  if (mode == BindMode::kFaithful) {
+    // The paper gives no k and no iteration count: half the sufficient bound, 10 iterations.
+    GroupedSolverSettings probe = s;
+    probe.bind_coefficient_n_per_m = 1.0;
+    const double bound = GroupedSolver(&model, probe).bind_bounds().sufficient_n_per_m;
+    s.bind_coefficient_n_per_m = bound > 0 ? 0.5 * bound : 1.0;
+    s.bind_iterations = 10;
+  }
+  GroupedSolver solver(&model, s);
+  BodyState state = RestState(model);
+  for (int i = 0; i < o.warmup; ++i) solver.Step(&state);
+  std::vector<double> ms;
+  double gap = 0.0, spent = 0.0;
+  while (static_cast<int>(ms.size()) < o.steps && (spent < 1e3 * o.row_seconds || ms.size() < 100)) {
+    const auto start = Clock::now();
+    gap = std::max(gap, solver.Step(&state).gap_m);
+    ms.push_back(Ms(start, Clock::now()));
+    spent += ms.back();
+  }
+  Row row{"grouped", mode == BindMode::kRobust ? "robust" : "faithful", k, model.mesh().num_tets(), groups, threads,
+          Summarize(ms), FloorMs(solver, 200), gap / solver.object_size_m(),
+          experiments::TipDisplacement(model, state).z(), ResidentKb()};
+  return row;
+}
+
+Row RunReference(const Options& o, const FemModel& model, int k) {
+  ReferenceSolver solver(&model, {});
+  BodyState state = RestState(model);
+  std::vector<double> ms;
+  for (int i = 0; i < o.warmup + o.reference_steps; ++i) {
+    const auto start = Clock::now();
+    solver.Step(&state);
+    if (i >= o.warmup) ms.push_back(Ms(start, Clock::now()));
+  }
+  return {"corotated-reference", "-", k, model.mesh().num_tets(), 0, 1, Summarize(ms), 0.0, 0.0,
+          experiments::TipDisplacement(model, state).z(), ResidentKb()};
+}
+
+void Print(const Row& r) {
+  std::printf("%-20s %-9s %7d %3d %2d  median %8.3f  p99 %8.3f  max %8.3f ms  floor %7.3f  step/floor %5.2f  "
+              "gap %.1e  tip_z %.5f m  rss %ld kB\n",
+              r.method.c_str(), r.mode.c_str(), r.tets, r.groups, r.threads, r.step.median_ms, r.step.p99_ms,
+              r.step.max_ms, r.floor_ms, r.floor_ms > 0 ? r.step.median_ms / r.floor_ms : 0.0, r.gap_rel, r.tip_z_m,
+              r.rss_kb);
+  std::fflush(stdout);
+}
+
+std::string Json(const std::vector<Row>& rows, int max_k1, int max_tets1, int max_k2, int max_tets2, double speedup) {
+  std::ostringstream j;
+  j.precision(6);
+  j << "{\n  \"rows\": [\n";
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const Row& r = rows[i];
+    j << "    {\"method\": \"" << r.method << "\", \"mode\": \"" << r.mode << "\", \"tets\": " << r.tets
+      << ", \"groups\": " << r.groups << ", \"threads\": " << r.threads << ", \"step_ms_median\": "
+      << r.step.median_ms << ", \"step_ms_p99\": " << r.step.p99_ms << ", \"step_ms_max\": " << r.step.max_ms
+      << ", \"steps\": " << r.step.steps << ", \"floor_ms\": " << r.floor_ms << ", \"gap_rel\": " << r.gap_rel
+      << ", \"tip_z_m\": " << r.tip_z_m << ", \"rss_kb\": " << r.rss_kb << "}" << (i + 1 < rows.size() ? "," : "")
+      << "\n";
+  }
+  j << "  ],\n  \"headline\": {\"max_tets_1khz_1thread\": " << max_tets1 << ", \"max_resolution_1thread\": " << max_k1
+    << ", \"max_tets_1khz_2threads\": " << max_tets2 << ", \"max_resolution_2threads\": " << max_k2
+    << ", \"speedup_vs_reference_24k\": " << speedup << "}\n}\n";
+  return j.str();
+}
+
+// Fastest group count at resolution k (robust), by trying the counts in `candidates`.
+Row Fastest(const Options& o, int k, int threads, const std::vector<int>& candidates, std::vector<Row>* rows) {
+  const FemModel model = Beam(k);
+  Row best{};
+  best.step.median_ms = 1e300;
+  for (int g : candidates) {
+    if (g > 4 * k) continue;
+    Row r = RunGrouped(o, model, k, g, BindMode::kRobust, threads);
+    if (rows) rows->push_back(r);
+    if (r.step.p99_ms < best.step.p99_ms || best.step.median_ms == 1e300) best = r;
+  }
+  return best;
+}
+
+// Largest resolution whose fastest robust configuration has p99 <= the budget (bisection on k).
+int LargestWithinBudget(const Options& o, int threads, const std::vector<int>& candidates, int lo, int hi) {
+  Options probe = o;
+  probe.steps = std::min(o.steps, 300);
+  if (Fastest(probe, lo, threads, candidates, nullptr).step.p99_ms > kBudgetMs) return 0;
+  while (hi - lo > 1) {
+    const int mid = (lo + hi) / 2;
+    (Fastest(probe, mid, threads, candidates, nullptr).step.p99_ms <= kBudgetMs ? lo : hi) = mid;
+  }
+  return lo;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  CLI::App app{"hapfem-bench: grouped solver step time against size, groups, mode and threads"};
+  app.add_flag("--quick", o.quick, "small sweep that finishes in under 2 minutes");
+  app.add_option("--steps", o.steps, "measured steps per grouped row")->capture_default_str();
+  app.add_option("--json", o.json, "write the results here as JSON");
+  CLI11_PARSE(app, argc, argv);
+
+  std::vector<int> resolutions = {4, 6, 8, 10, 15};        // 1.5k, 5.2k, 12k, 24k, 81k tets
+  std::vector<int> group_counts = {1, 2, 3, 4, 8, 16};
+  std::vector<int> thread_counts = {1, 2};
+  if (o.quick) {
+    resolutions = {4, 6};
+    group_counts = {1, 4, 8};
+    o.steps = 200;
+    o.reference_steps = 10;
+    o.row_seconds = 5.0;
+  }
+  std::vector<Row> rows;
+  double reference_24k = 0.0, grouped_24k = 1e300;
+  for (int k : resolutions) {
+    const FemModel model = Beam(k);
+    rows.push_back(RunReference(o, model, k));
+    Print(rows.back());
+    if (k == 10) reference_24k = rows.back().step.median_ms;
+    for (int threads : thread_counts) {
+      for (BindMode mode : {BindMode::kRobust, BindMode::kFaithful}) {
+        for (int g : group_counts) {
+          if (g > 4 * k) continue;
+          rows.push_back(RunGrouped(o, model, k, g, mode, threads));
+          Print(rows.back());
+          if (k == 10 && mode == BindMode::kRobust) grouped_24k = std::min(grouped_24k, rows.back().step.median_ms);
+        }
+      }
+    }
+  }
+  const std::vector<int> candidates = o.quick ? std::vector<int>{4, 8} : std::vector<int>{2, 4, 8, 16};
+  const int max_k1 = LargestWithinBudget(o, 1, candidates, 2, o.quick ? 8 : 16);
+  const int max_k2 = LargestWithinBudget(o, 2, candidates, 2, o.quick ? 8 : 16);
+  const double speedup = reference_24k > 0 && grouped_24k < 1e300 ? reference_24k / grouped_24k : 0.0;
+  std::printf("headline: largest beam holding 1 kHz (p99 <= %.1f ms): %d tets (1 thread), %d tets (2 threads); "
+              "speed-up vs reference at 24k tets: %.1fx\n",
+              kBudgetMs, 24 * max_k1 * max_k1 * max_k1, 24 * max_k2 * max_k2 * max_k2, speedup);
+  if (!o.json.empty()) {
+    std::ofstream(o.json) << Json(rows, max_k1, 24 * max_k1 * max_k1 * max_k1, max_k2, 24 * max_k2 * max_k2 * max_k2,
+                                  speedup);
+  }
+  return 0;
+}
