@@ -18,7 +18,6 @@ packages=(
   libcli11-dev                              # command-line flags
   libmetis-dev                              # graph partitioning
   libsuitesparse-dev                        # CHOLMOD sparse Cholesky
-  libopenblas0-serial                       # BLAS for CHOLMOD supernodes, single-threaded
   python3-matplotlib                        # plots of the benchmark figures (/usr/bin/python3)
 )
 

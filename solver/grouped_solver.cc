@@ -68,6 +68,12 @@ GroupedSolver::GroupedSolver(const FemModel* model, const GroupedSolverSettings&
 
   BuildInterface();
   ComputeBounds();
+  for (int g = 0; g < num_groups; ++g) {
+    interface_f_.push_back(interface_[g].cast<float>());
+    slot_in_f_.push_back(Eigen::VectorXf::Zero(interface_[g].rows()));
+    slot_out_f_.push_back(Eigen::VectorXf::Zero(interface_[g].rows()));
+  }
+  interface_.clear();  // the double copies served the bounds and the preconditioner
   pool_ = std::make_unique<WorkerPool>(settings.threads);
   sum_x_.resize(model->num_dofs());
 }
@@ -231,10 +237,10 @@ void GroupedSolver::ApplyInterface(const std::vector<Vec3>& p, std::vector<Vec3>
     if (slots.empty()) continue;
     const Mat3 r = work_[g].rotation.toRotationMatrix();
     for (size_t k = 0; k < slots.size(); ++k)
-      slot_in_[g].segment<3>(3 * k).noalias() = r.transpose() * copy_force_[slots[k]];
-    slot_out_[g].noalias() = interface_[g] * slot_in_[g];
+      slot_in_f_[g].segment<3>(3 * k) = (r.transpose() * copy_force_[slots[k]]).cast<float>();
+    slot_out_f_[g].noalias() = interface_f_[g] * slot_in_f_[g];
     for (size_t k = 0; k < slots.size(); ++k)
-      product_[slots[k]].noalias() = dt2 * (r * slot_out_[g].segment<3>(3 * k));
+      product_[slots[k]].noalias() = dt2 * (r * slot_out_f_[g].segment<3>(3 * k).cast<double>());
   }
   // Gap changes B G B^T p: copy minus the node's first copy.
   for (const SharedNode& s : shared_) {

@@ -130,7 +130,10 @@ class GroupedSolver {
   std::vector<SharedNode> shared_;
   std::vector<Copy> copies_;
   std::vector<std::vector<int>> group_copies_;  // copy index of each slot, per group
-  std::vector<Eigen::MatrixXd> interface_;      // F_j, (3 slots)^2, s^2/kg
+  std::vector<Eigen::MatrixXd> interface_;      // F_j, (3 slots)^2, 1/kg; load time only
+  // F_j in single precision for the per-step products: they stream the whole matrix, so half
+  // the bytes is nearly half the time; the CG itself runs in double (docs/PERFORMANCE.md).
+  std::vector<Eigen::MatrixXf> interface_f_;
   BindBounds bounds_;
   double object_size_m_ = 0.0;
   int64_t resets_ = 0;
@@ -145,6 +148,7 @@ class GroupedSolver {
   std::vector<Mat3> copy_compliance_;  // F_j's diagonal block of each copy, s^2/kg
   std::vector<Mat3> preconditioner_;   // inverse diagonal blocks of S, per constraint
   std::vector<Eigen::VectorXd> slot_in_, slot_out_;
+  std::vector<Eigen::VectorXf> slot_in_f_, slot_out_f_;
   Eigen::VectorXd sum_x_;
 };
 
