@@ -203,6 +203,7 @@ double GroupedSolver::MaxGap() const {
 
 int GroupedSolver::BindFaithful() {
   // Paper eq. (12): each copy is pulled toward the mean of the copies, k (mean - x_copy).
+  if (shared_.empty()) return 0;  // one group (or nothing shared): nothing to bind
   const double k = settings_.bind_coefficient_n_per_m;
   for (int it = 0; it < settings_.bind_iterations; ++it) {
     GatherCopyPositions();

@@ -85,6 +85,7 @@ struct Row {
   Timing step;
   double floor_ms, gap_rel, tip_z_m;
   long rss_kb;
+  double tip_z_at_reference_steps_m;  // tip after as many steps as the reference row ran
 };
 
 // One bare substitution over all groups (forward + backward with each group's factor).
@@ -123,16 +124,19 @@ Row RunGrouped(const Options& o, const FemModel& model, int k, int groups, BindM
   BodyState state = RestState(model);
   for (int i = 0; i < o.warmup; ++i) solver.Step(&state);
   std::vector<double> ms;
-  double gap = 0.0, spent = 0.0;
+  double gap = 0.0, spent = 0.0, tip_at_reference = 0.0;
   while (static_cast<int>(ms.size()) < o.steps && (spent < 1e3 * o.row_seconds || ms.size() < 100)) {
     const auto start = Clock::now();
     gap = std::max(gap, solver.Step(&state).gap_m);
     ms.push_back(Ms(start, Clock::now()));
     spent += ms.back();
+    if (o.warmup + static_cast<int>(ms.size()) == o.warmup + o.reference_steps) {
+      tip_at_reference = experiments::TipDisplacement(model, state).z();
+    }
   }
   Row row{"grouped", mode == BindMode::kRobust ? "robust" : "faithful", k, model.mesh().num_tets(), groups, threads,
           Summarize(ms), FloorMs(solver, 200), gap / solver.object_size_m(),
-          experiments::TipDisplacement(model, state).z(), ResidentKb()};
+          experiments::TipDisplacement(model, state).z(), ResidentKb(), tip_at_reference};
   return row;
 }
 
@@ -145,16 +149,16 @@ Row RunReference(const Options& o, const FemModel& model, int k) {
     solver.Step(&state);
     if (i >= o.warmup) ms.push_back(Ms(start, Clock::now()));
   }
-  return {"corotated-reference", "-", k, model.mesh().num_tets(), 0, 1, Summarize(ms), 0.0, 0.0,
-          experiments::TipDisplacement(model, state).z(), ResidentKb()};
+  const double tip = experiments::TipDisplacement(model, state).z();
+  return {"corotated-reference", "-", k, model.mesh().num_tets(), 0, 1, Summarize(ms), 0.0, 0.0, tip, ResidentKb(), tip};
 }
 
 void Print(const Row& r) {
   std::printf("%-20s %-9s %7d %3d %2d  median %8.3f  p99 %8.3f  max %8.3f ms  floor %7.3f  step/floor %5.2f  "
-              "gap %.1e  tip_z %.5f m  rss %ld kB\n",
+              "gap %.1e  tip_z %.5f m (%.5f at the reference's step)  rss %ld kB\n",
               r.method.c_str(), r.mode.c_str(), r.tets, r.groups, r.threads, r.step.median_ms, r.step.p99_ms,
               r.step.max_ms, r.floor_ms, r.floor_ms > 0 ? r.step.median_ms / r.floor_ms : 0.0, r.gap_rel, r.tip_z_m,
-              r.rss_kb);
+              r.tip_z_at_reference_steps_m, r.rss_kb);
   std::fflush(stdout);
 }
 
@@ -168,7 +172,8 @@ std::string Json(const std::vector<Row>& rows, int max_k1, int max_tets1, int ma
       << ", \"groups\": " << r.groups << ", \"threads\": " << r.threads << ", \"step_ms_median\": "
       << r.step.median_ms << ", \"step_ms_p99\": " << r.step.p99_ms << ", \"step_ms_max\": " << r.step.max_ms
       << ", \"steps\": " << r.step.steps << ", \"floor_ms\": " << r.floor_ms << ", \"gap_rel\": " << r.gap_rel
-      << ", \"tip_z_m\": " << r.tip_z_m << ", \"rss_kb\": " << r.rss_kb << "}" << (i + 1 < rows.size() ? "," : "")
+      << ", \"tip_z_m\": " << r.tip_z_m << ", \"tip_z_at_reference_steps_m\": " << r.tip_z_at_reference_steps_m
+      << ", \"rss_kb\": " << r.rss_kb << "}" << (i + 1 < rows.size() ? "," : "")
       << "\n";
   }
   j << "  ],\n  \"headline\": {\"max_tets_1khz_1thread\": " << max_tets1 << ", \"max_resolution_1thread\": " << max_k1
