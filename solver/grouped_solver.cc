@@ -122,7 +122,7 @@ void GroupedSolver::BuildInterface() {
   }
   const size_t n = copies_.size();
   copy_x_.assign(n, Vec3::Zero());
-  lambda_ = residual_ = direction_ = q_ = product_ = copy_force_ = preconditioned_ = copy_x_;
+  lambda_ = residual_ = direction_ = q_ = product_ = copy_force_ = preconditioned_ = predicted_ = copy_x_;
   copy_compliance_.assign(n, Mat3::Zero());
   preconditioner_.assign(n, Mat3::Zero());  // zero for each node's first copy (no constraint)
   for (int g = 0; g < count; ++g)
@@ -306,18 +306,23 @@ int GroupedSolver::BindRobust() {
     rz = rz_next;
   }
   // Add the forces B^T lambda to the copies and solve every group once more.
+  AddConstraintForces(lambda_);
+  for (size_t c = 0; c < lambda_.size(); ++c) predicted_[c] += lambda_[c];
+  pool_->Run(num_groups(), &SolveTask, this);
+  return it;
+}
+
+void GroupedSolver::AddConstraintForces(const std::vector<Vec3>& lambda) {
   for (const SharedNode& s : shared_) {
     Vec3 sum = Vec3::Zero();
     for (int c = 1; c < s.count; ++c) {
       const Copy& copy = copies_[s.first_copy + c];
-      NodeOf(work_[copy.group].force, copy.local) += lambda_[s.first_copy + c];
-      sum += lambda_[s.first_copy + c];
+      NodeOf(work_[copy.group].force, copy.local) += lambda[s.first_copy + c];
+      sum += lambda[s.first_copy + c];
     }
     const Copy& first = copies_[s.first_copy];
     NodeOf(work_[first.group].force, first.local) -= sum;
   }
-  pool_->Run(num_groups(), &SolveTask, this);
-  return it;
 }
 
 bool GroupedSolver::Combine(BodyState* state) {
@@ -349,6 +354,7 @@ void GroupedSolver::Reset(BodyState* state) {
     w.force.setZero();
     w.rotation = Eigen::Quaterniond::Identity();
   }
+  std::fill(predicted_.begin(), predicted_.end(), Vec3::Zero());
   ++resets_;
 }
 
@@ -356,6 +362,10 @@ GroupedStepReport GroupedSolver::Step(BodyState* state) noexcept {
   GroupedStepReport report;
   if (settings_.bind_mode == BindMode::kFaithful) {
     for (GroupWork& w : work_) w.force.setZero();  // the paper starts every step from zero
+  }
+  if (settings_.bind_mode == BindMode::kRobust) {
+    // Warm start, extrapolated: the forces change at about the rate they did last step.
+    AddConstraintForces(predicted_);
   }
   stepping_ = state;
   pool_->Run(num_groups(), &PrepareAndSolveTask, this);
