@@ -39,7 +39,6 @@ class GroupSystem {
   const std::vector<int>& nodes() const { return nodes_; }
   /// Lumped mass of each copy from this group's tets, kg.
   const Eigen::VectorXd& mass_kg() const { return mass_kg_; }
-  bool is_fixed(int local) const { return free_index_[local] < 0; }
   /// Free index of a local node, or -1 if fixed.
   int free_index(int local) const { return free_index_[local]; }
 

@@ -90,8 +90,6 @@ class GroupedSolver {
   /// Diagonal of the rest bounding box, m: the scale of the gap tolerances.
   double object_size_m() const { return object_size_m_; }
   int64_t resets() const { return resets_; }
-  /// The per-step data of a group: positions of its copies, constraint forces, rotation.
-  const GroupWork& work(int group) const { return work_[group]; }
   /// A group's constant system (benchmarks time its bare substitution: the floor).
   const GroupSystem& group(int g) const { return *groups_[g]; }
 

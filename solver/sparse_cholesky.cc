@@ -66,11 +66,6 @@ SparseCholesky::~SparseCholesky() {
   delete impl_;
 }
 
-long SparseCholesky::factor_nonzeros() const {
-  const cholmod_factor* f = impl_->factor;
-  return f->is_super ? static_cast<long>(f->xsize) : static_cast<long>(f->nzmax);
-}
-
 void SparseCholesky::Solve(const Eigen::VectorXd& b, Eigen::VectorXd* x) const {
   Impl& s = *impl_;
   const int* perm = static_cast<const int*>(s.factor->Perm);

@@ -17,8 +17,6 @@ class SparseCholesky {
   SparseCholesky& operator=(const SparseCholesky&) = delete;
 
   int size() const { return size_; }
-  /// Nonzeros of L (for reports).
-  long factor_nonzeros() const;
 
   /// x = A^-1 b. Realtime-safe; thread-safe across instances, not on one instance (it uses
   /// the instance's workspace). x must not alias b.

@@ -71,8 +71,6 @@ const toml::node* ConfigSection::Find(std::string_view key) {
   return node;
 }
 
-bool ConfigSection::Has(std::string_view key) const { return table_->contains(key); }
-
 void ConfigSection::Fail(std::string_view key, const std::string& message) const {
   const toml::node* node = table_->get(key);
   ThrowInputError(document_->source(), node ? LineOfNode(*node) : 0, PathOf(key) + ": " + message);

@@ -73,7 +73,6 @@ class ConfigSection {
   /// False for the stand-in of a missing required section.
   bool present() const { return !placeholder_; }
 
-  bool Has(std::string_view key) const;
   /// Errors on the first key of this section that no getter asked for, then on the first
   /// missing required key. Call after every getter of the section.
   void Finish() const;

@@ -27,10 +27,7 @@ class TextReader {
 
   const std::string& source() const { return source_; }
   int line_number() const { return line_number_; }
-  size_t token_count() const { return tokens_.size(); }
   std::string_view token(size_t i) const { return tokens_.at(i); }
-  /// The current line, trimmed, for messages.
-  std::string_view line() const { return line_; }
 
   /// The i-th token as an integer / a finite double; otherwise an error naming `what`.
   long long Integer(size_t i, const std::string& what) const;
