@@ -33,6 +33,10 @@ void BlockSparseMatrix3::SetZero() {
   for (Mat3& b : blocks_) b.setZero();
 }
 
+void BlockSparseMatrix3::Scale(double s) {
+  for (Mat3& b : blocks_) b *= s;
+}
+
 void BlockSparseMatrix3::AddElementMatrix(int t, const Mat12& k) {
   const auto& index = element_blocks_[t];
   for (int a = 0; a < 4; ++a)

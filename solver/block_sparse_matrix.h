@@ -20,6 +20,8 @@ class BlockSparseMatrix3 {
 
   /// All values to zero. Realtime-safe.
   void SetZero();
+  /// Multiplies every value by s. Realtime-safe.
+  void Scale(double s);
   /// Adds the 12x12 element matrix of tet t (node-major DOFs) to its 16 blocks. Realtime-safe.
   void AddElementMatrix(int t, const Mat12& k);
   /// Adds value * I to the diagonal block of node i. Realtime-safe.

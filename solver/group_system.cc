@@ -71,14 +71,12 @@ GroupSystem::GroupSystem(const FemModel& model, const std::vector<int>& tets, do
     }
   });
 
-  // A_j = (1 + dt alpha) M_j + dt^2 K_j on the free DOFs, factored once.
-  BlockSparseMatrix3 a(local_mesh);
-  for (size_t e = 0; e < tets.size(); ++e)
-    a.AddElementMatrix(static_cast<int>(e), dt2 * model.elements()[tets[e]].stiffness);
-  for (int i = 0; i < n; ++i) a.AddToDiagonal(i, mass_coefficient_ * mass_kg_[i]);
+  // A_j = (1 + dt alpha) M_j + dt^2 K_j on the free DOFs, factored once (K_j becomes A_j).
+  k.Scale(dt2);
+  for (int i = 0; i < n; ++i) k.AddToDiagonal(i, mass_coefficient_ * mass_kg_[i]);
   std::vector<uint8_t> fixed(n);
   for (int i = 0; i < n; ++i) fixed[i] = free_index_[i] < 0;
-  if (num_free_nodes() > 0) factor_ = std::make_unique<SparseCholesky>(a.ToSparse(fixed));
+  if (num_free_nodes() > 0) factor_ = std::make_unique<SparseCholesky>(k.ToSparse(fixed));
 }
 
 GroupWork GroupSystem::MakeWork() const {
@@ -157,6 +155,8 @@ void GroupSystem::Solve(GroupWork* w) const {
   }
 }
 
-void GroupSystem::SolveFree(const Eigen::VectorXd& b, Eigen::VectorXd* y) const { factor_->Solve(b, y); }
+void GroupSystem::SolveFree(const Eigen::VectorXd& b, Eigen::VectorXd* y) const {
+  factor_->Solve(b, y);
+}
 
 }  // namespace hapfem

@@ -22,7 +22,7 @@ struct GroupWork {
   Eigen::VectorXd x;         // solved positions, m, (3 * nodes), world
   Eigen::VectorXd force;     // constraint force on each copy, N, (3 * nodes), world
   Eigen::VectorXd rhs_base;  // right-hand side without the constraint force, (3 * free nodes)
-  Eigen::VectorXd rhs, y;  // (3 * free nodes)
+  Eigen::VectorXd rhs, y;    // (3 * free nodes)
   Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();  // R_j, warm start
   int rotation_iterations = 0;
 };

@@ -100,13 +100,10 @@ void GroupedSolver::BuildInterface() {
 
   // F_j = B_j A_j^-1 B_j^T: one solve per shared DOF of the group, at load.
   interface_.resize(count);
-  slot_in_.resize(count);
-  slot_out_.resize(count);
   for (int g = 0; g < count; ++g) {
     const GroupSystem& group = *groups_[g];
     const int s = static_cast<int>(group_copies_[g].size());
     interface_[g].resize(3 * s, 3 * s);
-    slot_in_[g] = slot_out_[g] = Eigen::VectorXd::Zero(3 * s);
     Eigen::VectorXd b = Eigen::VectorXd::Zero(3 * group.num_free_nodes()), y(b.size());
     for (int col = 0; col < 3 * s; ++col) {
       const int free_col = group.free_index(copies_[group_copies_[g][col / 3]].local);
@@ -122,7 +119,8 @@ void GroupedSolver::BuildInterface() {
   }
   const size_t n = copies_.size();
   copy_x_.assign(n, Vec3::Zero());
-  lambda_ = residual_ = direction_ = q_ = product_ = copy_force_ = preconditioned_ = predicted_ = copy_x_;
+  lambda_ = residual_ = direction_ = q_ = product_ = copy_force_ = preconditioned_ = predicted_ =
+      copy_x_;
   copy_compliance_.assign(n, Mat3::Zero());
   preconditioner_.assign(n, Mat3::Zero());  // zero for each node's first copy (no constraint)
   for (int g = 0; g < count; ++g)
@@ -149,12 +147,13 @@ void GroupedSolver::ComputeBounds() {
     v[c] = Vec3(1.0 + 0.37 * c, -0.5 + 0.11 * (c % 7), 0.3 * (c % 3));
   const auto project = [&](std::vector<Vec3>* x) {
     for (const SharedNode& s : shared_) {
-      Vec3 mean = Vec3::Zero();
-      for (int c = 0; c < s.count; ++c) mean += (*x)[s.first_copy + c];
-      mean /= s.count;
+      const Vec3 mean = MeanOfCopies(s, *x);
       for (int c = 0; c < s.count; ++c) (*x)[s.first_copy + c] -= mean;
     }
   };
+  std::vector<Eigen::VectorXd> slot_in(num_groups()), slot_out(num_groups());
+  for (int g = 0; g < num_groups(); ++g)
+    slot_in[g] = slot_out[g] = Eigen::VectorXd::Zero(interface_[g].rows());
   double eigenvalue = 0.0;
   for (int it = 0; it < kPowerIterations; ++it) {
     project(&v);
@@ -163,10 +162,10 @@ void GroupedSolver::ComputeBounds() {
     for (Vec3& e : v) e /= norm;
     for (int g = 0; g < num_groups(); ++g) {
       for (size_t k = 0; k < group_copies_[g].size(); ++k)
-        slot_in_[g].segment<3>(3 * k) = v[group_copies_[g][k]];
-      slot_out_[g].noalias() = dt2 * interface_[g] * slot_in_[g];
+        slot_in[g].segment<3>(3 * k) = v[group_copies_[g][k]];
+      slot_out[g].noalias() = dt2 * interface_[g] * slot_in[g];
       for (size_t k = 0; k < group_copies_[g].size(); ++k)
-        gv[group_copies_[g][k]] = slot_out_[g].segment<3>(3 * k);
+        gv[group_copies_[g][k]] = slot_out[g].segment<3>(3 * k);
     }
     project(&gv);
     eigenvalue = Dot(v, gv);
@@ -208,9 +207,7 @@ int GroupedSolver::BindFaithful() {
   for (int it = 0; it < settings_.bind_iterations; ++it) {
     GatherCopyPositions();
     for (const SharedNode& s : shared_) {
-      Vec3 mean = Vec3::Zero();
-      for (int c = 0; c < s.count; ++c) mean += copy_x_[s.first_copy + c];
-      mean /= s.count;
+      const Vec3 mean = MeanOfCopies(s, copy_x_);
       for (int c = 0; c < s.count; ++c) {
         const Copy& copy = copies_[s.first_copy + c];
         NodeOf(work_[copy.group].force, copy.local) += k * (mean - copy_x_[s.first_copy + c]);
@@ -222,15 +219,7 @@ int GroupedSolver::BindFaithful() {
 }
 
 void GroupedSolver::ApplyInterface(const std::vector<Vec3>& p, std::vector<Vec3>* q) {
-  // Forces B^T p on the copies: +p_c on copy c, -sum p_c on each node's first copy.
-  for (const SharedNode& s : shared_) {
-    Vec3 sum = Vec3::Zero();
-    for (int c = 1; c < s.count; ++c) {
-      copy_force_[s.first_copy + c] = p[s.first_copy + c];
-      sum += p[s.first_copy + c];
-    }
-    copy_force_[s.first_copy] = -sum;
-  }
+  ToCopyForces(p, &copy_force_);
   // Displacements G f = dt^2 R_j F_j R_j^T f, group by group, into product_.
   const double dt2 = settings_.timestep_s * settings_.timestep_s;
   for (int g = 0; g < num_groups(); ++g) {
@@ -243,12 +232,35 @@ void GroupedSolver::ApplyInterface(const std::vector<Vec3>& p, std::vector<Vec3>
     for (size_t k = 0; k < slots.size(); ++k)
       product_[slots[k]].noalias() = dt2 * (r * slot_out_f_[g].segment<3>(3 * k).cast<double>());
   }
-  // Gap changes B G B^T p: copy minus the node's first copy.
+  // Gap changes B G B^T p.
+  ToGaps(product_, q);
+}
+
+void GroupedSolver::ToCopyForces(const std::vector<Vec3>& lambda, std::vector<Vec3>* f) const {
+  // B^T lambda: +lambda_c on copy c, -sum lambda_c on each node's first copy.
   for (const SharedNode& s : shared_) {
-    (*q)[s.first_copy].setZero();
-    for (int c = 1; c < s.count; ++c)
-      (*q)[s.first_copy + c] = product_[s.first_copy + c] - product_[s.first_copy];
+    Vec3 sum = Vec3::Zero();
+    for (int c = 1; c < s.count; ++c) {
+      (*f)[s.first_copy + c] = lambda[s.first_copy + c];
+      sum += lambda[s.first_copy + c];
+    }
+    (*f)[s.first_copy] = -sum;
   }
+}
+
+void GroupedSolver::ToGaps(const std::vector<Vec3>& x, std::vector<Vec3>* gaps) const {
+  // B x: each copy minus its node's first copy (zero in the first copy's own entry).
+  for (const SharedNode& s : shared_) {
+    (*gaps)[s.first_copy].setZero();
+    for (int c = 1; c < s.count; ++c)
+      (*gaps)[s.first_copy + c] = x[s.first_copy + c] - x[s.first_copy];
+  }
+}
+
+Vec3 GroupedSolver::MeanOfCopies(const SharedNode& s, const std::vector<Vec3>& x) {
+  Vec3 mean = Vec3::Zero();
+  for (int c = 0; c < s.count; ++c) mean += x[s.first_copy + c];
+  return mean / s.count;
 }
 
 void GroupedSolver::UpdateInterfacePreconditioner() {
@@ -275,11 +287,8 @@ int GroupedSolver::BindRobust() {
   // Preconditioned conjugate gradients on S lambda = -g0, S = B G B^T (SPD). lambda starts at
   // zero: the warm start is already in the forces the first solve used.
   GatherCopyPositions();
-  for (const SharedNode& s : shared_) {
-    residual_[s.first_copy].setZero();
-    for (int c = 1; c < s.count; ++c)
-      residual_[s.first_copy + c] = copy_x_[s.first_copy] - copy_x_[s.first_copy + c];
-  }
+  ToGaps(copy_x_, &residual_);
+  for (Vec3& r : residual_) r = -r;
   const double tolerance = settings_.gap_tolerance_rel * object_size_m_;
   if (MaxNorm(residual_) <= tolerance) return 0;
   std::fill(lambda_.begin(), lambda_.end(), Vec3::Zero());
@@ -313,15 +322,9 @@ int GroupedSolver::BindRobust() {
 }
 
 void GroupedSolver::AddConstraintForces(const std::vector<Vec3>& lambda) {
-  for (const SharedNode& s : shared_) {
-    Vec3 sum = Vec3::Zero();
-    for (int c = 1; c < s.count; ++c) {
-      const Copy& copy = copies_[s.first_copy + c];
-      NodeOf(work_[copy.group].force, copy.local) += lambda[s.first_copy + c];
-      sum += lambda[s.first_copy + c];
-    }
-    const Copy& first = copies_[s.first_copy];
-    NodeOf(work_[first.group].force, first.local) -= sum;
+  ToCopyForces(lambda, &copy_force_);
+  for (size_t c = 0; c < copies_.size(); ++c) {
+    NodeOf(work_[copies_[c].group].force, copies_[c].local) += copy_force_[c];
   }
 }
 
@@ -362,8 +365,7 @@ GroupedStepReport GroupedSolver::Step(BodyState* state) noexcept {
   GroupedStepReport report;
   if (settings_.bind_mode == BindMode::kFaithful) {
     for (GroupWork& w : work_) w.force.setZero();  // the paper starts every step from zero
-  }
-  if (settings_.bind_mode == BindMode::kRobust) {
+  } else {
     // Warm start, extrapolated: the forces change at about the rate they did last step.
     AddConstraintForces(predicted_);
   }

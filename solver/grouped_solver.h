@@ -116,6 +116,10 @@ class GroupedSolver {
   void UpdateInterfacePreconditioner();
   // Adds the constraint forces B^T lambda to the copies' forces.
   void AddConstraintForces(const std::vector<Vec3>& lambda);
+  // Per-copy forces B^T lambda / per-constraint gaps B x (vectors indexed by copy).
+  void ToCopyForces(const std::vector<Vec3>& lambda, std::vector<Vec3>* forces) const;
+  void ToGaps(const std::vector<Vec3>& x, std::vector<Vec3>* gaps) const;
+  static Vec3 MeanOfCopies(const SharedNode& s, const std::vector<Vec3>& x);
   void Precondition(const std::vector<Vec3>& r, std::vector<Vec3>* z) const;
   // q = S p for constraint vectors indexed by copy (entry of each node's first copy unused).
   void ApplyInterface(const std::vector<Vec3>& p, std::vector<Vec3>* q);
@@ -145,10 +149,9 @@ class GroupedSolver {
   const BodyState* stepping_ = nullptr;  // the state being stepped, for the tasks
   std::vector<Vec3> copy_x_, lambda_, residual_, direction_, q_, product_, copy_force_,
       preconditioned_;
-  std::vector<Vec3> predicted_;  // last step's change of lambda, extrapolated into this step
+  std::vector<Vec3> predicted_;        // last step's change of lambda, extrapolated into this step
   std::vector<Mat3> copy_compliance_;  // F_j's diagonal block of each copy, s^2/kg
   std::vector<Mat3> preconditioner_;   // inverse diagonal blocks of S, per constraint
-  std::vector<Eigen::VectorXd> slot_in_, slot_out_;
   std::vector<Eigen::VectorXf> slot_in_f_, slot_out_f_;
   Eigen::VectorXd sum_x_;
 };

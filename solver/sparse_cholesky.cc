@@ -15,7 +15,8 @@ struct SparseCholesky::Impl {
   cholmod_dense view;                  // a cholmod_dense header over `permuted`
 };
 
-SparseCholesky::SparseCholesky(const Eigen::SparseMatrix<double>& a) : impl_(new Impl), size_(static_cast<int>(a.rows())) {
+SparseCholesky::SparseCholesky(const Eigen::SparseMatrix<double>& a)
+    : impl_(new Impl), size_(static_cast<int>(a.rows())) {
   Impl& s = *impl_;
   cholmod_start(&s.common);
   s.common.supernodal = CHOLMOD_SUPERNODAL;
@@ -45,11 +46,13 @@ SparseCholesky::SparseCholesky(const Eigen::SparseMatrix<double>& a) : impl_(new
     if (s.factor) cholmod_free_factor(&s.factor, &s.common);
     cholmod_finish(&s.common);
     delete impl_;
-    throw std::runtime_error("sparse Cholesky: factorization failed (CHOLMOD status " + std::to_string(status) +
+    throw std::runtime_error("sparse Cholesky: factorization failed (CHOLMOD status " +
+                             std::to_string(status) +
                              "; the matrix must be symmetric positive definite)");
   }
-  s.workspace = cholmod_allocate_dense(std::max<size_t>(s.factor->maxesize, 1), 1, std::max<size_t>(s.factor->maxesize, 1),
-                                       CHOLMOD_REAL, &s.common);
+  s.workspace =
+      cholmod_allocate_dense(std::max<size_t>(s.factor->maxesize, 1), 1,
+                             std::max<size_t>(s.factor->maxesize, 1), CHOLMOD_REAL, &s.common);
   s.permuted = Eigen::VectorXd::Zero(size_);
   s.view = cholmod_dense{};
   s.view.nrow = s.view.nzmax = s.view.d = static_cast<size_t>(size_);
