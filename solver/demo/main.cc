@@ -15,6 +15,7 @@
 #include <CLI/CLI.hpp>
 
 #include "solver/energy.h"
+#include "solver/experiments/experiments.h"
 #include "solver/io/input_error.h"
 #include "solver/io/scene.h"
 #include "solver/io/vtu_writer.h"
@@ -34,24 +35,6 @@ struct Options {
   int vtk_every = 0;  // 0: only the final state
 };
 
-// The tip is the set of nodes on the mesh's +x face (where a beam fixed at x = min is free).
-std::vector<int> TipNodes(const hapfem::TetMesh& mesh) {
-  const Vec3 lo = mesh.bounds_min(), hi = mesh.bounds_max();
-  const double slack = 1e-9 * (hi - lo).norm();
-  hapfem::AxisAlignedBox face{Vec3(hi.x() - slack, lo.y() - slack, lo.z() - slack),
-                              hi + Vec3::Constant(slack)};
-  return hapfem::NodesInBox(mesh, face);
-}
-
-Vec3 MeanDisplacement(const hapfem::FemModel& model, const BodyState& state,
-                      const std::vector<int>& nodes) {
-  Vec3 sum = Vec3::Zero();
-  for (int i : nodes) {
-    sum += hapfem::NodeOf(state.positions_m, i) - hapfem::NodeOf(model.rest_positions_m(), i);
-  }
-  return sum / static_cast<double>(nodes.size());
-}
-
 void WriteFrame(const Options& options, const hapfem::FemModel& model, const BodyState& state,
                 int frame) {
   if (options.vtk_dir.empty()) return;
@@ -66,7 +49,7 @@ void WriteFrame(const Options& options, const hapfem::FemModel& model, const Bod
 
 void PrintState(const char* label, const hapfem::FemModel& model, hapfem::Formulation formulation,
                 const BodyState& state, const std::vector<int>& tip) {
-  const Vec3 d = MeanDisplacement(model, state, tip);
+  const Vec3 d = hapfem::experiments::MeanDisplacement(model, state, tip);
   const double kinetic = hapfem::KineticEnergy(model, state.velocities_m_per_s);
   const double elastic = hapfem::ElasticEnergy(model, formulation, state.positions_m);
   const double load = hapfem::LoadPotential(model, state.positions_m);
@@ -127,7 +110,7 @@ int Run(const Options& options) {
   for (const std::string& w : scene.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   const hapfem::FemModel& model = *scene.model;
   const bool grouped = scene.config.method == hapfem::io::SolverMethod::kGrouped;
-  const std::vector<int> tip = TipNodes(model.mesh());
+  const std::vector<int> tip = hapfem::experiments::TipNodes(model.mesh());
   std::printf(
       "scene %s: %d nodes, %d tets, %zu surface triangles, %.6g kg, %zu fixed nodes, "
       "%zu tip nodes, dt %.6g s, %s solver\n",

@@ -50,14 +50,22 @@ int RunToRest(const std::function<void(BodyState*)>& step, BodyState* state, dou
   return steps;
 }
 
-Vec3 TipDisplacement(const FemModel& model, const BodyState& state) {
-  const TetMesh& mesh = model.mesh();
-  const double slack = 1e-9 * (mesh.bounds_max() - mesh.bounds_min()).norm();
-  const std::vector<int> tip =
-      NodesInBox(mesh, {Vec3(mesh.bounds_max().x() - slack, -1e9, -1e9), Vec3(1e9, 1e9, 1e9)});
+std::vector<int> TipNodes(const TetMesh& mesh) {
+  const Vec3 lo = mesh.bounds_min(), hi = mesh.bounds_max();
+  const double slack = 1e-9 * (hi - lo).norm();
+  return NodesInBox(
+      mesh, {Vec3(hi.x() - slack, lo.y() - slack, lo.z() - slack), hi + Vec3::Constant(slack)});
+}
+
+Vec3 MeanDisplacement(const FemModel& model, const BodyState& state,
+                      const std::vector<int>& nodes) {
   Vec3 sum = Vec3::Zero();
-  for (int i : tip) sum += NodeOf(state.positions_m, i) - NodeOf(model.rest_positions_m(), i);
-  return sum / static_cast<double>(tip.size());
+  for (int i : nodes) sum += NodeOf(state.positions_m, i) - NodeOf(model.rest_positions_m(), i);
+  return sum / static_cast<double>(nodes.size());
+}
+
+Vec3 TipDisplacement(const FemModel& model, const BodyState& state) {
+  return MeanDisplacement(model, state, TipNodes(model.mesh()));
 }
 
 double MaxDistanceFromRest(const FemModel& model, const BodyState& state) {

@@ -40,7 +40,11 @@ FemModel MakeCube(const CubeSpec& spec);
 int RunToRest(const std::function<void(BodyState*)>& step, BodyState* state, double speed_m_per_s,
               int min_steps, int max_steps, bool* settled);
 
-/// Mean displacement of the nodes on the mesh's +x face (a beam's free end), m.
+/// The nodes on the mesh's +x face (where a beam clamped at its -x end is free).
+std::vector<int> TipNodes(const TetMesh& mesh);
+/// Mean displacement of the given nodes from rest, m.
+Vec3 MeanDisplacement(const FemModel& model, const BodyState& state, const std::vector<int>& nodes);
+/// MeanDisplacement of TipNodes.
 Vec3 TipDisplacement(const FemModel& model, const BodyState& state);
 
 /// Largest distance of any node from its rest position, m.

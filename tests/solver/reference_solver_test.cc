@@ -8,6 +8,7 @@
 #include "allocation_counter.h"
 #include "solver/box_mesh.h"
 #include "solver/energy.h"
+#include "solver/experiments/experiments.h"
 #include "solver/validation.h"
 
 namespace hapfem {
@@ -26,15 +27,6 @@ FemModel Beam(const BoxMeshSpec& spec, const Material& material, const Vec3& gra
 }
 
 BoxMeshSpec SmallBeamSpec() { return {{6, 2, 2}, Vec3(0.3, 0.1, 0.1), Vec3(0, -0.05, -0.05), 6}; }
-
-// Mean displacement of the nodes on the free end x = L.
-Vec3 TipDisplacement(const FemModel& model, const BodyState& state, double length) {
-  const std::vector<int> tip =
-      NodesInBox(model.mesh(), {Vec3(length - 1e-9, -1e9, -1e9), Vec3(1e9, 1e9, 1e9)});
-  Vec3 sum = Vec3::Zero();
-  for (int i : tip) sum += NodeOf(state.positions_m, i) - NodeOf(model.rest_positions_m(), i);
-  return sum / tip.size();
-}
 
 TEST(ReferenceSolverTest, RigidRotationProducesNoElasticForceUnlikeLinearFem) {
   const FemModel model(GenerateBoxMesh(SmallBeamSpec()), kRubber, {}, {});
@@ -78,7 +70,7 @@ TEST(ReferenceSolverTest, SmallDeflectionCantileverApproachesEulerBernoulli) {
     BodyState state = RestState(model);
     const StaticReport report = solver.SolveStatic(&state);
     ASSERT_TRUE(report.converged) << "residual " << report.relative_residual;
-    const double deflection = -TipDisplacement(model, state, length).z();
+    const double deflection = -experiments::TipDisplacement(model, state).z();
     const double error = std::abs(deflection / euler_bernoulli - 1.0);
     std::printf("  (%2d,%2d,%2d)  %7d    %.6e       %.6e        %.4f\n", 10 * n, n, n,
                 model.mesh().num_tets(), deflection, euler_bernoulli, deflection / euler_bernoulli);
@@ -133,7 +125,7 @@ TEST(ReferenceSolverTest, DampedDynamicsSettlesToTheStaticSolution) {
   BodyState dynamic = RestState(model), equilibrium = RestState(model);
   ASSERT_TRUE(solver.SolveStatic(&equilibrium).converged);
   for (int step = 0; step < 3000; ++step) solver.Step(&dynamic);
-  const double tip = TipDisplacement(model, equilibrium, 0.3).norm();
+  const double tip = experiments::TipDisplacement(model, equilibrium).norm();
   ASSERT_GT(tip, 1e-3);
   EXPECT_LE((dynamic.positions_m - equilibrium.positions_m).cwiseAbs().maxCoeff(), 1e-4 * tip);
   for (int i : model.boundary().fixed_nodes) {
