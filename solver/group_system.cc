@@ -2,13 +2,16 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <string>
 
 #include "solver/block_sparse_matrix.h"
 #include "solver/polar_decomposition.h"
 
 namespace hapfem {
 
-GroupSystem::GroupSystem(const FemModel& model, const std::vector<int>& tets, double timestep_s)
+GroupSystem::GroupSystem(const FemModel& model, const std::vector<int>& tets,
+                         const std::vector<int>& interface_nodes, double timestep_s,
+                         FactorPrecision precision)
     : timestep_s_(timestep_s), mass_coefficient_(1.0 + timestep_s * model.damping().alpha_per_s) {
   // Local copies of the group's nodes, in ascending global order.
   for (int t : tets)
@@ -58,25 +61,32 @@ GroupSystem::GroupSystem(const FemModel& model, const std::vector<int>& tets, do
   }
   rest_centre_ /= mass_kg_.sum();
 
-  // Constant right-hand side part dt^2 K X and the couplings of free rows to fixed columns.
+  // Couplings of free rows to fixed columns, dt^2 K_fc.
   const double dt2 = timestep_s * timestep_s;
-  Eigen::VectorXd k_rest(3 * n);
-  k.Multiply(rest_, &k_rest);
-  stiffness_rest_.resize(3 * num_free_nodes());
-  for (int f = 0; f < num_free_nodes(); ++f)
-    stiffness_rest_.segment<3>(3 * f) = dt2 * NodeOf(k_rest, free_nodes_[f]);
   k.ForEachBlock([&](int row, int col, const Mat3& block) {
     if (free_index_[row] >= 0 && free_index_[col] < 0) {
       fixed_coupling_.push_back({free_index_[row], col, dt2 * block});
     }
   });
 
+  // The interface DOFs go last in the factor.
+  std::vector<int> tail;
+  for (int global : interface_nodes) {
+    const int local = local_of(global);
+    if (local == n || nodes_[local] != global || free_index_[local] < 0)
+      throw std::invalid_argument("group system: interface node " + std::to_string(global) +
+                                  " is not a free node of the group");
+    interface_nodes_.push_back(local);
+    for (int d = 0; d < 3; ++d) tail.push_back(3 * free_index_[local] + d);
+  }
+
   // A_j = (1 + dt alpha) M_j + dt^2 K_j on the free DOFs, factored once (K_j becomes A_j).
   k.Scale(dt2);
   for (int i = 0; i < n; ++i) k.AddToDiagonal(i, mass_coefficient_ * mass_kg_[i]);
   std::vector<uint8_t> fixed(n);
   for (int i = 0; i < n; ++i) fixed[i] = free_index_[i] < 0;
-  if (num_free_nodes() > 0) factor_ = std::make_unique<SparseCholesky>(k.ToSparse(fixed));
+  if (num_free_nodes() > 0)
+    factor_ = std::make_unique<SparseCholesky>(k.ToSparse(fixed), tail, precision);
 }
 
 GroupWork GroupSystem::MakeWork() const {
@@ -86,8 +96,15 @@ GroupWork GroupSystem::MakeWork() const {
   w.x = rest_;
   w.force = Eigen::VectorXd::Zero(3 * n);
   w.rhs_base = Eigen::VectorXd::Zero(3 * f);
-  w.rhs = w.y = Eigen::VectorXd::Zero(3 * f);
+  w.rhs = w.u = Eigen::VectorXd::Zero(3 * f);
+  w.interface = Eigen::VectorXd::Zero(3 * interface_nodes_.size());
   return w;
+}
+
+Eigen::MatrixXd GroupSystem::InterfaceCompliance() const {
+  if (interface_nodes_.empty()) return Eigen::MatrixXd();
+  Eigen::MatrixXd f = factor_->TailInverse();
+  return 0.5 * (f + f.transpose());
 }
 
 void GroupSystem::Prepare(const Eigen::VectorXd& global_x, const Eigen::VectorXd& global_v,
@@ -123,40 +140,64 @@ void GroupSystem::Prepare(const Eigen::VectorXd& global_x, const Eigen::VectorXd
   }
   const Mat3 r = w->rotation.toRotationMatrix();
 
-  // rhs = (1 + dt alpha) M R^T x_bar + dt^2 K X - dt^2 K_fc R^T X_c on the free DOFs.
+  // The constant-force part of the right-hand side for u (see the header).
   for (int f = 0; f < num_free_nodes(); ++f) {
     const int i = free_nodes_[f];
     w->rhs_base.segment<3>(3 * f).noalias() =
-        (c * mass_kg_[i]) * (r.transpose() * NodeOf(w->x_bar, i)) +
-        stiffness_rest_.segment<3>(3 * f);
+        (c * mass_kg_[i]) * (r.transpose() * NodeOf(w->x_bar, i) - NodeOf(rest_, i));
   }
   for (const FixedCoupling& fc : fixed_coupling_) {
-    w->rhs_base.segment<3>(3 * fc.free_node).noalias() -=
-        fc.block * (r.transpose() * NodeOf(rest_, fc.local));
+    const Vec3 rest = NodeOf(rest_, fc.local);
+    w->rhs_base.segment<3>(3 * fc.free_node).noalias() -= fc.block * (r.transpose() * rest - rest);
   }
 }
 
-void GroupSystem::Solve(GroupWork* w) const {
+void GroupSystem::AssembleRhs(GroupWork* w) const {
   const Mat3 r = w->rotation.toRotationMatrix();
   const double dt2 = timestep_s_ * timestep_s_;
   for (int f = 0; f < num_free_nodes(); ++f) {
     w->rhs.segment<3>(3 * f).noalias() =
         w->rhs_base.segment<3>(3 * f) + dt2 * (r.transpose() * NodeOf(w->force, free_nodes_[f]));
   }
-  if (num_free_nodes() > 0) SolveFree(w->rhs, &w->y);
-  // Paper eq. (10): back to the world frame.
-  for (int i = 0; i < num_nodes(); ++i) {
-    const int f = free_index_[i];
-    if (f < 0) {
-      NodeOf(w->x, i) = NodeOf(rest_, i);
-    } else {
-      NodeOf(w->x, i).noalias() = r * w->y.segment<3>(3 * f);
-    }
-  }
 }
 
-void GroupSystem::SolveFree(const Eigen::VectorXd& b, Eigen::VectorXd* y) const {
-  factor_->Solve(b, y);
+void GroupSystem::ToWorld(const Mat3& r, int local, const Eigen::VectorXd& u, int free,
+                          GroupWork* w) const {
+  // Paper eq. (10): x = R y = R (X + u).
+  NodeOf(w->x, local).noalias() = r * (NodeOf(rest_, local) + u.segment<3>(3 * free));
+}
+
+void GroupSystem::Solve(GroupWork* w) const {
+  if (num_free_nodes() == 0) return;  // x stays at rest
+  AssembleRhs(w);
+  factor_->Solve(w->rhs, &w->u);
+  const Mat3 r = w->rotation.toRotationMatrix();
+  for (int f = 0; f < num_free_nodes(); ++f) ToWorld(r, free_nodes_[f], w->u, f, w);
+}
+
+void GroupSystem::SolveInterface(GroupWork* w) const {
+  if (num_free_nodes() == 0) return;
+  AssembleRhs(w);
+  factor_->Forward(w->rhs);
+  factor_->SolveTail(&w->interface);
+  const Mat3 r = w->rotation.toRotationMatrix();
+  for (size_t k = 0; k < interface_nodes_.size(); ++k)
+    ToWorld(r, interface_nodes_[k], w->interface, static_cast<int>(k), w);
+}
+
+void GroupSystem::FinishWithForceChange(GroupWork* w) const {
+  if (num_free_nodes() == 0) return;
+  const Mat3 r = w->rotation.toRotationMatrix();
+  const double dt2 = timestep_s_ * timestep_s_;
+  if (!interface_nodes_.empty()) {
+    for (size_t k = 0; k < interface_nodes_.size(); ++k) {
+      Eigen::Ref<Eigen::Vector3d> change = w->interface.segment<3>(3 * k);
+      change = dt2 * (r.transpose() * change);
+    }
+    factor_->AddToTail(w->interface);
+  }
+  factor_->Backward(&w->u);
+  for (int f = 0; f < num_free_nodes(); ++f) ToWorld(r, free_nodes_[f], w->u, f, w);
 }
 
 }  // namespace hapfem

@@ -4,7 +4,12 @@
 //   A_j y = (1 + dt alpha) M_j R_j^T x_bar + dt^2 K_j X_j + dt^2 R_j^T f_c,     x^{i+1} = R_j y
 //   A_j   = (1 + dt alpha) M_j + dt^2 K_j    (fixed DOFs removed; factored once, at load)
 // This is eq. (9)-(10) of the paper multiplied by (M + C'): K_j annihilates translations, so
-// the centre-of-mass terms drop out, and R^T M R = M for a lumped mass.
+// the centre-of-mass terms drop out, and R^T M R = M for a lumped mass. The system is solved
+// for the displacement u = y - X_j, which is small next to y, so that a single-precision factor
+// loses digits of the deformation only:
+//   A_j u = (1 + dt alpha) M_j (R_j^T x_bar - X_j) + dt^2 K_fc (X_c - R_j^T X_c) + dt^2 R_j^T f_c
+// with K_fc the coupling of free rows to fixed copies (A_j X_j = (1 + dt alpha) M_j X_j +
+// dt^2 K_j X_j on the free rows, and K_j X_j = K_ff X_f + K_fc X_c).
 //
 // [Local Volume FEM]: "Local Volume Based Corotated FEM" (../shared/paper/).
 
@@ -18,31 +23,42 @@ namespace hapfem {
 
 /// Per-step data of one group, owned by the solver and sized at construction.
 struct GroupWork {
-  Eigen::VectorXd x_bar;     // predicted positions, m, (3 * nodes), world
-  Eigen::VectorXd x;         // solved positions, m, (3 * nodes), world
-  Eigen::VectorXd force;     // constraint force on each copy, N, (3 * nodes), world
-  Eigen::VectorXd rhs_base;  // right-hand side without the constraint force, (3 * free nodes)
-  Eigen::VectorXd rhs, y;    // (3 * free nodes)
+  Eigen::VectorXd x_bar;      // predicted positions, m, (3 * nodes), world
+  Eigen::VectorXd x;          // solved positions, m, (3 * nodes), world
+  Eigen::VectorXd force;      // constraint force on each copy, N, (3 * nodes), world
+  Eigen::VectorXd rhs_base;   // right-hand side without the constraint force, (3 * free nodes)
+  Eigen::VectorXd rhs, u;     // right-hand side and solution u = y - X, (3 * free nodes)
+  Eigen::VectorXd interface;  // per interface node (3 * interface nodes): u, or a force change
   Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();  // R_j, warm start
   int rotation_iterations = 0;
 };
 
 class GroupSystem {
  public:
-  /// Builds the group of the given tets (global indices) and factors A_j.
+  /// Builds the group of the given tets (global indices) and factors A_j, with the DOFs of its
+  /// interface nodes (global indices, ascending; free nodes the group shares) ordered last.
   /// @throws std::runtime_error if A_j cannot be factored (it is SPD for valid input).
-  GroupSystem(const FemModel& model, const std::vector<int>& tets, double timestep_s);
+  GroupSystem(const FemModel& model, const std::vector<int>& tets,
+              const std::vector<int>& interface_nodes, double timestep_s,
+              FactorPrecision precision);
 
   int num_nodes() const { return static_cast<int>(nodes_.size()); }
   int num_free_nodes() const { return static_cast<int>(free_nodes_.size()); }
   /// Global node of each local copy.
   const std::vector<int>& nodes() const { return nodes_; }
+  /// Local index of each interface node, in the order given at construction.
+  const std::vector<int>& interface_nodes() const { return interface_nodes_; }
   /// Lumped mass of each copy from this group's tets, kg.
   const Eigen::VectorXd& mass_kg() const { return mass_kg_; }
-  /// Free index of a local node, or -1 if fixed.
-  int free_index(int local) const { return free_index_[local]; }
+  /// The factor of A_j (benchmarks time its bare substitution: the floor); null when every
+  /// node is fixed.
+  const SparseCholesky* factor() const { return factor_.get(); }
 
   GroupWork MakeWork() const;
+
+  /// The interface compliance F_j = B_j A_j^-1 B_j^T in the group frame, 1/kg, (3 s)^2 for s
+  /// interface nodes. Load time.
+  Eigen::MatrixXd InterfaceCompliance() const;
 
   /// Steps 1-3 of DESIGN.md 3.2 for this group: prediction with external forces (paper eq. 6),
   /// one rotation by shape matching ([4] of the paper: Mueller et al. 2005), warm-started,
@@ -56,21 +72,29 @@ class GroupSystem {
   /// Realtime-safe.
   void Solve(GroupWork* work) const;
 
-  /// y = A_j^-1 b over the free DOFs, through the Cholesky factor. Realtime-safe; y must not
-  /// alias b. Not for concurrent calls on one group (the factor's workspace is shared).
-  void SolveFree(const Eigen::VectorXd& b, Eigen::VectorXd* y) const;
+  /// The same solve in two halves around a change of the interface forces, at the cost of one
+  /// solve. First half: the forward substitution and the positions of the interface nodes
+  /// only (into work->x). Realtime-safe.
+  void SolveInterface(GroupWork* work) const;
+  /// Second half, after the caller put the change of the force on each interface node (world,
+  /// N) into work->interface: the rest of the solve with that change added (work->force is
+  /// not touched). Realtime-safe.
+  void FinishWithForceChange(GroupWork* work) const;
 
  private:
+  void AssembleRhs(GroupWork* work) const;
+  void ToWorld(const Mat3& r, int local, const Eigen::VectorXd& u, int free, GroupWork* work) const;
+
   double timestep_s_;
   double mass_coefficient_;  // 1 + dt alpha
   std::vector<int> nodes_;
   std::vector<int> free_index_;
-  std::vector<int> free_nodes_;  // local index of each free node
+  std::vector<int> free_nodes_;       // local index of each free node
+  std::vector<int> interface_nodes_;  // local index of each interface node
   Eigen::VectorXd mass_kg_;
   Eigen::VectorXd rest_;              // X_j, m, (3 * nodes)
   Vec3 rest_centre_;                  // X_cm,j
   Eigen::VectorXd external_force_n_;  // gravity on the copy's mass + its share of nodal forces
-  Eigen::VectorXd stiffness_rest_;    // dt^2 (K_j X_j) on the free DOFs, N s^2 / ... (kg m)
   struct FixedCoupling {
     int free_node;  // free index of the row
     int local;      // fixed local node of the column

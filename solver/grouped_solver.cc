@@ -58,11 +58,25 @@ GroupedSolver::GroupedSolver(const FemModel* model, const GroupedSolverSettings&
   summary_ = SummarizeGroups(mesh, group_of_tet_, num_groups);
   object_size_m_ = (mesh.bounds_max() - mesh.bounds_min()).norm();
 
-  std::vector<std::vector<int>> tets(num_groups);
-  for (int t = 0; t < mesh.num_tets(); ++t) tets[group_of_tet_[t]].push_back(t);
+  // Interface nodes: free nodes used by the tets of more than one group.
+  std::vector<std::vector<int>> tets(num_groups), nodes_of(num_groups);
+  for (int t = 0; t < mesh.num_tets(); ++t) {
+    tets[group_of_tet_[t]].push_back(t);
+    for (int v : mesh.tets()[t]) nodes_of[group_of_tet_[t]].push_back(v);
+  }
+  std::vector<int> group_count(model->num_nodes(), 0);
+  for (std::vector<int>& nodes : nodes_of) {
+    std::sort(nodes.begin(), nodes.end());
+    nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+    for (int v : nodes) ++group_count[v];
+  }
   groups_.reserve(num_groups);
   for (int g = 0; g < num_groups; ++g) {
-    groups_.push_back(std::make_unique<GroupSystem>(*model, tets[g], settings.timestep_s));
+    std::vector<int> interface;
+    for (int v : nodes_of[g])
+      if (group_count[v] > 1 && !model->is_fixed()[v]) interface.push_back(v);
+    groups_.push_back(std::make_unique<GroupSystem>(*model, tets[g], interface, settings.timestep_s,
+                                                    settings.factor_precision));
     work_.push_back(groups_.back()->MakeWork());
   }
 
@@ -81,15 +95,16 @@ GroupedSolver::GroupedSolver(const FemModel* model, const GroupedSolverSettings&
 GroupedSolver::~GroupedSolver() = default;
 
 void GroupedSolver::BuildInterface() {
-  // Copies of every free node used by more than one group (fixed copies coincide anyway).
+  // The copies of every interface node, node by node in ascending order; a group's copies then
+  // come in the order of its interface_nodes() (ascending too), which is its slot order.
   const int count = num_groups();
   std::vector<std::vector<std::pair<int, int>>> copies_of(model_->num_nodes());  // (group, local)
   for (int g = 0; g < count; ++g)
-    for (int i = 0; i < groups_[g]->num_nodes(); ++i)
-      copies_of[groups_[g]->nodes()[i]].push_back({g, i});
+    for (int local : groups_[g]->interface_nodes())
+      copies_of[groups_[g]->nodes()[local]].push_back({g, local});
   group_copies_.assign(count, {});
   for (int node = 0; node < model_->num_nodes(); ++node) {
-    if (copies_of[node].size() < 2 || model_->is_fixed()[node]) continue;
+    if (copies_of[node].empty()) continue;
     shared_.push_back(
         {node, static_cast<int>(copies_.size()), static_cast<int>(copies_of[node].size())});
     for (auto [g, local] : copies_of[node]) {
@@ -97,26 +112,8 @@ void GroupedSolver::BuildInterface() {
       group_copies_[g].push_back(static_cast<int>(copies_.size()) - 1);
     }
   }
-
-  // F_j = B_j A_j^-1 B_j^T: one solve per shared DOF of the group, at load.
   interface_.resize(count);
-  for (int g = 0; g < count; ++g) {
-    const GroupSystem& group = *groups_[g];
-    const int s = static_cast<int>(group_copies_[g].size());
-    interface_[g].resize(3 * s, 3 * s);
-    Eigen::VectorXd b = Eigen::VectorXd::Zero(3 * group.num_free_nodes()), y(b.size());
-    for (int col = 0; col < 3 * s; ++col) {
-      const int free_col = group.free_index(copies_[group_copies_[g][col / 3]].local);
-      b.setZero();
-      b[3 * free_col + col % 3] = 1.0;
-      group.SolveFree(b, &y);
-      for (int row = 0; row < s; ++row) {
-        const int free_row = group.free_index(copies_[group_copies_[g][row]].local);
-        interface_[g].block<3, 1>(3 * row, col) = y.segment<3>(3 * free_row);
-      }
-    }
-    interface_[g] = 0.5 * (interface_[g] + interface_[g].transpose()).eval();
-  }
+  for (int g = 0; g < count; ++g) interface_[g] = groups_[g]->InterfaceCompliance();
   const size_t n = copies_.size();
   copy_x_.assign(n, Vec3::Zero());
   lambda_ = residual_ = direction_ = q_ = product_ = copy_force_ = preconditioned_ = predicted_ =
@@ -178,12 +175,21 @@ void GroupedSolver::PrepareAndSolveTask(void* self, int g) {
   auto* s = static_cast<GroupedSolver*>(self);
   s->groups_[g]->Prepare(s->stepping_->positions_m, s->stepping_->velocities_m_per_s,
                          s->load_scale_, s->settings_.rotation_iterations, &s->work_[g]);
-  s->groups_[g]->Solve(&s->work_[g]);
+  if (s->settings_.bind_mode == BindMode::kFaithful) {
+    s->groups_[g]->Solve(&s->work_[g]);
+  } else {
+    s->groups_[g]->SolveInterface(&s->work_[g]);
+  }
 }
 
 void GroupedSolver::SolveTask(void* self, int g) {
   auto* s = static_cast<GroupedSolver*>(self);
   s->groups_[g]->Solve(&s->work_[g]);
+}
+
+void GroupedSolver::FinishTask(void* self, int g) {
+  auto* s = static_cast<GroupedSolver*>(self);
+  s->groups_[g]->FinishWithForceChange(&s->work_[g]);
 }
 
 void GroupedSolver::GatherCopyPositions() {
@@ -283,15 +289,8 @@ void GroupedSolver::Precondition(const std::vector<Vec3>& r, std::vector<Vec3>* 
   for (size_t c = 0; c < r.size(); ++c) (*z)[c].noalias() = preconditioner_[c] * r[c];
 }
 
-int GroupedSolver::BindRobust() {
-  // Preconditioned conjugate gradients on S lambda = -g0, S = B G B^T (SPD). lambda starts at
-  // zero: the warm start is already in the forces the first solve used.
-  GatherCopyPositions();
-  ToGaps(copy_x_, &residual_);
-  for (Vec3& r : residual_) r = -r;
-  const double tolerance = settings_.gap_tolerance_rel * object_size_m_;
-  if (MaxNorm(residual_) <= tolerance) return 0;
-  std::fill(lambda_.begin(), lambda_.end(), Vec3::Zero());
+int GroupedSolver::SolveInterfaceForces(double tolerance) {
+  // Preconditioned conjugate gradients on S lambda = r (lambda_ and residual_ hold the start).
   UpdateInterfacePreconditioner();
   Precondition(residual_, &preconditioned_);
   direction_ = preconditioned_;
@@ -314,10 +313,29 @@ int GroupedSolver::BindRobust() {
       direction_[c] = preconditioned_[c] + (rz_next / rz) * direction_[c];
     rz = rz_next;
   }
-  // Add the forces B^T lambda to the copies and solve every group once more.
-  AddConstraintForces(lambda_);
-  for (size_t c = 0; c < lambda_.size(); ++c) predicted_[c] += lambda_[c];
-  pool_->Run(num_groups(), &SolveTask, this);
+  return it;
+}
+
+int GroupedSolver::BindRobust() {
+  // Solves S lambda = -g0, S = B G B^T (SPD), from lambda = 0: the warm start is already in
+  // the forces the first half of the solve used.
+  GatherCopyPositions();
+  ToGaps(copy_x_, &residual_);
+  for (Vec3& r : residual_) r = -r;
+  const double tolerance = settings_.gap_tolerance_rel * object_size_m_;
+  std::fill(lambda_.begin(), lambda_.end(), Vec3::Zero());
+  int it = 0;
+  if (MaxNorm(residual_) > tolerance) it = SolveInterfaceForces(tolerance);
+
+  // Add the forces B^T lambda to the copies and finish every group's solve with them.
+  ToCopyForces(lambda_, &copy_force_);
+  for (size_t c = 0; c < copies_.size(); ++c) {
+    const Copy& copy = copies_[c];
+    work_[copy.group].interface.segment<3>(3 * copy.slot) = copy_force_[c];
+    NodeOf(work_[copy.group].force, copy.local) += copy_force_[c];
+    predicted_[c] += lambda_[c];
+  }
+  pool_->Run(num_groups(), &FinishTask, this);
   return it;
 }
 

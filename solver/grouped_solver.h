@@ -12,7 +12,9 @@
 //   forces, g(lambda) = g0 + S lambda with S = B G B^T symmetric positive definite, and
 //   conjugate gradients on S find the forces that close them: no coefficient, monotone in the
 //   S-norm so it cannot diverge, warm-started from the last step's forces and block-Jacobi
-//   preconditioned. Each group needs exactly two back-substitutions per step.
+//   preconditioned. Each group needs one solve per step, in two halves: the forward
+//   substitution and the interface positions before the bind, the back-substitution after
+//   it (the interface DOFs are ordered last in each factor).
 // After the bind, every shared node takes the mass-weighted mean of its copies (the paper's
 // final position and velocity correction), which conserves linear momentum.
 //
@@ -43,7 +45,8 @@ struct GroupedSolverSettings {
   int robust_max_iterations = 50;         // robust: interface CG iterations per step, >= 1
   int rotation_iterations = 20;           // shape-matching rotation iterations, >= 1
   int threads = 1;                        // worker threads incl. the caller, >= 1
-  double max_speed_m_per_s = 100.0;       // health: faster nodes mean a runaway, > 0
+  FactorPrecision factor_precision = FactorPrecision::kDouble;  // of every A_j
+  double max_speed_m_per_s = 100.0;  // health: faster nodes mean a runaway, > 0
 };
 
 /// @throws ValidationError naming the key (scene config names: grouped_solver.*, groups.*,
@@ -107,12 +110,14 @@ class GroupedSolver {
 
   static void PrepareAndSolveTask(void* self, int group);
   static void SolveTask(void* self, int group);
+  static void FinishTask(void* self, int group);
   void BuildInterface();
   void ComputeBounds();
   void GatherCopyPositions();
   double MaxGap() const;
   int BindFaithful();
   int BindRobust();
+  int SolveInterfaceForces(double tolerance);
   void UpdateInterfacePreconditioner();
   // Adds the constraint forces B^T lambda to the copies' forces.
   void AddConstraintForces(const std::vector<Vec3>& lambda);

@@ -2,80 +2,269 @@
 
 #include <cholmod.h>
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
-namespace hapfem {
+#include <Eigen/Dense>
 
-struct SparseCholesky::Impl {
-  cholmod_common common;
-  cholmod_factor* factor = nullptr;
-  cholmod_dense* workspace = nullptr;  // E of the supernodal solves: maxesize x 1
-  mutable Eigen::VectorXd permuted;    // P b, then the solution in the permuted order
-  cholmod_dense view;                  // a cholmod_dense header over `permuted`
+namespace hapfem {
+namespace {
+
+// One supernode of L: columns [first_col, first_col + cols) with the same row pattern, stored
+// column-major as a rows x cols dense block whose top cols x cols part is lower triangular.
+struct Supernode {
+  int first_col;
+  int cols;
+  int rows;
+  int row_offset;        // into the row indices; the first `cols` of them are the columns
+  int64_t value_offset;  // into the values
 };
 
-SparseCholesky::SparseCholesky(const Eigen::SparseMatrix<double>& a)
-    : impl_(new Impl), size_(static_cast<int>(a.rows())) {
+// The supernodal substitutions, on a vector v whose entry for permuted index i is v[i - base]:
+// the whole vector (base 0, from supernode 0) or a tail of it.
+template <typename Scalar>
+class SupernodalFactor {
+ public:
+  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
+
+  explicit SupernodalFactor(const cholmod_factor& l) {
+    const int* super = static_cast<const int*>(l.super);
+    const int* pi = static_cast<const int*>(l.pi);
+    const int* px = static_cast<const int*>(l.px);
+    const int* s = static_cast<const int*>(l.s);
+    const double* x = static_cast<const double*>(l.x);
+    for (size_t k = 0; k < l.nsuper; ++k) {
+      supernodes_.push_back({super[k], super[k + 1] - super[k], pi[k + 1] - pi[k], pi[k],
+                             static_cast<int64_t>(px[k])});
+    }
+    rows_.assign(s, s + l.ssize);
+    values_ =
+        Eigen::Map<const Eigen::VectorXd>(x, static_cast<Eigen::Index>(l.xsize)).cast<Scalar>();
+    gather_ = Vector::Zero(std::max<Eigen::Index>(static_cast<Eigen::Index>(l.maxesize), 1));
+  }
+
+  int num_supernodes() const { return static_cast<int>(supernodes_.size()); }
+  int first_col(int supernode) const { return supernodes_[supernode].first_col; }
+  int64_t nonzeros() const { return values_.size(); }
+
+  /// v = L^-1 v over supernodes [first, end).
+  void Forward(Scalar* v, int base, int first) const {
+    for (int k = first; k < num_supernodes(); ++k) {
+      const Supernode& sn = supernodes_[k];
+      const Eigen::Map<const Matrix> block(values_.data() + sn.value_offset, sn.rows, sn.cols);
+      Eigen::Map<Vector> xs(v + sn.first_col - base, sn.cols);
+      block.topRows(sn.cols).template triangularView<Eigen::Lower>().solveInPlace(xs);
+      const int below = sn.rows - sn.cols;
+      if (below == 0) continue;
+      gather_.head(below).noalias() = block.bottomRows(below) * xs;
+      const int* row = rows_.data() + sn.row_offset + sn.cols;
+      for (int i = 0; i < below; ++i) v[row[i] - base] -= gather_[i];
+    }
+  }
+
+  /// v = L^-T v over supernodes [first, end), last to first.
+  void Backward(Scalar* v, int base, int first) const {
+    for (int k = num_supernodes() - 1; k >= first; --k) {
+      const Supernode& sn = supernodes_[k];
+      const Eigen::Map<const Matrix> block(values_.data() + sn.value_offset, sn.rows, sn.cols);
+      Eigen::Map<Vector> xs(v + sn.first_col - base, sn.cols);
+      const int below = sn.rows - sn.cols;
+      if (below > 0) {
+        const int* row = rows_.data() + sn.row_offset + sn.cols;
+        for (int i = 0; i < below; ++i) gather_[i] = v[row[i] - base];
+        xs.noalias() -= block.bottomRows(below).transpose() * gather_.head(below);
+      }
+      block.topRows(sn.cols).template triangularView<Eigen::Lower>().transpose().solveInPlace(xs);
+    }
+  }
+
+ private:
+  std::vector<Supernode> supernodes_;
+  std::vector<int> rows_;
+  Vector values_;
+  mutable Vector gather_;  // the rows below a supernode's triangle
+};
+
+// CHOLMOD's view of the lower triangle of an Eigen matrix (no copy).
+cholmod_sparse ViewLower(Eigen::SparseMatrix<double>& lower) {
+  cholmod_sparse view{};
+  view.nrow = view.ncol = static_cast<size_t>(lower.rows());
+  view.nzmax = static_cast<size_t>(lower.nonZeros());
+  view.p = lower.outerIndexPtr();
+  view.i = lower.innerIndexPtr();
+  view.x = lower.valuePtr();
+  view.stype = -1;  // symmetric, lower triangle stored
+  view.itype = CHOLMOD_INT;
+  view.xtype = CHOLMOD_REAL;
+  view.dtype = CHOLMOD_DOUBLE;
+  view.sorted = 1;
+  view.packed = 1;
+  return view;
+}
+
+}  // namespace
+
+struct SparseCholesky::Impl {
+  int size = 0;
+  std::vector<int> perm;      // permuted index k holds original DOF perm[k]
+  std::vector<int> tail_pos;  // permuted index of each tail DOF
+  int tail_begin = 0;         // first permuted index of the tail supernodes
+  int tail_first_supernode = 0;
+  std::unique_ptr<SupernodalFactor<double>> factor_d;
+  std::unique_ptr<SupernodalFactor<float>> factor_f;
+  mutable Eigen::VectorXd z_d, tail_d;  // forward state and tail workspace, one per precision
+  mutable Eigen::VectorXf z_f, tail_f;
+
+  // Calls op(factor, z, tail) with the members of the factor's precision.
+  template <typename Op>
+  void Dispatch(Op&& op) const {
+    if (factor_d) {
+      op(*factor_d, z_d, tail_d);
+    } else {
+      op(*factor_f, z_f, tail_f);
+    }
+  }
+};
+
+SparseCholesky::SparseCholesky(const Eigen::SparseMatrix<double>& a, const std::vector<int>& tail,
+                               FactorPrecision precision)
+    : impl_(std::make_unique<Impl>()) {
   Impl& s = *impl_;
-  cholmod_start(&s.common);
-  s.common.supernodal = CHOLMOD_SUPERNODAL;
-  s.common.print = 0;
-  s.common.error_handler = nullptr;
+  s.size = static_cast<int>(a.rows());
+  cholmod_common common;
+  cholmod_start(&common);
+  common.supernodal = CHOLMOD_SUPERNODAL;
+  common.print = 0;
+  common.error_handler = nullptr;
 
   Eigen::SparseMatrix<double> lower = a.triangularView<Eigen::Lower>();
   lower.makeCompressed();
-  cholmod_sparse view_a{};
-  view_a.nrow = view_a.ncol = static_cast<size_t>(lower.rows());
-  view_a.nzmax = static_cast<size_t>(lower.nonZeros());
-  view_a.p = lower.outerIndexPtr();
-  view_a.i = lower.innerIndexPtr();
-  view_a.x = lower.valuePtr();
-  view_a.stype = -1;  // symmetric, lower triangle stored
-  view_a.itype = CHOLMOD_INT;
-  view_a.xtype = CHOLMOD_REAL;
-  view_a.dtype = CHOLMOD_DOUBLE;
-  view_a.sorted = 1;
-  view_a.packed = 1;
+  cholmod_sparse view = ViewLower(lower);
 
-  s.factor = cholmod_analyze(&view_a, &s.common);
-  const bool ok = s.factor && cholmod_factorize(&view_a, s.factor, &s.common) &&
-                  s.common.status == CHOLMOD_OK && s.factor->is_super;
+  cholmod_factor* l = nullptr;
+  if (tail.empty()) {
+    l = cholmod_analyze(&view, &common);
+  } else {
+    // CAMD with two constraint sets: the tail after everything else.
+    std::vector<int> member(s.size, 0), order(s.size);
+    for (int dof : tail) member.at(dof) = 1;
+    if (cholmod_camd(&view, nullptr, 0, member.data(), order.data(), &common)) {
+      common.nmethods = 1;
+      common.method[0].ordering = CHOLMOD_GIVEN;
+      l = cholmod_analyze_p(&view, order.data(), nullptr, 0, &common);
+    }
+  }
+  const bool ok =
+      l && cholmod_factorize(&view, l, &common) && common.status == CHOLMOD_OK && l->is_super;
   if (!ok) {
-    const int status = s.common.status;
-    if (s.factor) cholmod_free_factor(&s.factor, &s.common);
-    cholmod_finish(&s.common);
-    delete impl_;
+    const int status = common.status;
+    if (l) cholmod_free_factor(&l, &common);
+    cholmod_finish(&common);
     throw std::runtime_error("sparse Cholesky: factorization failed (CHOLMOD status " +
                              std::to_string(status) +
                              "; the matrix must be symmetric positive definite)");
   }
-  s.workspace =
-      cholmod_allocate_dense(std::max<size_t>(s.factor->maxesize, 1), 1,
-                             std::max<size_t>(s.factor->maxesize, 1), CHOLMOD_REAL, &s.common);
-  s.permuted = Eigen::VectorXd::Zero(size_);
-  s.view = cholmod_dense{};
-  s.view.nrow = s.view.nzmax = s.view.d = static_cast<size_t>(size_);
-  s.view.ncol = 1;
-  s.view.x = s.permuted.data();
-  s.view.xtype = CHOLMOD_REAL;
-  s.view.dtype = CHOLMOD_DOUBLE;
+
+  const int* perm = static_cast<const int*>(l->Perm);
+  s.perm.assign(perm, perm + s.size);
+  std::vector<int> position(s.size);
+  for (int k = 0; k < s.size; ++k) position[s.perm[k]] = k;
+  int first_tail = s.size;
+  for (int dof : tail) {
+    s.tail_pos.push_back(position[dof]);
+    first_tail = std::min(first_tail, position[dof]);
+  }
+  if (precision == FactorPrecision::kDouble) {
+    s.factor_d = std::make_unique<SupernodalFactor<double>>(*l);
+  } else {
+    s.factor_f = std::make_unique<SupernodalFactor<float>>(*l);
+  }
+  cholmod_free_factor(&l, &common);
+  cholmod_finish(&common);
+
+  s.Dispatch([&](auto& f, auto& z, auto& t) {
+    // The tail starts at the supernode holding its first column.
+    int k = f.num_supernodes();
+    if (first_tail < s.size) {
+      k = 0;
+      while (k + 1 < f.num_supernodes() && f.first_col(k + 1) <= first_tail) ++k;
+    }
+    s.tail_first_supernode = k;
+    s.tail_begin = k < f.num_supernodes() ? f.first_col(k) : s.size;
+    z.setZero(s.size);
+    t.setZero(s.size - s.tail_begin);
+  });
 }
 
-SparseCholesky::~SparseCholesky() {
-  cholmod_free_dense(&impl_->workspace, &impl_->common);
-  cholmod_free_factor(&impl_->factor, &impl_->common);
-  cholmod_finish(&impl_->common);
-  delete impl_;
+SparseCholesky::~SparseCholesky() = default;
+
+int SparseCholesky::size() const { return impl_->size; }
+
+int SparseCholesky::tail_columns() const { return impl_->size - impl_->tail_begin; }
+
+int64_t SparseCholesky::factor_nonzeros() const {
+  return impl_->factor_d ? impl_->factor_d->nonzeros() : impl_->factor_f->nonzeros();
 }
 
 void SparseCholesky::Solve(const Eigen::VectorXd& b, Eigen::VectorXd* x) const {
-  Impl& s = *impl_;
-  const int* perm = static_cast<const int*>(s.factor->Perm);
-  for (int k = 0; k < size_; ++k) s.permuted[k] = b[perm[k]];
-  cholmod_super_lsolve(s.factor, &s.view, s.workspace, &s.common);
-  cholmod_super_ltsolve(s.factor, &s.view, s.workspace, &s.common);
-  for (int k = 0; k < size_; ++k) (*x)[perm[k]] = s.permuted[k];
+  Forward(b);
+  Backward(x);
+}
+
+void SparseCholesky::Forward(const Eigen::VectorXd& b) const {
+  const Impl& s = *impl_;
+  s.Dispatch([&](const auto& f, auto& z, auto&) {
+    using Scalar = typename std::decay_t<decltype(z)>::Scalar;
+    for (int k = 0; k < s.size; ++k) z[k] = static_cast<Scalar>(b[s.perm[k]]);
+    f.Forward(z.data(), 0, 0);
+  });
+}
+
+void SparseCholesky::SolveTail(Eigen::VectorXd* x_tail) const {
+  const Impl& s = *impl_;
+  s.Dispatch([&](const auto& f, auto& z, auto& t) {
+    t = z.tail(t.size());
+    f.Backward(t.data(), s.tail_begin, s.tail_first_supernode);
+    for (size_t k = 0; k < s.tail_pos.size(); ++k) (*x_tail)[k] = t[s.tail_pos[k] - s.tail_begin];
+  });
+}
+
+void SparseCholesky::AddToTail(const Eigen::VectorXd& delta_tail) const {
+  const Impl& s = *impl_;
+  s.Dispatch([&](const auto& f, auto& z, auto& t) {
+    using Scalar = typename std::decay_t<decltype(z)>::Scalar;
+    t.setZero();
+    for (size_t k = 0; k < s.tail_pos.size(); ++k)
+      t[s.tail_pos[k] - s.tail_begin] = static_cast<Scalar>(delta_tail[k]);
+    f.Forward(t.data(), s.tail_begin, s.tail_first_supernode);
+    z.tail(t.size()) += t;
+  });
+}
+
+void SparseCholesky::Backward(Eigen::VectorXd* x) const {
+  const Impl& s = *impl_;
+  s.Dispatch([&](const auto& f, auto& z, auto&) {
+    f.Backward(z.data(), 0, 0);
+    for (int k = 0; k < s.size; ++k) (*x)[s.perm[k]] = static_cast<double>(z[k]);
+  });
+}
+
+Eigen::MatrixXd SparseCholesky::TailInverse() const {
+  const Impl& s = *impl_;
+  const int m = static_cast<int>(s.tail_pos.size());
+  Eigen::MatrixXd inverse(m, m);
+  s.Dispatch([&](const auto& f, auto&, auto& t) {
+    for (int col = 0; col < m; ++col) {
+      t.setZero();
+      t[s.tail_pos[col] - s.tail_begin] = 1;
+      f.Forward(t.data(), s.tail_begin, s.tail_first_supernode);
+      f.Backward(t.data(), s.tail_begin, s.tail_first_supernode);
+      for (int row = 0; row < m; ++row) inverse(row, col) = t[s.tail_pos[row] - s.tail_begin];
+    }
+  });
+  return inverse;
 }
 
 }  // namespace hapfem

@@ -1,31 +1,64 @@
 #pragma once
-// Sparse Cholesky factor of a constant SPD matrix, by CHOLMOD (SuiteSparse) in supernodal mode,
-// with a solve that allocates nothing: the permutation is applied here, and the supernodal
-// forward and backward substitutions run on preallocated dense workspace.
+// Sparse Cholesky factor of a constant SPD matrix: CHOLMOD (SuiteSparse) orders and factors it
+// in supernodal mode once; the substitutions are ours, on a copy of the supernodes, with
+// Eigen's dense kernels. They allocate nothing, call no BLAS (so concurrent solves on
+// different factors are safe whatever BLAS CHOLMOD was linked with) and can keep the factor in
+// single precision.
+//
+// "Tail" DOFs can be ordered last. Then a right-hand side that is zero outside them changes
+// only the tail of the forward substitution, and the tail of the solution depends only on the
+// tail of the forward result. The grouped solver's interface DOFs are its tail: it needs their
+// values before the bind and the full solution only once, after it (docs/SOLVER.md).
+
+#include <memory>
+#include <vector>
 
 #include <Eigen/SparseCore>
 
 namespace hapfem {
 
+enum class FactorPrecision { kDouble, kSingle };
+
 class SparseCholesky {
  public:
-  /// Factors A = P^T L L^T P (A symmetric positive definite; only its lower triangle is read).
+  /// Factors A = P^T L L^T P (A symmetric positive definite; only its lower triangle is read),
+  /// with the DOFs in `tail` ordered after all others (CAMD constrained ordering).
   /// @throws std::runtime_error if A is not positive definite or CHOLMOD fails.
-  explicit SparseCholesky(const Eigen::SparseMatrix<double>& a);
+  explicit SparseCholesky(const Eigen::SparseMatrix<double>& a, const std::vector<int>& tail = {},
+                          FactorPrecision precision = FactorPrecision::kDouble);
   ~SparseCholesky();
   SparseCholesky(const SparseCholesky&) = delete;
   SparseCholesky& operator=(const SparseCholesky&) = delete;
 
-  int size() const { return size_; }
+  int size() const;
+  /// Number of factor columns the tail operations touch (>= tail.size()).
+  int tail_columns() const;
+  /// Nonzeros stored in L.
+  int64_t factor_nonzeros() const;
 
-  /// x = A^-1 b. Realtime-safe; thread-safe across instances, not on one instance (it uses
-  /// the instance's workspace). x must not alias b.
+  // All operations below are realtime-safe; thread-safe across instances, not on one instance
+  // (they use the instance's workspace and forward-substitution state).
+
+  /// x = A^-1 b. x must not alias b.
   void Solve(const Eigen::VectorXd& b, Eigen::VectorXd* x) const;
+
+  /// Split solve, in this order per right-hand side: Forward(b); then any number of
+  /// SolveTail and AddToTail; then Backward(&x) gives x = A^-1 (b + all deltas).
+  /// Forward: z = L^-1 P b, kept in the instance.
+  void Forward(const Eigen::VectorXd& b) const;
+  /// The solution at the tail DOFs (in the order given at construction) for the current z.
+  void SolveTail(Eigen::VectorXd* x_tail) const;
+  /// z += L^-1 P d, for d zero outside the tail; delta_tail holds d at the tail DOFs.
+  void AddToTail(const Eigen::VectorXd& delta_tail) const;
+  /// x = P^T L^-T z.
+  void Backward(Eigen::VectorXd* x) const;
+
+  /// The tail block of A^-1, in the tail's order, by tail-only substitutions. Load time.
+  Eigen::MatrixXd TailInverse() const;
 
  private:
   struct Impl;
-  Impl* impl_;
-  int size_;
+  std::unique_ptr<Impl> impl_;
 };
 
 }  // namespace hapfem

@@ -30,10 +30,10 @@ constexpr double kBudgetMs = 0.9;  // p99 step that holds 1 kHz with room for th
 
 struct Options {
   bool quick = false;
-  int steps = 1000;            // measured steps per grouped row (after warm-up)
+  int steps = 1000;  // measured steps per grouped row (after warm-up)
   int warmup = 50;
-  int reference_steps = 30;    // the reference is slow: fewer steps
-  double row_seconds = 30.0;   // cap on the measured time of one row
+  int reference_steps = 30;   // the reference is slow: fewer steps
+  double row_seconds = 30.0;  // cap on the measured time of one row
   std::string json;
 };
 
@@ -63,7 +63,9 @@ Timing Summarize(std::vector<double> ms) {
   return t;
 }
 
-double Ms(Clock::time_point a, Clock::time_point b) { return 1e3 * std::chrono::duration<double>(b - a).count(); }
+double Ms(Clock::time_point a, Clock::time_point b) {
+  return 1e3 * std::chrono::duration<double>(b - a).count();
+}
 
 long ResidentKb() {
   std::ifstream status("/proc/self/status");
@@ -100,14 +102,15 @@ double FloorMs(const GroupedSolver& solver, int repetitions) {
   for (int r = 0; r < repetitions; ++r) {
     const auto start = Clock::now();
     for (int g = 0; g < solver.num_groups(); ++g) {
-      if (b[g].size() > 0) solver.group(g).SolveFree(b[g], &y[g]);
+      if (b[g].size() > 0) solver.group(g).factor()->Solve(b[g], &y[g]);
     }
     ms.push_back(Ms(start, Clock::now()));
   }
   return Summarize(ms).median_ms;
 }
 
-Row RunGrouped(const Options& o, const FemModel& model, int k, int groups, BindMode mode, int threads) {
+Row RunGrouped(const Options& o, const FemModel& model, int k, int groups, BindMode mode,
+               int threads) {
   GroupedSolverSettings s;
   s.partition.groups = groups;
   s.bind_mode = mode;
@@ -125,7 +128,8 @@ Row RunGrouped(const Options& o, const FemModel& model, int k, int groups, BindM
   for (int i = 0; i < o.warmup; ++i) solver.Step(&state);
   std::vector<double> ms;
   double gap = 0.0, spent = 0.0, tip_at_reference = 0.0;
-  while (static_cast<int>(ms.size()) < o.steps && (spent < 1e3 * o.row_seconds || ms.size() < 100)) {
+  while (static_cast<int>(ms.size()) < o.steps &&
+         (spent < 1e3 * o.row_seconds || ms.size() < 100)) {
     const auto start = Clock::now();
     gap = std::max(gap, solver.Step(&state).gap_m);
     ms.push_back(Ms(start, Clock::now()));
@@ -134,9 +138,18 @@ Row RunGrouped(const Options& o, const FemModel& model, int k, int groups, BindM
       tip_at_reference = experiments::TipDisplacement(model, state).z();
     }
   }
-  Row row{"grouped", mode == BindMode::kRobust ? "robust" : "faithful", k, model.mesh().num_tets(), groups, threads,
-          Summarize(ms), FloorMs(solver, 200), gap / solver.object_size_m(),
-          experiments::TipDisplacement(model, state).z(), ResidentKb(), tip_at_reference};
+  Row row{"grouped",
+          mode == BindMode::kRobust ? "robust" : "faithful",
+          k,
+          model.mesh().num_tets(),
+          groups,
+          threads,
+          Summarize(ms),
+          FloorMs(solver, 200),
+          gap / solver.object_size_m(),
+          experiments::TipDisplacement(model, state).z(),
+          ResidentKb(),
+          tip_at_reference};
   return row;
 }
 
@@ -150,40 +163,49 @@ Row RunReference(const Options& o, const FemModel& model, int k) {
     if (i >= o.warmup) ms.push_back(Ms(start, Clock::now()));
   }
   const double tip = experiments::TipDisplacement(model, state).z();
-  return {"corotated-reference", "-", k, model.mesh().num_tets(), 0, 1, Summarize(ms), 0.0, 0.0, tip, ResidentKb(), tip};
+  return {
+      "corotated-reference", "-", k, model.mesh().num_tets(), 0, 1, Summarize(ms), 0.0, 0.0, tip,
+      ResidentKb(),          tip};
 }
 
 void Print(const Row& r) {
-  std::printf("%-20s %-9s %7d %3d %2d  median %8.3f  p99 %8.3f  max %8.3f ms  floor %7.3f  step/floor %5.2f  "
-              "gap %.1e  tip_z %.5f m (%.5f at the reference's step)  rss %ld kB\n",
-              r.method.c_str(), r.mode.c_str(), r.tets, r.groups, r.threads, r.step.median_ms, r.step.p99_ms,
-              r.step.max_ms, r.floor_ms, r.floor_ms > 0 ? r.step.median_ms / r.floor_ms : 0.0, r.gap_rel, r.tip_z_m,
-              r.tip_z_at_reference_steps_m, r.rss_kb);
+  std::printf(
+      "%-20s %-9s %7d %3d %2d  median %8.3f  p99 %8.3f  max %8.3f ms  floor %7.3f  step/floor "
+      "%5.2f  "
+      "gap %.1e  tip_z %.5f m (%.5f at the reference's step)  rss %ld kB\n",
+      r.method.c_str(), r.mode.c_str(), r.tets, r.groups, r.threads, r.step.median_ms,
+      r.step.p99_ms, r.step.max_ms, r.floor_ms,
+      r.floor_ms > 0 ? r.step.median_ms / r.floor_ms : 0.0, r.gap_rel, r.tip_z_m,
+      r.tip_z_at_reference_steps_m, r.rss_kb);
   std::fflush(stdout);
 }
 
-std::string Json(const std::vector<Row>& rows, int max_k1, int max_tets1, int max_k2, int max_tets2, double speedup) {
+std::string Json(const std::vector<Row>& rows, int max_k1, int max_tets1, int max_k2, int max_tets2,
+                 double speedup) {
   std::ostringstream j;
   j.precision(6);
   j << "{\n  \"rows\": [\n";
   for (size_t i = 0; i < rows.size(); ++i) {
     const Row& r = rows[i];
-    j << "    {\"method\": \"" << r.method << "\", \"mode\": \"" << r.mode << "\", \"tets\": " << r.tets
-      << ", \"groups\": " << r.groups << ", \"threads\": " << r.threads << ", \"step_ms_median\": "
-      << r.step.median_ms << ", \"step_ms_p99\": " << r.step.p99_ms << ", \"step_ms_max\": " << r.step.max_ms
-      << ", \"steps\": " << r.step.steps << ", \"floor_ms\": " << r.floor_ms << ", \"gap_rel\": " << r.gap_rel
-      << ", \"tip_z_m\": " << r.tip_z_m << ", \"tip_z_at_reference_steps_m\": " << r.tip_z_at_reference_steps_m
-      << ", \"rss_kb\": " << r.rss_kb << "}" << (i + 1 < rows.size() ? "," : "")
-      << "\n";
+    j << "    {\"method\": \"" << r.method << "\", \"mode\": \"" << r.mode
+      << "\", \"tets\": " << r.tets << ", \"groups\": " << r.groups
+      << ", \"threads\": " << r.threads << ", \"step_ms_median\": " << r.step.median_ms
+      << ", \"step_ms_p99\": " << r.step.p99_ms << ", \"step_ms_max\": " << r.step.max_ms
+      << ", \"steps\": " << r.step.steps << ", \"floor_ms\": " << r.floor_ms
+      << ", \"gap_rel\": " << r.gap_rel << ", \"tip_z_m\": " << r.tip_z_m
+      << ", \"tip_z_at_reference_steps_m\": " << r.tip_z_at_reference_steps_m
+      << ", \"rss_kb\": " << r.rss_kb << "}" << (i + 1 < rows.size() ? "," : "") << "\n";
   }
-  j << "  ],\n  \"headline\": {\"max_tets_1khz_1thread\": " << max_tets1 << ", \"max_resolution_1thread\": " << max_k1
-    << ", \"max_tets_1khz_2threads\": " << max_tets2 << ", \"max_resolution_2threads\": " << max_k2
-    << ", \"speedup_vs_reference_24k\": " << speedup << "}\n}\n";
+  j << "  ],\n  \"headline\": {\"max_tets_1khz_1thread\": " << max_tets1
+    << ", \"max_resolution_1thread\": " << max_k1 << ", \"max_tets_1khz_2threads\": " << max_tets2
+    << ", \"max_resolution_2threads\": " << max_k2 << ", \"speedup_vs_reference_24k\": " << speedup
+    << "}\n}\n";
   return j.str();
 }
 
 // Fastest group count at resolution k (robust), by trying the counts in `candidates`.
-Row Fastest(const Options& o, int k, int threads, const std::vector<int>& candidates, std::vector<Row>* rows) {
+Row Fastest(const Options& o, int k, int threads, const std::vector<int>& candidates,
+            std::vector<Row>* rows) {
   const FemModel model = Beam(k);
   Row best{};
   best.step.median_ms = 1e300;
@@ -197,7 +219,8 @@ Row Fastest(const Options& o, int k, int threads, const std::vector<int>& candid
 }
 
 // Largest resolution whose fastest robust configuration has p99 <= the budget (bisection on k).
-int LargestWithinBudget(const Options& o, int threads, const std::vector<int>& candidates, int lo, int hi) {
+int LargestWithinBudget(const Options& o, int threads, const std::vector<int>& candidates, int lo,
+                        int hi) {
   Options probe = o;
   probe.steps = std::min(o.steps, 300);
   if (Fastest(probe, lo, threads, candidates, nullptr).step.p99_ms > kBudgetMs) return 0;
@@ -218,7 +241,7 @@ int main(int argc, char** argv) {
   app.add_option("--json", o.json, "write the results here as JSON");
   CLI11_PARSE(app, argc, argv);
 
-  std::vector<int> resolutions = {4, 6, 8, 10, 15};        // 1.5k, 5.2k, 12k, 24k, 81k tets
+  std::vector<int> resolutions = {4, 6, 8, 10, 15};  // 1.5k, 5.2k, 12k, 24k, 81k tets
   std::vector<int> group_counts = {1, 2, 3, 4, 8, 16};
   std::vector<int> thread_counts = {1, 2};
   if (o.quick) {
@@ -241,21 +264,26 @@ int main(int argc, char** argv) {
           if (g > 4 * k) continue;
           rows.push_back(RunGrouped(o, model, k, g, mode, threads));
           Print(rows.back());
-          if (k == 10 && mode == BindMode::kRobust) grouped_24k = std::min(grouped_24k, rows.back().step.median_ms);
+          if (k == 10 && mode == BindMode::kRobust)
+            grouped_24k = std::min(grouped_24k, rows.back().step.median_ms);
         }
       }
     }
   }
-  const std::vector<int> candidates = o.quick ? std::vector<int>{4, 8} : std::vector<int>{2, 4, 8, 16};
+  const std::vector<int> candidates =
+      o.quick ? std::vector<int>{4, 8} : std::vector<int>{2, 4, 8, 16};
   const int max_k1 = LargestWithinBudget(o, 1, candidates, 2, o.quick ? 8 : 16);
   const int max_k2 = LargestWithinBudget(o, 2, candidates, 2, o.quick ? 8 : 16);
-  const double speedup = reference_24k > 0 && grouped_24k < 1e300 ? reference_24k / grouped_24k : 0.0;
-  std::printf("headline: largest beam holding 1 kHz (p99 <= %.1f ms): %d tets (1 thread), %d tets (2 threads); "
-              "speed-up vs reference at 24k tets: %.1fx\n",
-              kBudgetMs, 24 * max_k1 * max_k1 * max_k1, 24 * max_k2 * max_k2 * max_k2, speedup);
+  const double speedup =
+      reference_24k > 0 && grouped_24k < 1e300 ? reference_24k / grouped_24k : 0.0;
+  std::printf(
+      "headline: largest beam holding 1 kHz (p99 <= %.1f ms): %d tets (1 thread), %d tets (2 "
+      "threads); "
+      "speed-up vs reference at 24k tets: %.1fx\n",
+      kBudgetMs, 24 * max_k1 * max_k1 * max_k1, 24 * max_k2 * max_k2 * max_k2, speedup);
   if (!o.json.empty()) {
-    std::ofstream(o.json) << Json(rows, max_k1, 24 * max_k1 * max_k1 * max_k1, max_k2, 24 * max_k2 * max_k2 * max_k2,
-                                  speedup);
+    std::ofstream(o.json) << Json(rows, max_k1, 24 * max_k1 * max_k1 * max_k1, max_k2,
+                                  24 * max_k2 * max_k2 * max_k2, speedup);
   }
   return 0;
 }
