@@ -10,6 +10,7 @@ add_executable(hapfem_solver_tests
   pcg_test.cc
   polar_decomposition_test.cc
   reference_solver_test.cc
+  sparse_cholesky_test.cc
   tet_element_test.cc
   tet_mesh_test.cc
 )

@@ -1,0 +1,126 @@
+#include "solver/sparse_cholesky.h"
+
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+
+#include <Eigen/Dense>
+
+#include "allocation_counter.h"
+
+namespace hapfem {
+namespace {
+
+// The 7-point Laplacian on an n^3 grid plus a mass-like diagonal: SPD, sparse, with fill, and
+// large enough for CHOLMOD to form supernodes.
+Eigen::SparseMatrix<double> GridMatrix(int n, double diagonal) {
+  const auto index = [n](int i, int j, int k) { return (i * n + j) * n + k; };
+  std::vector<Eigen::Triplet<double>> entries;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k) {
+        const int a = index(i, j, k);
+        entries.emplace_back(a, a, 6.0 + diagonal);
+        if (i + 1 < n) entries.emplace_back(a, index(i + 1, j, k), -1.0);
+        if (j + 1 < n) entries.emplace_back(a, index(i, j + 1, k), -1.0);
+        if (k + 1 < n) entries.emplace_back(a, index(i, j, k + 1), -1.0);
+      }
+  for (size_t e = 0, count = entries.size(); e < count; ++e) {
+    if (entries[e].row() != entries[e].col())
+      entries.emplace_back(entries[e].col(), entries[e].row(), entries[e].value());
+  }
+  Eigen::SparseMatrix<double> a(n * n * n, n * n * n);
+  a.setFromTriplets(entries.begin(), entries.end());
+  return a;
+}
+
+// One face of the grid (the first n^2 unknowns), as an interface would be.
+std::vector<int> Face(int n) {
+  std::vector<int> tail;
+  for (int a = 0; a < n * n; ++a) tail.push_back(a);
+  return tail;
+}
+
+class SparseCholeskyTest : public ::testing::Test {
+ protected:
+  static constexpr int kGrid = 8;
+  Eigen::SparseMatrix<double> a_ = GridMatrix(kGrid, 0.1);
+  Eigen::MatrixXd dense_inverse_ = Eigen::MatrixXd(a_).inverse();
+  Eigen::VectorXd b_ = Eigen::VectorXd::LinSpaced(a_.rows(), -1.0, 2.0);
+};
+
+TEST_F(SparseCholeskyTest, SolvesToRoundOff) {
+  const SparseCholesky factor(a_);
+  Eigen::VectorXd x(a_.rows());
+  factor.Solve(b_, &x);
+  EXPECT_LT((a_ * x - b_).norm() / b_.norm(), 1e-13);
+  EXPECT_EQ(factor.tail_columns(), 0);
+}
+
+TEST_F(SparseCholeskyTest, SinglePrecisionFactorLosesOnlyFloatDigits) {
+  // Relative error of a single-precision solve: about cond(A) * 2^-24; cond is ~120 here.
+  const SparseCholesky factor(a_, {}, FactorPrecision::kSingle);
+  Eigen::VectorXd x(a_.rows());
+  factor.Solve(b_, &x);
+  const Eigen::VectorXd exact = dense_inverse_ * b_;
+  EXPECT_LT((x - exact).norm() / exact.norm(), 1e-5);
+}
+
+TEST_F(SparseCholeskyTest, TailDofsAreOrderedLastAndSplitSolveMatchesTheFullSolve) {
+  const std::vector<int> tail = Face(kGrid);
+  const SparseCholesky factor(a_, tail);
+  // The tail block of L, and not much more, is what the tail operations touch.
+  EXPECT_GE(factor.tail_columns(), static_cast<int>(tail.size()));
+  EXPECT_LT(factor.tail_columns(), 2 * static_cast<int>(tail.size()));
+
+  Eigen::VectorXd x_tail(tail.size()), delta(tail.size()), x(a_.rows());
+  factor.Forward(b_);
+  factor.SolveTail(&x_tail);
+  const Eigen::VectorXd exact = dense_inverse_ * b_;
+  for (size_t k = 0; k < tail.size(); ++k) EXPECT_NEAR(x_tail[k], exact[tail[k]], 1e-12);
+
+  // A change of the right-hand side on the tail only, then the rest of the solve.
+  Eigen::VectorXd b_changed = b_;
+  for (size_t k = 0; k < tail.size(); ++k) {
+    delta[k] = 0.5 - 0.01 * k;
+    b_changed[tail[k]] += delta[k];
+  }
+  factor.AddToTail(delta);
+  factor.SolveTail(&x_tail);
+  factor.Backward(&x);
+  const Eigen::VectorXd exact_changed = dense_inverse_ * b_changed;
+  EXPECT_LT((x - exact_changed).norm() / exact_changed.norm(), 1e-13);
+  for (size_t k = 0; k < tail.size(); ++k) EXPECT_NEAR(x_tail[k], x[tail[k]], 1e-12);
+}
+
+TEST_F(SparseCholeskyTest, TailInverseIsTheTailBlockOfTheInverse) {
+  const std::vector<int> tail = Face(kGrid);
+  const Eigen::MatrixXd block = SparseCholesky(a_, tail).TailInverse();
+  for (size_t r = 0; r < tail.size(); ++r)
+    for (size_t c = 0; c < tail.size(); ++c)
+      EXPECT_NEAR(block(r, c), dense_inverse_(tail[r], tail[c]), 1e-13);
+}
+
+TEST_F(SparseCholeskyTest, SolvesAllocateNothing) {
+  const std::vector<int> tail = Face(kGrid);
+  for (FactorPrecision precision : {FactorPrecision::kDouble, FactorPrecision::kSingle}) {
+    const SparseCholesky factor(a_, tail, precision);
+    Eigen::VectorXd x(a_.rows()), x_tail(tail.size()), delta = Eigen::VectorXd::Ones(tail.size());
+    const testing::AllocationScope scope;
+    factor.Solve(b_, &x);
+    factor.Forward(b_);
+    factor.SolveTail(&x_tail);
+    factor.AddToTail(delta);
+    factor.Backward(&x);
+    EXPECT_EQ(scope.count(), 0);
+  }
+}
+
+TEST(SparseCholeskyErrorTest, IndefiniteMatrixIsRejected) {
+  Eigen::SparseMatrix<double> a = GridMatrix(3, 0.0);
+  a.coeffRef(4, 4) = -10.0;
+  EXPECT_THROW(SparseCholesky{a}, std::runtime_error);
+}
+
+}  // namespace
+}  // namespace hapfem
