@@ -24,6 +24,34 @@ target_compile_options(hapfem_warnings INTERFACE
   # (GCC bug 105329); the warning is off for GCC until the fixed compiler ships in Debian.
   $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 
+# The solver's dense kernels (Eigen) run about 25% faster with AVX2 + FMA (docs/PERFORMANCE.md).
+# AUTO turns them on when the compiler takes -march=x86-64-v3 and the build machine has them:
+# the daemon is built where it runs. OFF builds for any x86-64.
+set(HAPFEM_X86_64_V3 AUTO CACHE STRING "Build for x86-64-v3 (AVX2, FMA): AUTO, ON or OFF")
+if(HAPFEM_X86_64_V3 STREQUAL "AUTO")
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=x86-64-v3 HAPFEM_COMPILER_HAS_V3)
+  set(HAPFEM_HOST_HAS_V3 OFF)
+  if(EXISTS /proc/cpuinfo)
+    file(STRINGS /proc/cpuinfo HAPFEM_CPU_FLAGS REGEX "^flags" LIMIT_COUNT 1)
+    if(HAPFEM_CPU_FLAGS MATCHES " avx2( |$)" AND HAPFEM_CPU_FLAGS MATCHES " fma( |$)"
+       AND HAPFEM_CPU_FLAGS MATCHES " bmi2( |$)" AND HAPFEM_CPU_FLAGS MATCHES " movbe( |$)")
+      set(HAPFEM_HOST_HAS_V3 ON)
+    endif()
+  endif()
+  if(HAPFEM_COMPILER_HAS_V3 AND HAPFEM_HOST_HAS_V3)
+    set(HAPFEM_USE_V3 ON)
+  else()
+    set(HAPFEM_USE_V3 OFF)
+  endif()
+else()
+  set(HAPFEM_USE_V3 ${HAPFEM_X86_64_V3})
+endif()
+message(STATUS "hapfem: x86-64-v3 (AVX2, FMA) code: ${HAPFEM_USE_V3}")
+if(HAPFEM_USE_V3)
+  add_compile_options(-march=x86-64-v3)
+endif()
+
 if(HAPFEM_SANITIZE)
   add_compile_options(-fsanitize=${HAPFEM_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${HAPFEM_SANITIZE})

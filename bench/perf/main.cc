@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -35,6 +36,8 @@ struct Options {
   int reference_steps = 30;   // the reference is slow: fewer steps
   double row_seconds = 30.0;  // cap on the measured time of one row
   std::string json;
+  FactorPrecision precision = FactorPrecision::kDouble;
+  double gap_tolerance_rel = GroupedSolverSettings{}.gap_tolerance_rel;
 };
 
 // The beam: 0.4 x 0.1 x 0.1 m, 6 tets per cube, clamped at x = 0, under gravity.
@@ -115,6 +118,8 @@ Row RunGrouped(const Options& o, const FemModel& model, int k, int groups, BindM
   s.partition.groups = groups;
   s.bind_mode = mode;
   s.threads = threads;
+  s.factor_precision = o.precision;
+  s.gap_tolerance_rel = o.gap_tolerance_rel;
   if (mode == BindMode::kFaithful) {
     // The paper gives no k and no iteration count: half the sufficient bound, 10 iterations.
     GroupedSolverSettings probe = s;
@@ -239,6 +244,13 @@ int main(int argc, char** argv) {
   app.add_flag("--quick", o.quick, "small sweep that finishes in under 2 minutes");
   app.add_option("--steps", o.steps, "measured steps per grouped row")->capture_default_str();
   app.add_option("--json", o.json, "write the results here as JSON");
+  app.add_option("--precision", o.precision, "precision of the group factors")
+      ->transform(CLI::CheckedTransformer(
+          std::map<std::string, FactorPrecision>{{"double", FactorPrecision::kDouble},
+                                                 {"single", FactorPrecision::kSingle}}))
+      ->capture_default_str();
+  app.add_option("--gap-tolerance", o.gap_tolerance_rel, "robust bind's gap tolerance / size")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   std::vector<int> resolutions = {4, 6, 8, 10, 15};  // 1.5k, 5.2k, 12k, 24k, 81k tets

@@ -113,6 +113,9 @@ void ReadGrouped(ConfigSection& root, SceneConfig* scene) {
   g.bind_mode = Choice(*s, "bind_mode", g.bind_mode,
                        {{"robust", BindMode::kRobust}, {"faithful", BindMode::kFaithful}});
   if (auto k = s->Real("bind_coefficient_n_per_m")) g.bind_coefficient_n_per_m = *k;
+  g.factor_precision =
+      Choice(*s, "factor_precision", g.factor_precision,
+             {{"double", FactorPrecision::kDouble}, {"single", FactorPrecision::kSingle}});
   const auto read_int = [&](const char* key, int* out) {
     if (auto v = s->Integer(key)) *out = ToInt(*s, key, *v);
   };
