@@ -41,11 +41,12 @@ struct GroupedSolverSettings {
   BindMode bind_mode = BindMode::kRobust;
   double bind_coefficient_n_per_m = 0.0;  // faithful: k of eq. (12), N/m, > 0 (no default)
   int bind_iterations = 10;               // faithful: bind updates per step, >= 0
-  double gap_tolerance_rel = 1e-8;        // robust: stop when every gap <= this x object size
+  double gap_tolerance_rel = 2e-7;        // robust: stop when every gap <= this x object size
   int robust_max_iterations = 50;         // robust: interface CG iterations per step, >= 1
   int rotation_iterations = 20;           // shape-matching rotation iterations, >= 1
   int threads = 1;                        // worker threads incl. the caller, >= 1
-  FactorPrecision factor_precision = FactorPrecision::kDouble;  // of every A_j
+  // Of every A_j: single halves the bytes the substitutions stream (docs/PERFORMANCE.md).
+  FactorPrecision factor_precision = FactorPrecision::kSingle;
   double max_speed_m_per_s = 100.0;  // health: faster nodes mean a runaway, > 0
 };
 

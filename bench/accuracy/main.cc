@@ -30,10 +30,11 @@ using namespace hapfem;
 using experiments::BeamSpec;
 using experiments::CubeSpec;
 
-// At rest: every node slower than this, m/s. The robust bind closes gaps to 1e-8 of the object
-// size per step, which moves nodes by up to ~4e-9 m per ms: a speed floor of a few 1e-6 m/s.
-// Creeping at 1e-5 m/s with the damping used leaves ~1e-6 m (1e-5 of the deflection) to go.
-constexpr double kRestSpeed = 1e-5;
+// At rest: every node slower than this, m/s. The robust bind leaves gaps up to its tolerance
+// (2e-7 of the object size, ~8e-8 m here) and the mean of the copies then moves shared nodes
+// by a part of that each step: at rest they jitter at 1e-5 to 2e-5 m/s (docs/SOLVER.md).
+// Creeping at 5e-5 m/s with the damping used leaves ~5e-6 m (1e-4 of the deflection) to go.
+constexpr double kRestSpeed = 5e-5;
 constexpr int kMaxRestSteps = 20000;
 // Faithful mode settings used where no sweep is done: the paper gives neither k nor the
 // iteration count; half the sufficient bound and 10 iterations converge on every scene here.
@@ -90,14 +91,22 @@ std::vector<Fig2Row> RunFig2(const BeamSpec& spec, BodyState* reference_out) {
   linear.SolveStatic(&linear_state);
   add("linear", 0, linear_state, 0, true);
 
-  for (BindMode mode : {BindMode::kRobust, BindMode::kFaithful}) {
+  // Robust with double- and single-precision factors (the accuracy effect of the latter), and
+  // faithful.
+  for (auto [mode, precision] : {std::pair{BindMode::kRobust, FactorPrecision::kDouble},
+                                 std::pair{BindMode::kRobust, FactorPrecision::kSingle},
+                                 std::pair{BindMode::kFaithful, FactorPrecision::kDouble}}) {
     for (int groups : {1, 2, 4, 8}) {
-      GroupedSolver solver(&model, Grouped(groups, mode, model));
+      GroupedSolverSettings settings = Grouped(groups, mode, model);
+      settings.factor_precision = precision;
+      GroupedSolver solver(&model, settings);
       BodyState state = RestState(model);
       bool settled = false;
       const int steps = experiments::RunToRest([&](BodyState* s) { solver.Step(s); }, &state,
                                                kRestSpeed, 100, kMaxRestSteps, &settled);
-      add(ModeName(mode), groups, state, steps, settled);
+      add(std::string(ModeName(mode)) +
+              (precision == FactorPrecision::kSingle ? "-single-factors" : ""),
+          groups, state, steps, settled);
     }
   }
   *reference_out = reference;

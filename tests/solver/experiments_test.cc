@@ -12,9 +12,11 @@
 namespace hapfem {
 namespace {
 
-// At rest: every node slower than this, m/s. The robust bind closes gaps to 1e-8 of the object
-// size per step, i.e. moves nodes by up to ~4e-9 m per ms: a floor of a few 1e-6 m/s.
-constexpr double kRestSpeed = 1e-5;
+// At rest: every node slower than this, m/s. The robust bind leaves gaps up to its tolerance
+// (2e-7 of the object size, ~8e-8 m here) and the mean of the copies then moves shared nodes
+// by a part of that each step: at rest they jitter at 1e-5 to 2e-5 m/s (docs/SOLVER.md).
+// Creeping at 5e-5 m/s with the damping used leaves ~5e-6 m (1e-4 of the deflection) to go.
+constexpr double kRestSpeed = 5e-5;
 
 TEST(ExperimentsTest, GroupedSolverApproachesTheReferenceAsGroupsGrow) {
   // The Fig. 2 beam as hapfem-accuracy runs it (16 x 4 x 4 cells). On a beam 2 cells across,

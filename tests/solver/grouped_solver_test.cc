@@ -83,6 +83,28 @@ TEST(GroupedSolverTest, ThreadCountDoesNotChangeResults) {
   }
 }
 
+TEST(GroupedSolverTest, SinglePrecisionFactorsFollowTheDoubleOnes) {
+  // The single-precision factors lose digits of the displacement u = y - X only: the tip
+  // stays within 1e-4 of its deflection of the double-precision run, in motion and at rest.
+  const FemModel model = ClampedBeam(Vec3(0, 0, -9.81), 5.0);
+  GroupedSolverSettings single = Settings(4), dual = Settings(4);
+  single.factor_precision = FactorPrecision::kSingle;
+  dual.factor_precision = FactorPrecision::kDouble;
+  GroupedSolver a(&model, single), b(&model, dual);
+  BodyState sa = RestState(model), sb = RestState(model);
+  double worst = 0.0, deflection = 0.0;
+  for (int step = 0; step < 2000; ++step) {
+    a.Step(&sa);
+    b.Step(&sb);
+    deflection = std::max(deflection, (sb.positions_m - model.rest_positions_m()).norm());
+    worst = std::max(worst, (sa.positions_m - sb.positions_m).norm());
+  }
+  std::printf("  single vs double: largest difference %.3e of the largest displacement\n",
+              worst / deflection);
+  EXPECT_LE(worst, 1e-4 * deflection);
+  EXPECT_EQ(a.resets(), 0);
+}
+
 TEST(GroupedSolverTest, StepDoesNotAllocate) {
   const FemModel model = ClampedBeam(Vec3(0, 0, -9.81), 1.0);
   for (BindMode mode : {BindMode::kRobust, BindMode::kFaithful}) {
