@@ -7,6 +7,7 @@ add_library(hapfem_solver STATIC
   corotated_element.cc
   energy.cc
   fem_model.cc
+  group_count.cc
   group_system.cc
   grouped_solver.cc
   material.cc

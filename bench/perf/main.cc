@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -19,6 +20,7 @@
 
 #include "solver/box_mesh.h"
 #include "solver/experiments/experiments.h"
+#include "solver/group_count.h"
 #include "solver/grouped_solver.h"
 #include "solver/reference_solver.h"
 
@@ -112,8 +114,8 @@ double FloorMs(const GroupedSolver& solver, int repetitions) {
   return Summarize(ms).median_ms;
 }
 
-Row RunGrouped(const Options& o, const FemModel& model, int k, int groups, BindMode mode,
-               int threads) {
+GroupedSolverSettings Settings(const Options& o, const FemModel& model, int groups, BindMode mode,
+                               int threads) {
   GroupedSolverSettings s;
   s.partition.groups = groups;
   s.bind_mode = mode;
@@ -128,6 +130,15 @@ Row RunGrouped(const Options& o, const FemModel& model, int k, int groups, BindM
     s.bind_coefficient_n_per_m = bound > 0 ? 0.5 * bound : 1.0;
     s.bind_iterations = 10;
   }
+  return s;
+}
+
+// groups = 0: the count ChooseGroupCount picks (the "auto" setting), mode "robust-auto".
+Row RunGrouped(const Options& o, const FemModel& model, int k, int groups, BindMode mode,
+               int threads) {
+  GroupedSolverSettings s = Settings(o, model, groups, mode, threads);
+  const bool automatic = groups == 0;
+  if (automatic) s.partition.groups = groups = ChooseGroupCount(model, s).groups;
   GroupedSolver solver(&model, s);
   BodyState state = RestState(model);
   for (int i = 0; i < o.warmup; ++i) solver.Step(&state);
@@ -144,7 +155,7 @@ Row RunGrouped(const Options& o, const FemModel& model, int k, int groups, BindM
     }
   }
   Row row{"grouped",
-          mode == BindMode::kRobust ? "robust" : "faithful",
+          mode == BindMode::kFaithful ? "faithful" : (automatic ? "robust-auto" : "robust"),
           k,
           model.mesh().num_tets(),
           groups,
@@ -175,7 +186,7 @@ Row RunReference(const Options& o, const FemModel& model, int k) {
 
 void Print(const Row& r) {
   std::printf(
-      "%-20s %-9s %7d %3d %2d  median %8.3f  p99 %8.3f  max %8.3f ms  floor %7.3f  step/floor "
+      "%-20s %-11s %7d %3d %2d  median %8.3f  p99 %8.3f  max %8.3f ms  floor %7.3f  step/floor "
       "%5.2f  "
       "gap %.1e  tip_z %.5f m (%.5f at the reference's step)  rss %ld kB\n",
       r.method.c_str(), r.mode.c_str(), r.tets, r.groups, r.threads, r.step.median_ms,
@@ -185,11 +196,18 @@ void Print(const Row& r) {
   std::fflush(stdout);
 }
 
-std::string Json(const std::vector<Row>& rows, int max_k1, int max_tets1, int max_k2, int max_tets2,
-                 double speedup) {
+struct Headline {
+  int max_tets_1thread = 0, max_tets_2threads = 0, max_k1 = 0, max_k2 = 0;
+  double speedup_24k = 0.0;         // reference median / robust-auto median, 1 thread
+  double tip_difference_24k = 0.0;  // |tip / reference tip - 1| after the reference's steps
+};
+
+std::string Json(const std::vector<Row>& rows, const Headline& h, const Options& o) {
   std::ostringstream j;
   j.precision(6);
-  j << "{\n  \"rows\": [\n";
+  j << "{\n  \"settings\": {\"factor_precision\": \""
+    << (o.precision == FactorPrecision::kSingle ? "single" : "double")
+    << "\", \"gap_tolerance_rel\": " << o.gap_tolerance_rel << "},\n  \"rows\": [\n";
   for (size_t i = 0; i < rows.size(); ++i) {
     const Row& r = rows[i];
     j << "    {\"method\": \"" << r.method << "\", \"mode\": \"" << r.mode
@@ -201,37 +219,28 @@ std::string Json(const std::vector<Row>& rows, int max_k1, int max_tets1, int ma
       << ", \"tip_z_at_reference_steps_m\": " << r.tip_z_at_reference_steps_m
       << ", \"rss_kb\": " << r.rss_kb << "}" << (i + 1 < rows.size() ? "," : "") << "\n";
   }
-  j << "  ],\n  \"headline\": {\"max_tets_1khz_1thread\": " << max_tets1
-    << ", \"max_resolution_1thread\": " << max_k1 << ", \"max_tets_1khz_2threads\": " << max_tets2
-    << ", \"max_resolution_2threads\": " << max_k2 << ", \"speedup_vs_reference_24k\": " << speedup
-    << "}\n}\n";
+  j << "  ],\n  \"headline\": {\"max_tets_1khz_1thread\": " << h.max_tets_1thread
+    << ", \"max_resolution_1thread\": " << h.max_k1
+    << ", \"max_tets_1khz_2threads\": " << h.max_tets_2threads
+    << ", \"max_resolution_2threads\": " << h.max_k2
+    << ", \"speedup_vs_reference_24k\": " << h.speedup_24k
+    << ", \"tip_difference_vs_reference_24k\": " << h.tip_difference_24k << "}\n}\n";
   return j.str();
 }
 
-// Fastest group count at resolution k (robust), by trying the counts in `candidates`.
-Row Fastest(const Options& o, int k, int threads, const std::vector<int>& candidates,
-            std::vector<Row>* rows) {
-  const FemModel model = Beam(k);
-  Row best{};
-  best.step.median_ms = 1e300;
-  for (int g : candidates) {
-    if (g > 4 * k) continue;
-    Row r = RunGrouped(o, model, k, g, BindMode::kRobust, threads);
-    if (rows) rows->push_back(r);
-    if (r.step.p99_ms < best.step.p99_ms || best.step.median_ms == 1e300) best = r;
-  }
-  return best;
-}
-
-// Largest resolution whose fastest robust configuration has p99 <= the budget (bisection on k).
-int LargestWithinBudget(const Options& o, int threads, const std::vector<int>& candidates, int lo,
-                        int hi) {
+// Largest resolution whose robust solver at its defaults (auto group count) has p99 <= the
+// budget, by bisection on k.
+int LargestWithinBudget(const Options& o, int threads, int lo, int hi) {
   Options probe = o;
   probe.steps = std::min(o.steps, 300);
-  if (Fastest(probe, lo, threads, candidates, nullptr).step.p99_ms > kBudgetMs) return 0;
+  const auto holds = [&](int k) {
+    const FemModel model = Beam(k);
+    return RunGrouped(probe, model, k, 0, BindMode::kRobust, threads).step.p99_ms <= kBudgetMs;
+  };
+  if (!holds(lo)) return 0;
   while (hi - lo > 1) {
     const int mid = (lo + hi) / 2;
-    (Fastest(probe, mid, threads, candidates, nullptr).step.p99_ms <= kBudgetMs ? lo : hi) = mid;
+    (holds(mid) ? lo : hi) = mid;
   }
   return lo;
 }
@@ -245,9 +254,8 @@ int main(int argc, char** argv) {
   app.add_option("--steps", o.steps, "measured steps per grouped row")->capture_default_str();
   app.add_option("--json", o.json, "write the results here as JSON");
   app.add_option("--precision", o.precision, "precision of the group factors")
-      ->transform(CLI::CheckedTransformer(
-          std::map<std::string, FactorPrecision>{{"double", FactorPrecision::kDouble},
-                                                 {"single", FactorPrecision::kSingle}}))
+      ->transform(CLI::CheckedTransformer(std::map<std::string, FactorPrecision>{
+          {"double", FactorPrecision::kDouble}, {"single", FactorPrecision::kSingle}}))
       ->capture_default_str();
   app.add_option("--gap-tolerance", o.gap_tolerance_rel, "robust bind's gap tolerance / size")
       ->capture_default_str();
@@ -264,38 +272,47 @@ int main(int argc, char** argv) {
     o.row_seconds = 5.0;
   }
   std::vector<Row> rows;
-  double reference_24k = 0.0, grouped_24k = 1e300;
+  const Row* reference_24k = nullptr;
+  const Row* auto_24k = nullptr;
+  rows.reserve(resolutions.size() * (1 + thread_counts.size() * (2 * group_counts.size() + 1)));
   for (int k : resolutions) {
     const FemModel model = Beam(k);
     rows.push_back(RunReference(o, model, k));
     Print(rows.back());
-    if (k == 10) reference_24k = rows.back().step.median_ms;
+    if (k == 10) reference_24k = &rows.back();
     for (int threads : thread_counts) {
+      rows.push_back(RunGrouped(o, model, k, 0, BindMode::kRobust, threads));
+      Print(rows.back());
+      if (k == 10 && threads == 1) auto_24k = &rows.back();
       for (BindMode mode : {BindMode::kRobust, BindMode::kFaithful}) {
         for (int g : group_counts) {
           if (g > 4 * k) continue;
           rows.push_back(RunGrouped(o, model, k, g, mode, threads));
           Print(rows.back());
-          if (k == 10 && mode == BindMode::kRobust)
-            grouped_24k = std::min(grouped_24k, rows.back().step.median_ms);
         }
       }
     }
   }
-  const std::vector<int> candidates =
-      o.quick ? std::vector<int>{4, 8} : std::vector<int>{2, 4, 8, 16};
-  const int max_k1 = LargestWithinBudget(o, 1, candidates, 2, o.quick ? 8 : 16);
-  const int max_k2 = LargestWithinBudget(o, 2, candidates, 2, o.quick ? 8 : 16);
-  const double speedup =
-      reference_24k > 0 && grouped_24k < 1e300 ? reference_24k / grouped_24k : 0.0;
+  const int max_k1 = LargestWithinBudget(o, 1, 3, o.quick ? 10 : 16);
+  const int max_k2 = LargestWithinBudget(o, 2, 3, o.quick ? 10 : 16);
+  Headline h;
+  h.max_tets_1thread = 24 * max_k1 * max_k1 * max_k1;
+  h.max_tets_2threads = 24 * max_k2 * max_k2 * max_k2;
+  h.max_k1 = max_k1;
+  h.max_k2 = max_k2;
+  if (reference_24k && auto_24k) {
+    h.speedup_24k = reference_24k->step.median_ms / auto_24k->step.median_ms;
+    h.tip_difference_24k = std::abs(
+        auto_24k->tip_z_at_reference_steps_m / reference_24k->tip_z_at_reference_steps_m - 1.0);
+  }
   std::printf(
-      "headline: largest beam holding 1 kHz (p99 <= %.1f ms): %d tets (1 thread), %d tets (2 "
-      "threads); "
-      "speed-up vs reference at 24k tets: %.1fx\n",
-      kBudgetMs, 24 * max_k1 * max_k1 * max_k1, 24 * max_k2 * max_k2 * max_k2, speedup);
+      "headline: largest beam holding 1 kHz (p99 <= %.1f ms, robust, auto group count): %d tets "
+      "(1 thread), %d tets (2 threads); at 24k tets: %.1fx faster than the reference, tip "
+      "%.2f%% from it\n",
+      kBudgetMs, h.max_tets_1thread, h.max_tets_2threads, h.speedup_24k,
+      100 * h.tip_difference_24k);
   if (!o.json.empty()) {
-    std::ofstream(o.json) << Json(rows, max_k1, 24 * max_k1 * max_k1 * max_k1, max_k2,
-                                  24 * max_k2 * max_k2 * max_k2, speedup);
+    std::ofstream(o.json) << Json(rows, h, o);
   }
   return 0;
 }

@@ -126,7 +126,15 @@ int Run(const Options& options) {
   std::unique_ptr<hapfem::GroupedSolver> grouped_solver;
   std::unique_ptr<hapfem::ReferenceSolver> reference_solver;
   if (grouped) {
-    grouped_solver = hapfem::io::MakeGroupedSolver(scene);
+    hapfem::GroupCountChoice choice;
+    grouped_solver = hapfem::io::MakeGroupedSolver(scene, &choice);
+    if (!choice.trials.empty()) {
+      std::printf("groups.count = \"auto\": chose %d groups; median step of the trials:",
+                  choice.groups);
+      for (const hapfem::GroupCountTrial& t : choice.trials)
+        std::printf(" %d: %.3f ms", t.groups, t.step_ms_median);
+      std::printf("\n");
+    }
     PrintGroupedSetup(*grouped_solver);
     step = [&](BodyState* s) {
       const hapfem::GroupedStepReport r = grouped_solver->Step(s);

@@ -104,6 +104,22 @@ std::optional<std::string> ConfigSection::String(std::string_view key) {
   return *node->value<std::string>();
 }
 
+bool ConfigSection::IntegerOrWord(std::string_view key, std::string_view word, long long* value,
+                                  bool* is_word) {
+  const toml::node* node = Find(key);
+  if (!node) return false;
+  *is_word = !node->is_integer();
+  if (node->is_integer()) {
+    *value = *node->value<int64_t>();
+    return true;
+  }
+  const std::string expected = "an integer or \"" + std::string(word) + "\"";
+  if (!node->is_string()) FailType(key, *node, expected);
+  if (*node->value<std::string>() != word)
+    Fail(key, "expected " + expected + ", got \"" + *node->value<std::string>() + "\"");
+  return true;
+}
+
 std::optional<Vec3> ConfigSection::Vector3(std::string_view key) {
   const toml::node* node = Find(key);
   if (!node) return std::nullopt;

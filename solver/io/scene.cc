@@ -100,7 +100,11 @@ Enum Choice(ConfigSection& section, std::string_view key, Enum current,
 void ReadGrouped(ConfigSection& root, SceneConfig* scene) {
   GroupedSolverSettings& g = scene->grouped;
   if (auto groups = root.Section("groups")) {
-    if (auto count = groups->Integer("count")) g.partition.groups = ToInt(*groups, "count", *count);
+    long long count = 0;
+    if (groups->IntegerOrWord("count", "auto", &count, &scene->auto_group_count) &&
+        !scene->auto_group_count) {
+      g.partition.groups = ToInt(*groups, "count", count);
+    }
     g.partition.method =
         Choice(*groups, "partition", g.partition.method,
                {{"slabs", PartitionMethod::kSlabs}, {"metis", PartitionMethod::kMetis}});
@@ -236,10 +240,16 @@ Scene BuildScene(SceneConfig config) {
   return scene;
 }
 
-std::unique_ptr<GroupedSolver> MakeGroupedSolver(const Scene& scene) {
+std::unique_ptr<GroupedSolver> MakeGroupedSolver(const Scene& scene, GroupCountChoice* choice) {
   std::unique_ptr<GroupedSolver> solver;
   AtKeyLine(scene.config, [&] {
-    solver = std::make_unique<GroupedSolver>(scene.model.get(), scene.config.grouped);
+    GroupedSolverSettings settings = scene.config.grouped;
+    if (scene.config.auto_group_count) {
+      const GroupCountChoice chosen = ChooseGroupCount(*scene.model, settings);
+      settings.partition.groups = chosen.groups;
+      if (choice) *choice = chosen;
+    }
+    solver = std::make_unique<GroupedSolver>(scene.model.get(), settings);
   });
   return solver;
 }

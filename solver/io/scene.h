@@ -10,6 +10,7 @@
 
 #include "solver/box_mesh.h"
 #include "solver/fem_model.h"
+#include "solver/group_count.h"
 #include "solver/grouped_solver.h"
 #include "solver/io/config_table.h"
 #include "solver/reference_solver.h"
@@ -34,6 +35,7 @@ struct SceneConfig {
   SolverMethod method = SolverMethod::kGrouped;  // [solver] method
   ReferenceSolverSettings reference;             // [time] and [reference_solver]
   GroupedSolverSettings grouped;                 // [time], [groups] and [grouped_solver]
+  bool auto_group_count = false;                 // [groups] count = "auto": chosen at load
   KeyLines key_lines;                            // where each key was set
 };
 
@@ -57,8 +59,10 @@ Scene BuildScene(SceneConfig config);
 Scene LoadScene(const std::filesystem::path& path);
 
 /// The scene's solvers, with settings errors (an impossible partition, say) reported at the
-/// line of the key. @throws InputError.
-std::unique_ptr<GroupedSolver> MakeGroupedSolver(const Scene& scene);
+/// line of the key. With groups.count = "auto" the count is chosen by timing the candidates
+/// (ChooseGroupCount), reported in *choice when given. @throws InputError.
+std::unique_ptr<GroupedSolver> MakeGroupedSolver(const Scene& scene,
+                                                 GroupCountChoice* choice = nullptr);
 std::unique_ptr<ReferenceSolver> MakeReferenceSolver(const Scene& scene);
 
 }  // namespace hapfem::io

@@ -170,6 +170,10 @@ INSTANTIATE_TEST_SUITE_P(
                   "scene.toml:21: reference_solver.pcg_relative_tolerance = 2: must be in (0, 1)"},
         ErrorCase{23, "alpha_per_s = -1.0",
                   "scene.toml:23: damping.alpha_per_s = -1: must be >= 0"},
+        ErrorCase{25, "count = \"many\"",
+                  "scene.toml:25: groups.count: expected an integer or \"auto\", got \"many\""},
+        ErrorCase{25, "count = 2.5",
+                  "scene.toml:25: groups.count: expected an integer or \"auto\", got a number"},
         ErrorCase{25, "partition = \"kway\"",
                   "scene.toml:25: groups.partition: 'kway': must be \"slabs\" or \"metis\""},
         ErrorCase{27, "bind_mode = \"faithful\"",
@@ -196,6 +200,9 @@ TEST(SceneTest, ImpossiblePartitionsNameTheirLine) {
       "scene.toml:25: groups.count = 6: group 1 falls into 2 parts not connected through faces");
   EXPECT_THAT(SolverError(WithLine(25, "count = 20")),
               HasSubstr("would be empty (use fewer groups)"));
+  EXPECT_EQ(SolverError(WithLine(25, "count = \"auto\"")),
+            "scene.toml:25: groups.count = \"auto\": no count of 2 or more groups can partition "
+            "this mesh (it needs at least 200 tets); set a count");
 }
 
 TEST(SceneTest, MissingSectionsAndFilesAreNamed) {

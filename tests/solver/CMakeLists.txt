@@ -3,6 +3,7 @@ add_executable(hapfem_solver_tests
   block_sparse_matrix_test.cc
   corotated_element_test.cc
   experiments_test.cc
+  group_count_test.cc
   box_mesh_test.cc
   fem_model_test.cc
   grouped_solver_test.cc
