@@ -88,7 +88,7 @@ GroupedSolver::GroupedSolver(const FemModel* model, const GroupedSolverSettings&
     slot_out_f_.push_back(Eigen::VectorXf::Zero(interface_[g].rows()));
   }
   interface_.clear();  // the double copies served the bounds and the preconditioner
-  pool_ = std::make_unique<WorkerPool>(settings.threads);
+  pool_ = std::make_unique<WorkerPool>(settings.threads, settings.pin_threads);
   sum_x_.resize(model->num_dofs());
 }
 

@@ -45,6 +45,7 @@ struct GroupedSolverSettings {
   int robust_max_iterations = 50;         // robust: interface CG iterations per step, >= 1
   int rotation_iterations = 20;           // shape-matching rotation iterations, >= 1
   int threads = 1;                        // worker threads incl. the caller, >= 1
+  bool pin_threads = true;                // pin each worker to its own CPU where allowed
   // Of every A_j: single halves the bytes the substitutions stream (docs/PERFORMANCE.md).
   FactorPrecision factor_precision = FactorPrecision::kSingle;
   double max_speed_m_per_s = 100.0;  // health: faster nodes mean a runaway, > 0
@@ -94,6 +95,8 @@ class GroupedSolver {
   /// Diagonal of the rest bounding box, m: the scale of the gap tolerances.
   double object_size_m() const { return object_size_m_; }
   int64_t resets() const { return resets_; }
+  /// True when the worker threads are pinned to CPUs (false with one thread).
+  bool threads_pinned() const { return pool_->pinned(); }
   /// A group's constant system (benchmarks time its bare substitution: the floor).
   const GroupSystem& group(int g) const { return *groups_[g]; }
 

@@ -1,8 +1,9 @@
 #pragma once
 // Persistent worker threads for the groups of a step. The calling thread takes part, so a pool
 // of N threads starts N - 1 workers; N = 1 runs everything on the caller. Task i runs on
-// thread i mod N. Run() takes no lock and allocates nothing: workers sleep on an atomic
-// (futex) between batches, and the caller waits for every worker to report its batch done.
+// thread i mod N. Run() takes no lock and allocates nothing: between batches a worker spins
+// briefly (the batches of one step follow each other within microseconds), then sleeps on an
+// atomic (futex); the caller waits for every worker to report its batch done.
 
 #include <atomic>
 #include <thread>
@@ -15,12 +16,16 @@ class WorkerPool {
   using Task = void (*)(void* context, int task);
 
   /// @param threads >= 1, the caller included.
-  explicit WorkerPool(int threads);
+  /// @param pin pins worker w to the w-th CPU this process may use (wrapping around), leaving
+  ///        the first to the caller; where the system refuses, the workers stay unpinned.
+  explicit WorkerPool(int threads, bool pin = false);
   ~WorkerPool();
   WorkerPool(const WorkerPool&) = delete;
   WorkerPool& operator=(const WorkerPool&) = delete;
 
   int threads() const { return static_cast<int>(workers_.size()) + 1; }
+  /// True when every worker was pinned (false for a pool without workers).
+  bool pinned() const { return pinned_; }
 
   /// Runs task(context, i) for i in [0, count) and returns when all are done. Call from one
   /// thread at a time. Realtime-safe.
@@ -31,6 +36,7 @@ class WorkerPool {
   void RunShare(int thread) const;
 
   std::vector<std::thread> workers_;
+  bool pinned_ = false;
   // Batch description, written by Run before generation_ is bumped (release) and read by the
   // workers after they see the bump (acquire).
   int count_ = 0;
@@ -41,5 +47,9 @@ class WorkerPool {
   std::atomic<bool> stop_{false};
   static_assert(std::atomic<int>::is_always_lock_free);
 };
+
+/// Pins the calling thread to the index-th CPU this process may use (wrapping around).
+/// Returns false where the system refuses.
+bool PinCurrentThread(int index);
 
 }  // namespace hapfem

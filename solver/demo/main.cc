@@ -68,9 +68,12 @@ struct StepInfo {
 
 void PrintGroupedSetup(const hapfem::GroupedSolver& solver) {
   const hapfem::GroupedSolverSettings& s = solver.settings();
-  std::printf("grouped solver: %d groups (%s), %s bind, %d thread(s)\n%s", solver.num_groups(),
+  std::printf("grouped solver: %d groups (%s), %s bind, %s-precision factors, %d thread(s)%s\n%s",
+              solver.num_groups(),
               s.partition.method == hapfem::PartitionMethod::kSlabs ? "slabs" : "METIS",
-              s.bind_mode == hapfem::BindMode::kRobust ? "robust" : "faithful", s.threads,
+              s.bind_mode == hapfem::BindMode::kRobust ? "robust" : "faithful",
+              s.factor_precision == hapfem::FactorPrecision::kSingle ? "single" : "double",
+              s.threads, solver.threads_pinned() ? " (workers pinned)" : "",
               hapfem::DescribeGroups(solver.group_summary()).c_str());
   const hapfem::BindBounds& b = solver.bind_bounds();
   if (b.sufficient_n_per_m > 0) {

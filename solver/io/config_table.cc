@@ -104,6 +104,13 @@ std::optional<std::string> ConfigSection::String(std::string_view key) {
   return *node->value<std::string>();
 }
 
+std::optional<bool> ConfigSection::Boolean(std::string_view key) {
+  const toml::node* node = Find(key);
+  if (!node) return std::nullopt;
+  if (!node->is_boolean()) FailType(key, *node, "true or false");
+  return *node->value<bool>();
+}
+
 bool ConfigSection::IntegerOrWord(std::string_view key, std::string_view word, long long* value,
                                   bool* is_word) {
   const toml::node* node = Find(key);

@@ -58,6 +58,7 @@ class ConfigSection {
   std::optional<double> Real(std::string_view key);
   std::optional<long long> Integer(std::string_view key);
   std::optional<std::string> String(std::string_view key);
+  std::optional<bool> Boolean(std::string_view key);
   /// An integer, or the one word allowed instead of it (e.g. "auto"): false when absent;
   /// true with *is_word set (and *value for an integer); an error for any other string or type.
   bool IntegerOrWord(std::string_view key, std::string_view word, long long* value, bool* is_word);

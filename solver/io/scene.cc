@@ -129,6 +129,7 @@ void ReadGrouped(ConfigSection& root, SceneConfig* scene) {
   read_int("threads", &g.threads);
   if (auto tol = s->Real("gap_tolerance_rel")) g.gap_tolerance_rel = *tol;
   if (auto v = s->Real("max_speed_m_per_s")) g.max_speed_m_per_s = *v;
+  if (auto v = s->Boolean("pin_threads")) g.pin_threads = *v;
   s->Finish();
 }
 

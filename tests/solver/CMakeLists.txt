@@ -14,6 +14,7 @@ add_executable(hapfem_solver_tests
   sparse_cholesky_test.cc
   tet_element_test.cc
   tet_mesh_test.cc
+  worker_pool_test.cc
 )
 target_link_libraries(hapfem_solver_tests PRIVATE hapfem_experiments GTest::gmock GTest::gtest_main hapfem_warnings)
 gtest_discover_tests(hapfem_solver_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
