@@ -26,6 +26,17 @@ def main(json_path, png_path):
                          if r["mode"] == mode and r["groups"] == g and r["threads"] == 1)
             if pts:
                 ax.plot(*zip(*pts), style, marker="s", label=f"{mode}, {g} group{'s' if g > 1 else ''}")
+    auto = sorted((r["tets"], r["step_ms_median"], r["groups"]) for r in rows
+                  if r["mode"] == "robust-auto" and r["threads"] == 1)
+    if auto:
+        ax.plot([a[0] for a in auto], [a[1] for a in auto], "b-", lw=2.5, alpha=0.5,
+                label="robust, auto group count")
+        floor = sorted((r["tets"], r["floor_ms"]) for r in rows
+                       if r["mode"] == "robust-auto" and r["threads"] == 1)
+        ax.plot(*zip(*floor), color="0.5", ls="--", lw=1, label="floor: one substitution (auto)")
+        for tets, ms, g in auto:
+            ax.annotate(f"{g}", (tets, ms), textcoords="offset points", xytext=(4, -10),
+                        fontsize=7, color="b")
     ax.axhline(1.0, color="r", lw=0.8)
     ax.text(ax.get_xlim()[0], 1.05, "1 kHz", color="r")
     ax.set_xscale("log")

@@ -9,6 +9,25 @@
 
 namespace hapfem {
 
+BlockSparseMatrix3 AssembleGroupSystem(const FemModel& model, const TetMesh& local_mesh,
+                                       const std::vector<int>& tets, double timestep_s,
+                                       Eigen::VectorXd* mass_kg) {
+  // Mass from this group's tets only; stiffness K_j assembled at rest.
+  *mass_kg = Eigen::VectorXd::Zero(local_mesh.num_nodes());
+  BlockSparseMatrix3 a(local_mesh);
+  for (size_t e = 0; e < tets.size(); ++e) {
+    const TetElement& element = model.elements()[tets[e]];
+    a.AddElementMatrix(static_cast<int>(e), element.stiffness);
+    const double m = LumpedNodeMass(element, model.material().density_kg_per_m3);
+    for (int v : local_mesh.tets()[e]) (*mass_kg)[v] += m;
+  }
+  a.Scale(timestep_s * timestep_s);
+  const double mass_coefficient = 1.0 + timestep_s * model.damping().alpha_per_s;
+  for (int i = 0; i < local_mesh.num_nodes(); ++i)
+    a.AddToDiagonal(i, mass_coefficient * (*mass_kg)[i]);
+  return a;
+}
+
 GroupSystem::GroupSystem(const FemModel& model, const std::vector<int>& tets,
                          const std::vector<int>& interface_nodes, double timestep_s,
                          FactorPrecision precision)
@@ -33,16 +52,7 @@ GroupSystem::GroupSystem(const FemModel& model, const std::vector<int>& tets,
   }
   const TetMesh local_mesh = TetMesh::Build(local_positions, local_tets);
 
-  // Mass from this group's tets only; stiffness K_j assembled at rest.
-  mass_kg_ = Eigen::VectorXd::Zero(n);
-  BlockSparseMatrix3 k(local_mesh);
-  for (size_t e = 0; e < tets.size(); ++e) {
-    const TetElement& element = model.elements()[tets[e]];
-    k.AddElementMatrix(static_cast<int>(e), element.stiffness);
-    const double m = LumpedNodeMass(element, model.material().density_kg_per_m3);
-    for (int a : local_tets[e]) mass_kg_[a] += m;
-  }
-
+  BlockSparseMatrix3 a = AssembleGroupSystem(model, local_mesh, tets, timestep_s, &mass_kg_);
   rest_.resize(3 * n);
   external_force_n_.resize(3 * n);
   rest_centre_.setZero();
@@ -61,11 +71,11 @@ GroupSystem::GroupSystem(const FemModel& model, const std::vector<int>& tets,
   }
   rest_centre_ /= mass_kg_.sum();
 
-  // Couplings of free rows to fixed columns, dt^2 K_fc.
-  const double dt2 = timestep_s * timestep_s;
-  k.ForEachBlock([&](int row, int col, const Mat3& block) {
+  // Couplings of free rows to fixed columns: blocks of A_j off the (lumped) mass diagonal,
+  // i.e. of dt^2 K_fc.
+  a.ForEachBlock([&](int row, int col, const Mat3& block) {
     if (free_index_[row] >= 0 && free_index_[col] < 0) {
-      fixed_coupling_.push_back({free_index_[row], col, dt2 * block});
+      fixed_coupling_.push_back({free_index_[row], col, block});
     }
   });
 
@@ -80,13 +90,11 @@ GroupSystem::GroupSystem(const FemModel& model, const std::vector<int>& tets,
     for (int d = 0; d < 3; ++d) tail.push_back(3 * free_index_[local] + d);
   }
 
-  // A_j = (1 + dt alpha) M_j + dt^2 K_j on the free DOFs, factored once (K_j becomes A_j).
-  k.Scale(dt2);
-  for (int i = 0; i < n; ++i) k.AddToDiagonal(i, mass_coefficient_ * mass_kg_[i]);
+  // A_j on the free DOFs, factored once.
   std::vector<uint8_t> fixed(n);
   for (int i = 0; i < n; ++i) fixed[i] = free_index_[i] < 0;
   if (num_free_nodes() > 0)
-    factor_ = std::make_unique<SparseCholesky>(k.ToSparse(fixed), tail, precision);
+    factor_ = std::make_unique<SparseCholesky>(a.ToSparse(fixed), tail, precision);
 }
 
 GroupWork GroupSystem::MakeWork() const {

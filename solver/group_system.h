@@ -16,10 +16,17 @@
 #include <memory>
 #include <vector>
 
+#include "solver/block_sparse_matrix.h"
 #include "solver/fem_model.h"
 #include "solver/sparse_cholesky.h"
 
 namespace hapfem {
+
+/// A_j = (1 + dt alpha) M_j + dt^2 K_j over every node of a group's local mesh (local tet e is
+/// the model's tet tets[e]), with the copies' lumped masses from the group's tets, kg.
+BlockSparseMatrix3 AssembleGroupSystem(const FemModel& model, const TetMesh& local_mesh,
+                                       const std::vector<int>& tets, double timestep_s,
+                                       Eigen::VectorXd* mass_kg);
 
 /// Per-step data of one group, owned by the solver and sized at construction.
 struct GroupWork {

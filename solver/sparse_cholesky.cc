@@ -104,6 +104,49 @@ cholmod_sparse ViewLower(Eigen::SparseMatrix<double>& lower) {
   return view;
 }
 
+// A fill-reducing order with the tail DOFs last: the better of AMD and METIS (fewer nonzeros
+// in L) on the matrix without the tail, then the tail in its given order (after the others
+// are eliminated the tail block is dense, so its own order does not matter). Empty if CHOLMOD
+// fails.
+std::vector<int> OrderWithTailLast(const Eigen::SparseMatrix<double>& lower,
+                                   const std::vector<int>& tail, cholmod_common* common) {
+  const int n = static_cast<int>(lower.rows());
+  std::vector<int> inner_index(n, 0);
+  for (int dof : tail) inner_index.at(dof) = -1;
+  std::vector<int> inner;  // original DOF of each inner index
+  for (int dof = 0; dof < n; ++dof) {
+    if (inner_index[dof] == 0) {
+      inner_index[dof] = static_cast<int>(inner.size());
+      inner.push_back(dof);
+    }
+  }
+  std::vector<Eigen::Triplet<double>> entries;
+  for (int col = 0; col < n; ++col) {
+    for (Eigen::SparseMatrix<double>::InnerIterator it(lower, col); it; ++it) {
+      if (inner_index[it.row()] >= 0 && inner_index[col] >= 0)
+        entries.emplace_back(inner_index[it.row()], inner_index[col], it.value());
+    }
+  }
+  const int m = static_cast<int>(inner.size());
+  Eigen::SparseMatrix<double> inner_lower(m, m);
+  inner_lower.setFromTriplets(entries.begin(), entries.end());
+  inner_lower.makeCompressed();
+  cholmod_sparse view = ViewLower(inner_lower);
+  common->nmethods = 2;
+  common->method[0].ordering = CHOLMOD_AMD;
+  common->method[1].ordering = CHOLMOD_METIS;
+  cholmod_factor* symbolic = m > 0 ? cholmod_analyze(&view, common) : nullptr;
+  if (m > 0 && !symbolic) return {};
+  std::vector<int> order;
+  if (symbolic) {
+    const int* perm = static_cast<const int*>(symbolic->Perm);
+    for (int k = 0; k < m; ++k) order.push_back(inner[perm[k]]);
+    cholmod_free_factor(&symbolic, common);
+  }
+  order.insert(order.end(), tail.begin(), tail.end());
+  return order;
+}
+
 }  // namespace
 
 struct SparseCholesky::Impl {
@@ -147,10 +190,8 @@ SparseCholesky::SparseCholesky(const Eigen::SparseMatrix<double>& a, const std::
   if (tail.empty()) {
     l = cholmod_analyze(&view, &common);
   } else {
-    // CAMD with two constraint sets: the tail after everything else.
-    std::vector<int> member(s.size, 0), order(s.size);
-    for (int dof : tail) member.at(dof) = 1;
-    if (cholmod_camd(&view, nullptr, 0, member.data(), order.data(), &common)) {
+    std::vector<int> order = OrderWithTailLast(lower, tail, &common);
+    if (!order.empty()) {
       common.nmethods = 1;
       common.method[0].ordering = CHOLMOD_GIVEN;
       l = cholmod_analyze_p(&view, order.data(), nullptr, 0, &common);

@@ -22,7 +22,8 @@ enum class FactorPrecision { kDouble, kSingle };
 class SparseCholesky {
  public:
   /// Factors A = P^T L L^T P (A symmetric positive definite; only its lower triangle is read),
-  /// with the DOFs in `tail` ordered after all others (CAMD constrained ordering).
+  /// with the DOFs in `tail` ordered after all others (the better of AMD and METIS on the
+  /// rest, then the tail).
   /// @throws std::runtime_error if A is not positive definite or CHOLMOD fails.
   explicit SparseCholesky(const Eigen::SparseMatrix<double>& a, const std::vector<int>& tail = {},
                           FactorPrecision precision = FactorPrecision::kDouble);

@@ -38,7 +38,7 @@ struct Options {
   int reference_steps = 30;   // the reference is slow: fewer steps
   double row_seconds = 30.0;  // cap on the measured time of one row
   std::string json;
-  FactorPrecision precision = FactorPrecision::kDouble;
+  FactorPrecision precision = GroupedSolverSettings{}.factor_precision;
   double gap_tolerance_rel = GroupedSolverSettings{}.gap_tolerance_rel;
 };
 
@@ -259,6 +259,12 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--gap-tolerance", o.gap_tolerance_rel, "robust bind's gap tolerance / size")
       ->capture_default_str();
+  std::vector<int> only_resolutions, only_groups;
+  app.add_option("--resolutions", only_resolutions,
+                 "only these k (4k x k x k cells, 24 k^3 tets); default 4 6 8 10 15");
+  app.add_option("--groups", only_groups, "only these group counts; default 1 2 3 4 8 16");
+  bool no_headline = false;
+  app.add_flag("--no-headline", no_headline, "skip the bisection for the headline");
   CLI11_PARSE(app, argc, argv);
 
   std::vector<int> resolutions = {4, 6, 8, 10, 15};  // 1.5k, 5.2k, 12k, 24k, 81k tets
@@ -271,6 +277,8 @@ int main(int argc, char** argv) {
     o.reference_steps = 10;
     o.row_seconds = 5.0;
   }
+  if (!only_resolutions.empty()) resolutions = only_resolutions;
+  if (!only_groups.empty()) group_counts = only_groups;
   std::vector<Row> rows;
   const Row* reference_24k = nullptr;
   const Row* auto_24k = nullptr;
@@ -293,8 +301,8 @@ int main(int argc, char** argv) {
       }
     }
   }
-  const int max_k1 = LargestWithinBudget(o, 1, 3, o.quick ? 10 : 16);
-  const int max_k2 = LargestWithinBudget(o, 2, 3, o.quick ? 10 : 16);
+  const int max_k1 = no_headline ? 0 : LargestWithinBudget(o, 1, 3, o.quick ? 10 : 16);
+  const int max_k2 = no_headline ? 0 : LargestWithinBudget(o, 2, 3, o.quick ? 10 : 16);
   Headline h;
   h.max_tets_1thread = 24 * max_k1 * max_k1 * max_k1;
   h.max_tets_2threads = 24 * max_k2 * max_k2 * max_k2;
