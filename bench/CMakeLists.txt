@@ -1,3 +1,4 @@
 # Programs that measure and print figures; never part of ctest's pass/fail.
 add_subdirectory(accuracy)
 add_subdirectory(perf)
+add_subdirectory(kernels)

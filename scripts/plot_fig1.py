@@ -15,7 +15,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 def main(json_path, png_path):
     with open(json_path) as f:
         rows = json.load(f)["rows"]
-    fig, ax = plt.subplots(figsize=(7, 4.5))
+    fig, ax = plt.subplots(figsize=(11, 5.5))
     reference = sorted((r["tets"], r["step_ms_median"]) for r in rows if r["method"] == "corotated-reference")
     if reference:
         ax.plot(*zip(*reference), "k--o", label="per-element corotated (reference)")
@@ -44,8 +44,8 @@ def main(json_path, png_path):
     ax.set_xlabel("tetrahedra")
     ax.set_ylabel("median step time, ms (1 thread)")
     ax.set_title("Step time against mesh size (cantilever beam, dt = 1 ms)")
-    ax.legend(fontsize=7, ncol=2)
-    fig.tight_layout()
+    ax.legend(fontsize=7, ncol=2, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    fig.subplots_adjust(left=0.08, right=0.66, bottom=0.1, top=0.93)
     fig.savefig(png_path, dpi=120)
 
 

@@ -1,0 +1,180 @@
+// hapfem-kernels (Google Benchmark): the kernels of one grouped step, timed against their
+// alternatives in one run, to choose the linear solver by measurement (docs/PERFORMANCE.md).
+//
+// One substitution (forward + backward) with the constant group matrix A_j of the issue's
+// beam (0.4 x 0.1 x 0.1 m, 6 tets per cube, clamped at x = 0, dt = 1 ms) taken as one group
+// at resolutions k = 2..8 (24 k^3 tets), by
+//   - our supernodal substitutions on CHOLMOD's factor, double and single precision
+//     (SparseCholesky: what the solver uses);
+//   - CHOLMOD's own cholmod_solve2 on the same factor (through the BLAS it links);
+//   - Eigen's SimplicialLLT (AMD ordering);
+//   - a dense Cholesky (Eigen LLT), double and single, for the small sizes only;
+// plus the interface-compliance product of the robust bind and the shape-matching rotation.
+//
+//   build/release/bench/kernels/hapfem-kernels --benchmark_repetitions=5
+//       --benchmark_report_aggregates_only=true      (one command line)
+
+#include <benchmark/benchmark.h>
+#include <cholmod.h>
+
+#include <memory>
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <Eigen/SparseCholesky>
+
+#include "solver/box_mesh.h"
+#include "solver/group_system.h"
+#include "solver/polar_decomposition.h"
+#include "solver/sparse_cholesky.h"
+
+namespace {
+
+using namespace hapfem;
+
+// A_j of the whole beam at resolution k, over its free DOFs.
+Eigen::SparseMatrix<double> BeamSystem(int k) {
+  TetMesh mesh = GenerateBoxMesh({{4 * k, k, k}, Vec3(0.4, 0.1, 0.1), Vec3(0, -0.05, -0.05), 6});
+  BoundaryConditions bc;
+  bc.fixed_nodes = NodesInBox(mesh, {Vec3(-1e-9, -1, -1), Vec3(1e-9, 1, 1)});
+  const FemModel model(std::move(mesh), {5e5, 0.3, 1000.0}, {2.0, 0.0}, bc);
+  std::vector<int> tets(model.mesh().num_tets());
+  for (int t = 0; t < model.mesh().num_tets(); ++t) tets[t] = t;
+  Eigen::VectorXd mass;
+  const BlockSparseMatrix3 a = AssembleGroupSystem(model, model.mesh(), tets, 1e-3, &mass);
+  std::vector<uint8_t> fixed(model.num_nodes());
+  for (int i = 0; i < model.num_nodes(); ++i) fixed[i] = model.is_fixed()[i];
+  return a.ToSparse(fixed);
+}
+
+const Eigen::SparseMatrix<double>& System(int k) {
+  static std::vector<std::unique_ptr<Eigen::SparseMatrix<double>>> cache(16);
+  if (!cache[k]) cache[k] = std::make_unique<Eigen::SparseMatrix<double>>(BeamSystem(k));
+  return *cache[k];
+}
+
+void Label(benchmark::State& state, const Eigen::SparseMatrix<double>& a) {
+  state.counters["dofs"] = static_cast<double>(a.rows());
+  state.counters["tets"] = 24.0 * state.range(0) * state.range(0) * state.range(0);
+}
+
+void BM_SupernodalOwn(benchmark::State& state, FactorPrecision precision) {
+  const Eigen::SparseMatrix<double>& a = System(static_cast<int>(state.range(0)));
+  const SparseCholesky factor(a, {}, precision);
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(a.rows(), -1.0, 1.0);
+  Eigen::VectorXd x(a.rows());
+  for (auto _ : state) {
+    factor.Solve(b, &x);
+    benchmark::DoNotOptimize(x.data());
+  }
+  Label(state, a);
+  state.counters["factor_entries"] = static_cast<double>(factor.factor_nonzeros());
+}
+
+void BM_CholmodSolve(benchmark::State& state) {
+  Eigen::SparseMatrix<double> lower =
+      System(static_cast<int>(state.range(0))).triangularView<Eigen::Lower>();
+  lower.makeCompressed();
+  cholmod_common common;
+  cholmod_start(&common);
+  common.supernodal = CHOLMOD_SUPERNODAL;
+  cholmod_sparse view{};
+  view.nrow = view.ncol = static_cast<size_t>(lower.rows());
+  view.nzmax = static_cast<size_t>(lower.nonZeros());
+  view.p = lower.outerIndexPtr();
+  view.i = lower.innerIndexPtr();
+  view.x = lower.valuePtr();
+  view.stype = -1;
+  view.itype = CHOLMOD_INT;
+  view.xtype = CHOLMOD_REAL;
+  view.dtype = CHOLMOD_DOUBLE;
+  view.sorted = view.packed = 1;
+  cholmod_factor* l = cholmod_analyze(&view, &common);
+  cholmod_factorize(&view, l, &common);
+  cholmod_dense* b = cholmod_ones(view.nrow, 1, CHOLMOD_REAL, &common);
+  cholmod_dense *x = nullptr, *y = nullptr, *e = nullptr;
+  for (auto _ : state) {
+    cholmod_solve2(CHOLMOD_A, l, b, nullptr, &x, nullptr, &y, &e, &common);
+    benchmark::DoNotOptimize(x->x);
+  }
+  state.counters["dofs"] = static_cast<double>(lower.rows());
+  cholmod_free_dense(&x, &common);
+  cholmod_free_dense(&y, &common);
+  cholmod_free_dense(&e, &common);
+  cholmod_free_dense(&b, &common);
+  cholmod_free_factor(&l, &common);
+  cholmod_finish(&common);
+}
+
+void BM_EigenSimplicial(benchmark::State& state) {
+  const Eigen::SparseMatrix<double>& a = System(static_cast<int>(state.range(0)));
+  const Eigen::SimplicialLLT<Eigen::SparseMatrix<double>> llt(a);
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(a.rows(), -1.0, 1.0);
+  Eigen::VectorXd x(a.rows());
+  for (auto _ : state) {
+    x = llt.solve(b);
+    benchmark::DoNotOptimize(x.data());
+  }
+  Label(state, a);
+}
+
+template <typename Scalar>
+void BM_Dense(benchmark::State& state) {
+  using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
+  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  const Eigen::SparseMatrix<double>& a = System(static_cast<int>(state.range(0)));
+  const Eigen::LLT<Matrix> llt(Matrix(a.cast<Scalar>()));
+  const Vector b = Vector::LinSpaced(a.rows(), -1, 1);
+  Vector x = b;
+  for (auto _ : state) {
+    x = b;
+    llt.matrixL().solveInPlace(x);
+    llt.matrixU().solveInPlace(x);
+    benchmark::DoNotOptimize(x.data());
+  }
+  Label(state, a);
+}
+
+// The robust bind's per-iteration product: F_j (single precision) times the slot forces, for
+// an interface of s x s nodes on both sides of a slab (2 s^2 nodes, 6 s^2 DOFs).
+void BM_InterfaceProduct(benchmark::State& state) {
+  const int s = static_cast<int>(state.range(0));
+  const int n = 6 * s * s;
+  const Eigen::MatrixXf f = Eigen::MatrixXf::Random(n, n);
+  const Eigen::VectorXf in = Eigen::VectorXf::Random(n);
+  Eigen::VectorXf out(n);
+  for (auto _ : state) {
+    out.noalias() = f * in;
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.counters["slots"] = n;
+}
+
+void BM_ShapeMatchingRotation(benchmark::State& state) {
+  const Mat3 apq = Eigen::AngleAxisd(0.3, Vec3(1, 2, 3).normalized()).toRotationMatrix() *
+                   Vec3(1.2, 0.9, 1.05).asDiagonal();
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+  for (auto _ : state) {
+    q = Eigen::Quaterniond(Eigen::AngleAxisd(0.29, Vec3(1, 2, 3).normalized()));  // warm start
+    benchmark::DoNotOptimize(ExtractRotation(apq, 20, &q));
+  }
+}
+
+constexpr int kFirst = 2, kLast = 8, kDenseLast = 4;  // 192 .. 12288 tets; dense up to 1536
+
+BENCHMARK_CAPTURE(BM_SupernodalOwn, double, FactorPrecision::kDouble)
+    ->DenseRange(kFirst, kLast)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_SupernodalOwn, single, FactorPrecision::kSingle)
+    ->DenseRange(kFirst, kLast)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_CholmodSolve)->DenseRange(kFirst, kLast)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_EigenSimplicial)->DenseRange(kFirst, kLast)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Dense<double>)->DenseRange(kFirst, kDenseLast)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Dense<float>)->DenseRange(kFirst, kDenseLast)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_InterfaceProduct)->Arg(5)->Arg(9)->Arg(11)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ShapeMatchingRotation)->Unit(benchmark::kNanosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
