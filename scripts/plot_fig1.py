@@ -44,8 +44,8 @@ def main(json_path, png_path):
     ax.set_xlabel("tetrahedra")
     ax.set_ylabel("median step time, ms (1 thread)")
     ax.set_title("Step time against mesh size (cantilever beam, dt = 1 ms)")
-    ax.legend(fontsize=7, ncol=2, loc="upper left", bbox_to_anchor=(1.01, 1.0))
-    fig.subplots_adjust(left=0.08, right=0.66, bottom=0.1, top=0.93)
+    ax.legend(fontsize=7, ncol=1, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    fig.subplots_adjust(left=0.08, right=0.74, bottom=0.1, top=0.93)
     fig.savefig(png_path, dpi=120)
 
 

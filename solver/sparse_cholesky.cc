@@ -1,12 +1,12 @@
 #include "solver/sparse_cholesky.h"
 
-#include <cholmod.h>
-
 #include <algorithm>
 #include <stdexcept>
 #include <string>
 
 #include <Eigen/Dense>
+
+#include "solver/cholmod_view.h"
 
 namespace hapfem {
 namespace {
@@ -86,23 +86,6 @@ class SupernodalFactor {
   Vector values_;
   mutable Vector gather_;  // the rows below a supernode's triangle
 };
-
-// CHOLMOD's view of the lower triangle of an Eigen matrix (no copy).
-cholmod_sparse ViewLower(Eigen::SparseMatrix<double>& lower) {
-  cholmod_sparse view{};
-  view.nrow = view.ncol = static_cast<size_t>(lower.rows());
-  view.nzmax = static_cast<size_t>(lower.nonZeros());
-  view.p = lower.outerIndexPtr();
-  view.i = lower.innerIndexPtr();
-  view.x = lower.valuePtr();
-  view.stype = -1;  // symmetric, lower triangle stored
-  view.itype = CHOLMOD_INT;
-  view.xtype = CHOLMOD_REAL;
-  view.dtype = CHOLMOD_DOUBLE;
-  view.sorted = 1;
-  view.packed = 1;
-  return view;
-}
 
 // A fill-reducing order with the tail DOFs last: the better of AMD and METIS (fewer nonzeros
 // in L) on the matrix without the tail, then the tail in its given order (after the others

@@ -15,7 +15,6 @@
 //       --benchmark_report_aggregates_only=true      (one command line)
 
 #include <benchmark/benchmark.h>
-#include <cholmod.h>
 
 #include <memory>
 #include <vector>
@@ -24,6 +23,7 @@
 #include <Eigen/SparseCholesky>
 
 #include "solver/box_mesh.h"
+#include "solver/cholmod_view.h"
 #include "solver/group_system.h"
 #include "solver/polar_decomposition.h"
 #include "solver/sparse_cholesky.h"
@@ -78,17 +78,7 @@ void BM_CholmodSolve(benchmark::State& state) {
   cholmod_common common;
   cholmod_start(&common);
   common.supernodal = CHOLMOD_SUPERNODAL;
-  cholmod_sparse view{};
-  view.nrow = view.ncol = static_cast<size_t>(lower.rows());
-  view.nzmax = static_cast<size_t>(lower.nonZeros());
-  view.p = lower.outerIndexPtr();
-  view.i = lower.innerIndexPtr();
-  view.x = lower.valuePtr();
-  view.stype = -1;
-  view.itype = CHOLMOD_INT;
-  view.xtype = CHOLMOD_REAL;
-  view.dtype = CHOLMOD_DOUBLE;
-  view.sorted = view.packed = 1;
+  cholmod_sparse view = ViewLower(lower);
   cholmod_factor* l = cholmod_analyze(&view, &common);
   cholmod_factorize(&view, l, &common);
   cholmod_dense* b = cholmod_ones(view.nrow, 1, CHOLMOD_REAL, &common);
