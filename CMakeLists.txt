@@ -61,6 +61,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(tomlplusplus 3 REQUIRED)
 find_package(CLI11 2 REQUIRED)
 
+add_subdirectory(protocol)
 add_subdirectory(solver)
 add_subdirectory(solver/experiments)
 add_subdirectory(solver/io)

@@ -19,6 +19,7 @@ packages=(
   libmetis-dev                              # graph partitioning
   libsuitesparse-dev                        # CHOLMOD sparse Cholesky
   python3-matplotlib                        # plots of the benchmark figures (/usr/bin/python3)
+  python3-flatbuffers                       # runtime of the generated Python protocol code
 )
 
 missing=()

@@ -3,3 +3,4 @@ include(GoogleTest)
 
 add_subdirectory(solver)
 add_subdirectory(io)
+add_subdirectory(protocol)

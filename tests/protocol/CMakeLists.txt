@@ -1,0 +1,10 @@
+add_executable(hapfem_protocol_tests
+  schema_test.cc
+)
+target_link_libraries(hapfem_protocol_tests PRIVATE hapfem_protocol GTest::gtest_main hapfem_warnings)
+gtest_discover_tests(hapfem_protocol_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
+
+# The generated Python package on Debian's runtime (python3-flatbuffers, /usr/bin/python3).
+add_test(NAME protocol_python_generated_code
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_schema_test.py
+                 ${HAPFEM_PROTOCOL_PYTHON_DIR})
