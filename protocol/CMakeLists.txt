@@ -20,8 +20,10 @@ add_custom_target(hapfem_protocol_generated DEPENDS ${HAPFEM_GENERATED}/protocol
                                                    ${HAPFEM_PYTHON_OUT}/hapfem/wire/Datagram.py)
 set(HAPFEM_PROTOCOL_PYTHON_DIR ${HAPFEM_PYTHON_OUT} CACHE INTERNAL "generated Python package")
 
-add_library(hapfem_protocol INTERFACE)
+add_library(hapfem_protocol STATIC
+  datagram_gate.cc
+)
 add_dependencies(hapfem_protocol hapfem_protocol_generated)
-target_include_directories(hapfem_protocol INTERFACE ${PROJECT_SOURCE_DIR})
-target_include_directories(hapfem_protocol SYSTEM INTERFACE ${HAPFEM_GENERATED})
-target_link_libraries(hapfem_protocol INTERFACE flatbuffers::flatbuffers)
+target_include_directories(hapfem_protocol PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(hapfem_protocol SYSTEM PUBLIC ${HAPFEM_GENERATED})
+target_link_libraries(hapfem_protocol PUBLIC flatbuffers::flatbuffers PRIVATE hapfem_warnings)

@@ -13,7 +13,8 @@ namespace hapfem::wire {
 inline constexpr uint16_t kProtocolVersion = 1;
 /// No datagram is larger: no IP fragmentation on any path (IPv6 minimum MTU 1280 less headers).
 inline constexpr size_t kMaxDatagramBytes = 1200;
-/// Bytes 4..7 of every plain datagram (the FlatBuffers file identifier).
+/// Bytes 8..11 of every plain datagram: a datagram is a size-prefixed FlatBuffer (4-byte
+/// little-endian size of the rest, then the root offset, then this identifier).
 inline constexpr char kFileIdentifier[] = "HAPF";
 
 }  // namespace hapfem::wire

@@ -1,4 +1,5 @@
 add_executable(hapfem_protocol_tests
+  datagram_gate_test.cc
   schema_test.cc
 )
 target_link_libraries(hapfem_protocol_tests PRIVATE hapfem_protocol GTest::gtest_main hapfem_warnings)

@@ -22,11 +22,12 @@ Datagram.Start(builder)
 Datagram.AddEnvelope(builder, envelope)
 Datagram.AddMessageType(builder, Message.Message.Ping)
 Datagram.AddMessage(builder, ping)
-builder.Finish(Datagram.End(builder), b"HAPF")
+builder.FinishSizePrefixed(Datagram.End(builder), b"HAPF")
 data = bytes(builder.Output())
 
-assert data[4:8] == b"HAPF", data[:8]
-d = Datagram.Datagram.GetRootAs(data, 0)
+assert data[8:12] == b"HAPF", data[:12]
+assert int.from_bytes(data[:4], "little") == len(data) - 4
+d = Datagram.Datagram.GetRootAs(data, 4)
 assert d.Envelope().Version() == 1
 assert d.Envelope().Sequence() == 5
 assert d.Envelope().SendTimeNs() == 123456789

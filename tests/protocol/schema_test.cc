@@ -5,7 +5,7 @@
 
 #include <cstring>
 
-#include "protocol/wire.h"
+#include "protocol/datagram_gate.h"
 
 namespace hapfem::wire {
 namespace {
@@ -16,9 +16,8 @@ flatbuffers::Offset<Envelope> MakeTestEnvelope(flatbuffers::FlatBufferBuilder& b
 }
 
 bool Verifies(const flatbuffers::FlatBufferBuilder& b) {
-  flatbuffers::Verifier verifier(b.GetBufferPointer(), b.GetSize(), /*max_depth=*/16,
-                                 /*max_tables=*/64);
-  return VerifyDatagramBuffer(verifier);
+  GateError error = GateError::kNone;
+  return OpenDatagram({b.GetBufferPointer(), b.GetSize()}, &error) != nullptr;
 }
 
 TEST(SchemaTest, HelloDatagramBuildsVerifiesAndReadsBack) {
@@ -27,13 +26,14 @@ TEST(SchemaTest, HelloDatagramBuildsVerifiesAndReadsBack) {
   const DeviceLimits limits(3.3f, 400.0f, 2.0f);
   const auto hello = CreateHello(b, Role::Haptic, b.CreateString("touch-1"), &limits,
                                  b.CreateVectorOfStructs(streams));
-  b.Finish(CreateDatagram(b, MakeTestEnvelope(b, Channel::Control), Message::Hello, hello.Union()),
-           kFileIdentifier);
+  b.FinishSizePrefixed(
+      CreateDatagram(b, MakeTestEnvelope(b, Channel::Control), Message::Hello, hello.Union()),
+      kFileIdentifier);
   ASSERT_TRUE(Verifies(b));
-  EXPECT_EQ(std::memcmp(b.GetBufferPointer() + 4, kFileIdentifier, 4), 0);
+  EXPECT_EQ(std::memcmp(b.GetBufferPointer() + 8, kFileIdentifier, 4), 0);
   EXPECT_LE(b.GetSize(), kMaxDatagramBytes);
 
-  const Datagram* d = GetDatagram(b.GetBufferPointer());
+  const Datagram* d = GetSizePrefixedDatagram(b.GetBufferPointer());
   EXPECT_EQ(d->envelope()->version(), kProtocolVersion);
   EXPECT_EQ(d->envelope()->sequence(), 42u);
   EXPECT_EQ(d->envelope()->echo_hold_ns(), 250'000);
@@ -56,9 +56,9 @@ TEST(SchemaTest, FullContactModelFitsOneDatagram) {
   const auto model = CreateContactModel(b, 0, 41, &pose, &force, &torque, &stiffness,
                                         b.CreateVectorOfStructs(contacts), 0.005f, 3'000'000,
                                         ContactFlags::InContact, 123456);
-  b.Finish(CreateDatagram(b, MakeTestEnvelope(b, Channel::Contact), Message::ContactModel,
-                          model.Union()),
-           kFileIdentifier);
+  b.FinishSizePrefixed(CreateDatagram(b, MakeTestEnvelope(b, Channel::Contact),
+                                      Message::ContactModel, model.Union()),
+                       kFileIdentifier);
   ASSERT_TRUE(Verifies(b));
   std::printf("  contact model with 4 contacts: %u bytes\n", b.GetSize());
   EXPECT_LE(b.GetSize(), kMaxDatagramBytes);
@@ -80,9 +80,9 @@ int VerticesPerChunk(VertexEncoding encoding) {
     const auto chunk =
         CreateVertexFrameChunk(b, 1, 1, 77, 123456, 20000 - count, static_cast<uint16_t>(count),
                                150, 151, encoding, &bounds, floats, quantized);
-    b.Finish(CreateDatagram(b, MakeTestEnvelope(b, Channel::Frames), Message::VertexFrameChunk,
-                            chunk.Union()),
-             kFileIdentifier);
+    b.FinishSizePrefixed(CreateDatagram(b, MakeTestEnvelope(b, Channel::Frames),
+                                        Message::VertexFrameChunk, chunk.Union()),
+                         kFileIdentifier);
     if (b.GetSize() > kMaxDatagramBytes) break;
     EXPECT_TRUE(Verifies(b));
     fits = count;
