@@ -1,4 +1,6 @@
 add_executable(hapfem_protocol_tests
+  ../solver/allocation_counter.cc
+  codec_test.cc
   datagram_gate_test.cc
   schema_test.cc
 )
