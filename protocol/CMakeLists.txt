@@ -21,6 +21,7 @@ add_custom_target(hapfem_protocol_generated DEPENDS ${HAPFEM_GENERATED}/protocol
 set(HAPFEM_PROTOCOL_PYTHON_DIR ${HAPFEM_PYTHON_OUT} CACHE INTERNAL "generated Python package")
 
 add_library(hapfem_protocol STATIC
+  chunking.cc
   clock_sync.cc
   codec.cc
   datagram_gate.cc

@@ -1,5 +1,6 @@
 add_executable(hapfem_protocol_tests
   ../solver/allocation_counter.cc
+  chunking_test.cc
   clock_sync_test.cc
   codec_test.cc
   datagram_gate_test.cc
