@@ -59,30 +59,37 @@ void FillVertexFrameChunk(std::span<const float> positions, wire::VertexEncoding
     out->quantized.PushBack(Quantize(values[k], lo[k % 3], hi[k % 3]));
 }
 
-void FillRestPositionChunk(std::span<const float> positions, int index, MeshChunk* out) {
-  const int total = static_cast<int>(positions.size() / 3);
-  const Range r = ChunkRange(total, kRestVerticesPerChunk, index);
-  out->part = wire::MeshPart::RestPositions;
+namespace {
+
+// The self-describing header of chunk `index` of a mesh part of `total` elements.
+Range FillMeshChunkHeader(wire::MeshPart part, int total, int per_chunk, int index,
+                          MeshChunk* out) {
+  const Range r = ChunkRange(total, per_chunk, index);
+  out->part = part;
   out->total_count = static_cast<uint32_t>(total);
   out->first_index = r.first;
   out->count = static_cast<uint16_t>(r.count);
   out->chunk_index = static_cast<uint16_t>(index);
-  out->chunk_count = static_cast<uint16_t>(ChunkCount(total, kRestVerticesPerChunk));
-  out->positions_m.Assign(positions.subspan(3 * r.first, 3 * r.count));
+  out->chunk_count = static_cast<uint16_t>(ChunkCount(total, per_chunk));
+  out->positions_m.Clear();
   out->indices.Clear();
+  return r;
+}
+
+}  // namespace
+
+void FillRestPositionChunk(std::span<const float> positions, int index, MeshChunk* out) {
+  const Range r =
+      FillMeshChunkHeader(wire::MeshPart::RestPositions, static_cast<int>(positions.size() / 3),
+                          kRestVerticesPerChunk, index, out);
+  out->positions_m.Assign(positions.subspan(3 * r.first, 3 * r.count));
 }
 
 void FillTriangleChunk(std::span<const uint32_t> indices, int index, MeshChunk* out) {
-  const int total = static_cast<int>(indices.size() / 3);
-  const Range r = ChunkRange(total, kTrianglesPerChunk, index);
-  out->part = wire::MeshPart::Triangles;
-  out->total_count = static_cast<uint32_t>(total);
-  out->first_index = r.first;
-  out->count = static_cast<uint16_t>(r.count);
-  out->chunk_index = static_cast<uint16_t>(index);
-  out->chunk_count = static_cast<uint16_t>(ChunkCount(total, kTrianglesPerChunk));
+  const Range r =
+      FillMeshChunkHeader(wire::MeshPart::Triangles, static_cast<int>(indices.size() / 3),
+                          kTrianglesPerChunk, index, out);
   out->indices.Assign(indices.subspan(3 * r.first, 3 * r.count));
-  out->positions_m.Clear();
 }
 
 VertexFrameAssembler::VertexFrameAssembler(uint32_t vertex_count)
