@@ -2,3 +2,4 @@
 add_subdirectory(accuracy)
 add_subdirectory(perf)
 add_subdirectory(kernels)
+add_subdirectory(protocol)
