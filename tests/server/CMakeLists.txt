@@ -1,0 +1,6 @@
+add_executable(hapfem_server_tests
+  force_guard_test.cc
+  tick_schedule_test.cc
+)
+target_link_libraries(hapfem_server_tests PRIVATE hapfem_server GTest::gtest_main hapfem_warnings)
+gtest_discover_tests(hapfem_server_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
