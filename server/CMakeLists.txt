@@ -1,6 +1,8 @@
-# hapfem_server: the daemon's parts (the fixed-rate loop's schedule and force safety so far).
+# hapfem_server: the daemon's parts (so far: the fixed-rate loop's schedule, force safety and
+# latency histograms).
 add_library(hapfem_server STATIC
   force_guard.cc
+  latency_histogram.cc
   tick_schedule.cc
 )
 target_include_directories(hapfem_server PUBLIC ${PROJECT_SOURCE_DIR})
