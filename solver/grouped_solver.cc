@@ -58,43 +58,36 @@ GroupedSolver::GroupedSolver(const FemModel* model, const GroupedSolverSettings&
   summary_ = SummarizeGroups(mesh, group_of_tet_, num_groups);
   object_size_m_ = (mesh.bounds_max() - mesh.bounds_min()).norm();
 
-  // Interface nodes: free nodes used by the tets of more than one group.
-  std::vector<std::vector<int>> tets(num_groups), nodes_of(num_groups);
-  for (int t = 0; t < mesh.num_tets(); ++t) {
-    tets[group_of_tet_[t]].push_back(t);
-    for (int v : mesh.tets()[t]) nodes_of[group_of_tet_[t]].push_back(v);
-  }
-  std::vector<int> group_count(model->num_nodes(), 0);
-  for (std::vector<int>& nodes : nodes_of) {
-    std::sort(nodes.begin(), nodes.end());
-    nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
-    for (int v : nodes) ++group_count[v];
+  // Interface nodes of each group, ascending: free nodes used by the tets of more than one group.
+  std::vector<std::vector<int>> tets(num_groups), interface(num_groups);
+  for (int t = 0; t < mesh.num_tets(); ++t) tets[group_of_tet_[t]].push_back(t);
+  const std::vector<std::vector<int>> groups_of = GroupsOfNodes(mesh, group_of_tet_);
+  for (int v = 0; v < model->num_nodes(); ++v) {
+    if (groups_of[v].size() < 2 || model->is_fixed()[v]) continue;
+    for (int g : groups_of[v]) interface[g].push_back(v);
   }
   groups_.reserve(num_groups);
   for (int g = 0; g < num_groups; ++g) {
-    std::vector<int> interface;
-    for (int v : nodes_of[g])
-      if (group_count[v] > 1 && !model->is_fixed()[v]) interface.push_back(v);
-    groups_.push_back(std::make_unique<GroupSystem>(*model, tets[g], interface, settings.timestep_s,
-                                                    settings.factor_precision));
+    groups_.push_back(std::make_unique<GroupSystem>(
+        *model, tets[g], interface[g], settings.timestep_s, settings.factor_precision));
     work_.push_back(groups_.back()->MakeWork());
   }
 
-  BuildInterface();
-  ComputeBounds();
-  for (int g = 0; g < num_groups; ++g) {
-    interface_f_.push_back(interface_[g].cast<float>());
-    slot_in_f_.push_back(Eigen::VectorXf::Zero(interface_[g].rows()));
-    slot_out_f_.push_back(Eigen::VectorXf::Zero(interface_[g].rows()));
+  // F_j in double serves the bounds and the preconditioner's blocks; the step keeps floats.
+  const std::vector<Eigen::MatrixXd> compliance = BuildInterface();
+  ComputeBounds(compliance);
+  for (const Eigen::MatrixXd& f : compliance) {
+    interface_f_.push_back(f.cast<float>());
+    slot_in_f_.push_back(Eigen::VectorXf::Zero(f.rows()));
+    slot_out_f_.push_back(Eigen::VectorXf::Zero(f.rows()));
   }
-  interface_.clear();  // the double copies served the bounds and the preconditioner
   pool_ = std::make_unique<WorkerPool>(settings.threads, settings.pin_threads);
   sum_x_.resize(model->num_dofs());
 }
 
 GroupedSolver::~GroupedSolver() = default;
 
-void GroupedSolver::BuildInterface() {
+std::vector<Eigen::MatrixXd> GroupedSolver::BuildInterface() {
   // The copies of every interface node, node by node in ascending order; a group's copies then
   // come in the order of its interface_nodes() (ascending too), which is its slot order.
   const int count = num_groups();
@@ -112,8 +105,8 @@ void GroupedSolver::BuildInterface() {
       group_copies_[g].push_back(static_cast<int>(copies_.size()) - 1);
     }
   }
-  interface_.resize(count);
-  for (int g = 0; g < count; ++g) interface_[g] = groups_[g]->InterfaceCompliance();
+  std::vector<Eigen::MatrixXd> compliance(count);
+  for (int g = 0; g < count; ++g) compliance[g] = groups_[g]->InterfaceCompliance();
   const size_t n = copies_.size();
   copy_x_.assign(n, Vec3::Zero());
   lambda_ = residual_ = direction_ = q_ = product_ = copy_force_ = preconditioned_ = predicted_ =
@@ -122,13 +115,14 @@ void GroupedSolver::BuildInterface() {
   preconditioner_.assign(n, Mat3::Zero());  // zero for each node's first copy (no constraint)
   for (int g = 0; g < count; ++g)
     for (size_t k = 0; k < group_copies_[g].size(); ++k)
-      copy_compliance_[group_copies_[g][k]] = interface_[g].block<3, 3>(3 * k, 3 * k);
+      copy_compliance_[group_copies_[g][k]] = compliance[g].block<3, 3>(3 * k, 3 * k);
+  return compliance;
 }
 
-void GroupedSolver::ComputeBounds() {
+void GroupedSolver::ComputeBounds(const std::vector<Eigen::MatrixXd>& compliance) {
   const double dt2 = settings_.timestep_s * settings_.timestep_s;
   double largest = 0.0;
-  for (const Eigen::MatrixXd& f : interface_) {
+  for (const Eigen::MatrixXd& f : compliance) {
     if (f.size() == 0) continue;
     largest =
         std::max(largest, Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(f, Eigen::EigenvaluesOnly)
@@ -150,7 +144,7 @@ void GroupedSolver::ComputeBounds() {
   };
   std::vector<Eigen::VectorXd> slot_in(num_groups()), slot_out(num_groups());
   for (int g = 0; g < num_groups(); ++g)
-    slot_in[g] = slot_out[g] = Eigen::VectorXd::Zero(interface_[g].rows());
+    slot_in[g] = slot_out[g] = Eigen::VectorXd::Zero(compliance[g].rows());
   double eigenvalue = 0.0;
   for (int it = 0; it < kPowerIterations; ++it) {
     project(&v);
@@ -160,7 +154,7 @@ void GroupedSolver::ComputeBounds() {
     for (int g = 0; g < num_groups(); ++g) {
       for (size_t k = 0; k < group_copies_[g].size(); ++k)
         slot_in[g].segment<3>(3 * k) = v[group_copies_[g][k]];
-      slot_out[g].noalias() = dt2 * interface_[g] * slot_in[g];
+      slot_out[g].noalias() = dt2 * compliance[g] * slot_in[g];
       for (size_t k = 0; k < group_copies_[g].size(); ++k)
         gv[group_copies_[g][k]] = slot_out[g].segment<3>(3 * k);
     }
@@ -327,12 +321,10 @@ int GroupedSolver::BindRobust() {
   int it = 0;
   if (MaxNorm(residual_) > tolerance) it = SolveInterfaceForces(tolerance);
 
-  // Add the forces B^T lambda to the copies and finish every group's solve with them.
-  ToCopyForces(lambda_, &copy_force_);
+  // Add the forces B^T lambda to the copies and finish every group's solve with that change.
+  AddConstraintForces(lambda_);  // leaves B^T lambda in copy_force_
   for (size_t c = 0; c < copies_.size(); ++c) {
-    const Copy& copy = copies_[c];
-    work_[copy.group].interface.segment<3>(3 * copy.slot) = copy_force_[c];
-    NodeOf(work_[copy.group].force, copy.local) += copy_force_[c];
+    work_[copies_[c].group].interface.segment<3>(3 * copies_[c].slot) = copy_force_[c];
     predicted_[c] += lambda_[c];
   }
   pool_->Run(num_groups(), &FinishTask, this);

@@ -115,15 +115,16 @@ class GroupedSolver {
   static void PrepareAndSolveTask(void* self, int group);
   static void SolveTask(void* self, int group);
   static void FinishTask(void* self, int group);
-  void BuildInterface();
-  void ComputeBounds();
+  // Builds the copies and slots and returns every group's interface compliance F_j.
+  std::vector<Eigen::MatrixXd> BuildInterface();
+  void ComputeBounds(const std::vector<Eigen::MatrixXd>& compliance);
   void GatherCopyPositions();
   double MaxGap() const;
   int BindFaithful();
   int BindRobust();
   int SolveInterfaceForces(double tolerance);
   void UpdateInterfacePreconditioner();
-  // Adds the constraint forces B^T lambda to the copies' forces.
+  // Adds the constraint forces B^T lambda to the copies' forces (B^T lambda stays in copy_force_).
   void AddConstraintForces(const std::vector<Vec3>& lambda);
   // Per-copy forces B^T lambda / per-constraint gaps B x (vectors indexed by copy).
   void ToCopyForces(const std::vector<Vec3>& lambda, std::vector<Vec3>* forces) const;
@@ -143,7 +144,6 @@ class GroupedSolver {
   std::vector<SharedNode> shared_;
   std::vector<Copy> copies_;
   std::vector<std::vector<int>> group_copies_;  // copy index of each slot, per group
-  std::vector<Eigen::MatrixXd> interface_;      // F_j, (3 slots)^2, 1/kg; load time only
   // F_j in single precision for the per-step products: they stream the whole matrix, so half
   // the bytes is nearly half the time; the CG itself runs in double (docs/PERFORMANCE.md).
   std::vector<Eigen::MatrixXf> interface_f_;

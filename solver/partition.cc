@@ -107,16 +107,23 @@ void ValidatePartition(const TetMesh& mesh, const std::vector<int>& group_of_tet
   }
 }
 
+std::vector<std::vector<int>> GroupsOfNodes(const TetMesh& mesh,
+                                            const std::vector<int>& group_of_tet) {
+  std::vector<std::vector<int>> groups_of(mesh.num_nodes());
+  for (int i = 0; i < mesh.num_nodes(); ++i) {
+    std::vector<int>& groups = groups_of[i];
+    for (int t : mesh.node_tets(i)) groups.push_back(group_of_tet[t]);
+    std::sort(groups.begin(), groups.end());
+    groups.erase(std::unique(groups.begin(), groups.end()), groups.end());
+  }
+  return groups_of;
+}
+
 std::vector<GroupSummary> SummarizeGroups(const TetMesh& mesh, const std::vector<int>& group_of_tet,
                                           int groups) {
   std::vector<GroupSummary> summary(groups);
   for (int g : group_of_tet) ++summary[g].tets;
-  std::vector<int> node_groups;
-  for (int i = 0; i < mesh.num_nodes(); ++i) {
-    node_groups.clear();
-    for (int t : mesh.node_tets(i)) node_groups.push_back(group_of_tet[t]);
-    std::sort(node_groups.begin(), node_groups.end());
-    node_groups.erase(std::unique(node_groups.begin(), node_groups.end()), node_groups.end());
+  for (const std::vector<int>& node_groups : GroupsOfNodes(mesh, group_of_tet)) {
     for (int g : node_groups) {
       ++summary[g].nodes;
       if (node_groups.size() > 1) ++summary[g].shared_nodes;

@@ -27,6 +27,10 @@ std::vector<int> PartitionTets(const TetMesh& mesh, const PartitionSettings& set
 /// Errors unless every group 0..groups-1 has tets and is connected through faces.
 void ValidatePartition(const TetMesh& mesh, const std::vector<int>& group_of_tet, int groups);
 
+/// The groups that use each node (through its tets), ascending, one list per node.
+std::vector<std::vector<int>> GroupsOfNodes(const TetMesh& mesh,
+                                            const std::vector<int>& group_of_tet);
+
 struct GroupSummary {
   int tets = 0;
   int nodes = 0;               // node copies the group holds
