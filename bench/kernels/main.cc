@@ -2,7 +2,7 @@
 // alternatives in one run, to choose the linear solver by measurement (docs/PERFORMANCE.md).
 //
 // One substitution (forward + backward) with the constant group matrix A_j of the issue's
-// beam (0.4 x 0.1 x 0.1 m, 6 tets per cube, clamped at x = 0, dt = 1 ms) taken as one group
+// beam (experiments::PerformanceBeam, dt = 1 ms) taken as one group
 // at resolutions k = 2..8 (24 k^3 tets), by
 //   - our supernodal substitutions on CHOLMOD's factor, double and single precision
 //     (SparseCholesky: what the solver uses);
@@ -22,8 +22,8 @@
 #include <Eigen/Cholesky>
 #include <Eigen/SparseCholesky>
 
-#include "solver/box_mesh.h"
 #include "solver/cholmod_view.h"
+#include "solver/experiments/experiments.h"
 #include "solver/group_system.h"
 #include "solver/polar_decomposition.h"
 #include "solver/sparse_cholesky.h"
@@ -32,12 +32,9 @@ namespace {
 
 using namespace hapfem;
 
-// A_j of the whole beam at resolution k, over its free DOFs.
+// A_j of the whole beam at resolution k (experiments::PerformanceBeam), over its free DOFs.
 Eigen::SparseMatrix<double> BeamSystem(int k) {
-  TetMesh mesh = GenerateBoxMesh({{4 * k, k, k}, Vec3(0.4, 0.1, 0.1), Vec3(0, -0.05, -0.05), 6});
-  BoundaryConditions bc;
-  bc.fixed_nodes = NodesInBox(mesh, {Vec3(-1e-9, -1, -1), Vec3(1e-9, 1, 1)});
-  const FemModel model(std::move(mesh), {5e5, 0.3, 1000.0}, {2.0, 0.0}, bc);
+  const FemModel model = experiments::MakeBeam(experiments::PerformanceBeam(k));
   std::vector<int> tets(model.mesh().num_tets());
   for (int t = 0; t < model.mesh().num_tets(); ++t) tets[t] = t;
   Eigen::VectorXd mass;

@@ -18,7 +18,6 @@
 
 #include <CLI/CLI.hpp>
 
-#include "solver/box_mesh.h"
 #include "solver/experiments/experiments.h"
 #include "solver/group_count.h"
 #include "solver/grouped_solver.h"
@@ -42,15 +41,8 @@ struct Options {
   double gap_tolerance_rel = GroupedSolverSettings{}.gap_tolerance_rel;
 };
 
-// The beam: 0.4 x 0.1 x 0.1 m, 6 tets per cube, clamped at x = 0, under gravity.
-// Resolution k gives 4k x k x k cells, 24 k^3 tets.
-FemModel Beam(int k) {
-  TetMesh mesh = GenerateBoxMesh({{4 * k, k, k}, Vec3(0.4, 0.1, 0.1), Vec3(0, -0.05, -0.05), 6});
-  BoundaryConditions bc;
-  bc.gravity_m_per_s2 = Vec3(0, 0, -9.81);
-  bc.fixed_nodes = NodesInBox(mesh, {Vec3(-1e-9, -1, -1), Vec3(1e-9, 1, 1)});
-  return FemModel(std::move(mesh), {5e5, 0.3, 1000.0}, {2.0, 0.0}, bc);
-}
+// The beam at resolution k: 4k x k x k cells, 24 k^3 tets.
+FemModel Beam(int k) { return experiments::MakeBeam(experiments::PerformanceBeam(k)); }
 
 struct Timing {
   double median_ms = 0, p99_ms = 0, max_ms = 0;

@@ -10,13 +10,24 @@ constexpr double kGravity = 9.81;  // m/s^2
 }
 
 FemModel MakeBeam(const BeamSpec& spec) {
-  TetMesh mesh = GenerateBoxMesh(
-      {spec.cells, spec.size_m, Vec3(0, -spec.size_m.y() / 2, -spec.size_m.z() / 2), 5});
+  TetMesh mesh =
+      GenerateBoxMesh({spec.cells, spec.size_m, Vec3(0, -spec.size_m.y() / 2, -spec.size_m.z() / 2),
+                       spec.tets_per_cell});
   BoundaryConditions bc;
   bc.gravity_m_per_s2 = Vec3(0, 0, -spec.load_factor * kGravity);
   const double slack = 1e-9 * spec.size_m.norm();
   bc.fixed_nodes = NodesInBox(mesh, {Vec3(-slack, -1e9, -1e9), Vec3(slack, 1e9, 1e9)});
   return FemModel(std::move(mesh), spec.material, {spec.alpha_per_s, 0.0}, bc);
+}
+
+BeamSpec PerformanceBeam(int k) {
+  BeamSpec spec;
+  spec.cells = {4 * k, k, k};
+  spec.material = {5e5, 0.3, 1000.0};
+  spec.load_factor = 1.0;
+  spec.alpha_per_s = 2.0;
+  spec.tets_per_cell = 6;
+  return spec;
 }
 
 FemModel MakeCube(const CubeSpec& spec) {

@@ -20,8 +20,14 @@ struct BeamSpec {
   Material material = {2.5e6, 0.3, 1000.0};
   double load_factor = 5.0;
   double alpha_per_s = 30.0;  // damping for bringing dynamic solvers to rest
+  int tets_per_cell = 5;
 };
 FemModel MakeBeam(const BeamSpec& spec);
+
+/// The performance issue's beam (the benchmarks' Fig. 1): the same 0.4 x 0.1 x 0.1 m bar at
+/// resolution k (4k x k x k cells of 6 tets, 24 k^3 tets), E = 0.5 MPa, under its own weight,
+/// alpha = 2/s.
+BeamSpec PerformanceBeam(int k);
 
 /// Fig. 3: a cube hanging from its clamped top face, to be loaded by load_factor times its
 /// weight (downwards, stretching it) and then released with no load at all.
