@@ -52,54 +52,55 @@ S Or(const S* s) {
   return s ? *s : S();
 }
 
-// Decoding of one table into its plain struct: returns the bad field, or null.
-class Reader {
- public:
-  template <typename T, size_t N>
-  static bool Vector(const flatbuffers::Vector<T>* v, BoundedVector<T, N>* out) {
-    if (!v) {
-      out->Clear();
-      return true;
-    }
-    return out->Assign({v->data(), v->size()});
-  }
-  template <typename S, size_t N>
-  static bool Structs(const flatbuffers::Vector<const S*>* v, BoundedVector<S, N>* out) {
+// Copies of a table's variable parts into their bounded forms; false if they do not fit (or,
+// for structs, hold a bad value). Absent reads as empty.
+template <typename T, size_t N>
+bool ReadVector(const flatbuffers::Vector<T>* v, BoundedVector<T, N>* out) {
+  if (!v) {
     out->Clear();
-    if (!v) return true;
-    if (v->size() > N) return false;
-    for (const S* s : *v) {
-      if (!Valid(*s)) return false;
-      out->PushBack(*s);
-    }
     return true;
   }
-  template <size_t N>
-  static bool String(const flatbuffers::String* s, BoundedString<N>* out) {
-    return out->Assign(s ? s->string_view() : std::string_view());
+  return out->Assign({v->data(), v->size()});
+}
+template <typename S, size_t N>
+bool ReadStructs(const flatbuffers::Vector<const S*>* v, BoundedVector<S, N>* out) {
+  out->Clear();
+  if (!v) return true;
+  if (v->size() > N) return false;
+  for (const S* s : *v) {
+    if (!Valid(*s)) return false;
+    out->PushBack(*s);
   }
-};
+  return true;
+}
+template <size_t N>
+bool ReadString(const flatbuffers::String* s, BoundedString<N>* out) {
+  return out->Assign(s ? s->string_view() : std::string_view());
+}
+bool ReadCookie(const flatbuffers::Vector<uint8_t>* v, BoundedVector<uint8_t, kCookieBytes>* out) {
+  return v && v->size() == kCookieBytes && ReadVector(v, out);
+}
 
+// Decoding of one table into its plain struct (freshly default-constructed): returns the bad
+// field, or null.
 const char* Read(const w::Hello& in, Hello* out) {
   out->role = in.role();
   if (!InRange(in.role())) return "hello.role";
-  if (!Reader::String(in.client_name(), &out->client_name)) return "hello.client_name";
+  if (!ReadString(in.client_name(), &out->client_name)) return "hello.client_name";
   out->device_limits = Or(in.device_limits());
   if (!Valid(out->device_limits)) return "hello.device_limits";
-  if (!Reader::Structs(in.streams(), &out->streams)) return "hello.streams";
+  if (!ReadStructs(in.streams(), &out->streams)) return "hello.streams";
   out->padding_bytes = in.padding() ? in.padding()->size() : 0;
   if (out->padding_bytes > kMaxHelloPadding) return "hello.padding";
   return nullptr;
 }
 const char* Read(const w::Challenge& in, Challenge* out) {
-  if (!in.cookie() || in.cookie()->size() != kCookieBytes) return "challenge.cookie";
-  Reader::Vector(in.cookie(), &out->cookie);
+  if (!ReadCookie(in.cookie(), &out->cookie)) return "challenge.cookie";
   out->cookie_lifetime_ms = in.cookie_lifetime_ms();
   return nullptr;
 }
 const char* Read(const w::Connect& in, Connect* out) {
-  if (!in.cookie() || in.cookie()->size() != kCookieBytes) return "connect.cookie";
-  Reader::Vector(in.cookie(), &out->cookie);
+  if (!ReadCookie(in.cookie(), &out->cookie)) return "connect.cookie";
   if (!in.hello()) return "connect.hello";
   return Read(*in.hello(), &out->hello);
 }
@@ -108,7 +109,7 @@ const char* Read(const w::Welcome& in, Welcome* out) {
   if (out->session_id == 0) return "welcome.session_id";
   out->tick_rate_hz = in.tick_rate_hz();
   if (!Finite(out->tick_rate_hz) || out->tick_rate_hz <= 0) return "welcome.tick_rate_hz";
-  if (!Reader::Structs(in.granted(), &out->granted)) return "welcome.granted";
+  if (!ReadStructs(in.granted(), &out->granted)) return "welcome.granted";
   out->object = {};
   if (const w::ObjectSummary* o = in.object()) {
     out->object = {o->object_id(),      o->mesh_version(), o->vertex_count(),
@@ -118,19 +119,19 @@ const char* Read(const w::Welcome& in, Welcome* out) {
   out->ping_interval_ms = in.ping_interval_ms();
   out->warn_after_ms = in.warn_after_ms();
   out->drop_after_ms = in.drop_after_ms();
-  if (!Reader::String(in.server_name(), &out->server_name)) return "welcome.server_name";
+  if (!ReadString(in.server_name(), &out->server_name)) return "welcome.server_name";
   return nullptr;
 }
 const char* Read(const w::Reject& in, Reject* out) {
   out->reason = in.reason();
   if (!InRange(in.reason())) return "reject.reason";
-  if (!Reader::String(in.detail(), &out->detail)) return "reject.detail";
+  if (!ReadString(in.detail(), &out->detail)) return "reject.detail";
   out->min_version = in.min_version();
   out->max_version = in.max_version();
   return nullptr;
 }
 const char* Read(const w::Subscribe& in, Subscribe* out) {
-  return Reader::Structs(in.streams(), &out->streams) ? nullptr : "subscribe.streams";
+  return ReadStructs(in.streams(), &out->streams) ? nullptr : "subscribe.streams";
 }
 const char* Read(const w::MeshRequest& in, MeshRequest* out) {
   out->object_id = in.object_id();
@@ -138,7 +139,6 @@ const char* Read(const w::MeshRequest& in, MeshRequest* out) {
   return InRange(in.part()) ? nullptr : "mesh_request.part";
 }
 const char* Read(const w::MeshChunk& in, MeshChunk* out) {
-  *out = {};
   out->object_id = in.object_id();
   out->mesh_version = in.mesh_version();
   out->part = in.part();
@@ -151,13 +151,13 @@ const char* Read(const w::MeshChunk& in, MeshChunk* out) {
   if (out->chunk_index >= out->chunk_count) return "mesh_chunk.chunk_index";
   if (uint64_t{out->first_index} + out->count > out->total_count) return "mesh_chunk.count";
   if (out->part == w::MeshPart::RestPositions) {
-    if (!Reader::Vector(in.positions_m(), &out->positions_m) ||
+    if (!ReadVector(in.positions_m(), &out->positions_m) ||
         out->positions_m.size() != 3u * out->count || in.indices())
       return "mesh_chunk.positions_m";
     for (float v : out->positions_m)
       if (!Finite(v)) return "mesh_chunk.positions_m";
   } else {
-    if (!Reader::Vector(in.indices(), &out->indices) || out->indices.size() != 3u * out->count ||
+    if (!ReadVector(in.indices(), &out->indices) || out->indices.size() != 3u * out->count ||
         in.positions_m())
       return "mesh_chunk.indices";
   }
@@ -168,8 +168,8 @@ const char* Read(const w::MissingChunks& in, MissingChunks* out) {
   out->mesh_version = in.mesh_version();
   out->part = in.part();
   if (!InRange(in.part())) return "missing_chunks.part";
-  return Reader::Vector(in.chunk_indices(), &out->chunk_indices) ? nullptr
-                                                                 : "missing_chunks.chunk_indices";
+  return ReadVector(in.chunk_indices(), &out->chunk_indices) ? nullptr
+                                                             : "missing_chunks.chunk_indices";
 }
 const char* Read(const w::ProbePose& in, ProbePose* out) {
   out->probe_id = in.probe_id();
@@ -193,7 +193,7 @@ const char* Read(const w::ContactModel& in, ContactModel* out) {
   if (!Finite(out->torque_n_m)) return "contact_model.torque_n_m";
   out->stiffness_n_per_m = Or(in.stiffness_n_per_m());
   if (!Finite(out->stiffness_n_per_m)) return "contact_model.stiffness_n_per_m";
-  if (!Reader::Structs(in.contacts(), &out->contacts)) return "contact_model.contacts";
+  if (!ReadStructs(in.contacts(), &out->contacts)) return "contact_model.contacts";
   out->validity_radius_m = in.validity_radius_m();
   if (!Finite(out->validity_radius_m) || out->validity_radius_m < 0)
     return "contact_model.validity_radius_m";
@@ -213,7 +213,6 @@ const char* Read(const w::ProxyState& in, ProxyState* out) {
   return nullptr;
 }
 const char* Read(const w::VertexFrameChunk& in, VertexFrameChunk* out) {
-  *out = {};
   out->object_id = in.object_id();
   out->mesh_version = in.mesh_version();
   out->frame_id = in.frame_id();
@@ -227,15 +226,15 @@ const char* Read(const w::VertexFrameChunk& in, VertexFrameChunk* out) {
   if (!InRange(in.encoding())) return "vertex_frame_chunk.encoding";
   out->bounds = Or(in.bounds());
   if (out->encoding == w::VertexEncoding::Float32) {
-    if (!Reader::Vector(in.positions_m(), &out->positions_m) ||
+    if (!ReadVector(in.positions_m(), &out->positions_m) ||
         out->positions_m.size() != 3u * out->count || in.quantized())
       return "vertex_frame_chunk.positions_m";
     for (float v : out->positions_m)
       if (!Finite(v)) return "vertex_frame_chunk.positions_m";
   } else {
     if (!Valid(out->bounds)) return "vertex_frame_chunk.bounds";
-    if (!Reader::Vector(in.quantized(), &out->quantized) ||
-        out->quantized.size() != 3u * out->count || in.positions_m())
+    if (!ReadVector(in.quantized(), &out->quantized) || out->quantized.size() != 3u * out->count ||
+        in.positions_m())
       return "vertex_frame_chunk.quantized";
   }
   return nullptr;
@@ -252,13 +251,13 @@ const char* Read(const w::Command& in, Command* out) {
   out->command_id = in.command_id();
   out->kind = in.kind();
   if (!InRange(in.kind())) return "command.kind";
-  return Reader::String(in.argument(), &out->argument) ? nullptr : "command.argument";
+  return ReadString(in.argument(), &out->argument) ? nullptr : "command.argument";
 }
 const char* Read(const w::CommandResult& in, CommandResult* out) {
   out->command_id = in.command_id();
   out->error = in.error();
   if (!InRange(in.error())) return "command_result.error";
-  return Reader::String(in.detail(), &out->detail) ? nullptr : "command_result.detail";
+  return ReadString(in.detail(), &out->detail) ? nullptr : "command_result.detail";
 }
 const char* Read(const w::Ping&, Ping*) { return nullptr; }
 const char* Read(const w::Pong& in, Pong* out) {
@@ -272,7 +271,7 @@ const char* Read(const w::Goodbye& in, Goodbye* out) {
 const char* Read(const w::Error& in, Error* out) {
   out->code = in.code();
   if (!InRange(in.code())) return "error.code";
-  if (!Reader::String(in.detail(), &out->detail)) return "error.detail";
+  if (!ReadString(in.detail(), &out->detail)) return "error.detail";
   out->offending_channel = in.offending_channel();
   if (!InRange(in.offending_channel())) return "error.offending_channel";
   out->offending_sequence = in.offending_sequence();

@@ -41,9 +41,6 @@ class BoundedVector {
     return true;
   }
   void Clear() { size_ = 0; }
-  friend bool operator==(const BoundedVector& a, const BoundedVector& b) {
-    return std::equal(a.begin(), a.end(), b.begin(), b.end());
-  }
 
  private:
   std::array<T, N> items_{};
@@ -61,9 +58,6 @@ class BoundedString {
     std::copy(text.begin(), text.end(), chars_.begin());
     size_ = text.size();
     return true;
-  }
-  friend bool operator==(const BoundedString& a, const BoundedString& b) {
-    return a.view() == b.view();
   }
 
  private:

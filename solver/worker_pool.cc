@@ -36,8 +36,6 @@ bool Pin(pthread_t thread, int index) {
 
 }  // namespace
 
-bool PinCurrentThread(int index) { return Pin(pthread_self(), index); }
-
 WorkerPool::WorkerPool(int threads, bool pin) {
   for (int w = 1; w < threads; ++w) workers_.emplace_back([this, w] { WorkerLoop(w); });
   pinned_ = pin && !workers_.empty();

@@ -48,8 +48,4 @@ class WorkerPool {
   static_assert(std::atomic<int>::is_always_lock_free);
 };
 
-/// Pins the calling thread to the index-th CPU this process may use (wrapping around).
-/// Returns false where the system refuses.
-bool PinCurrentThread(int index);
-
 }  // namespace hapfem
