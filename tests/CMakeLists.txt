@@ -5,3 +5,10 @@ add_subdirectory(solver)
 add_subdirectory(io)
 add_subdirectory(protocol)
 add_subdirectory(server)
+
+# hapfem-bench runs a small sweep and writes the JSON keys docs/PERFORMANCE.md describes (a
+# smoke test: it measures nothing; timings are the benchmark's business, not ctest's).
+add_test(NAME hapfem_bench_smoke
+         COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:hapfem-bench>
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bench_smoke.json
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/bench_smoke.cmake)

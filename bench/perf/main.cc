@@ -281,9 +281,11 @@ int main(int argc, char** argv) {
     Print(rows.back());
     if (k == 10) reference_24k = &rows.back();
     for (int threads : thread_counts) {
-      rows.push_back(RunGrouped(o, model, k, 0, BindMode::kRobust, threads));
-      Print(rows.back());
-      if (k == 10 && threads == 1) auto_24k = &rows.back();
+      if (!GroupCountCandidates(model.mesh().num_tets()).empty()) {  // auto needs 200 tets
+        rows.push_back(RunGrouped(o, model, k, 0, BindMode::kRobust, threads));
+        Print(rows.back());
+        if (k == 10 && threads == 1) auto_24k = &rows.back();
+      }
       for (BindMode mode : {BindMode::kRobust, BindMode::kFaithful}) {
         for (int g : group_counts) {
           if (g > 4 * k) continue;
