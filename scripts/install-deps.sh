@@ -18,6 +18,8 @@ packages=(
   libcli11-dev                              # command-line flags
   libmetis-dev                              # graph partitioning
   libsuitesparse-dev                        # CHOLMOD sparse Cholesky
+  libsodium-dev                             # keyed MACs of the handshake cookies
+  libsystemd-dev                            # sd_notify: READY and WATCHDOG under systemd
   python3-matplotlib                        # plots of the benchmark figures (/usr/bin/python3)
   python3-flatbuffers                       # runtime of the generated Python protocol code
 )

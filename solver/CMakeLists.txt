@@ -18,6 +18,7 @@ add_library(hapfem_solver STATIC
   worker_pool.cc
   reference_solver.cc
   sparse_cholesky.cc
+  sphere_contact.cc
   tet_element.cc
   tet_mesh.cc
 )

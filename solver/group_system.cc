@@ -55,12 +55,14 @@ GroupSystem::GroupSystem(const FemModel& model, const std::vector<int>& tets,
   BlockSparseMatrix3 a = AssembleGroupSystem(model, local_mesh, tets, timestep_s, &mass_kg_);
   rest_.resize(3 * n);
   external_force_n_.resize(3 * n);
+  global_mass_kg_.resize(n);
   rest_centre_.setZero();
   free_index_.assign(n, -1);
   for (int i = 0; i < n; ++i) {
     const int g = nodes_[i];
     NodeOf(rest_, i) = local_positions[i];
     rest_centre_ += mass_kg_[i] * local_positions[i];
+    global_mass_kg_[i] = model.node_mass_kg()[g];
     // The copy carries its mass share of the node's external force (gravity and nodal loads).
     NodeOf(external_force_n_, i) =
         (mass_kg_[i] / model.node_mass_kg()[g]) * NodeOf(model.external_force_n(), g);
@@ -116,7 +118,8 @@ Eigen::MatrixXd GroupSystem::InterfaceCompliance() const {
 }
 
 void GroupSystem::Prepare(const Eigen::VectorXd& global_x, const Eigen::VectorXd& global_v,
-                          double load_scale, int rotation_iterations, GroupWork* w) const {
+                          double load_scale, const Eigen::VectorXd* contact_force_n,
+                          int rotation_iterations, GroupWork* w) const {
   const double dt = timestep_s_;
   const double c = mass_coefficient_;
   // Paper eq. (6): x_bar = x + dt/(1 + dt alpha) v + dt^2/(1 + dt alpha) M^-1 f_ext.
@@ -129,6 +132,9 @@ void GroupSystem::Prepare(const Eigen::VectorXd& global_x, const Eigen::VectorXd
       NodeOf(w->x_bar, i) =
           NodeOf(global_x, g) + (dt / c) * NodeOf(global_v, g) +
           (load_scale * dt * dt / (c * mass_kg_[i])) * NodeOf(external_force_n_, i);
+      // The copy's mass share of the node's contact force accelerates it as the whole node.
+      if (contact_force_n)
+        NodeOf(w->x_bar, i) += (dt * dt / (c * global_mass_kg_[i])) * NodeOf(*contact_force_n, g);
     }
     centre += mass_kg_[i] * NodeOf(w->x_bar, i);
   }

@@ -71,8 +71,11 @@ class GroupSystem {
   /// one rotation by shape matching ([4] of the paper: Mueller et al. 2005), warm-started,
   /// and the constant-force part of the right-hand side. Realtime-safe.
   /// @param load_scale multiplies the external force (1: the model's loads).
+  /// @param contact_force_n per-step forces on the global nodes (contact), N, (3 * global
+  ///        nodes), world; null for none. Each copy takes its mass share, like the loads.
   void Prepare(const Eigen::VectorXd& global_x, const Eigen::VectorXd& global_v, double load_scale,
-               int rotation_iterations, GroupWork* work) const;
+               const Eigen::VectorXd* contact_force_n, int rotation_iterations,
+               GroupWork* work) const;
 
   /// Solves for the group's positions with the constraint forces in work->force
   /// (paper eq. 11): y = A_j^-1 (rhs_base + dt^2 R^T f_c), x = R y; fixed copies at rest.
@@ -99,6 +102,7 @@ class GroupSystem {
   std::vector<int> free_nodes_;       // local index of each free node
   std::vector<int> interface_nodes_;  // local index of each interface node
   Eigen::VectorXd mass_kg_;
+  Eigen::VectorXd global_mass_kg_;    // lumped mass of each copy's global node, kg
   Eigen::VectorXd rest_;              // X_j, m, (3 * nodes)
   Vec3 rest_centre_;                  // X_cm,j
   Eigen::VectorXd external_force_n_;  // gravity on the copy's mass + its share of nodal forces

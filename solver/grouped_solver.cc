@@ -168,7 +168,8 @@ void GroupedSolver::ComputeBounds(const std::vector<Eigen::MatrixXd>& compliance
 void GroupedSolver::PrepareAndSolveTask(void* self, int g) {
   auto* s = static_cast<GroupedSolver*>(self);
   s->groups_[g]->Prepare(s->stepping_->positions_m, s->stepping_->velocities_m_per_s,
-                         s->load_scale_, s->settings_.rotation_iterations, &s->work_[g]);
+                         s->load_scale_, s->contact_force_n_, s->settings_.rotation_iterations,
+                         &s->work_[g]);
   if (s->settings_.bind_mode == BindMode::kFaithful) {
     s->groups_[g]->Solve(&s->work_[g]);
   } else {

@@ -91,6 +91,9 @@ class GroupedSolver {
   const std::vector<GroupSummary>& group_summary() const { return summary_; }
   /// Scales the model's external loads from the next step on (1 by default). Realtime-safe.
   void set_load_scale(double scale) { load_scale_ = scale; }
+  /// Forces on the nodes (contact), N, (3 * num_nodes), world, applied in every following step
+  /// until changed; null (the default) for none. Not owned: must outlive its use. Realtime-safe.
+  void set_contact_forces(const Eigen::VectorXd* forces_n) { contact_force_n_ = forces_n; }
   const BindBounds& bind_bounds() const { return bounds_; }
   /// Diagonal of the rest bounding box, m: the scale of the gap tolerances.
   double object_size_m() const { return object_size_m_; }
@@ -151,6 +154,7 @@ class GroupedSolver {
   double object_size_m_ = 0.0;
   int64_t resets_ = 0;
   double load_scale_ = 1.0;
+  const Eigen::VectorXd* contact_force_n_ = nullptr;
   std::unique_ptr<WorkerPool> pool_;
 
   // Per-step scratch, sized at construction.
