@@ -38,5 +38,18 @@ TEST(LatencyHistogramTest, RecordAllocatesNothing) {
   EXPECT_EQ(scope.count(), 0);
 }
 
+TEST(LatencyHistogramTest, SnapshotsGiveTheQuantilesOfAWindow) {
+  LatencyHistogram h;
+  for (int i = 0; i < 100; ++i) h.Record(900'000);  // an old window of slow ticks
+  HistogramSnapshot before, after;
+  h.CopyTo(&before);
+  for (int i = 0; i < 100; ++i) h.Record(100'000);
+  h.CopyTo(&after);
+  EXPECT_EQ(after.count() - before.count(), 100);
+  EXPECT_EQ(after.QuantileSinceNs(before, 0.99, h.max_ns()), 101'000);
+  EXPECT_EQ(h.QuantileNs(0.99), 900'000);  // the whole history: the slow ones (exact maximum)
+  EXPECT_NEAR(h.sum_seconds(), 100 * 0.9e-3 + 100 * 0.1e-3, 1e-12);
+}
+
 }  // namespace
 }  // namespace hapfem::server
