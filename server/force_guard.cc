@@ -35,4 +35,9 @@ Eigen::Vector3d ForceGuard::Missed() {
   return Limit(scale * last_safe_);
 }
 
+Eigen::Vector3d ForceGuard::RampDown() {
+  stale_ = std::max(stale_, s_.hold_ticks);
+  return Missed();
+}
+
 }  // namespace hapfem::server

@@ -2,7 +2,7 @@
 // What the haptic device is sent when the simulation cannot give a fresh force (DESIGN.md §6
 // "force safety"): a missed tick repeats the last safe force for up to `hold_ticks`, then the
 // force ramps linearly to zero over `ramp_ticks`; a non-finite force is replaced by zero at
-// once (and the ramp state reset); magnitude and per-tick change are clamped.
+// once (and the ramp state reset); magnitude and per-tick change are clamped. Realtime-safe.
 
 #include <cstdint>
 
@@ -19,13 +19,17 @@ struct ForceGuardSettings {
 
 class ForceGuard {
  public:
-  explicit ForceGuard(const ForceGuardSettings& settings) : s_(settings) {}
+  explicit ForceGuard(const ForceGuardSettings& settings = {}) : s_(settings) {}
 
   /// A tick ran and computed `force`. @returns the force to send.
   Eigen::Vector3d Fresh(const Eigen::Vector3d& force);
   /// A tick was missed (or its result is unusable). @returns the force to send.
   Eigen::Vector3d Missed();
+  /// Shutting down or leaving: no hold, the ramp to zero from where it is now. @returns the
+  /// force to send.
+  Eigen::Vector3d RampDown();
 
+  const ForceGuardSettings& settings() const { return s_; }
   /// Ticks since the last fresh force.
   int stale_ticks() const { return stale_; }
 

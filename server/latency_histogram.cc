@@ -24,7 +24,8 @@ int64_t Quantile(const CountOf& count_of, int64_t total, double q, int64_t max_n
 void LatencyHistogram::Record(int64_t duration_ns) {
   const int64_t d = std::max<int64_t>(0, duration_ns);
   // Single writer: load + store is enough (no read-modify-write instruction needed).
-  std::atomic<uint32_t>& bucket = counts_[static_cast<size_t>(std::min<int64_t>(d / kBucketNs, kBuckets))];
+  std::atomic<uint32_t>& bucket =
+      counts_[static_cast<size_t>(std::min<int64_t>(d / kBucketNs, kBuckets))];
   bucket.store(bucket.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
   count_.store(count_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
   sum_ns_.store(sum_ns_.load(std::memory_order_relaxed) + d, std::memory_order_relaxed);

@@ -46,9 +46,9 @@ class TripleBuffer {
     T value;
   };
   std::array<Slot, 3> slots_;
-  alignas(64) uint8_t write_ = 0;              // writer's slot
+  alignas(64) uint8_t write_ = 0;               // writer's slot
   alignas(64) std::atomic<uint8_t> middle_{1};  // the slot in between, and whether it is fresh
-  alignas(64) uint8_t read_ = 2;               // reader's slot
+  alignas(64) uint8_t read_ = 2;                // reader's slot
 };
 
 }  // namespace hapfem::server

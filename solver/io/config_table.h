@@ -42,6 +42,7 @@ class ConfigDocument {
   const std::string& source() const { return source_; }
   const toml::table& root() const { return root_; }
   KeyLines& key_lines() { return key_lines_; }
+  const KeyLines& key_lines() const { return key_lines_; }
 
  private:
   std::string source_;

@@ -175,26 +175,35 @@ void AtKeyLine(const SceneConfig& scene, Check check) {
 
 }  // namespace
 
+SceneConfig ReadSceneSections(ConfigSection* root, const std::string& source,
+                              const std::filesystem::path& base_dir) {
+  SceneConfig scene;
+  scene.source = source;
+  ReadMesh(*root, &scene, base_dir);
+  ReadMaterial(*root, &scene);
+  ReadBoundary(*root, &scene);
+  ReadSolver(*root, &scene);
+  return scene;
+}
+
+void FinishSceneConfig(const ConfigDocument& document, SceneConfig* scene) {
+  scene->key_lines = document.key_lines();
+  // Values whose ranges the solver defines; checked here to report them at their line.
+  AtKeyLine(*scene, [&] { ValidateMaterial(scene->material); });
+  AtKeyLine(*scene, [&] { ValidateDamping(scene->damping); });
+  AtKeyLine(*scene, [&] { ValidateReferenceSolverSettings(scene->reference); });
+  AtKeyLine(*scene, [&] {
+    RequireValue(scene->length_unit_m > 0, "mesh.length_unit_m", scene->length_unit_m, "> 0");
+  });
+}
+
 SceneConfig ParseSceneConfig(std::string_view toml_text, const std::string& source,
                              const std::filesystem::path& base_dir) {
   ConfigDocument document(toml_text, source);
   ConfigSection root(&document);
-  SceneConfig scene;
-  scene.source = source;
-  ReadMesh(root, &scene, base_dir);
-  ReadMaterial(root, &scene);
-  ReadBoundary(root, &scene);
-  ReadSolver(root, &scene);
+  SceneConfig scene = ReadSceneSections(&root, source, base_dir);
   root.Finish();
-  scene.key_lines = document.key_lines();
-
-  // Values whose ranges the solver defines; checked here to report them at their line.
-  AtKeyLine(scene, [&] { ValidateMaterial(scene.material); });
-  AtKeyLine(scene, [&] { ValidateDamping(scene.damping); });
-  AtKeyLine(scene, [&] { ValidateReferenceSolverSettings(scene.reference); });
-  AtKeyLine(scene, [&] {
-    RequireValue(scene.length_unit_m > 0, "mesh.length_unit_m", scene.length_unit_m, "> 0");
-  });
+  FinishSceneConfig(document, &scene);
   return scene;
 }
 

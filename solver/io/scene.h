@@ -45,6 +45,15 @@ SceneConfig ParseSceneConfig(std::string_view toml_text, const std::string& sour
                              const std::filesystem::path& base_dir);
 SceneConfig ReadSceneConfig(const std::filesystem::path& path);
 
+/// The scene's sections of a document whose other sections the caller reads (a daemon config
+/// with its scene inline). Then the caller calls root->Finish() (unknown keys of the whole
+/// document) and FinishSceneConfig. @throws InputError.
+SceneConfig ReadSceneSections(ConfigSection* root, const std::string& source,
+                              const std::filesystem::path& base_dir);
+/// Takes the document's key lines and checks the values whose ranges the solver defines, at
+/// their line. @throws InputError.
+void FinishSceneConfig(const ConfigDocument& document, SceneConfig* scene);
+
 /// A scene ready to simulate.
 struct Scene {
   SceneConfig config;

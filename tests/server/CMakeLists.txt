@@ -2,6 +2,7 @@ add_executable(hapfem_server_tests
   ../solver/allocation_counter.cc
   force_guard_test.cc
   latency_histogram_test.cc
+  simulation_test.cc
   tick_schedule_test.cc
   triple_buffer_test.cc
 )

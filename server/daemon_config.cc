@@ -1,0 +1,191 @@
+#include "server/daemon_config.h"
+
+#include <fstream>
+#include <sstream>
+
+#include "solver/io/input_error.h"
+
+namespace hapfem::server {
+namespace {
+
+using io::ConfigSection;
+
+// Optional values with their allowed range; out of range names the key and the range.
+void ReadInt(ConfigSection& s, std::string_view key, long long lo, long long hi, int* out) {
+  if (std::optional<long long> v = s.Integer(key)) {
+    if (*v < lo || *v > hi) {
+      s.Fail(key, "= " + std::to_string(*v) + ": must be in [" + std::to_string(lo) + ", " +
+                      std::to_string(hi) + "]");
+    }
+    *out = static_cast<int>(*v);
+  }
+}
+void ReadPort(ConfigSection& s, std::string_view key, uint16_t* out) {
+  int port = *out;
+  ReadInt(s, key, 0, 65535, &port);
+  *out = static_cast<uint16_t>(port);
+}
+void ReadReal(ConfigSection& s, std::string_view key, double lo, double hi, double* out) {
+  if (std::optional<double> v = s.Real(key)) {
+    if (!(*v >= lo && *v <= hi)) {  // NaN fails
+      std::ostringstream m;
+      m << "= " << *v << ": must be in [" << lo << ", " << hi << "]";
+      s.Fail(key, m.str());
+    }
+    *out = *v;
+  }
+}
+void ReadPath(ConfigSection& s, std::string_view key, const std::filesystem::path& base_dir,
+              std::filesystem::path* out) {
+  if (std::optional<std::string> v = s.String(key)) *out = v->empty() ? "" : base_dir / *v;
+}
+
+void ReadNetwork(ConfigSection& root, DaemonConfig* c) {
+  std::optional<ConfigSection> s = root.Section("network");
+  if (!s) return;
+  if (auto address = s->String("bind_address")) {
+    if (*address != "127.0.0.1" && *address != "::1" && *address != "localhost") {
+      s->Fail("bind_address", "= \"" + *address +
+                                  "\": only loopback (127.0.0.1, ::1) is allowed without the "
+                                  "authenticated mode, which this version does not have");
+    }
+    c->network.bind_address = *address == "localhost" ? "127.0.0.1" : *address;
+  }
+  ReadPort(*s, "port", &c->network.port);
+  ReadInt(*s, "socket_buffer_bytes", 65536, 1 << 28, &c->network.socket_buffer_bytes);
+  s->Finish();
+}
+
+void ReadSessions(ConfigSection& root, DaemonConfig* c) {
+  std::optional<ConfigSection> s = root.Section("sessions");
+  if (!s) return;
+  SessionSettings& o = c->sessions;
+  ReadInt(*s, "max_sessions", 1, 1024, &o.max_sessions);
+  ReadInt(*s, "max_haptic_sessions", 0, kMaxProbes, &o.max_haptic_sessions);
+  ReadInt(*s, "max_pending_handshakes", 1, 65536, &o.max_pending_handshakes);
+  ReadReal(*s, "source_packets_per_s", 10, 1e6, &o.source_packets_per_s);
+  ReadInt(*s, "cookie_lifetime_ms", 500, 60000, &o.cookie_lifetime_ms);
+  ReadInt(*s, "ping_interval_ms", 10, 60000, &o.ping_interval_ms);
+  ReadInt(*s, "warn_after_ms", 10, 600000, &o.warn_after_ms);
+  ReadInt(*s, "drop_after_ms", 10, 600000, &o.drop_after_ms);
+  if (auto name = s->String("server_name")) {
+    if (name->size() > 64) s->Fail("server_name", "longer than 64 bytes");
+    o.server_name = *name;
+  }
+  if (o.warn_after_ms > o.drop_after_ms) {
+    s->Fail("warn_after_ms", "must not exceed sessions.drop_after_ms");
+  }
+  s->Finish();
+}
+
+void ReadLoopAndHaptics(ConfigSection& root, DaemonConfig* c) {
+  if (std::optional<ConfigSection> s = root.Section("loop")) {
+    ReadReal(*s, "tick_rate_hz", 10, 10000, &c->tick_rate_hz);
+    ReadInt(*s, "late_threshold_us", 0, 1000000, &c->late_threshold_us);
+    s->Finish();
+  }
+  if (std::optional<ConfigSection> s = root.Section("probe")) {
+    ReadReal(*s, "radius_m", 1e-4, 1.0, &c->probe.radius_m);
+    ReadInt(*s, "pose_timeout_ms", 1, 10000, &c->probe.pose_timeout_ms);
+    ReadReal(*s, "validity_radius_m", 0, 1.0, &c->probe.validity_radius_m);
+    ReadInt(*s, "model_valid_for_ms", 1, 1000, &c->probe.model_valid_for_ms);
+    s->Finish();
+  }
+  if (std::optional<ConfigSection> s = root.Section("contact")) {
+    ReadReal(*s, "stiffness_scale", 1e-6, 1.0, &c->contact.stiffness_scale);
+    ReadReal(*s, "damping_ratio", 0, 1.0, &c->contact.damping_ratio);
+    s->Finish();
+  }
+  if (std::optional<ConfigSection> s = root.Section("force")) {
+    ReadInt(*s, "hold_ticks", 0, 100000, &c->force.hold_ticks);
+    ReadInt(*s, "ramp_ticks", 1, 100000, &c->force.ramp_ticks);
+    ReadReal(*s, "max_force_n", 0, 1e4, &c->force.max_force_n);
+    ReadReal(*s, "max_change_n_per_tick", 1e-6, 1e4, &c->force.max_change_n);
+    s->Finish();
+  }
+  if (std::optional<ConfigSection> s = root.Section("frames")) {
+    ReadReal(*s, "max_rate_hz", 1, 1000, &c->frames.max_rate_hz);
+    if (auto encoding = s->String("encoding")) {
+      if (*encoding != "quantized16" && *encoding != "float32") {
+        s->Fail("encoding", "= \"" + *encoding + "\": must be \"quantized16\" or \"float32\"");
+      }
+      c->frames.quantized = *encoding == "quantized16";
+    }
+    ReadInt(*s, "max_chunks_per_tick", 1, 4096, &c->frames.max_chunks_per_tick);
+    s->Finish();
+  }
+}
+
+void ReadOperations(ConfigSection& root, const std::filesystem::path& base_dir, DaemonConfig* c) {
+  if (std::optional<ConfigSection> s = root.Section("metrics")) {
+    ReadPort(*s, "http_port", &c->metrics.http_port);
+    ReadReal(*s, "log_interval_s", 0.1, 3600, &c->metrics.log_interval_s);
+    s->Finish();
+  }
+  if (std::optional<ConfigSection> s = root.Section("logging")) {
+    if (auto level = s->String("level")) {
+      static const char* kLevels[] = {"trace", "debug", "info", "warn", "error", "critical", "off"};
+      bool known = false;
+      for (const char* l : kLevels) known |= *level == l;
+      if (!known) {
+        s->Fail("level",
+                "= \"" + *level + "\": must be trace, debug, info, warn, error, critical or off");
+      }
+      c->logging.level = *level;
+    }
+    ReadPath(*s, "file", base_dir, &c->logging.file);
+    ReadInt(*s, "max_file_bytes", 4096, 1 << 30, &c->logging.max_file_bytes);
+    ReadInt(*s, "max_files", 1, 100, &c->logging.max_files);
+    s->Finish();
+  }
+  if (std::optional<ConfigSection> s = root.Section("realtime")) {
+    ReadInt(*s, "fifo_priority", 0, 99, &c->realtime.fifo_priority);
+    ReadInt(*s, "cpu", -1, 4095, &c->realtime.cpu);
+    if (auto lock = s->Boolean("lock_memory")) c->realtime.lock_memory = *lock;
+    s->Finish();
+  }
+  if (std::optional<ConfigSection> s = root.Section("recording")) {
+    ReadPath(*s, "directory", base_dir, &c->recording.directory);
+    if (auto file = s->String("record_at_start")) c->recording.record_at_start = *file;
+    s->Finish();
+  }
+  if (std::optional<ConfigSection> s = root.Section("scenes")) {
+    ReadPath(*s, "directory", base_dir, &c->scene_directory);
+    s->Finish();
+  }
+}
+
+}  // namespace
+
+DaemonConfig ParseDaemonConfig(std::string_view toml_text, const std::string& source,
+                               const std::filesystem::path& base_dir) {
+  io::ConfigDocument document(toml_text, source);
+  ConfigSection root(&document);
+  DaemonConfig c;
+  c.source = source;
+  c.text = std::string(toml_text);
+  c.recording.directory = base_dir / c.recording.directory;
+  c.scene_directory = base_dir;
+  ReadNetwork(root, &c);
+  ReadSessions(root, &c);
+  ReadLoopAndHaptics(root, &c);
+  ReadOperations(root, base_dir, &c);
+  c.scene = io::ReadSceneSections(&root, source, base_dir);
+  root.Finish();
+  io::FinishSceneConfig(document, &c.scene);
+  if (c.scene.method != io::SolverMethod::kGrouped) {
+    io::ThrowInputError(source, c.scene.key_lines.LineOf("solver.method"),
+                        "solver.method: hapfemd runs the grouped solver only");
+  }
+  return c;
+}
+
+DaemonConfig ReadDaemonConfig(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) io::ThrowInputError(path.string(), 0, "cannot open config file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return ParseDaemonConfig(text.str(), path.string(), path.parent_path());
+}
+
+}  // namespace hapfem::server

@@ -1,0 +1,97 @@
+#pragma once
+// The daemon's config file (configs/default.toml; docs/CONFIG.md "Daemon"): the server's own
+// sections and, in the same file, the scene it starts with (the scene file's sections). Every
+// key carries its unit; every value is checked here, before any socket opens, and an error
+// names the file, the line and the key.
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+#include "server/force_guard.h"
+#include "server/sim_types.h"
+#include "solver/io/scene.h"
+#include "solver/sphere_contact.h"
+
+namespace hapfem::server {
+
+struct NetworkSettings {
+  std::string bind_address = "127.0.0.1";  // loopback only until the authenticated mode
+  uint16_t port = 47600;                   // UDP; 0: any free port (logged)
+  int socket_buffer_bytes = 4 << 20;       // SO_RCVBUF / SO_SNDBUF requested
+};
+
+struct SessionSettings {
+  int max_sessions = 16;
+  int max_haptic_sessions = 4;         // <= kMaxProbes
+  int max_pending_handshakes = 64;     // challenges outstanding within a cookie lifetime
+  double source_packets_per_s = 4000;  // per-source token bucket rate (burst: 1/4 s of it)
+  int cookie_lifetime_ms = 5000;
+  int ping_interval_ms = 1000;
+  int warn_after_ms = 3000;
+  int drop_after_ms = 10000;
+  std::string server_name = "hapfemd";
+};
+
+struct ProbeSettings {
+  double radius_m = 0.02;            // the interim sphere probe
+  int pose_timeout_ms = 50;          // no newer pose for this long: hold, then ramp to zero
+  double validity_radius_m = 0.005;  // of each contact model
+  int model_valid_for_ms = 5;        // of each contact model
+};
+
+struct FrameSettings {
+  double max_rate_hz = 120.0;    // surface snapshots for viewers (granted rates are capped by it)
+  bool quantized = true;         // Quantized16 (6 B per vertex) or Float32 (12 B)
+  int max_chunks_per_tick = 64;  // mesh and frame datagrams per session per tick, at most
+};
+
+struct MetricsSettings {
+  uint16_t http_port = 47601;  // Prometheus /metrics and /healthz on 127.0.0.1; 0: off
+  double log_interval_s = 5.0;
+};
+
+struct LoggingSettings {
+  std::string level = "info";  // trace, debug, info, warn, error, critical, off
+  std::filesystem::path file;  // rotating log file; empty: console only
+  int max_file_bytes = 10 << 20;
+  int max_files = 3;
+};
+
+struct RealtimeSettings {
+  int fifo_priority = 0;     // SCHED_FIFO priority of the simulation thread, 1..99; 0: off
+  int cpu = -1;              // CPU to pin the simulation thread to; -1: off
+  bool lock_memory = false;  // mlockall(MCL_CURRENT | MCL_FUTURE)
+};
+
+struct RecordingSettings {
+  std::filesystem::path directory = "recordings";  // StartRecording names files in it
+  std::string record_at_start;  // file name: record from the first tick; empty: on command
+};
+
+struct DaemonConfig {
+  std::string source;  // the config file, for messages
+  NetworkSettings network;
+  SessionSettings sessions;
+  double tick_rate_hz = 1000.0;
+  int late_threshold_us = 250;  // a tick starting later than this after its deadline is late
+  ProbeSettings probe;
+  SphereContactSettings contact;
+  ForceGuardSettings force;
+  FrameSettings frames;
+  MetricsSettings metrics;
+  LoggingSettings logging;
+  RealtimeSettings realtime;
+  RecordingSettings recording;
+  std::filesystem::path scene_directory;  // LoadScene finds scene files here
+  io::SceneConfig scene;                  // the scene it starts with
+  std::string text;                       // the whole file, as read (recordings keep it)
+};
+
+/// Parses a daemon config. @param base_dir resolves relative paths (the file's folder).
+/// @throws io::InputError "source:line: key: what is wrong".
+DaemonConfig ParseDaemonConfig(std::string_view toml_text, const std::string& source,
+                               const std::filesystem::path& base_dir);
+DaemonConfig ReadDaemonConfig(const std::filesystem::path& path);
+
+}  // namespace hapfem::server

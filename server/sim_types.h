@@ -1,0 +1,84 @@
+#pragma once
+// What the network side and the simulation thread hand each other (DESIGN.md section 2): probe
+// inputs through one triple buffer per probe slot, commands through an SPSC queue, and one
+// TickOutput per tick through a triple buffer. All plain values of fixed size: nothing here
+// allocates when copied.
+
+#include <atomic>
+#include <cstdint>
+
+#include <Eigen/Geometry>
+
+#include "server/force_guard.h"
+#include "server/latency_histogram.h"
+#include "solver/sphere_contact.h"
+
+namespace hapfem::server {
+
+/// Probe slots of the simulation: the most haptic sessions a server can hold.
+inline constexpr int kMaxProbes = 8;
+
+class SceneRuntime;
+
+/// The newest pose of one probe (network thread -> simulation thread).
+struct ProbeInput {
+  uint64_t session_id = 0;         // the haptic session holding the slot; 0: the slot is free
+  uint32_t pose_sequence = 0;      // Probe-channel sequence of the pose; 0: no pose yet
+  int64_t received_ns = 0;         // steady clock when it arrived
+  Vec3 position_m = Vec3::Zero();  // world
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
+  Vec3 velocity_m_per_s = Vec3::Zero();
+  ForceGuardSettings guard;  // the server's limits, clamped to the device's
+};
+
+/// A command for the simulation thread (network thread -> simulation thread).
+struct SimCommand {
+  enum class Kind : uint8_t {
+    kReset,  // the body back to rest
+    kPause,  // stop stepping (contact forces are still computed)
+    kResume,
+    kSwapScene,  // switch to `scene` (built off the simulation thread; ownership passes)
+    kShutDown,   // ramp every force to zero; the loop stops when they are
+  };
+  Kind kind = Kind::kReset;
+  uint64_t serial = 0;  // the caller's count; TickOutput.commands_applied reports progress
+  SceneRuntime* scene = nullptr;
+};
+
+/// One probe's result in a tick.
+struct ProbeOutput {
+  uint64_t session_id = 0;  // the session whose pose it was computed from; 0: free slot
+  uint32_t pose_sequence = 0;
+  Vec3 position_m = Vec3::Zero();
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
+  Vec3 force_n = Vec3::Zero();  // on the device, after the force guard, world
+  ProbeReaction reaction;       // the contact before the guard
+  uint32_t flags = 0;           // wire::ContactFlags bits
+};
+
+/// Everything a tick produced (simulation thread -> network thread).
+struct TickOutput {
+  int64_t tick = -1;
+  int64_t time_ns = 0;  // steady clock at the tick's start
+  const SceneRuntime* scene = nullptr;
+  uint64_t commands_applied = 0;  // serial of the newest command applied
+  bool paused = false;
+  bool shut_down = false;  // every force has ramped to zero after kShutDown
+  ProbeOutput probes[kMaxProbes];
+};
+
+/// Counters and histograms of the loop, written by the simulation thread only, read by any.
+struct LoopMetrics {
+  LatencyHistogram period_error;  // tick start minus its deadline
+  LatencyHistogram step_time;     // tick start to tick end
+  std::atomic<int64_t> ticks_run{0}, ticks_missed{0}, ticks_late{0};
+  std::atomic<int64_t> resets{0};             // solver resets (NaN, runaway)
+  std::atomic<int64_t> solver_iterations{0};  // of the last tick
+  std::atomic<int64_t> solver_iterations_max{0};
+  std::atomic<double> interface_gap_m{0};  // of the last tick
+  std::atomic<int64_t> commands_dropped{0};
+  std::atomic<int64_t> record_dropped{0};  // records the writer thread could not keep up with
+  static_assert(std::atomic<double>::is_always_lock_free);
+};
+
+}  // namespace hapfem::server

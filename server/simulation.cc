@@ -1,0 +1,152 @@
+#include "server/simulation.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+
+#include "protocol/wire.h"
+
+namespace hapfem::server {
+namespace {
+
+constexpr uint32_t Bit(wire::ContactFlags f) { return static_cast<uint32_t>(f); }
+
+}  // namespace
+
+Simulation::Simulation(const SimulationSettings& settings, std::unique_ptr<SceneRuntime> scene,
+                       LoopMetrics* metrics)
+    : settings_(settings), metrics_(metrics), scene_(std::move(scene)) {
+  scene_->solver().set_contact_forces(&scene_->contact().node_forces());
+}
+
+Simulation::~Simulation() = default;
+
+void Simulation::ApplyCommands(bool* reset_happened) noexcept {
+  while (std::optional<SimCommand> c = commands_.TryPop()) {
+    switch (c->kind) {
+      case SimCommand::Kind::kReset:
+        // Same sizes: copies into the existing vectors, no allocation.
+        scene_->state().positions_m = scene_->model().rest_positions_m();
+        scene_->state().velocities_m_per_s.setZero();
+        *reset_happened = true;
+        break;
+      case SimCommand::Kind::kPause:
+        paused_ = true;
+        break;
+      case SimCommand::Kind::kResume:
+        paused_ = false;
+        break;
+      case SimCommand::Kind::kSwapScene:
+        // The old scene goes back to the network thread, which deletes it (no free here).
+        if (retired_.TryPush(scene_.get())) {
+          scene_.release();
+          scene_.reset(c->scene);
+          scene_->solver().set_contact_forces(&scene_->contact().node_forces());
+          *reset_happened = true;
+        } else {
+          metrics_->commands_dropped.fetch_add(1, std::memory_order_relaxed);
+          retired_.TryPush(c->scene);  // refused: hand the new one back instead
+        }
+        break;
+      case SimCommand::Kind::kShutDown:
+        shutting_down_ = true;
+        break;
+    }
+    commands_applied_ = c->serial;
+  }
+}
+
+void Simulation::RunTick(const TickSchedule::Tick& tick, int64_t start_ns) noexcept {
+  bool reset_happened = false;
+  ApplyCommands(&reset_happened);
+
+  // The newest pose of every probe slot.
+  for (int i = 0; i < kMaxProbes; ++i) {
+    if (slots_[i].Update()) {
+      const ProbeInput& in = slots_[i].read_slot();
+      if (in.session_id != inputs_[i].session_id) guards_[i] = ForceGuard(in.guard);
+      inputs_[i] = in;
+    }
+    const ProbeInput& in = inputs_[i];
+    const bool active = in.session_id != 0 && in.pose_sequence != 0;
+    spheres_[i].centre_m = in.position_m;
+    spheres_[i].velocity_m_per_s = in.velocity_m_per_s;
+    spheres_[i].radius_m = active ? settings_.probe_radius_m : 0.0;
+  }
+
+  // Contact at the current state, then the step with its forces (paused: contact only).
+  BodyState& state = scene_->state();
+  scene_->contact().Compute(spheres_, state.positions_m, state.velocities_m_per_s, reactions_);
+  bool solver_reset = false;
+  if (!paused_) {
+    const GroupedStepReport report = scene_->solver().Step(&state);
+    solver_reset = report.outcome == GroupedOutcome::kReset;
+    metrics_->solver_iterations.store(report.bind_iterations, std::memory_order_relaxed);
+    if (report.bind_iterations > metrics_->solver_iterations_max.load(std::memory_order_relaxed))
+      metrics_->solver_iterations_max.store(report.bind_iterations, std::memory_order_relaxed);
+    metrics_->interface_gap_m.store(report.gap_m, std::memory_order_relaxed);
+    metrics_->resets.store(scene_->solver().resets(), std::memory_order_relaxed);
+  }
+
+  TickOutput& out = outputs_.write_slot();
+  out.tick = tick.index;
+  out.time_ns = start_ns;
+  out.scene = scene_.get();
+  out.commands_applied = commands_applied_;
+  out.paused = paused_;
+  GuardForces(tick, start_ns, solver_reset, reset_happened, &out);
+  outputs_.Publish();
+
+  if (tick.index % settings_.frame_every_ticks == 0) scene_->PublishSurface(tick.index);
+  if (settings_.notify_fd >= 0) {
+    const uint64_t one = 1;
+    [[maybe_unused]] const ssize_t n = write(settings_.notify_fd, &one, sizeof one);
+  }
+}
+
+void Simulation::GuardForces(const TickSchedule::Tick& tick, int64_t start_ns, bool solver_reset,
+                             bool reset_happened, TickOutput* out) noexcept {
+  bool all_zero = true;
+  for (int i = 0; i < kMaxProbes; ++i) {
+    const ProbeInput& in = inputs_[i];
+    ProbeOutput& p = out->probes[i];
+    p.session_id = in.session_id;
+    p.pose_sequence = in.pose_sequence;
+    p.position_m = in.position_m;
+    p.orientation = in.orientation;
+    p.reaction = reactions_[i];
+    p.flags = 0;
+    if (in.session_id == 0) {
+      p.force_n.setZero();
+      continue;
+    }
+    ForceGuard& guard = guards_[i];
+    const bool stale =
+        in.pose_sequence == 0 || start_ns - in.received_ns > settings_.pose_timeout_ns;
+    if (shutting_down_) {
+      p.force_n = guard.RampDown();
+      p.flags |= Bit(wire::ContactFlags::RampingDown);
+    } else if (stale || solver_reset) {
+      // No fresh force: hold the last safe one briefly, then ramp it to zero.
+      p.force_n = guard.Missed();
+      p.flags |= Bit(wire::ContactFlags::RampingDown);
+    } else {
+      // Ticks the loop skipped count as missed for the guard, so that a long stall resumes
+      // from a ramped-down force (and slews back up) instead of a jump. Bounded work.
+      const int64_t missed = std::min<int64_t>(
+          tick.missed, guard.settings().hold_ticks + guard.settings().ramp_ticks + 1);
+      for (int64_t k = 0; k < missed; ++k) guard.Missed();
+      p.force_n = guard.Fresh(reactions_[i].force_n);
+      if ((p.force_n - reactions_[i].force_n).norm() > 1e-9 * (1.0 + reactions_[i].force_n.norm()))
+        p.flags |= Bit(wire::ContactFlags::Clamped);
+    }
+    if (reactions_[i].contact_count > 0) p.flags |= Bit(wire::ContactFlags::InContact);
+    if (paused_) p.flags |= Bit(wire::ContactFlags::Paused);
+    if (reset_happened || solver_reset) p.flags |= Bit(wire::ContactFlags::ResetHappened);
+    all_zero = all_zero && p.force_n.isZero(0.0);
+  }
+  if (shutting_down_ && all_zero) finished_ = true;
+  out->shut_down = finished_;
+}
+
+}  // namespace hapfem::server
