@@ -2,14 +2,38 @@
 # hapfemd: the daemon.
 add_library(hapfem_server STATIC
   clock.cc
+  control_channel.cc
+  cookie_jar.cc
   daemon_config.cc
   fixed_rate_loop.cc
   force_guard.cc
+  http_server.cc
   latency_histogram.cc
+  logging.cc
+  metrics_page.cc
+  net_counters.cc
+  network.cc
+  rate_limiter.cc
+  realtime.cc
+  scene_loader.cc
   scene_runtime.cc
+  session_manager.cc
+  session_streams.cc
   simulation.cc
   tick_schedule.cc
 )
 target_include_directories(hapfem_server PUBLIC ${PROJECT_SOURCE_DIR})
+find_package(spdlog REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
+find_path(ASIO_INCLUDE_DIR asio.hpp REQUIRED)
+target_include_directories(hapfem_server SYSTEM PUBLIC ${ASIO_INCLUDE_DIR})
+target_compile_definitions(hapfem_server PUBLIC ASIO_STANDALONE ASIO_NO_DEPRECATED)
 target_link_libraries(hapfem_server PUBLIC hapfem_solver hapfem_io hapfem_protocol Eigen3::Eigen
-                      PRIVATE hapfem_warnings)
+                      spdlog::spdlog PkgConfig::SODIUM PRIVATE hapfem_warnings)
+
+find_package(CLI11 REQUIRED)
+pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
+add_executable(hapfemd main.cc)
+target_compile_definitions(hapfemd PRIVATE HAPFEM_VERSION="${PROJECT_VERSION}")
+target_link_libraries(hapfemd PRIVATE hapfem_server CLI11::CLI11 PkgConfig::SYSTEMD hapfem_warnings)

@@ -40,15 +40,23 @@ void ReadPath(ConfigSection& s, std::string_view key, const std::filesystem::pat
   if (std::optional<std::string> v = s.String(key)) *out = v->empty() ? "" : base_dir / *v;
 }
 
+// Null if the value is allowed, else what is allowed.
+const char* BindAddressProblem(const std::string& address) {
+  if (address == "127.0.0.1" || address == "::1" || address == "localhost") return nullptr;
+  return "only loopback (127.0.0.1, ::1) is allowed without the authenticated mode, which this "
+         "version does not have";
+}
+const char* LogLevelProblem(const std::string& level) {
+  for (const char* l : {"trace", "debug", "info", "warn", "error", "critical", "off"})
+    if (level == l) return nullptr;
+  return "must be trace, debug, info, warn, error, critical or off";
+}
+
 void ReadNetwork(ConfigSection& root, DaemonConfig* c) {
   std::optional<ConfigSection> s = root.Section("network");
   if (!s) return;
   if (auto address = s->String("bind_address")) {
-    if (*address != "127.0.0.1" && *address != "::1" && *address != "localhost") {
-      s->Fail("bind_address", "= \"" + *address +
-                                  "\": only loopback (127.0.0.1, ::1) is allowed without the "
-                                  "authenticated mode, which this version does not have");
-    }
+    if (const char* problem = BindAddressProblem(*address)) s->Fail("bind_address", problem);
     c->network.bind_address = *address == "localhost" ? "127.0.0.1" : *address;
   }
   ReadPort(*s, "port", &c->network.port);
@@ -118,19 +126,14 @@ void ReadLoopAndHaptics(ConfigSection& root, DaemonConfig* c) {
 
 void ReadOperations(ConfigSection& root, const std::filesystem::path& base_dir, DaemonConfig* c) {
   if (std::optional<ConfigSection> s = root.Section("metrics")) {
+    if (auto http = s->Boolean("http")) c->metrics.http = *http;
     ReadPort(*s, "http_port", &c->metrics.http_port);
     ReadReal(*s, "log_interval_s", 0.1, 3600, &c->metrics.log_interval_s);
     s->Finish();
   }
   if (std::optional<ConfigSection> s = root.Section("logging")) {
     if (auto level = s->String("level")) {
-      static const char* kLevels[] = {"trace", "debug", "info", "warn", "error", "critical", "off"};
-      bool known = false;
-      for (const char* l : kLevels) known |= *level == l;
-      if (!known) {
-        s->Fail("level",
-                "= \"" + *level + "\": must be trace, debug, info, warn, error, critical or off");
-      }
+      if (const char* problem = LogLevelProblem(*level)) s->Fail("level", problem);
       c->logging.level = *level;
     }
     ReadPath(*s, "file", base_dir, &c->logging.file);
@@ -178,6 +181,20 @@ DaemonConfig ParseDaemonConfig(std::string_view toml_text, const std::string& so
                         "solver.method: hapfemd runs the grouped solver only");
   }
   return c;
+}
+
+void ApplyOverrides(const DaemonOverrides& o, DaemonConfig* c) {
+  if (o.bind_address) {
+    if (const char* problem = BindAddressProblem(*o.bind_address))
+      throw io::InputError("--bind " + *o.bind_address + ": " + problem);
+    c->network.bind_address = *o.bind_address == "localhost" ? "127.0.0.1" : *o.bind_address;
+  }
+  if (o.port) c->network.port = *o.port;
+  if (o.log_level) {
+    if (const char* problem = LogLevelProblem(*o.log_level))
+      throw io::InputError("--log-level " + *o.log_level + ": " + problem);
+    c->logging.level = *o.log_level;
+  }
 }
 
 DaemonConfig ReadDaemonConfig(const std::filesystem::path& path) {

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "server/force_guard.h"
@@ -47,7 +48,8 @@ struct FrameSettings {
 };
 
 struct MetricsSettings {
-  uint16_t http_port = 47601;  // Prometheus /metrics and /healthz on 127.0.0.1; 0: off
+  bool http = true;            // serve Prometheus /metrics and /healthz on 127.0.0.1
+  uint16_t http_port = 47601;  // TCP; 0: any free port (logged)
   double log_interval_s = 5.0;
 };
 
@@ -93,5 +95,14 @@ struct DaemonConfig {
 DaemonConfig ParseDaemonConfig(std::string_view toml_text, const std::string& source,
                                const std::filesystem::path& base_dir);
 DaemonConfig ReadDaemonConfig(const std::filesystem::path& path);
+
+/// Command-line values that replace the config's (hapfemd --bind, --port, --log-level).
+struct DaemonOverrides {
+  std::optional<std::string> bind_address;
+  std::optional<uint16_t> port;
+  std::optional<std::string> log_level;
+};
+/// Checks them as the config's keys are checked. @throws io::InputError naming the flag.
+void ApplyOverrides(const DaemonOverrides& overrides, DaemonConfig* config);
 
 }  // namespace hapfem::server

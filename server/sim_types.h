@@ -60,7 +60,7 @@ struct ProbeOutput {
 struct TickOutput {
   int64_t tick = -1;
   int64_t time_ns = 0;  // steady clock at the tick's start
-  const SceneRuntime* scene = nullptr;
+  SceneRuntime* scene = nullptr;  // the network thread reads its frames() and immutable parts
   uint64_t commands_applied = 0;  // serial of the newest command applied
   bool paused = false;
   bool shut_down = false;  // every force has ramped to zero after kShutDown

@@ -46,7 +46,9 @@ class Simulation final : public TickBody {
   /// reads refers to them. Simulation thread pushes, network thread pops.
   SpscQueue<SceneRuntime*, 8>& retired() { return retired_; }
   /// The scene at construction; afterwards only the simulation thread may use current_scene.
-  const SceneRuntime* current_scene() const { return scene_.get(); }
+  SceneRuntime* current_scene() const { return scene_.get(); }
+  /// The loop's counters and histograms (any thread reads).
+  const LoopMetrics& metrics() const { return *metrics_; }
 
  private:
   void ApplyCommands(bool* reset_happened) noexcept;

@@ -1,0 +1,33 @@
+#include "server/logging.h"
+
+#include <spdlog/sinks/rotating_file_sink.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <memory>
+#include <vector>
+
+namespace hapfem::server {
+
+void SetUpLogging(const LoggingSettings& settings) {
+  std::vector<spdlog::sink_ptr> sinks;
+  sinks.push_back(std::make_shared<spdlog::sinks::stderr_color_sink_mt>());
+  if (!settings.file.empty()) {
+    sinks.push_back(std::make_shared<spdlog::sinks::rotating_file_sink_mt>(
+        settings.file.string(), settings.max_file_bytes, settings.max_files));
+  }
+  auto logger = std::make_shared<spdlog::logger>("hapfemd", sinks.begin(), sinks.end());
+  logger->set_level(spdlog::level::from_str(settings.level));
+  logger->set_pattern("%Y-%m-%dT%H:%M:%S.%e %^%l%$ %v");
+  logger->flush_on(spdlog::level::warn);
+  spdlog::set_default_logger(logger);
+}
+
+void ReopenLogFile(const LoggingSettings& settings) {
+  if (settings.file.empty()) return;
+  spdlog::default_logger()->flush();
+  SetUpLogging(settings);
+  spdlog::info("log file reopened");
+}
+
+}  // namespace hapfem::server

@@ -1,0 +1,200 @@
+// hapfemd: the hapfem simulation server (docs/OPERATIONS.md).
+#include <sys/eventfd.h>
+#include <systemd/sd-daemon.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <asio/io_context.hpp>
+#include <asio/signal_set.hpp>
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <cmath>
+#include <csignal>
+#include <exception>
+#include <iostream>
+#include <optional>
+#include <thread>
+
+#include "server/clock.h"
+#include "server/daemon_config.h"
+#include "server/http_server.h"
+#include "server/logging.h"
+#include "server/metrics_page.h"
+#include "server/network.h"
+#include "server/realtime.h"
+#include "server/scene_loader.h"
+#include "server/simulation.h"
+
+namespace hapfem::server {
+namespace {
+
+constexpr int64_t kShutdownLimitNs = 900'000'000;  // goodbyes or not, exit within a second
+
+struct Flags {
+  std::string config = "configs/default.toml";
+  DaemonOverrides overrides;
+  bool check_config = false;
+};
+
+SimulationSettings SimulationSettingsOf(const DaemonConfig& c, int notify_fd) {
+  SimulationSettings s;
+  s.tick_rate_hz = c.tick_rate_hz;
+  s.probe_radius_m = c.probe.radius_m;
+  s.pose_timeout_ns = c.probe.pose_timeout_ms * 1'000'000LL;
+  s.frame_every_ticks = std::max(1, static_cast<int>(std::lround(c.tick_rate_hz / c.frames.max_rate_hz)));
+  s.notify_fd = notify_fd;
+  return s;
+}
+
+int Run(const Flags& flags) {
+  DaemonConfig config;
+  std::unique_ptr<SceneRuntime> scene;
+  try {
+    config = ReadDaemonConfig(flags.config);
+    ApplyOverrides(flags.overrides, &config);
+    scene = SceneLoader::Build(config.scene, config.contact, 1);
+  } catch (const std::exception& e) {
+    std::cerr << "hapfemd: " << e.what() << "\n";
+    return 2;
+  }
+
+  const int notify_fd = eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
+  LoopMetrics metrics;
+  Simulation simulation(SimulationSettingsOf(config, notify_fd), std::move(scene), &metrics);
+  asio::io_context io;
+  std::unique_ptr<Network> network;
+  std::unique_ptr<HttpServer> http;
+  std::atomic<bool> stop{false};
+  int64_t last_tick_change_ns = MonotonicNowNs();
+  int64_t last_ticks = 0;
+  try {
+    network = std::make_unique<Network>(&io, config, &simulation, notify_fd);
+    if (config.metrics.http) {
+      http = std::make_unique<HttpServer>(&io, config.metrics.http_port, [&](const std::string& path) {
+        if (path == "/metrics") {
+          return HttpResponse{200, "text/plain; version=0.0.4; charset=utf-8",
+                              PrometheusText(metrics, network->sessions())};
+        }
+        if (path == "/healthz") {
+          const bool ticking = MonotonicNowNs() - last_tick_change_ns < 1'000'000'000;
+          return ticking ? HttpResponse{200, "text/plain; charset=utf-8", "ok\n"}
+                         : HttpResponse{503, "text/plain; charset=utf-8", "loop not ticking\n"};
+        }
+        return HttpResponse{404, "text/plain; charset=utf-8", "not found\n"};
+      });
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "hapfemd: " << e.what() << "\n";
+    close(notify_fd);
+    return 2;
+  }
+  if (flags.check_config) {
+    std::cout << "hapfemd: " << config.source << ": ok; "
+              << simulation.current_scene()->description() << "\n";
+    close(notify_fd);
+    return 0;
+  }
+
+  try {
+    SetUpLogging(config.logging);
+  } catch (const std::exception& e) {
+    std::cerr << "hapfemd: logging.file: " << e.what() << "\n";
+    close(notify_fd);
+    return 2;
+  }
+  spdlog::info("hapfemd {} starting: {}", HAPFEM_VERSION, simulation.current_scene()->description());
+
+  std::thread sim_thread([&] {
+    SteadyClock clock;
+    LoopSettings loop;
+    loop.period_ns = static_cast<int64_t>(std::llround(1e9 / config.tick_rate_hz));
+    loop.late_threshold_ns = config.late_threshold_us * 1000LL;
+    RunFixedRateLoop(&clock, loop, &simulation, &metrics, &stop);
+  });
+  const RealtimeReport realtime = ApplyRealtime(config.realtime, sim_thread.native_handle());
+  for (const std::string& line : realtime.applied) spdlog::info("realtime: {}", line);
+  for (const std::string& line : realtime.warnings) spdlog::warn("realtime: {}", line);
+
+  // Signals: SIGINT/SIGTERM stop (forces ramp to zero, clients get goodbyes), SIGHUP reopens
+  // the log file.
+  asio::signal_set signals(io, SIGINT, SIGTERM, SIGHUP);
+  int64_t shutdown_started_ns = 0;
+  std::function<void(const std::error_code&, int)> on_signal = [&](const std::error_code& error,
+                                                                   int signal) {
+    if (error) return;
+    if (signal == SIGHUP) {
+      ReopenLogFile(config.logging);
+    } else if (shutdown_started_ns == 0) {
+      spdlog::info("signal {}: stopping", signal);
+      shutdown_started_ns = MonotonicNowNs();
+      sd_notify(0, "STOPPING=1");
+      network->sessions().BeginShutdown(shutdown_started_ns);
+    }
+    signals.async_wait(on_signal);
+  };
+  signals.async_wait(on_signal);
+
+  uint64_t watchdog_usec = 0;
+  const bool watchdog = sd_watchdog_enabled(0, &watchdog_usec) > 0;
+  int64_t last_watchdog_ns = 0, last_log_ns = MonotonicNowNs();
+  LoopLogWindow window;
+  network->Start([&](int64_t now_ns) {
+    for (const LogLine& line : network->sessions().TakeLog())
+      spdlog::log(static_cast<spdlog::level::level_enum>(line.level), "{}", line.text);
+    const int64_t ticks = metrics.ticks_run.load(std::memory_order_relaxed);
+    if (ticks != last_ticks) {
+      last_ticks = ticks;
+      last_tick_change_ns = now_ns;
+    }
+    if (watchdog && now_ns - last_tick_change_ns < 1'000'000'000 &&
+        now_ns - last_watchdog_ns > static_cast<int64_t>(watchdog_usec) * 500) {
+      sd_notify(0, "WATCHDOG=1");
+      last_watchdog_ns = now_ns;
+    }
+    if (now_ns - last_log_ns > static_cast<int64_t>(config.metrics.log_interval_s * 1e9)) {
+      spdlog::info("{}", window.Line(metrics, network->sessions()));
+      last_log_ns = now_ns;
+    }
+    if (shutdown_started_ns != 0 && (network->sessions().shutdown_complete() ||
+                                     now_ns - shutdown_started_ns > kShutdownLimitNs)) {
+      io.stop();
+    }
+  });
+  if (http) http->Start();
+  spdlog::info("listening on udp {}:{}{}", config.network.bind_address, network->port(),
+               http ? ", metrics http 127.0.0.1:" + std::to_string(http->port()) : "");
+  sd_notify(0, "READY=1");
+
+  io.run();
+  stop.store(true);
+  sim_thread.join();
+  for (const LogLine& line : network->sessions().TakeLog())
+    spdlog::log(static_cast<spdlog::level::level_enum>(line.level), "{}", line.text);
+  spdlog::info("stopped after {} ticks ({} missed)", metrics.ticks_run.load(),
+               metrics.ticks_missed.load());
+  spdlog::default_logger()->flush();
+  network.reset();
+  close(notify_fd);
+  return 0;
+}
+
+}  // namespace
+}  // namespace hapfem::server
+
+int main(int argc, char** argv) {
+  hapfem::server::Flags flags;
+  CLI::App app{"hapfemd: real-time soft-body simulation server for haptics and VR"};
+  app.add_option("--config", flags.config, "daemon config file (TOML)")->capture_default_str();
+  app.add_option("--bind", flags.overrides.bind_address,
+                 "UDP address to bind (overrides network.bind_address)");
+  app.add_option("--port", flags.overrides.port,
+                 "UDP port (overrides network.port; 0: any free port)");
+  app.add_option("--log-level", flags.overrides.log_level,
+                 "trace, debug, info, warn, error, critical, off");
+  app.add_flag("--check-config", flags.check_config,
+               "check the config, the scene and the ports, then exit");
+  app.set_version_flag("--version", std::string("hapfemd ") + HAPFEM_VERSION);
+  CLI11_PARSE(app, argc, argv);
+  return hapfem::server::Run(flags);
+}

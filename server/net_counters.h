@@ -1,0 +1,55 @@
+#pragma once
+// The network side's ledger (DESIGN.md section 6): every datagram received is applied or
+// counted under exactly one drop reason, so received = applied + sum of drops, exactly.
+// Network thread writes; the metrics page reads on the same thread.
+
+#include <array>
+#include <cstdint>
+
+#include "protocol/datagram_gate.h"
+
+namespace hapfem::server {
+
+enum class DropReason : uint8_t {
+  // The decode gate (docs/PROTOCOL.md section 7), in its order.
+  kSealed, kTooShort, kTooLong, kSizeMismatch, kNotHapfem, kMalformed, kVersion,
+  kUnknownMessage, kBadValue,
+  // After decoding.
+  kRateLimited,       // the source's token bucket was empty
+  kHelloTooSmall,     // a Hello below 256 bytes: answering it would amplify
+  kHandshakeLimited,  // more challenges outstanding than sessions.max_pending_handshakes
+  kNoSession,         // unknown session id, or a session message without one
+  kWrongSource,       // a known session id from another address or port
+  kClosing,           // the session is saying goodbye
+  kNotAllowed,        // the role may not send this, or not on this channel
+  kStale,             // a probe pose older than the newest applied
+  kDuplicate,         // a Control sequence already processed
+  kOutOfOrder,        // a Control sequence ahead of the next one (the sender repeats it)
+  kUnexpected,        // a message a server never receives (Challenge, Welcome, ...)
+  kCount
+};
+
+/// "sealed", "too_short", ... (the /metrics label and docs/OPERATIONS.md).
+const char* DropReasonName(DropReason reason);
+/// The drop reason of a decode failure (kBadValue when the gate passed).
+DropReason DropReasonOf(wire::GateError error);
+
+struct NetCounters {
+  uint64_t received = 0, applied = 0;
+  std::array<uint64_t, static_cast<size_t>(DropReason::kCount)> dropped{};
+  uint64_t bytes_in = 0, bytes_out = 0, sent = 0;
+  uint64_t send_failures = 0;  // the socket refused a datagram (buffer full)
+  // Anti-amplification: bytes from and to addresses that have not returned a cookie.
+  uint64_t unvalidated_bytes_in = 0, unvalidated_bytes_out = 0;
+  uint64_t replies_withheld = 0;  // an answer to an unvalidated address larger than its request
+  uint64_t challenges = 0, sessions_opened = 0, sessions_timed_out = 0, rejects = 0;
+  uint64_t retransmissions = 0;
+
+  uint64_t total_dropped() const {
+    uint64_t sum = 0;
+    for (uint64_t d : dropped) sum += d;
+    return sum;
+  }
+};
+
+}  // namespace hapfem::server

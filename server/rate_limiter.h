@@ -1,0 +1,45 @@
+#pragma once
+// Token buckets for the server's caps (DESIGN.md section 6): over a cap, drop and count, never
+// queue. SourceRateLimiter keeps one bucket per slot of a fixed table indexed by a keyed hash of
+// the source address, so it holds no per-address state and a flood from many addresses cannot
+// grow it (addresses that collide share a bucket). Network thread only.
+
+#include <array>
+#include <cstdint>
+
+#include <asio/ip/address.hpp>
+
+namespace hapfem::server {
+
+/// A bucket's level; the rate and size are its owner's.
+struct BucketLevel {
+  double tokens = -1;  // < 0: never used (full)
+  int64_t last_ns = 0;
+};
+/// Refills `level` at rate_per_s up to burst and takes one token if there is one.
+bool TakeToken(BucketLevel* level, double rate_per_s, double burst, int64_t now_ns);
+
+class TokenBucket {
+ public:
+  /// @param rate_per_s tokens added per second; @param burst the most it holds (starts full).
+  TokenBucket(double rate_per_s, double burst) : rate_(rate_per_s), burst_(burst) {}
+  bool TryTake(int64_t now_ns) { return TakeToken(&level_, rate_, burst_, now_ns); }
+
+ private:
+  double rate_, burst_;
+  BucketLevel level_;
+};
+
+class SourceRateLimiter {
+ public:
+  static constexpr size_t kSlots = 4096;
+  SourceRateLimiter(double packets_per_s, double burst);
+  bool Allow(const asio::ip::address& source, int64_t now_ns);
+
+ private:
+  double rate_, burst_;
+  std::array<BucketLevel, kSlots> levels_;
+  uint64_t seed_;
+};
+
+}  // namespace hapfem::server

@@ -1,0 +1,58 @@
+#include "server/scene_loader.h"
+
+#include <exception>
+
+#include "solver/io/input_error.h"
+
+namespace hapfem::server {
+
+SceneLoader::SceneLoader(std::filesystem::path directory, const SphereContactSettings& contact)
+    : directory_(std::move(directory)), contact_(contact) {}
+
+SceneLoader::~SceneLoader() {
+  if (worker_.joinable()) worker_.join();
+}
+
+std::unique_ptr<SceneRuntime> SceneLoader::Build(io::SceneConfig config,
+                                                 const SphereContactSettings& contact,
+                                                 uint32_t mesh_version) {
+  if (config.method != io::SolverMethod::kGrouped) {
+    throw io::InputError(config.source + ": solver.method: hapfemd runs the grouped solver only");
+  }
+  return std::make_unique<SceneRuntime>(io::BuildScene(std::move(config)), contact,
+                                        mesh_version);
+}
+
+bool SceneLoader::Start(const std::string& file_name, uint32_t mesh_version, std::string* error) {
+  if (busy()) {
+    *error = "another scene is being loaded";
+    return false;
+  }
+  const std::filesystem::path name(file_name);
+  if (file_name.empty() || name.has_parent_path() || name.is_absolute() || file_name == "." ||
+      file_name == "..") {
+    *error = "\"" + file_name + "\": give a file name in the scene directory, without folders";
+    return false;
+  }
+  done_.store(false);
+  worker_ = std::thread([this, path = directory_ / name, mesh_version] {
+    try {
+      result_ = Build(io::ReadSceneConfig(path), contact_, mesh_version);
+    } catch (const std::exception& e) {
+      error_ = e.what();
+    }
+    done_.store(true, std::memory_order_release);
+  });
+  return true;
+}
+
+bool SceneLoader::Poll(std::unique_ptr<SceneRuntime>* scene, std::string* error) {
+  if (!busy() || !done_.load(std::memory_order_acquire)) return false;
+  worker_.join();
+  *scene = std::move(result_);
+  *error = std::move(error_);
+  error_.clear();
+  return true;
+}
+
+}  // namespace hapfem::server

@@ -1,0 +1,42 @@
+#pragma once
+// Loads a scene file for the LoadScene command on a thread of its own, so that the simulation
+// keeps its rhythm and the network thread keeps serving while the mesh is built and the group
+// systems are factored. One load at a time. Network thread only (the worker is internal).
+
+#include <atomic>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "server/scene_runtime.h"
+
+namespace hapfem::server {
+
+class SceneLoader {
+ public:
+  SceneLoader(std::filesystem::path directory, const SphereContactSettings& contact);
+  ~SceneLoader();  // waits for a load in progress
+
+  /// Starts loading `file_name` (a plain name in the scene directory).
+  /// @returns false with *error set if the name is not allowed, or a load is in progress.
+  bool Start(const std::string& file_name, uint32_t mesh_version, std::string* error);
+  bool busy() const { return worker_.joinable(); }
+  /// When the load has finished: true, with *scene set, or *error (the file's message).
+  bool Poll(std::unique_ptr<SceneRuntime>* scene, std::string* error);
+
+  /// A scene as loaded at start-up or by a command (same rules); @throws io::InputError.
+  static std::unique_ptr<SceneRuntime> Build(io::SceneConfig config,
+                                             const SphereContactSettings& contact,
+                                             uint32_t mesh_version);
+
+ private:
+  std::filesystem::path directory_;
+  SphereContactSettings contact_;
+  std::thread worker_;
+  std::atomic<bool> done_{false};
+  std::unique_ptr<SceneRuntime> result_;  // written by the worker before done_
+  std::string error_;
+};
+
+}  // namespace hapfem::server

@@ -1,0 +1,77 @@
+#pragma once
+// One client session as the network thread keeps it (docs/PROTOCOL.md section 5): who it is,
+// what it was granted, the envelope state of both directions, its reliable control channel,
+// its stream schedules and its counters. Network thread only.
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <asio/ip/udp.hpp>
+
+#include "protocol/clock_sync.h"
+#include "protocol/messages.h"
+#include "server/control_channel.h"
+#include "server/cookie_jar.h"
+
+namespace hapfem::server {
+
+/// Granted stream rates, Hz (0: not sent).
+struct StreamGrants {
+  float contact_models_hz = 0, proxy_states_hz = 0, vertex_frames_hz = 0, stats_hz = 0;
+};
+
+/// Per-session datagram counts (the /metrics labels them by session).
+struct SessionCounters {
+  uint64_t received = 0, sent = 0, bytes_in = 0, bytes_out = 0;
+  uint64_t poses = 0;          // probe poses applied
+  uint64_t poses_lost = 0;     // gaps in the probe sequence
+  uint64_t poses_reordered = 0;  // older than the newest applied (dropped)
+  uint64_t control_duplicates = 0;
+};
+
+struct Session {
+  uint64_t id = 0;
+  asio::ip::udp::endpoint peer;
+  Cookie cookie{};
+  wire::Role role = wire::Role::Observer;
+  std::string name;
+  wire::DeviceLimits device_limits;
+  StreamGrants grants;
+  int probe_slot = -1;  // the simulation's probe slot, for sessions that send poses
+
+  // Envelope state.
+  std::array<uint32_t, 7> sent_sequence{};  // per channel, the last sent (Control: see control)
+  protocol::Envelope newest_received;       // for the echo fields
+  int64_t newest_received_ns = 0;
+  protocol::ClockSync clock;
+  ControlSender control{2};  // Challenge was Control 1 (stateless); the Welcome is 2
+  ControlReceiver control_in;
+
+  int64_t created_ns = 0, last_received_ns = 0, last_sent_ns = 0;
+  bool warned_silent = false;
+  uint32_t newest_pose_sequence = 0;
+
+  // Streams.
+  int64_t next_proxy_ns = 0, next_frame_ns = 0, next_stats_ns = 0;
+  uint32_t frame_id = 0;
+  // Mesh parts still to send, per part (RestPositions, Triangles): one flag per chunk.
+  uint32_t mesh_version = 0;
+  std::array<std::vector<uint8_t>, 2> chunks_pending;
+  std::array<size_t, 2> chunks_pending_count{};
+
+  // Leaving: Goodbye is sent 3 times, 10 ms apart, then the session is removed.
+  int goodbyes_left = 0;
+  int64_t next_goodbye_ns = 0;
+  wire::GoodbyeReason goodbye_reason = wire::GoodbyeReason::ClientQuit;
+  bool closing() const { return goodbyes_left > 0; }
+
+  // A reliable Control datagram was processed and nothing has carried its acknowledgement yet:
+  // a Pong(0) does within a millisecond or so (docs/PROTOCOL.md section 4). 0: none owed.
+  int64_t ack_owed_since_ns = 0;
+  int64_t last_error_ns = INT64_MIN;  // Errors to this client: one per 2 s at most
+  SessionCounters counters;
+};
+
+}  // namespace hapfem::server

@@ -1,0 +1,463 @@
+#include "server/session_manager.h"
+
+#include <sodium.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "protocol/chunking.h"
+
+namespace hapfem::server {
+namespace {
+
+constexpr size_t kMinHelloBytes = 256;  // docs/PROTOCOL.md section 4
+
+int64_t Ms(int64_t ns) { return ns / 1'000'000; }
+
+std::string Describe(const asio::ip::udp::endpoint& peer) {
+  return peer.address().to_string() + ":" + std::to_string(peer.port());
+}
+
+}  // namespace
+
+SessionManager::SessionManager(const DaemonConfig& config, Simulation* simulation,
+                               DatagramSink* sink, int64_t now_ns)
+    : config_(config),
+      sim_(simulation),
+      sink_(sink),
+      cookies_(config.sessions.cookie_lifetime_ms, Ms(now_ns)),
+      source_limiter_(config.sessions.source_packets_per_s,
+                      std::max(8.0, config.sessions.source_packets_per_s / 4)),
+      // About max_pending_handshakes challenges per cookie lifetime, at most.
+      handshake_limiter_(config.sessions.max_pending_handshakes * 1000.0 /
+                             config.sessions.cookie_lifetime_ms,
+                         config.sessions.max_pending_handshakes),
+      scene_(simulation->current_scene()),
+      loader_(config.scene_directory, config.contact) {
+  next_mesh_version_ = scene_->summary().mesh_version + 1;
+  last_housekeeping_ns_ = now_ns;
+}
+
+SessionManager::~SessionManager() {
+  for (SceneRuntime* s : retired_) delete s;
+}
+
+std::vector<LogLine> SessionManager::TakeLog() {
+  std::vector<LogLine> lines;
+  lines.swap(log_);
+  return lines;
+}
+
+void SessionManager::Log(int level, std::string text) {
+  if (log_.size() < 1000) log_.push_back({level, std::move(text)});
+}
+
+// ------------------------------------------------------------------ intake
+
+void SessionManager::OnDatagram(const asio::ip::udp::endpoint& from,
+                                std::span<const uint8_t> bytes, int64_t now_ns) {
+  ++counters_.received;
+  counters_.bytes_in += bytes.size();
+  const auto known = session_of_peer_.find(from);
+  if (known == session_of_peer_.end()) counters_.unvalidated_bytes_in += bytes.size();
+  if (!source_limiter_.Allow(from.address(), now_ns)) return Drop(DropReason::kRateLimited);
+
+  const protocol::DecodeResult decoded = protocol::Decode(bytes, &in_);
+  if (!decoded.ok()) {
+    if (decoded.gate == wire::GateError::kVersion && known == session_of_peer_.end()) {
+      // Tell a client of another version which versions this server speaks (if that is no
+      // larger than what it sent). The datagram is still counted as dropped.
+      in_.envelope = {};
+      Reject(from, bytes.size(), wire::RejectReason::VersionUnsupported,
+             "this server speaks protocol version 1", now_ns);
+    }
+    return Drop(DropReasonOf(decoded.gate));
+  }
+  if (in_.envelope.session_id == 0) return OnHandshake(from, bytes.size(), now_ns);
+
+  const auto it = sessions_.find(in_.envelope.session_id);
+  if (it == sessions_.end()) return Drop(DropReason::kNoSession);
+  Session& s = it->second;
+  if (s.peer != from) return Drop(DropReason::kWrongSource);
+  if (s.closing()) return Drop(DropReason::kClosing);
+  ++s.counters.received;
+  s.counters.bytes_in += bytes.size();
+  OnSessionDatagram(&s, now_ns);
+}
+
+void SessionManager::OnHandshake(const asio::ip::udp::endpoint& from, size_t size,
+                                 int64_t now_ns) {
+  if (in_.envelope.channel != wire::Channel::Control) return Drop(DropReason::kNoSession);
+  if (std::holds_alternative<protocol::Hello>(in_.message)) return OnHello(from, size, now_ns);
+  if (std::holds_alternative<protocol::Connect>(in_.message))
+    return OnConnect(from, size, now_ns);
+  Drop(DropReason::kNoSession);
+}
+
+void SessionManager::OnHello(const asio::ip::udp::endpoint& from, size_t size, int64_t now_ns) {
+  if (size < kMinHelloBytes) return Drop(DropReason::kHelloTooSmall);
+  if (shutting_down_) {
+    Applied();
+    return Reject(from, size, wire::RejectReason::ShuttingDown, "the server is stopping", now_ns);
+  }
+  if (!handshake_limiter_.TryTake(now_ns)) return Drop(DropReason::kHandshakeLimited);
+  auto& challenge = Compose<protocol::Challenge>();
+  const Cookie cookie = cookies_.Make(from, Ms(now_ns));
+  challenge.cookie.Assign(cookie);
+  challenge.cookie_lifetime_ms = static_cast<uint32_t>(cookies_.lifetime_ms());
+  if (ReplyUnvalidated(from, size, now_ns)) ++counters_.challenges;
+  Applied();
+}
+
+void SessionManager::OnConnect(const asio::ip::udp::endpoint& from, size_t size,
+                               int64_t now_ns) {
+  const auto& connect = std::get<protocol::Connect>(in_.message);
+  Applied();
+  switch (cookies_.Check({connect.cookie.data(), connect.cookie.size()}, from, Ms(now_ns))) {
+    case CookieJar::Verdict::kInvalid:
+      return Reject(from, size, wire::RejectReason::CookieInvalid, "cookie not valid", now_ns);
+    case CookieJar::Verdict::kExpired:
+      return Reject(from, size, wire::RejectReason::CookieExpired, "cookie expired", now_ns);
+    case CookieJar::Verdict::kValid:
+      break;
+  }
+  Cookie cookie;
+  std::copy(connect.cookie.begin(), connect.cookie.end(), cookie.begin());
+
+  // A repeated Connect: the Welcome was lost. A new cookie from the same address and port:
+  // the client started over, and its old session goes.
+  if (const auto known = session_of_peer_.find(from); known != session_of_peer_.end()) {
+    Session& old = sessions_.at(known->second);
+    if (old.cookie == cookie && !old.closing()) return SendWelcome(&old, now_ns);
+    Log(spdlog::level::info, "session " + std::to_string(old.id) + " replaced by a new one");
+    Remove(old.id);
+  }
+  if (shutting_down_)
+    return Reject(from, size, wire::RejectReason::ShuttingDown, "the server is stopping", now_ns);
+  if (sessions_.size() >= static_cast<size_t>(config_.sessions.max_sessions))
+    return Reject(from, size, wire::RejectReason::ServerFull, "no free session", now_ns);
+  const protocol::Hello& hello = connect.hello;
+  if (hello.role == wire::Role::Haptic && !(hello.device_limits.max_force_n() > 0)) {
+    return Reject(from, size, wire::RejectReason::BadRequest,
+                  "a haptic client must give its device limits", now_ns);
+  }
+  if (Open(from, cookie, hello, now_ns) == nullptr) {
+    return Reject(from, size, wire::RejectReason::RoleUnavailable, "no free probe", now_ns);
+  }
+}
+
+Session* SessionManager::Open(const asio::ip::udp::endpoint& from, const Cookie& cookie,
+                              const protocol::Hello& hello, int64_t now_ns) {
+  const StreamGrants grants = Grant(hello.role, {hello.streams.data(), hello.streams.size()});
+  // Sessions that send poses hold a probe slot: haptic ones, and load tests that want forces.
+  int slot = -1;
+  if (grants.contact_models_hz > 0) {
+    int held = 0;
+    for (uint64_t owner : probe_owner_) held += owner != 0;
+    for (int i = 0; i < kMaxProbes && held < config_.sessions.max_haptic_sessions; ++i) {
+      if (probe_owner_[i] == 0) {
+        slot = i;
+        break;
+      }
+    }
+    if (slot < 0) return nullptr;
+  }
+  uint64_t id = 0;
+  while (id == 0 || sessions_.count(id)) randombytes_buf(&id, sizeof id);
+
+  Session& s = sessions_[id];
+  s.id = id;
+  s.peer = from;
+  s.cookie = cookie;
+  s.role = hello.role;
+  s.name = std::string(hello.client_name.view());
+  s.device_limits = hello.device_limits;
+  s.grants = grants;
+  s.probe_slot = slot;
+  s.control_in = ControlReceiver(in_.envelope.sequence + 1);
+  s.newest_received = in_.envelope;
+  s.newest_received_ns = now_ns;
+  s.created_ns = s.last_received_ns = s.last_sent_ns = now_ns;
+  s.next_proxy_ns = s.next_frame_ns = s.next_stats_ns = now_ns;
+  session_of_peer_[from] = id;
+  if (slot >= 0) {
+    probe_owner_[slot] = id;
+    ProbeInput& in = sim_->probe_slot(slot).write_slot();
+    in = ProbeInput();
+    in.session_id = id;  // holds the slot; no pose yet
+    sim_->probe_slot(slot).Publish();
+  }
+  ++counters_.sessions_opened;
+  Log(spdlog::level::info, "session " + std::to_string(id) + " opened: " +
+                               wire::EnumNameRole(s.role) + " \"" + s.name + "\" from " +
+                               Describe(from) + (slot >= 0 ? ", probe " + std::to_string(slot) : ""));
+  SendWelcome(&s, now_ns);
+  return &s;
+}
+
+StreamGrants SessionManager::Grant(wire::Role role,
+                                   std::span<const wire::StreamRate> wanted) const {
+  const bool haptic = role == wire::Role::Haptic, load = role == wire::Role::LoadTest;
+  const bool viewer = role == wire::Role::Viewer;
+  const auto tick = static_cast<float>(config_.tick_rate_hz);
+  const auto display = static_cast<float>(config_.frames.max_rate_hz);
+  constexpr float kMaxStatsHz = 10;
+  StreamGrants g;
+  if (haptic) g.contact_models_hz = tick;  // the haptic contract: a model every tick
+  for (const wire::StreamRate& r : wanted) {
+    const float hz = r.rate_hz();
+    switch (r.stream()) {
+      case wire::Stream::ContactModels:
+        if (load) g.contact_models_hz = hz > 0 ? tick : 0;
+        break;
+      case wire::Stream::ProxyStates:
+        g.proxy_states_hz = std::min(hz, display);
+        break;
+      case wire::Stream::VertexFrames:
+        if (viewer || load) g.vertex_frames_hz = std::min(hz, display);
+        break;
+      case wire::Stream::Stats:
+        g.stats_hz = std::min(hz, kMaxStatsHz);
+        break;
+    }
+  }
+  return g;
+}
+
+void SessionManager::SendWelcome(Session* s, int64_t now_ns) {
+  // The Welcome is Control 2; a repeated Connect gets the same datagram again.
+  if (s->control.SendAgain(2, [&](std::span<const uint8_t> b) { SendBytes(s, b, now_ns); })) {
+    return;
+  }
+  auto& w = Compose<protocol::Welcome>();
+  w.session_id = s->id;
+  w.tick_rate_hz = static_cast<float>(config_.tick_rate_hz);
+  const StreamGrants& g = s->grants;
+  for (auto [stream, hz] : {std::pair{wire::Stream::ContactModels, g.contact_models_hz},
+                            {wire::Stream::ProxyStates, g.proxy_states_hz},
+                            {wire::Stream::VertexFrames, g.vertex_frames_hz},
+                            {wire::Stream::Stats, g.stats_hz}}) {
+    if (hz > 0) w.granted.PushBack(wire::StreamRate(stream, hz));
+  }
+  w.object = scene_->summary();
+  w.ping_interval_ms = static_cast<uint32_t>(config_.sessions.ping_interval_ms);
+  w.warn_after_ms = static_cast<uint32_t>(config_.sessions.warn_after_ms);
+  w.drop_after_ms = static_cast<uint32_t>(config_.sessions.drop_after_ms);
+  w.server_name.Assign(config_.sessions.server_name);
+  TransmitReliable(s, now_ns);
+}
+
+void SessionManager::Reject(const asio::ip::udp::endpoint& to, size_t request_size,
+                            wire::RejectReason reason, const std::string& detail,
+                            int64_t now_ns) {
+  auto& r = Compose<protocol::Reject>();
+  r.reason = reason;
+  r.detail.Assign(detail.substr(0, protocol::kMaxDetailBytes));
+  r.min_version = r.max_version = wire::kProtocolVersion;
+  if (ReplyUnvalidated(to, request_size, now_ns)) ++counters_.rejects;
+}
+
+bool SessionManager::ReplyUnvalidated(const asio::ip::udp::endpoint& to, size_t request_size,
+                                      int64_t now_ns) {
+  protocol::Envelope& e = out_.envelope;
+  e = protocol::Envelope();
+  e.channel = wire::Channel::Control;
+  e.sequence = 1;
+  e.send_time_ns = now_ns;
+  e.echo_channel = in_.envelope.channel;
+  e.echo_sequence = in_.envelope.sequence;
+  e.echo_send_time_ns = in_.envelope.send_time_ns;
+  e.control_ack = in_.envelope.sequence;
+  const std::span<const uint8_t> bytes = encoder_.Encode(out_);
+  // Anti-amplification: never more bytes than the request to an address not yet validated.
+  if (bytes.empty() || bytes.size() > request_size) {
+    ++counters_.replies_withheld;
+    return false;
+  }
+  if (!sink_->Send(to, bytes)) {
+    ++counters_.send_failures;
+    return false;
+  }
+  ++counters_.sent;
+  counters_.bytes_out += bytes.size();
+  counters_.unvalidated_bytes_out += bytes.size();
+  return true;
+}
+
+void SessionManager::OnSessionDatagram(Session* s, int64_t now_ns) {
+  const protocol::Envelope& e = in_.envelope;
+  s->last_received_ns = now_ns;
+  s->warned_silent = false;
+  s->clock.Add(e, now_ns);
+  s->newest_received = e;
+  s->newest_received_ns = now_ns;
+  s->control.Acknowledge(e.control_ack);
+  if (e.channel == wire::Channel::Probe) {
+    if (const auto* pose = std::get_if<protocol::ProbePose>(&in_.message))
+      return OnProbePose(s, *pose, now_ns);
+    return Drop(DropReason::kNotAllowed);
+  }
+  if (e.channel == wire::Channel::Control) return OnControl(s, now_ns);
+  Drop(DropReason::kNotAllowed);  // clients send on the Probe and Control channels only
+}
+
+void SessionManager::OnControl(Session* s, int64_t now_ns) {
+  const protocol::Envelope& e = in_.envelope;
+  // Unreliable control: processed on arrival, no sequence of its own.
+  if (std::holds_alternative<protocol::Ping>(in_.message)) {
+    Compose<protocol::Pong>().ping_sequence = e.sequence;
+    Transmit(s, wire::Channel::Control, now_ns);
+    return Applied();
+  }
+  if (std::holds_alternative<protocol::Pong>(in_.message)) return Applied();
+  if (const auto* bye = std::get_if<protocol::Goodbye>(&in_.message)) {
+    Log(spdlog::level::info, "session " + std::to_string(s->id) + " said goodbye (" +
+                                 wire::EnumNameGoodbyeReason(bye->reason) + ")");
+    Remove(s->id);
+    return Applied();
+  }
+
+  switch (s->control_in.Classify(e.sequence)) {
+    case ControlReceiver::Order::kDuplicate:
+      ++s->counters.control_duplicates;
+      s->ack_owed_since_ns = now_ns;  // our acknowledgement was lost: send it again
+      return Drop(DropReason::kDuplicate);
+    case ControlReceiver::Order::kAhead:
+      return Drop(DropReason::kOutOfOrder);
+    case ControlReceiver::Order::kNext:
+      break;
+  }
+  s->control_in.Advance();
+  s->ack_owed_since_ns = now_ns;
+  if (const auto* m = std::get_if<protocol::Subscribe>(&in_.message)) {
+    s->grants = Grant(s->role, {m->streams.data(), m->streams.size()});
+    if (s->probe_slot < 0) s->grants.contact_models_hz = 0;  // a probe is held from the hello
+  } else if (const auto* r = std::get_if<protocol::MeshRequest>(&in_.message)) {
+    if (r->object_id != scene_->summary().object_id) {
+      SendError(s, wire::ErrorCode::BadValue, "no object " + std::to_string(r->object_id),
+                e.channel, e.sequence, now_ns);
+    } else {
+      OnMeshRequest(s, r->part);
+    }
+  } else if (const auto* missing = std::get_if<protocol::MissingChunks>(&in_.message)) {
+    OnMissingChunks(s, *missing);
+  } else if (const auto* command = std::get_if<protocol::Command>(&in_.message)) {
+    OnCommand(s, *command, now_ns);
+  } else if (const auto* error = std::get_if<protocol::Error>(&in_.message)) {
+    Log(spdlog::level::warn, "session " + std::to_string(s->id) + " reports an error: " +
+                                 wire::EnumNameErrorCode(error->code) + " " +
+                                 std::string(error->detail.view()));
+  } else {
+    return Drop(DropReason::kUnexpected);  // a server's message, or a repeated handshake
+  }
+  Applied();
+}
+
+void SessionManager::OnProbePose(Session* s, const protocol::ProbePose& pose, int64_t now_ns) {
+  if (s->probe_slot < 0) return Drop(DropReason::kNotAllowed);
+  const uint32_t sequence = in_.envelope.sequence;
+  if (s->newest_pose_sequence != 0) {
+    if (!SequenceNewer(sequence, s->newest_pose_sequence)) {
+      ++s->counters.poses_reordered;
+      return Drop(DropReason::kStale);
+    }
+    s->counters.poses_lost += sequence - s->newest_pose_sequence - 1;
+  }
+  s->newest_pose_sequence = sequence;
+  ++s->counters.poses;
+
+  ProbeInput& in = sim_->probe_slot(s->probe_slot).write_slot();
+  in.session_id = s->id;
+  in.pose_sequence = sequence;
+  in.received_ns = now_ns;
+  const wire::Vec3& p = pose.pose.position_m();
+  const wire::Quat& q = pose.pose.orientation();
+  const wire::Vec3& v = pose.linear_velocity_m_per_s;
+  in.position_m = Vec3(p.x(), p.y(), p.z());
+  in.orientation = Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()).normalized();
+  in.velocity_m_per_s = Vec3(v.x(), v.y(), v.z());
+  in.guard = config_.force;
+  in.guard.max_force_n = std::min(in.guard.max_force_n,
+                                  static_cast<double>(s->device_limits.max_force_n()));
+  sim_->probe_slot(s->probe_slot).Publish();
+  Applied();
+}
+
+void SessionManager::OnMeshRequest(Session* s, wire::MeshPart part) {
+  const protocol::ObjectSummary& o = scene_->summary();
+  const int p = part == wire::MeshPart::RestPositions ? 0 : 1;
+  const int count = p == 0 ? static_cast<int>(o.vertex_count) : static_cast<int>(o.triangle_count);
+  const int per = p == 0 ? protocol::kRestVerticesPerChunk : protocol::kTrianglesPerChunk;
+  if (s->mesh_version != o.mesh_version) {
+    for (int k = 0; k < 2; ++k) {
+      s->chunks_pending[k].clear();
+      s->chunks_pending_count[k] = 0;
+    }
+    s->mesh_version = o.mesh_version;
+  }
+  s->chunks_pending[p].assign(protocol::ChunkCount(count, per), 1);
+  s->chunks_pending_count[p] = s->chunks_pending[p].size();
+}
+
+void SessionManager::OnMissingChunks(Session* s, const protocol::MissingChunks& m) {
+  if (m.object_id != scene_->summary().object_id || m.mesh_version != s->mesh_version ||
+      m.mesh_version != scene_->summary().mesh_version) {
+    return;  // about another mesh: the client will see the newer version in the frames
+  }
+  std::vector<uint8_t>& pending = s->chunks_pending[m.part == wire::MeshPart::RestPositions ? 0 : 1];
+  size_t& count = s->chunks_pending_count[m.part == wire::MeshPart::RestPositions ? 0 : 1];
+  for (uint16_t index : m.chunk_indices) {
+    if (index < pending.size() && !pending[index]) {
+      pending[index] = 1;
+      ++count;
+    }
+  }
+}
+
+void SessionManager::OnCommand(Session* s, const protocol::Command& m, int64_t now_ns) {
+  if (s->role == wire::Role::Observer) {
+    return SendResult(s->id, m.command_id, wire::ErrorCode::NotAllowed,
+                      "observers may not send commands", now_ns);
+  }
+  SimCommand c;
+  switch (m.kind) {
+    case wire::CommandKind::Reset:
+      c.kind = SimCommand::Kind::kReset;
+      break;
+    case wire::CommandKind::Pause:
+      c.kind = SimCommand::Kind::kPause;
+      break;
+    case wire::CommandKind::Resume:
+      c.kind = SimCommand::Kind::kResume;
+      break;
+    case wire::CommandKind::LoadScene: {
+      std::string error;
+      if (!loader_.Start(std::string(m.argument.view()), next_mesh_version_, &error)) {
+        return SendResult(s->id, m.command_id,
+                          loader_.busy() ? wire::ErrorCode::Busy : wire::ErrorCode::BadValue,
+                          error, now_ns);
+      }
+      ++next_mesh_version_;
+      load_session_id_ = s->id;
+      load_command_id_ = m.command_id;
+      Log(spdlog::level::info, "loading scene " + std::string(m.argument.view()) +
+                                   " for session " + std::to_string(s->id));
+      return;
+    }
+    case wire::CommandKind::StartRecording:
+    case wire::CommandKind::StopRecording:
+      return SendResult(s->id, m.command_id, wire::ErrorCode::NotAllowed,
+                        "recording is not available in this version", now_ns);
+  }
+  c.serial = next_command_serial_;
+  if (!sim_->commands().TryPush(c)) {
+    return SendResult(s->id, m.command_id, wire::ErrorCode::Busy, "command queue full", now_ns);
+  }
+  ++next_command_serial_;
+  pending_commands_.push_back({c.serial, s->id, m.command_id});
+  Log(spdlog::level::info, std::string("command ") + wire::EnumNameCommandKind(m.kind) +
+                               " from session " + std::to_string(s->id));
+}
+
+}  // namespace hapfem::server

@@ -1,0 +1,156 @@
+#pragma once
+// The network thread's logic, without the sockets (docs/PROTOCOL.md, docs/OPERATIONS.md): the
+// stateless handshake, the sessions and their limits, the control messages and commands, and
+// the streams sent after every tick (contact models, proxy states, vertex frames, stats, mesh
+// chunks). Datagrams come in through OnDatagram and go out through a DatagramSink, so the logic
+// is tested without a network; the daemon's Network class feeds it from an Asio socket.
+//
+// Threads: every method runs on the network thread. It talks to the simulation thread only
+// through the Simulation's lock-free buffers.
+
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <span>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include <asio/ip/udp.hpp>
+
+#include "protocol/codec.h"
+#include "server/cookie_jar.h"
+#include "server/daemon_config.h"
+#include "server/net_counters.h"
+#include "server/rate_limiter.h"
+#include "server/scene_loader.h"
+#include "server/session.h"
+#include "server/simulation.h"
+
+namespace hapfem::server {
+
+class DatagramSink {
+ public:
+  virtual ~DatagramSink() = default;
+  /// Sends one datagram; false if the socket refused it.
+  virtual bool Send(const asio::ip::udp::endpoint& to, std::span<const uint8_t> bytes) = 0;
+};
+
+/// Something to write in the log, collected on the network thread and logged by its owner.
+struct LogLine {
+  int level;  // spdlog::level::level_enum values
+  std::string text;
+};
+
+class SessionManager {
+ public:
+  /// @param simulation must outlive this; its first scene is current.
+  SessionManager(const DaemonConfig& config, Simulation* simulation, DatagramSink* sink,
+                 int64_t now_ns);
+  ~SessionManager();
+
+  /// One received datagram.
+  void OnDatagram(const asio::ip::udp::endpoint& from, std::span<const uint8_t> bytes,
+                  int64_t now_ns);
+  /// After the simulation published a tick (and on a timer): sends the streams that are due,
+  /// retransmits, keeps sessions alive or drops them, finishes scene loads and commands.
+  void Service(int64_t now_ns);
+  /// SIGTERM: ramps every force to zero, then says goodbye to every client.
+  void BeginShutdown(int64_t now_ns);
+  /// The shutdown is done: forces at zero (or the ramp timed out) and every goodbye sent.
+  bool shutdown_complete() const;
+
+  const NetCounters& counters() const { return counters_; }
+  const std::unordered_map<uint64_t, Session>& sessions() const { return sessions_; }
+  int64_t newest_tick() const { return tick_.tick; }
+  const SceneRuntime* current_scene() const { return scene_; }
+  /// Log lines since the last call (the owner logs them off the simulation thread).
+  std::vector<LogLine> TakeLog();
+
+ private:
+  // Intake (session_manager.cc).
+  void Drop(DropReason reason) { ++counters_.dropped[static_cast<size_t>(reason)]; }
+  void Applied() { ++counters_.applied; }
+  void OnHandshake(const asio::ip::udp::endpoint& from, size_t size, int64_t now_ns);
+  void OnHello(const asio::ip::udp::endpoint& from, size_t size, int64_t now_ns);
+  void OnConnect(const asio::ip::udp::endpoint& from, size_t size, int64_t now_ns);
+  void OnSessionDatagram(Session* s, int64_t now_ns);
+  void OnControl(Session* s, int64_t now_ns);
+  void OnProbePose(Session* s, const protocol::ProbePose& pose, int64_t now_ns);
+  void OnSubscribe(Session* s, const protocol::Subscribe& m, int64_t now_ns);
+  void OnMeshRequest(Session* s, wire::MeshPart part);
+  void OnMissingChunks(Session* s, const protocol::MissingChunks& m);
+  void OnCommand(Session* s, const protocol::Command& m, int64_t now_ns);
+  // Answers the datagram in in_ with the message composed in out_, if it is no larger.
+  bool ReplyUnvalidated(const asio::ip::udp::endpoint& to, size_t request_size, int64_t now_ns);
+  void Reject(const asio::ip::udp::endpoint& to, size_t request_size, wire::RejectReason reason,
+              const std::string& detail, int64_t now_ns);
+  StreamGrants Grant(wire::Role role, std::span<const wire::StreamRate> wanted) const;
+  Session* Open(const asio::ip::udp::endpoint& from, const Cookie& cookie,
+                const protocol::Hello& hello, int64_t now_ns);
+  void SendWelcome(Session* s, int64_t now_ns);
+
+  // Output (session_streams.cc). Compose the message in the scratch datagram, then Transmit it.
+  template <typename M>
+  M& Compose() {
+    return out_.message.emplace<M>();
+  }
+  void Transmit(Session* s, wire::Channel channel, int64_t now_ns);
+  bool TransmitReliable(Session* s, int64_t now_ns);
+  void SendBytes(Session* s, std::span<const uint8_t> bytes, int64_t now_ns);
+  void SendError(Session* s, wire::ErrorCode code, const std::string& detail,
+                 wire::Channel channel, uint32_t sequence, int64_t now_ns);
+  void SendResult(uint64_t session_id, uint32_t command_id, wire::ErrorCode error,
+                  const std::string& detail, int64_t now_ns);
+  void SendTickStreams(int64_t now_ns);
+  void SendContactModel(Session* s, const ProbeOutput& p, int64_t now_ns);
+  void SendProxyStates(Session* s, int64_t now_ns);
+  void SendFrame(Session* s, const SurfaceFrame& frame, int64_t now_ns);
+  void SendStats(Session* s, int64_t now_ns);
+  void SendMeshChunks(Session* s, int64_t now_ns);
+  void Housekeep(int64_t now_ns);
+  void FinishCommands(int64_t now_ns);
+  void StartClosing(Session* s, wire::GoodbyeReason reason, int64_t now_ns);
+  void Remove(uint64_t session_id);
+  void FreeProbeSlot(int slot);
+  void Log(int level, std::string text);
+
+  DaemonConfig config_;
+  Simulation* sim_;
+  DatagramSink* sink_;
+  CookieJar cookies_;
+  SourceRateLimiter source_limiter_;
+  TokenBucket handshake_limiter_;
+  protocol::Encoder encoder_;
+  protocol::Datagram in_;   // the datagram being handled
+  protocol::Datagram out_;  // scratch for the one being sent
+  std::unordered_map<uint64_t, Session> sessions_;
+  std::unordered_map<asio::ip::udp::endpoint, uint64_t> session_of_peer_;
+  std::array<uint64_t, kMaxProbes> probe_owner_{};  // session holding each slot; 0: free
+  NetCounters counters_;
+
+  TickOutput tick_;                   // the newest tick output taken
+  SceneRuntime* scene_;               // the scene of the newest tick
+  std::vector<SceneRuntime*> retired_;  // replaced scenes, deleted once no longer current
+  uint32_t next_mesh_version_ = 2;
+
+  // Commands waiting for the simulation (or the loader).
+  struct PendingCommand {
+    uint64_t serial;
+    uint64_t session_id;
+    uint32_t command_id;
+  };
+  std::deque<PendingCommand> pending_commands_;
+  uint64_t next_command_serial_ = 1;
+  SceneLoader loader_;
+  uint64_t load_session_id_ = 0;
+  uint32_t load_command_id_ = 0;
+
+  bool shutting_down_ = false;
+  int64_t shutdown_started_ns_ = 0;
+  bool goodbyes_started_ = false;
+  int64_t last_housekeeping_ns_ = 0;
+  std::vector<LogLine> log_;
+};
+
+}  // namespace hapfem::server

@@ -1,0 +1,384 @@
+// SessionManager, output side: what is sent after every tick and on the housekeeping timer.
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+
+#include "protocol/chunking.h"
+#include "server/session_manager.h"
+
+namespace hapfem::server {
+namespace {
+
+constexpr int64_t kGoodbyeSpacingNs = 10'000'000;  // docs/PROTOCOL.md: 3 times, 10 ms apart
+constexpr int64_t kErrorSpacingNs = 2'000'000'000;  // one Error per 2 s per session
+constexpr int64_t kAckDelayNs = 1'000'000;         // a Pong carries an owed ack after this
+constexpr int64_t kShutdownRampTimeoutNs = 500'000'000;
+
+wire::Vec3 ToWire(const Vec3& v) {
+  return {static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z())};
+}
+wire::Pose ToWire(const Vec3& p, const Eigen::Quaterniond& q) {
+  return wire::Pose(ToWire(p), wire::Quat(static_cast<float>(q.w()), static_cast<float>(q.x()),
+                                          static_cast<float>(q.y()), static_cast<float>(q.z())));
+}
+int64_t PeriodNs(float hz) { return static_cast<int64_t>(1e9 / hz); }
+
+// Advances a stream's schedule by one period, or to now if it fell behind by more than one.
+void Reschedule(int64_t* next_ns, float hz, int64_t now_ns) {
+  *next_ns = std::max(*next_ns + PeriodNs(hz), now_ns);
+}
+
+}  // namespace
+
+void SessionManager::SendBytes(Session* s, std::span<const uint8_t> bytes, int64_t now_ns) {
+  if (!sink_->Send(s->peer, bytes)) {
+    ++counters_.send_failures;
+    return;
+  }
+  ++counters_.sent;
+  counters_.bytes_out += bytes.size();
+  ++s->counters.sent;
+  s->counters.bytes_out += bytes.size();
+  s->last_sent_ns = now_ns;
+  s->ack_owed_since_ns = 0;  // every datagram carries control_ack
+}
+
+void SessionManager::Transmit(Session* s, wire::Channel channel, int64_t now_ns) {
+  protocol::Envelope& e = out_.envelope;
+  e.version = wire::kProtocolVersion;
+  e.session_id = s->id;
+  e.channel = channel;
+  // Unreliable Control datagrams repeat the newest reliable sequence (docs/PROTOCOL.md 4).
+  e.sequence = channel == wire::Channel::Control
+                   ? s->control.newest_sequence()
+                   : ++s->sent_sequence[static_cast<size_t>(channel)];
+  e.send_time_ns = now_ns;
+  e.echo_channel = s->newest_received.channel;
+  e.echo_sequence = s->newest_received.sequence;
+  e.echo_send_time_ns = s->newest_received.send_time_ns;
+  e.echo_hold_ns = now_ns - s->newest_received_ns;
+  e.control_ack = s->control_in.ack();
+  const std::span<const uint8_t> bytes = encoder_.Encode(out_);
+  if (!bytes.empty()) SendBytes(s, bytes, now_ns);
+}
+
+bool SessionManager::TransmitReliable(Session* s, int64_t now_ns) {
+  if (s->control.window_full()) {
+    Log(spdlog::level::warn, "session " + std::to_string(s->id) +
+                                 ": control window full, a reliable message was not sent");
+    return false;
+  }
+  protocol::Envelope& e = out_.envelope;
+  e.version = wire::kProtocolVersion;
+  e.session_id = s->id;
+  e.channel = wire::Channel::Control;
+  e.sequence = s->control.next_sequence();
+  e.send_time_ns = now_ns;
+  e.echo_channel = s->newest_received.channel;
+  e.echo_sequence = s->newest_received.sequence;
+  e.echo_send_time_ns = s->newest_received.send_time_ns;
+  e.echo_hold_ns = now_ns - s->newest_received_ns;
+  e.control_ack = s->control_in.ack();
+  const std::span<const uint8_t> bytes = encoder_.Encode(out_);
+  if (bytes.empty()) return false;
+  const int64_t timeout_ns = s->clock.valid() ? 2 * s->clock.smoothed_rtt_ns() : 0;
+  s->control.Keep(bytes, now_ns, timeout_ns);
+  SendBytes(s, bytes, now_ns);
+  return true;
+}
+
+void SessionManager::SendError(Session* s, wire::ErrorCode code, const std::string& detail,
+                               wire::Channel channel, uint32_t sequence, int64_t now_ns) {
+  if (now_ns - s->last_error_ns < kErrorSpacingNs) return;
+  s->last_error_ns = now_ns;
+  auto& e = Compose<protocol::Error>();
+  e.code = code;
+  e.detail.Assign(detail.substr(0, protocol::kMaxDetailBytes));
+  e.offending_channel = channel;
+  e.offending_sequence = sequence;
+  TransmitReliable(s, now_ns);
+}
+
+void SessionManager::SendResult(uint64_t session_id, uint32_t command_id, wire::ErrorCode error,
+                                const std::string& detail, int64_t now_ns) {
+  const auto it = sessions_.find(session_id);
+  if (it == sessions_.end() || it->second.closing()) return;
+  auto& r = Compose<protocol::CommandResult>();
+  r.command_id = command_id;
+  r.error = error;
+  r.detail.Assign(detail.substr(0, protocol::kMaxDetailBytes));
+  TransmitReliable(&it->second, now_ns);
+}
+
+// ------------------------------------------------------------------ every tick
+
+void SessionManager::Service(int64_t now_ns) {
+  if (sim_->outputs().Update()) {
+    tick_ = sim_->outputs().read_slot();
+    if (tick_.scene != scene_) {
+      scene_ = tick_.scene;
+      Log(spdlog::level::info, "now simulating " + scene_->description());
+    }
+    // Replaced scenes come back from the simulation; delete them once no output refers to
+    // them (the newest output names the current scene, and outputs only move forward).
+    while (std::optional<SceneRuntime*> old = sim_->retired().TryPop()) retired_.push_back(*old);
+    std::erase_if(retired_, [&](SceneRuntime* r) {
+      if (r == scene_) return false;
+      delete r;
+      return true;
+    });
+    FinishCommands(now_ns);
+    SendTickStreams(now_ns);
+  }
+  Housekeep(now_ns);
+}
+
+void SessionManager::FinishCommands(int64_t now_ns) {
+  while (!pending_commands_.empty() &&
+         pending_commands_.front().serial <= tick_.commands_applied) {
+    const PendingCommand c = pending_commands_.front();
+    pending_commands_.pop_front();
+    SendResult(c.session_id, c.command_id, wire::ErrorCode::None, "", now_ns);
+  }
+}
+
+void SessionManager::SendTickStreams(int64_t now_ns) {
+  bool frame_taken = false;
+  for (auto& [id, s] : sessions_) {
+    if (s.closing()) continue;
+    if (s.probe_slot >= 0 && s.grants.contact_models_hz > 0) {
+      const ProbeOutput& p = tick_.probes[s.probe_slot];
+      if (p.session_id == s.id && p.pose_sequence != 0) SendContactModel(&s, p, now_ns);
+    }
+    if (s.grants.proxy_states_hz > 0 && now_ns >= s.next_proxy_ns) {
+      SendProxyStates(&s, now_ns);
+      Reschedule(&s.next_proxy_ns, s.grants.proxy_states_hz, now_ns);
+    }
+    if (s.grants.vertex_frames_hz > 0 && now_ns >= s.next_frame_ns) {
+      if (!frame_taken) {
+        scene_->frames().Update();  // this thread is the buffer's only reader
+        frame_taken = true;
+      }
+      const SurfaceFrame& frame = scene_->frames().read_slot();
+      if (frame.tick >= 0) SendFrame(&s, frame, now_ns);
+      Reschedule(&s.next_frame_ns, s.grants.vertex_frames_hz, now_ns);
+    }
+    if (s.grants.stats_hz > 0 && now_ns >= s.next_stats_ns) {
+      SendStats(&s, now_ns);
+      Reschedule(&s.next_stats_ns, s.grants.stats_hz, now_ns);
+    }
+    SendMeshChunks(&s, now_ns);
+  }
+}
+
+void SessionManager::SendContactModel(Session* s, const ProbeOutput& p, int64_t now_ns) {
+  auto& m = Compose<protocol::ContactModel>();
+  m.probe_id = static_cast<uint8_t>(s->probe_slot);
+  m.pose_sequence = p.pose_sequence;
+  m.pose = ToWire(p.position_m, p.orientation);
+  m.force_n = ToWire(p.force_n);
+  // The interim sphere contact gives no stiffness or compliance: the device renders the force
+  // and the contacts' geometry (docs/OPERATIONS.md "Contact").
+  for (int k = 0; k < p.reaction.reported; ++k) {
+    const NodeContact& c = p.reaction.contacts[k];
+    m.contacts.PushBack(wire::Contact(ToWire(c.point_m), ToWire(c.normal),
+                                      static_cast<float>(c.gap_m), wire::Mat3()));
+  }
+  m.validity_radius_m = static_cast<float>(config_.probe.validity_radius_m);
+  m.valid_for_ns = static_cast<uint32_t>(config_.probe.model_valid_for_ms * 1'000'000);
+  m.flags = p.flags;
+  m.sim_tick = static_cast<uint64_t>(tick_.tick);
+  Transmit(s, wire::Channel::Contact, now_ns);
+}
+
+void SessionManager::SendProxyStates(Session* s, int64_t now_ns) {
+  for (int slot = 0; slot < kMaxProbes; ++slot) {
+    const ProbeOutput& p = tick_.probes[slot];
+    if (p.session_id == 0 || p.pose_sequence == 0) continue;
+    auto& m = Compose<protocol::ProxyState>();
+    m.probe_id = static_cast<uint8_t>(slot);
+    m.pose = ToWire(p.position_m, p.orientation);
+    m.in_contact = p.reaction.contact_count > 0;
+    m.sim_tick = static_cast<uint64_t>(tick_.tick);
+    Transmit(s, wire::Channel::Proxy, now_ns);
+  }
+}
+
+void SessionManager::SendFrame(Session* s, const SurfaceFrame& frame, int64_t now_ns) {
+  const wire::VertexEncoding encoding =
+      config_.frames.quantized ? wire::VertexEncoding::Quantized16 : wire::VertexEncoding::Float32;
+  const int vertices = static_cast<int>(frame.positions_m.size() / 3);
+  const int chunks = protocol::ChunkCount(vertices, protocol::VerticesPerChunk(encoding));
+  ++s->frame_id;
+  for (int i = 0; i < chunks; ++i) {
+    auto& c = Compose<protocol::VertexFrameChunk>();
+    c.object_id = scene_->summary().object_id;
+    c.mesh_version = scene_->summary().mesh_version;
+    c.frame_id = s->frame_id;
+    c.sim_tick = static_cast<uint64_t>(frame.tick);
+    protocol::FillVertexFrameChunk(frame.positions_m, encoding, frame.bounds, i, &c);
+    Transmit(s, wire::Channel::Frames, now_ns);
+  }
+}
+
+void SessionManager::SendStats(Session* s, int64_t now_ns) {
+  const LoopMetrics& m = sim_->metrics();
+  auto& st = Compose<protocol::Stats>();
+  st.sim_tick = static_cast<uint64_t>(std::max<int64_t>(0, tick_.tick));
+  st.step_ms_median = static_cast<float>(1e-6 * m.step_time.QuantileNs(0.5));
+  st.step_ms_p99 = static_cast<float>(1e-6 * m.step_time.QuantileNs(0.99));
+  st.step_ms_max = static_cast<float>(1e-6 * m.step_time.max_ns());
+  st.ticks_missed = static_cast<uint64_t>(m.ticks_missed.load(std::memory_order_relaxed));
+  st.resets = static_cast<uint64_t>(m.resets.load(std::memory_order_relaxed));
+  st.sessions = static_cast<uint16_t>(sessions_.size());
+  st.datagrams_received = counters_.received;
+  st.datagrams_sent = counters_.sent;
+  st.datagrams_dropped = counters_.total_dropped();
+  Transmit(s, wire::Channel::Stats, now_ns);
+}
+
+void SessionManager::SendMeshChunks(Session* s, int64_t now_ns) {
+  if (s->chunks_pending_count[0] + s->chunks_pending_count[1] == 0) return;
+  if (s->mesh_version != scene_->summary().mesh_version) {
+    // The scene changed under the transfer: the client asks again for the new mesh.
+    for (int p = 0; p < 2; ++p) {
+      s->chunks_pending[p].clear();
+      s->chunks_pending_count[p] = 0;
+    }
+    return;
+  }
+  int budget = config_.frames.max_chunks_per_tick;
+  for (int p = 0; p < 2 && budget > 0; ++p) {
+    std::vector<uint8_t>& pending = s->chunks_pending[p];
+    for (size_t i = 0; i < pending.size() && budget > 0; ++i) {
+      if (!pending[i]) continue;
+      auto& c = Compose<protocol::MeshChunk>();
+      c.object_id = scene_->summary().object_id;
+      c.mesh_version = scene_->summary().mesh_version;
+      if (p == 0) {
+        protocol::FillRestPositionChunk(scene_->rest_positions_m(), static_cast<int>(i), &c);
+      } else {
+        protocol::FillTriangleChunk(scene_->triangles(), static_cast<int>(i), &c);
+      }
+      Transmit(s, wire::Channel::Mesh, now_ns);
+      pending[i] = 0;
+      --s->chunks_pending_count[p];
+      --budget;
+    }
+  }
+}
+
+// ------------------------------------------------------------------ housekeeping
+
+void SessionManager::Housekeep(int64_t now_ns) {
+  const SessionSettings& cfg = config_.sessions;
+  std::vector<uint64_t> finished;
+  for (auto& [id, s] : sessions_) {
+    if (s.closing()) {
+      if (now_ns >= s.next_goodbye_ns) {
+        Compose<protocol::Goodbye>().reason = s.goodbye_reason;
+        Transmit(&s, wire::Channel::Control, now_ns);
+        s.next_goodbye_ns = now_ns + kGoodbyeSpacingNs;
+        if (--s.goodbyes_left == 0) finished.push_back(id);
+      }
+      continue;
+    }
+    const int64_t silent_ns = now_ns - s.last_received_ns;
+    if (silent_ns > cfg.drop_after_ms * 1'000'000LL) {
+      ++counters_.sessions_timed_out;
+      Log(spdlog::level::warn, "session " + std::to_string(id) + " silent for " +
+                                   std::to_string(silent_ns / 1'000'000) + " ms: dropped");
+      StartClosing(&s, wire::GoodbyeReason::Timeout, now_ns);
+      continue;
+    }
+    if (silent_ns > cfg.warn_after_ms * 1'000'000LL && !s.warned_silent) {
+      s.warned_silent = true;
+      Log(spdlog::level::warn, "session " + std::to_string(id) + " silent for " +
+                                   std::to_string(silent_ns / 1'000'000) + " ms");
+    }
+    const int64_t before = s.control.retransmissions();
+    if (!s.control.Retransmit(now_ns,
+                              [&](std::span<const uint8_t> b) { SendBytes(&s, b, now_ns); })) {
+      Log(spdlog::level::warn, "session " + std::to_string(id) +
+                                   ": a control message was never acknowledged: dropped");
+      StartClosing(&s, wire::GoodbyeReason::Timeout, now_ns);
+      continue;
+    }
+    counters_.retransmissions += static_cast<uint64_t>(s.control.retransmissions() - before);
+    if (s.ack_owed_since_ns != 0 && now_ns - s.ack_owed_since_ns >= kAckDelayNs) {
+      Compose<protocol::Pong>().ping_sequence = 0;  // carries the acknowledgement
+      Transmit(&s, wire::Channel::Control, now_ns);
+    }
+    if (now_ns - s.last_sent_ns > cfg.ping_interval_ms * 1'000'000LL) {
+      Compose<protocol::Ping>();
+      Transmit(&s, wire::Channel::Control, now_ns);
+    }
+  }
+  for (uint64_t id : finished) Remove(id);
+
+  // A scene load that finished: hand the scene to the simulation, or report the error.
+  std::unique_ptr<SceneRuntime> loaded;
+  std::string error;
+  if (loader_.Poll(&loaded, &error)) {
+    if (!loaded) {
+      Log(spdlog::level::err, "scene load failed: " + error);
+      SendResult(load_session_id_, load_command_id_, wire::ErrorCode::BadValue, error, now_ns);
+    } else {
+      Log(spdlog::level::info, "scene loaded: " + loaded->description());
+      SimCommand c{.kind = SimCommand::Kind::kSwapScene, .serial = next_command_serial_,
+                   .scene = loaded.get()};
+      if (sim_->commands().TryPush(c)) {
+        loaded.release();  // the simulation owns it now
+        ++next_command_serial_;
+        pending_commands_.push_back({c.serial, load_session_id_, load_command_id_});
+      } else {
+        SendResult(load_session_id_, load_command_id_, wire::ErrorCode::Busy,
+                   "command queue full", now_ns);
+      }
+    }
+  }
+
+  // Shutting down: once the forces are at zero (or the ramp took too long), say goodbye.
+  if (shutting_down_ && !goodbyes_started_ &&
+      (tick_.shut_down || now_ns - shutdown_started_ns_ > kShutdownRampTimeoutNs)) {
+    goodbyes_started_ = true;
+    for (auto& [id, s] : sessions_)
+      if (!s.closing()) StartClosing(&s, wire::GoodbyeReason::ServerShutdown, now_ns);
+  }
+}
+
+void SessionManager::StartClosing(Session* s, wire::GoodbyeReason reason, int64_t now_ns) {
+  s->goodbyes_left = 3;
+  s->next_goodbye_ns = now_ns;
+  s->goodbye_reason = reason;
+  if (s->probe_slot >= 0) FreeProbeSlot(s->probe_slot);
+  s->probe_slot = -1;
+}
+
+void SessionManager::Remove(uint64_t session_id) {
+  const auto it = sessions_.find(session_id);
+  if (it == sessions_.end()) return;
+  if (it->second.probe_slot >= 0) FreeProbeSlot(it->second.probe_slot);
+  session_of_peer_.erase(it->second.peer);
+  sessions_.erase(it);
+}
+
+void SessionManager::FreeProbeSlot(int slot) {
+  probe_owner_[slot] = 0;
+  sim_->probe_slot(slot).write_slot() = ProbeInput();  // session 0: the slot is free
+  sim_->probe_slot(slot).Publish();
+}
+
+void SessionManager::BeginShutdown(int64_t now_ns) {
+  if (shutting_down_) return;
+  shutting_down_ = true;
+  shutdown_started_ns_ = now_ns;
+  if (!sim_->commands().TryPush({.kind = SimCommand::Kind::kShutDown, .serial = next_command_serial_}))
+    Log(spdlog::level::warn, "shutdown: command queue full; goodbyes after the ramp timeout");
+  ++next_command_serial_;
+  Log(spdlog::level::info, "shutting down: ramping forces to zero");
+}
+
+bool SessionManager::shutdown_complete() const { return goodbyes_started_ && sessions_.empty(); }
+
+}  // namespace hapfem::server
