@@ -19,7 +19,7 @@ inline bool SequenceNewer(uint32_t a, uint32_t b) { return static_cast<int32_t>(
 
 class ControlSender {
  public:
-  static constexpr int kWindow = 16;       // reliable datagrams in flight, at most
+  static constexpr int kWindow = 16;            // reliable datagrams in flight, at most
   static constexpr int kMaxTransmissions = 11;  // the first and 10 retransmissions
   static constexpr int64_t kMinTimeoutNs = 20'000'000;
   static constexpr int64_t kMaxTimeoutNs = 1'000'000'000;

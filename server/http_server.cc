@@ -18,11 +18,16 @@ constexpr auto kRequestTimeout = std::chrono::seconds(2);
 
 const char* Reason(int status) {
   switch (status) {
-    case 200: return "OK";
-    case 404: return "Not Found";
-    case 405: return "Method Not Allowed";
-    case 503: return "Service Unavailable";
-    default: return "Bad Request";
+    case 200:
+      return "OK";
+    case 404:
+      return "Not Found";
+    case 405:
+      return "Method Not Allowed";
+    case 503:
+      return "Service Unavailable";
+    default:
+      return "Bad Request";
   }
 }
 
@@ -30,7 +35,9 @@ const char* Reason(int status) {
 class Connection : public std::enable_shared_from_this<Connection> {
  public:
   Connection(asio::ip::tcp::socket socket, const HttpServer::Handler* handler)
-      : socket_(std::move(socket)), timer_(socket_.get_executor()), buffer_(kMaxRequestBytes),
+      : socket_(std::move(socket)),
+        timer_(socket_.get_executor()),
+        buffer_(kMaxRequestBytes),
         handler_(handler) {}
 
   void Start() {

@@ -3,10 +3,10 @@
 #include <systemd/sd-daemon.h>
 #include <unistd.h>
 
+#include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 #include <asio/io_context.hpp>
 #include <asio/signal_set.hpp>
-#include <spdlog/spdlog.h>
 
 #include <atomic>
 #include <cmath>
@@ -42,7 +42,8 @@ SimulationSettings SimulationSettingsOf(const DaemonConfig& c, int notify_fd) {
   s.tick_rate_hz = c.tick_rate_hz;
   s.probe_radius_m = c.probe.radius_m;
   s.pose_timeout_ns = c.probe.pose_timeout_ms * 1'000'000LL;
-  s.frame_every_ticks = std::max(1, static_cast<int>(std::lround(c.tick_rate_hz / c.frames.max_rate_hz)));
+  s.frame_every_ticks =
+      std::max(1, static_cast<int>(std::lround(c.tick_rate_hz / c.frames.max_rate_hz)));
   s.notify_fd = notify_fd;
   return s;
 }
@@ -71,18 +72,19 @@ int Run(const Flags& flags) {
   try {
     network = std::make_unique<Network>(&io, config, &simulation, notify_fd);
     if (config.metrics.http) {
-      http = std::make_unique<HttpServer>(&io, config.metrics.http_port, [&](const std::string& path) {
-        if (path == "/metrics") {
-          return HttpResponse{200, "text/plain; version=0.0.4; charset=utf-8",
-                              PrometheusText(metrics, network->sessions())};
-        }
-        if (path == "/healthz") {
-          const bool ticking = MonotonicNowNs() - last_tick_change_ns < 1'000'000'000;
-          return ticking ? HttpResponse{200, "text/plain; charset=utf-8", "ok\n"}
-                         : HttpResponse{503, "text/plain; charset=utf-8", "loop not ticking\n"};
-        }
-        return HttpResponse{404, "text/plain; charset=utf-8", "not found\n"};
-      });
+      http =
+          std::make_unique<HttpServer>(&io, config.metrics.http_port, [&](const std::string& path) {
+            if (path == "/metrics") {
+              return HttpResponse{200, "text/plain; version=0.0.4; charset=utf-8",
+                                  PrometheusText(metrics, network->sessions())};
+            }
+            if (path == "/healthz") {
+              const bool ticking = MonotonicNowNs() - last_tick_change_ns < 1'000'000'000;
+              return ticking ? HttpResponse{200, "text/plain; charset=utf-8", "ok\n"}
+                             : HttpResponse{503, "text/plain; charset=utf-8", "loop not ticking\n"};
+            }
+            return HttpResponse{404, "text/plain; charset=utf-8", "not found\n"};
+          });
     }
   } catch (const std::exception& e) {
     std::cerr << "hapfemd: " << e.what() << "\n";
@@ -103,7 +105,8 @@ int Run(const Flags& flags) {
     close(notify_fd);
     return 2;
   }
-  spdlog::info("hapfemd {} starting: {}", HAPFEM_VERSION, simulation.current_scene()->description());
+  spdlog::info("hapfemd {} starting: {}", HAPFEM_VERSION,
+               simulation.current_scene()->description());
 
   std::thread sim_thread([&] {
     SteadyClock clock;

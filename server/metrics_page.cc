@@ -32,8 +32,8 @@ void Value(std::string* out, const char* name, const char* type, const char* hel
 std::string PrometheusText(const LoopMetrics& loop, const SessionManager& sessions) {
   std::string out;
   const auto load = [](const std::atomic<int64_t>& a) { return a.load(std::memory_order_relaxed); };
-  Summary(&out, "hapfem_tick_period_error_seconds",
-          "Start of each tick minus its deadline.", loop.period_error);
+  Summary(&out, "hapfem_tick_period_error_seconds", "Start of each tick minus its deadline.",
+          loop.period_error);
   Summary(&out, "hapfem_tick_step_seconds", "Time each tick took (contact, step, publish).",
           loop.step_time);
   Value(&out, "hapfem_ticks_run_total", "counter", "Ticks run.", load(loop.ticks_run));
@@ -87,20 +87,21 @@ std::string PrometheusText(const LoopMetrics& loop, const SessionManager& sessio
         "Reliable control datagrams sent again.", c.retransmissions);
   Value(&out, "hapfem_sessions", "gauge", "Sessions open.", sessions.sessions().size());
 
-  Metric(&out, "hapfem_session_datagrams_total", "counter",
-         "Datagrams per session and direction.");
+  Metric(&out, "hapfem_session_datagrams_total", "counter", "Datagrams per session and direction.");
   for (const auto& [id, s] : sessions.sessions()) {
-    fmt::format_to(std::back_inserter(out),
-                   "hapfem_session_datagrams_total{{session=\"{:016x}\",role=\"{}\",direction=\"in\"}} {}\n"
-                   "hapfem_session_datagrams_total{{session=\"{:016x}\",role=\"{}\",direction=\"out\"}} {}\n",
-                   id, wire::EnumNameRole(s.role), s.counters.received, id,
-                   wire::EnumNameRole(s.role), s.counters.sent);
+    fmt::format_to(
+        std::back_inserter(out),
+        "hapfem_session_datagrams_total{{session=\"{:016x}\",role=\"{}\",direction=\"in\"}} {}\n"
+        "hapfem_session_datagrams_total{{session=\"{:016x}\",role=\"{}\",direction=\"out\"}} {}\n",
+        id, wire::EnumNameRole(s.role), s.counters.received, id, wire::EnumNameRole(s.role),
+        s.counters.sent);
   }
   Metric(&out, "hapfem_session_poses_lost_total", "counter",
          "Probe poses missing from a session's sequence (loss).");
   for (const auto& [id, s] : sessions.sessions()) {
-    fmt::format_to(std::back_inserter(out), "hapfem_session_poses_lost_total{{session=\"{:016x}\"}} {}\n",
-                   id, s.counters.poses_lost);
+    fmt::format_to(std::back_inserter(out),
+                   "hapfem_session_poses_lost_total{{session=\"{:016x}\"}} {}\n", id,
+                   s.counters.poses_lost);
   }
   Metric(&out, "hapfem_session_poses_reordered_total", "counter",
          "Probe poses older than the newest applied (reordering), dropped.");
@@ -112,8 +113,9 @@ std::string PrometheusText(const LoopMetrics& loop, const SessionManager& sessio
   Metric(&out, "hapfem_session_rtt_seconds", "gauge", "Smoothed round-trip time per session.");
   for (const auto& [id, s] : sessions.sessions()) {
     if (!s.clock.valid()) continue;
-    fmt::format_to(std::back_inserter(out), "hapfem_session_rtt_seconds{{session=\"{:016x}\"}} {:.9f}\n",
-                   id, 1e-9 * s.clock.smoothed_rtt_ns());
+    fmt::format_to(std::back_inserter(out),
+                   "hapfem_session_rtt_seconds{{session=\"{:016x}\"}} {:.9f}\n", id,
+                   1e-9 * s.clock.smoothed_rtt_ns());
   }
   return out;
 }

@@ -6,15 +6,24 @@ namespace hapfem::server {
 
 DropReason DropReasonOf(wire::GateError error) {
   switch (error) {
-    case wire::GateError::kSealed: return DropReason::kSealed;
-    case wire::GateError::kTooShort: return DropReason::kTooShort;
-    case wire::GateError::kTooLong: return DropReason::kTooLong;
-    case wire::GateError::kSizeMismatch: return DropReason::kSizeMismatch;
-    case wire::GateError::kNotHapfem: return DropReason::kNotHapfem;
-    case wire::GateError::kMalformed: return DropReason::kMalformed;
-    case wire::GateError::kVersion: return DropReason::kVersion;
-    case wire::GateError::kUnknownMessage: return DropReason::kUnknownMessage;
-    case wire::GateError::kNone: break;
+    case wire::GateError::kSealed:
+      return DropReason::kSealed;
+    case wire::GateError::kTooShort:
+      return DropReason::kTooShort;
+    case wire::GateError::kTooLong:
+      return DropReason::kTooLong;
+    case wire::GateError::kSizeMismatch:
+      return DropReason::kSizeMismatch;
+    case wire::GateError::kNotHapfem:
+      return DropReason::kNotHapfem;
+    case wire::GateError::kMalformed:
+      return DropReason::kMalformed;
+    case wire::GateError::kVersion:
+      return DropReason::kVersion;
+    case wire::GateError::kUnknownMessage:
+      return DropReason::kUnknownMessage;
+    case wire::GateError::kNone:
+      break;
   }
   return DropReason::kBadValue;  // the gate passed: a value check failed
 }
@@ -27,15 +36,16 @@ const char* DropReasonName(DropReason reason) {
         wire::GateError::kVersion, wire::GateError::kUnknownMessage}) {
     if (DropReasonOf(e) == reason) return wire::GateErrorName(e);
   }
-  static const char* const kAfterGate[] = {
-      "bad_value",  "rate_limited", "hello_too_small", "handshake_limited",
-      "no_session", "wrong_source", "closing",         "not_allowed",
-      "stale",      "duplicate",    "out_of_order",    "unexpected"};
+  static const char* const kAfterGate[] = {"bad_value",         "rate_limited", "hello_too_small",
+                                           "handshake_limited", "no_session",   "wrong_source",
+                                           "closing",           "not_allowed",  "stale",
+                                           "duplicate",         "out_of_order", "unexpected"};
   const int i = static_cast<int>(reason) - static_cast<int>(DropReason::kBadValue);
   static_assert(sizeof kAfterGate / sizeof *kAfterGate ==
-                static_cast<size_t>(DropReason::kCount) - static_cast<size_t>(DropReason::kBadValue));
+                static_cast<size_t>(DropReason::kCount) -
+                    static_cast<size_t>(DropReason::kBadValue));
   return i >= 0 && i < static_cast<int>(sizeof kAfterGate / sizeof *kAfterGate) ? kAfterGate[i]
-                                                                                 : "?";
+                                                                                : "?";
 }
 
 }  // namespace hapfem::server

@@ -12,8 +12,15 @@ namespace hapfem::server {
 
 enum class DropReason : uint8_t {
   // The decode gate (docs/PROTOCOL.md section 7), in its order.
-  kSealed, kTooShort, kTooLong, kSizeMismatch, kNotHapfem, kMalformed, kVersion,
-  kUnknownMessage, kBadValue,
+  kSealed,
+  kTooShort,
+  kTooLong,
+  kSizeMismatch,
+  kNotHapfem,
+  kMalformed,
+  kVersion,
+  kUnknownMessage,
+  kBadValue,
   // After decoding.
   kRateLimited,       // the source's token bucket was empty
   kHelloTooSmall,     // a Hello below 256 bytes: answering it would amplify

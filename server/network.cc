@@ -52,17 +52,16 @@ bool Network::Send(const asio::ip::udp::endpoint& to, std::span<const uint8_t> b
 }
 
 void Network::Receive() {
-  socket_.async_receive_from(asio::buffer(receive_buffer_), from_,
-                             [this](const std::error_code& error, size_t size) {
-                               if (error == asio::error::operation_aborted) return;
-                               // Other errors (e.g. ICMP port unreachable of an earlier send)
-                               // concern no datagram: receive again.
-                               if (!error) {
-                                 sessions_->OnDatagram(from_, {receive_buffer_.data(), size},
-                                                       MonotonicNowNs());
-                               }
-                               Receive();
-                             });
+  socket_.async_receive_from(
+      asio::buffer(receive_buffer_), from_, [this](const std::error_code& error, size_t size) {
+        if (error == asio::error::operation_aborted) return;
+        // Other errors (e.g. ICMP port unreachable of an earlier send)
+        // concern no datagram: receive again.
+        if (!error) {
+          sessions_->OnDatagram(from_, {receive_buffer_.data(), size}, MonotonicNowNs());
+        }
+        Receive();
+      });
 }
 
 void Network::WaitForTick() {

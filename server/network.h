@@ -23,8 +23,7 @@ class Network final : public DatagramSink {
  public:
   /// Binds the socket. @param notify_fd the eventfd the simulation writes after every tick.
   /// @throws std::system_error (e.g. the port is in use), naming the address.
-  Network(asio::io_context* io, const DaemonConfig& config, Simulation* simulation,
-          int notify_fd);
+  Network(asio::io_context* io, const DaemonConfig& config, Simulation* simulation, int notify_fd);
   ~Network() override;
 
   /// Starts receiving, waiting for ticks and the housekeeping timer.

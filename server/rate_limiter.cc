@@ -12,8 +12,8 @@ bool TakeToken(BucketLevel* level, double rate_per_s, double burst, int64_t now_
   if (level->tokens < 0) {
     level->tokens = burst;
   } else if (now_ns > level->last_ns) {
-    level->tokens = std::min(burst, level->tokens + rate_per_s * 1e-9 *
-                                                        static_cast<double>(now_ns - level->last_ns));
+    level->tokens = std::min(
+        burst, level->tokens + rate_per_s * 1e-9 * static_cast<double>(now_ns - level->last_ns));
   }
   level->last_ns = std::max(level->last_ns, now_ns);
   if (level->tokens < 1.0) return false;

@@ -39,10 +39,9 @@ RealtimeReport ApplyRealtime(const RealtimeSettings& settings, pthread_t thread)
       report.applied.push_back("simulation thread SCHED_FIFO priority " +
                                std::to_string(settings.fifo_priority));
     } else {
-      report.warnings.push_back("realtime.fifo_priority = " +
-                                std::to_string(settings.fifo_priority) + ": " +
-                                std::strerror(error) +
-                                " (needs CAP_SYS_NICE or LimitRTPRIO); running SCHED_OTHER");
+      report.warnings.push_back(
+          "realtime.fifo_priority = " + std::to_string(settings.fifo_priority) + ": " +
+          std::strerror(error) + " (needs CAP_SYS_NICE or LimitRTPRIO); running SCHED_OTHER");
     }
   }
   return report;

@@ -19,8 +19,7 @@ std::unique_ptr<SceneRuntime> SceneLoader::Build(io::SceneConfig config,
   if (config.method != io::SolverMethod::kGrouped) {
     throw io::InputError(config.source + ": solver.method: hapfemd runs the grouped solver only");
   }
-  return std::make_unique<SceneRuntime>(io::BuildScene(std::move(config)), contact,
-                                        mesh_version);
+  return std::make_unique<SceneRuntime>(io::BuildScene(std::move(config)), contact, mesh_version);
 }
 
 bool SceneLoader::Start(const std::string& file_name, uint32_t mesh_version, std::string* error) {

@@ -25,8 +25,8 @@ struct StreamGrants {
 /// Per-session datagram counts (the /metrics labels them by session).
 struct SessionCounters {
   uint64_t received = 0, sent = 0, bytes_in = 0, bytes_out = 0;
-  uint64_t poses = 0;          // probe poses applied
-  uint64_t poses_lost = 0;     // gaps in the probe sequence
+  uint64_t poses = 0;            // probe poses applied
+  uint64_t poses_lost = 0;       // gaps in the probe sequence
   uint64_t poses_reordered = 0;  // older than the newest applied (dropped)
   uint64_t control_duplicates = 0;
 };

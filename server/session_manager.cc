@@ -30,9 +30,9 @@ SessionManager::SessionManager(const DaemonConfig& config, Simulation* simulatio
       source_limiter_(config.sessions.source_packets_per_s,
                       std::max(8.0, config.sessions.source_packets_per_s / 4)),
       // About max_pending_handshakes challenges per cookie lifetime, at most.
-      handshake_limiter_(config.sessions.max_pending_handshakes * 1000.0 /
-                             config.sessions.cookie_lifetime_ms,
-                         config.sessions.max_pending_handshakes),
+      handshake_limiter_(
+          config.sessions.max_pending_handshakes * 1000.0 / config.sessions.cookie_lifetime_ms,
+          config.sessions.max_pending_handshakes),
       scene_(simulation->current_scene()),
       loader_(config.scene_directory, config.contact) {
   next_mesh_version_ = scene_->summary().mesh_version + 1;
@@ -55,8 +55,8 @@ void SessionManager::Log(int level, std::string text) {
 
 // ------------------------------------------------------------------ intake
 
-void SessionManager::OnDatagram(const asio::ip::udp::endpoint& from,
-                                std::span<const uint8_t> bytes, int64_t now_ns) {
+void SessionManager::OnDatagram(const asio::ip::udp::endpoint& from, std::span<const uint8_t> bytes,
+                                int64_t now_ns) {
   ++counters_.received;
   counters_.bytes_in += bytes.size();
   const auto known = session_of_peer_.find(from);
@@ -86,12 +86,10 @@ void SessionManager::OnDatagram(const asio::ip::udp::endpoint& from,
   OnSessionDatagram(&s, now_ns);
 }
 
-void SessionManager::OnHandshake(const asio::ip::udp::endpoint& from, size_t size,
-                                 int64_t now_ns) {
+void SessionManager::OnHandshake(const asio::ip::udp::endpoint& from, size_t size, int64_t now_ns) {
   if (in_.envelope.channel != wire::Channel::Control) return Drop(DropReason::kNoSession);
   if (std::holds_alternative<protocol::Hello>(in_.message)) return OnHello(from, size, now_ns);
-  if (std::holds_alternative<protocol::Connect>(in_.message))
-    return OnConnect(from, size, now_ns);
+  if (std::holds_alternative<protocol::Connect>(in_.message)) return OnConnect(from, size, now_ns);
   Drop(DropReason::kNoSession);
 }
 
@@ -110,8 +108,7 @@ void SessionManager::OnHello(const asio::ip::udp::endpoint& from, size_t size, i
   Applied();
 }
 
-void SessionManager::OnConnect(const asio::ip::udp::endpoint& from, size_t size,
-                               int64_t now_ns) {
+void SessionManager::OnConnect(const asio::ip::udp::endpoint& from, size_t size, int64_t now_ns) {
   const auto& connect = std::get<protocol::Connect>(in_.message);
   Applied();
   switch (cookies_.Check({connect.cookie.data(), connect.cookie.size()}, from, Ms(now_ns))) {
@@ -189,9 +186,9 @@ Session* SessionManager::Open(const asio::ip::udp::endpoint& from, const Cookie&
     sim_->probe_slot(slot).Publish();
   }
   ++counters_.sessions_opened;
-  Log(spdlog::level::info, "session " + std::to_string(id) + " opened: " +
-                               wire::EnumNameRole(s.role) + " \"" + s.name + "\" from " +
-                               Describe(from) + (slot >= 0 ? ", probe " + std::to_string(slot) : ""));
+  Log(spdlog::level::info,
+      "session " + std::to_string(id) + " opened: " + wire::EnumNameRole(s.role) + " \"" + s.name +
+          "\" from " + Describe(from) + (slot >= 0 ? ", probe " + std::to_string(slot) : ""));
   SendWelcome(&s, now_ns);
   return &s;
 }
@@ -249,8 +246,7 @@ void SessionManager::SendWelcome(Session* s, int64_t now_ns) {
 }
 
 void SessionManager::Reject(const asio::ip::udp::endpoint& to, size_t request_size,
-                            wire::RejectReason reason, const std::string& detail,
-                            int64_t now_ns) {
+                            wire::RejectReason reason, const std::string& detail, int64_t now_ns) {
   auto& r = Compose<protocol::Reject>();
   r.reason = reason;
   r.detail.Assign(detail.substr(0, protocol::kMaxDetailBytes));
@@ -345,9 +341,9 @@ void SessionManager::OnControl(Session* s, int64_t now_ns) {
   } else if (const auto* command = std::get_if<protocol::Command>(&in_.message)) {
     OnCommand(s, *command, now_ns);
   } else if (const auto* error = std::get_if<protocol::Error>(&in_.message)) {
-    Log(spdlog::level::warn, "session " + std::to_string(s->id) + " reports an error: " +
-                                 wire::EnumNameErrorCode(error->code) + " " +
-                                 std::string(error->detail.view()));
+    Log(spdlog::level::warn, "session " + std::to_string(s->id) +
+                                 " reports an error: " + wire::EnumNameErrorCode(error->code) +
+                                 " " + std::string(error->detail.view()));
   } else {
     return Drop(DropReason::kUnexpected);  // a server's message, or a repeated handshake
   }
@@ -378,8 +374,8 @@ void SessionManager::OnProbePose(Session* s, const protocol::ProbePose& pose, in
   in.orientation = Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()).normalized();
   in.velocity_m_per_s = Vec3(v.x(), v.y(), v.z());
   in.guard = config_.force;
-  in.guard.max_force_n = std::min(in.guard.max_force_n,
-                                  static_cast<double>(s->device_limits.max_force_n()));
+  in.guard.max_force_n =
+      std::min(in.guard.max_force_n, static_cast<double>(s->device_limits.max_force_n()));
   sim_->probe_slot(s->probe_slot).Publish();
   Applied();
 }
@@ -405,7 +401,8 @@ void SessionManager::OnMissingChunks(Session* s, const protocol::MissingChunks& 
       m.mesh_version != scene_->summary().mesh_version) {
     return;  // about another mesh: the client will see the newer version in the frames
   }
-  std::vector<uint8_t>& pending = s->chunks_pending[m.part == wire::MeshPart::RestPositions ? 0 : 1];
+  std::vector<uint8_t>& pending =
+      s->chunks_pending[m.part == wire::MeshPart::RestPositions ? 0 : 1];
   size_t& count = s->chunks_pending_count[m.part == wire::MeshPart::RestPositions ? 0 : 1];
   for (uint16_t index : m.chunk_indices) {
     if (index < pending.size() && !pending[index]) {
@@ -435,14 +432,14 @@ void SessionManager::OnCommand(Session* s, const protocol::Command& m, int64_t n
       std::string error;
       if (!loader_.Start(std::string(m.argument.view()), next_mesh_version_, &error)) {
         return SendResult(s->id, m.command_id,
-                          loader_.busy() ? wire::ErrorCode::Busy : wire::ErrorCode::BadValue,
-                          error, now_ns);
+                          loader_.busy() ? wire::ErrorCode::Busy : wire::ErrorCode::BadValue, error,
+                          now_ns);
       }
       ++next_mesh_version_;
       load_session_id_ = s->id;
       load_command_id_ = m.command_id;
-      Log(spdlog::level::info, "loading scene " + std::string(m.argument.view()) +
-                                   " for session " + std::to_string(s->id));
+      Log(spdlog::level::info, "loading scene " + std::string(m.argument.view()) + " for session " +
+                                   std::to_string(s->id));
       return;
     }
     case wire::CommandKind::StartRecording:

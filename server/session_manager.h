@@ -98,8 +98,8 @@ class SessionManager {
   void Transmit(Session* s, wire::Channel channel, int64_t now_ns);
   bool TransmitReliable(Session* s, int64_t now_ns);
   void SendBytes(Session* s, std::span<const uint8_t> bytes, int64_t now_ns);
-  void SendError(Session* s, wire::ErrorCode code, const std::string& detail,
-                 wire::Channel channel, uint32_t sequence, int64_t now_ns);
+  void SendError(Session* s, wire::ErrorCode code, const std::string& detail, wire::Channel channel,
+                 uint32_t sequence, int64_t now_ns);
   void SendResult(uint64_t session_id, uint32_t command_id, wire::ErrorCode error,
                   const std::string& detail, int64_t now_ns);
   void SendTickStreams(int64_t now_ns);
@@ -129,8 +129,8 @@ class SessionManager {
   std::array<uint64_t, kMaxProbes> probe_owner_{};  // session holding each slot; 0: free
   NetCounters counters_;
 
-  TickOutput tick_;                   // the newest tick output taken
-  SceneRuntime* scene_;               // the scene of the newest tick
+  TickOutput tick_;                     // the newest tick output taken
+  SceneRuntime* scene_;                 // the scene of the newest tick
   std::vector<SceneRuntime*> retired_;  // replaced scenes, deleted once no longer current
   uint32_t next_mesh_version_ = 2;
 

@@ -9,9 +9,9 @@
 namespace hapfem::server {
 namespace {
 
-constexpr int64_t kGoodbyeSpacingNs = 10'000'000;  // docs/PROTOCOL.md: 3 times, 10 ms apart
+constexpr int64_t kGoodbyeSpacingNs = 10'000'000;   // docs/PROTOCOL.md: 3 times, 10 ms apart
 constexpr int64_t kErrorSpacingNs = 2'000'000'000;  // one Error per 2 s per session
-constexpr int64_t kAckDelayNs = 1'000'000;         // a Pong carries an owed ack after this
+constexpr int64_t kAckDelayNs = 1'000'000;          // a Pong carries an owed ack after this
 constexpr int64_t kShutdownRampTimeoutNs = 500'000'000;
 
 wire::Vec3 ToWire(const Vec3& v) {
@@ -49,9 +49,8 @@ void SessionManager::Transmit(Session* s, wire::Channel channel, int64_t now_ns)
   e.session_id = s->id;
   e.channel = channel;
   // Unreliable Control datagrams repeat the newest reliable sequence (docs/PROTOCOL.md 4).
-  e.sequence = channel == wire::Channel::Control
-                   ? s->control.newest_sequence()
-                   : ++s->sent_sequence[static_cast<size_t>(channel)];
+  e.sequence = channel == wire::Channel::Control ? s->control.newest_sequence()
+                                                 : ++s->sent_sequence[static_cast<size_t>(channel)];
   e.send_time_ns = now_ns;
   e.echo_channel = s->newest_received.channel;
   e.echo_sequence = s->newest_received.sequence;
@@ -134,8 +133,7 @@ void SessionManager::Service(int64_t now_ns) {
 }
 
 void SessionManager::FinishCommands(int64_t now_ns) {
-  while (!pending_commands_.empty() &&
-         pending_commands_.front().serial <= tick_.commands_applied) {
+  while (!pending_commands_.empty() && pending_commands_.front().serial <= tick_.commands_applied) {
     const PendingCommand c = pending_commands_.front();
     pending_commands_.pop_front();
     SendResult(c.session_id, c.command_id, wire::ErrorCode::None, "", now_ns);
@@ -299,8 +297,8 @@ void SessionManager::Housekeep(int64_t now_ns) {
     const int64_t before = s.control.retransmissions();
     if (!s.control.Retransmit(now_ns,
                               [&](std::span<const uint8_t> b) { SendBytes(&s, b, now_ns); })) {
-      Log(spdlog::level::warn, "session " + std::to_string(id) +
-                                   ": a control message was never acknowledged: dropped");
+      Log(spdlog::level::warn,
+          "session " + std::to_string(id) + ": a control message was never acknowledged: dropped");
       StartClosing(&s, wire::GoodbyeReason::Timeout, now_ns);
       continue;
     }
@@ -325,15 +323,16 @@ void SessionManager::Housekeep(int64_t now_ns) {
       SendResult(load_session_id_, load_command_id_, wire::ErrorCode::BadValue, error, now_ns);
     } else {
       Log(spdlog::level::info, "scene loaded: " + loaded->description());
-      SimCommand c{.kind = SimCommand::Kind::kSwapScene, .serial = next_command_serial_,
+      SimCommand c{.kind = SimCommand::Kind::kSwapScene,
+                   .serial = next_command_serial_,
                    .scene = loaded.get()};
       if (sim_->commands().TryPush(c)) {
         loaded.release();  // the simulation owns it now
         ++next_command_serial_;
         pending_commands_.push_back({c.serial, load_session_id_, load_command_id_});
       } else {
-        SendResult(load_session_id_, load_command_id_, wire::ErrorCode::Busy,
-                   "command queue full", now_ns);
+        SendResult(load_session_id_, load_command_id_, wire::ErrorCode::Busy, "command queue full",
+                   now_ns);
       }
     }
   }
@@ -373,7 +372,8 @@ void SessionManager::BeginShutdown(int64_t now_ns) {
   if (shutting_down_) return;
   shutting_down_ = true;
   shutdown_started_ns_ = now_ns;
-  if (!sim_->commands().TryPush({.kind = SimCommand::Kind::kShutDown, .serial = next_command_serial_}))
+  if (!sim_->commands().TryPush(
+          {.kind = SimCommand::Kind::kShutDown, .serial = next_command_serial_}))
     Log(spdlog::level::warn, "shutdown: command queue full; goodbyes after the ramp timeout");
   ++next_command_serial_;
   Log(spdlog::level::info, "shutting down: ramping forces to zero");

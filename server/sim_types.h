@@ -59,7 +59,7 @@ struct ProbeOutput {
 /// Everything a tick produced (simulation thread -> network thread).
 struct TickOutput {
   int64_t tick = -1;
-  int64_t time_ns = 0;  // steady clock at the tick's start
+  int64_t time_ns = 0;            // steady clock at the tick's start
   SceneRuntime* scene = nullptr;  // the network thread reads its frames() and immutable parts
   uint64_t commands_applied = 0;  // serial of the newest command applied
   bool paused = false;

@@ -1,5 +1,6 @@
 add_executable(hapfem_server_tests
   ../solver/allocation_counter.cc
+  cookie_jar_test.cc
   force_guard_test.cc
   latency_histogram_test.cc
   simulation_test.cc
@@ -8,3 +9,15 @@ add_executable(hapfem_server_tests
 )
 target_link_libraries(hapfem_server_tests PRIVATE hapfem_server GTest::gtest_main hapfem_warnings)
 gtest_discover_tests(hapfem_server_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
+
+# Integration tests: the real daemon over 127.0.0.1.
+add_executable(hapfem_daemon_tests
+  daemon_process.cc
+  daemon_test.cc
+  udp_test_client.cc
+)
+target_compile_definitions(hapfem_daemon_tests PRIVATE HAPFEMD_PATH="$<TARGET_FILE:hapfemd>")
+target_link_libraries(hapfem_daemon_tests PRIVATE hapfem_protocol GTest::gtest_main hapfem_warnings)
+add_dependencies(hapfem_daemon_tests hapfemd)
+gtest_discover_tests(hapfem_daemon_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
+                     PROPERTIES TIMEOUT 120)

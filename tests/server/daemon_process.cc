@@ -1,0 +1,154 @@
+#include "daemon_process.h"
+
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <fstream>
+#include <regex>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+namespace hapfem::server::testing {
+namespace {
+
+constexpr char kScene[] = R"(
+[mesh.box]
+cells = [8, 2, 2]
+size_m = [0.4, 0.1, 0.1]
+origin_m = [0.0, -0.05, -0.05]
+[material]
+youngs_modulus_pa = 5.0e5
+poisson_ratio = 0.3
+density_kg_per_m3 = 1000.0
+[damping]
+alpha_per_s = 30.0
+[[boundary.fixed_box]]
+min_m = [-0.001, -1.0, -1.0]
+max_m = [0.001, 1.0, 1.0]
+[groups]
+count = 2
+)";
+
+}  // namespace
+
+std::string DaemonConfigText(const std::string& daemon_sections) {
+  return "[metrics]\nhttp_port = 0\nlog_interval_s = 1.0\n" + daemon_sections + kScene;
+}
+
+DaemonProcess::DaemonProcess(const std::string& config_text, Start expect) {
+  char pattern[] = "/tmp/hapfemd-test-XXXXXX";
+  directory_ = mkdtemp(pattern);
+  const std::filesystem::path config = directory_ / "hapfemd.toml";
+  std::ofstream(config) << config_text;
+
+  int pipe_fds[2];
+  if (pipe(pipe_fds) != 0) {
+    ADD_FAILURE() << "pipe";
+    return;
+  }
+  pid_ = fork();
+  if (pid_ == 0) {
+    dup2(pipe_fds[1], STDERR_FILENO);
+    close(pipe_fds[0]);
+    close(pipe_fds[1]);
+    execl(HAPFEMD_PATH, HAPFEMD_PATH, "--config", config.c_str(), "--port", "0",
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  close(pipe_fds[1]);
+  log_fd_ = pipe_fds[0];
+  fcntl(log_fd_, F_SETFL, O_NONBLOCK);
+
+  const std::regex listening(
+      R"(listening on udp 127\.0\.0\.1:(\d+)(, metrics http 127\.0\.0\.1:(\d+))?)");
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  std::smatch m;
+  while (std::chrono::steady_clock::now() < deadline) {
+    pollfd p{log_fd_, POLLIN, 0};
+    poll(&p, 1, 100);
+    ReadLog();
+    if (std::regex_search(log_, m, listening)) {
+      udp_port_ = static_cast<uint16_t>(std::stoi(m[1]));
+      if (m[3].matched) http_port_ = static_cast<uint16_t>(std::stoi(m[3]));
+      return;
+    }
+    int status;
+    if (waitpid(pid_, &status, WNOHANG) == pid_) {
+      pid_ = -1;
+      ReadLog();
+      exit_status_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      if (expect == Start::kExpectRunning) ADD_FAILURE() << "hapfemd exited at start-up:\n" << log_;
+      return;
+    }
+  }
+  ADD_FAILURE() << "hapfemd did not report its ports:\n" << log_;
+}
+
+DaemonProcess::~DaemonProcess() {
+  if (pid_ > 0) {
+    kill(pid_, SIGKILL);
+    waitpid(pid_, nullptr, 0);
+  }
+  if (log_fd_ >= 0) close(log_fd_);
+  std::error_code ignored;
+  std::filesystem::remove_all(directory_, ignored);
+}
+
+const std::string& DaemonProcess::ReadLog() {
+  char buffer[4096];
+  ssize_t n;
+  while (log_fd_ >= 0 && (n = read(log_fd_, buffer, sizeof buffer)) > 0) log_.append(buffer, n);
+  return log_;
+}
+
+void DaemonProcess::Signal(int signal) {
+  if (pid_ > 0) kill(pid_, signal);
+}
+
+int DaemonProcess::WaitForExit(int timeout_ms) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+  while (pid_ > 0 && std::chrono::steady_clock::now() < deadline) {
+    int status;
+    if (waitpid(pid_, &status, WNOHANG) == pid_) {
+      pid_ = -1;
+      ReadLog();
+      exit_status_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      return exit_status_;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return -1;
+}
+
+std::string HttpGet(uint16_t port, const std::string& path) {
+  const int fd = socket(AF_INET, SOCK_STREAM, 0);
+  timeval timeout{5, 0};
+  setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
+  setsockopt(fd, SOL_SOCKET, SO_SNDTIMEO, &timeout, sizeof timeout);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(port);
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  std::string response;
+  if (connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0) {
+    const std::string request = "GET " + path + " HTTP/1.0\r\nHost: 127.0.0.1\r\n\r\n";
+    if (send(fd, request.data(), request.size(), 0) == static_cast<ssize_t>(request.size())) {
+      char buffer[4096];
+      ssize_t n;
+      while ((n = recv(fd, buffer, sizeof buffer, 0)) > 0) response.append(buffer, n);
+    }
+  }
+  close(fd);
+  return response;
+}
+
+}  // namespace hapfem::server::testing

@@ -1,0 +1,51 @@
+#pragma once
+// The real hapfemd for integration tests: writes a config to a temporary folder, starts the
+// daemon on 127.0.0.1 with any free UDP and HTTP port, reads the ports from its log, and stops
+// it with a signal. Every wait is bounded.
+
+#include <sys/types.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+namespace hapfem::server::testing {
+
+class DaemonProcess {
+ public:
+  /// Starts hapfemd with `config_text` (ports are set to 0 by the caller's text or here).
+  /// Fails the test (and leaves running() false) if it does not report its ports in 30 s.
+  enum class Start { kExpectRunning, kExpectFailure };
+  explicit DaemonProcess(const std::string& config_text, Start expect = Start::kExpectRunning);
+  ~DaemonProcess();  // SIGKILL if still running
+
+  bool running() const { return pid_ > 0; }
+  /// The exit status of a daemon that stopped (-1 while running).
+  int exit_status() const { return exit_status_; }
+  uint16_t udp_port() const { return udp_port_; }
+  uint16_t http_port() const { return http_port_; }
+  const std::filesystem::path& directory() const { return directory_; }
+
+  /// Sends a signal; then WaitForExit.
+  void Signal(int signal);
+  /// Waits up to timeout_ms for the process to exit. @returns its exit status, or -1 on timeout.
+  int WaitForExit(int timeout_ms);
+  /// Everything the daemon wrote to stderr so far (reads what is pending).
+  const std::string& ReadLog();
+
+ private:
+  std::filesystem::path directory_;
+  pid_t pid_ = -1;
+  int log_fd_ = -1;
+  std::string log_;
+  uint16_t udp_port_ = 0, http_port_ = 0;
+  int exit_status_ = -1;
+};
+
+/// A daemon config: the daemon sections given, on any free ports, with the small test beam.
+std::string DaemonConfigText(const std::string& daemon_sections);
+
+/// GET path from 127.0.0.1:port; returns status line + body ("" on failure). Bounded: 5 s.
+std::string HttpGet(uint16_t port, const std::string& path);
+
+}  // namespace hapfem::server::testing

@@ -1,0 +1,317 @@
+// Integration tests: the real hapfemd, over UDP on 127.0.0.1 only. Loops are bounded in count
+// and time; nothing asserts wall-clock speed.
+#include <signal.h>
+
+#include <algorithm>
+#include <cmath>
+#include <regex>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "daemon_process.h"
+#include "protocol/chunking.h"
+#include "udp_test_client.h"
+
+namespace hapfem::server::testing {
+namespace {
+
+using protocol::Datagram;
+template <typename M>
+bool Is(const Received& r) {
+  return std::holds_alternative<M>(r.datagram.message);
+}
+template <typename M>
+const M& As(const Received& r) {
+  return std::get<M>(r.datagram.message);
+}
+
+// The small beam's top face is at z = 0.05 m; its free end at x = 0.4 m. The probe (2 cm
+// sphere) touches the top face above x = 0.35 m when its centre is at z = 0.07 m.
+protocol::ProbePose PoseAtDepth(double depth_m) {
+  protocol::ProbePose p;
+  p.pose = wire::Pose(wire::Vec3(0.35f, 0.0f, static_cast<float>(0.07 - depth_m)),
+                      wire::Quat(1, 0, 0, 0));
+  return p;
+}
+
+// Metric value from /metrics text ("name{labels} value" or "name value"); NaN if absent.
+double MetricValue(const std::string& text, const std::string& name_and_labels) {
+  const size_t at = text.find("\n" + name_and_labels + " ");
+  if (at == std::string::npos) return NAN;
+  return std::stod(text.substr(at + name_and_labels.size() + 2));
+}
+
+TEST(DaemonTest, HandshakeGivesAWelcomeWithTheObject) {
+  DaemonProcess daemon(DaemonConfigText(""));
+  ASSERT_TRUE(daemon.running());
+  UdpTestClient client(daemon.udp_port());
+  const protocol::Hello hello =
+      client.MakeHello(wire::Role::Viewer, {wire::StreamRate(wire::Stream::VertexFrames, 60)});
+  const std::optional<Received> welcome = client.Handshake(hello);
+  ASSERT_TRUE(welcome && Is<protocol::Welcome>(*welcome));
+  const protocol::Welcome& w = As<protocol::Welcome>(*welcome);
+  EXPECT_NE(w.session_id, 0u);
+  EXPECT_EQ(w.tick_rate_hz, 1000.0f);
+  EXPECT_EQ(w.object.tet_count, 8u * 2 * 2 * 5);
+  EXPECT_GT(w.object.vertex_count, 0u);
+  ASSERT_EQ(w.granted.size(), 1u);
+  EXPECT_EQ(w.granted[0].stream(), wire::Stream::VertexFrames);
+  EXPECT_EQ(w.granted[0].rate_hz(), 60.0f);
+  EXPECT_EQ(w.ping_interval_ms, 1000u);
+  EXPECT_EQ(w.server_name.view(), "hapfemd");
+}
+
+TEST(DaemonTest, HapticSessionGetsAForceEveryTickThatGrowsAsTheProbePushesIn) {
+  DaemonProcess daemon(DaemonConfigText(""));
+  ASSERT_TRUE(daemon.running());
+  UdpTestClient client(daemon.udp_port());
+  const std::optional<Received> welcome =
+      client.Handshake(client.MakeHello(wire::Role::Haptic, {}));
+  ASSERT_TRUE(welcome && Is<protocol::Welcome>(*welcome));
+
+  // Push in slowly (quasi-static): from 2 mm above the surface to 8 mm into it over 1.6 s, one
+  // pose per millisecond. Forces are binned by the depth of the pose they answer, to 1 mm.
+  constexpr int kPoses = 1600;
+  constexpr double kStartDepthM = -0.002, kEndDepthM = 0.008;
+  std::vector<double> force_at_depth_mm(11, 0.0);  // -2 .. 8 mm
+  std::vector<int> samples_at_depth_mm(11, 0);
+  int64_t models = 0, previous_tick = -1, ticks_not_increasing = 0;
+  uint32_t newest_sent = 0;
+  double depth_m = 0;
+  auto next = std::chrono::steady_clock::now();
+  for (int i = 0; i < kPoses; ++i) {
+    depth_m = kStartDepthM + (kEndDepthM - kStartDepthM) * i / (kPoses - 1);
+    client.Send(wire::Channel::Probe, PoseAtDepth(depth_m));
+    newest_sent = static_cast<uint32_t>(i + 1);
+    next += std::chrono::milliseconds(1);
+    // Take every contact model that arrived until the next pose is due.
+    while (std::optional<Received> r = client.Receive(0)) {
+      if (!Is<protocol::ContactModel>(*r)) continue;
+      const protocol::ContactModel& m = As<protocol::ContactModel>(*r);
+      ++models;
+      ticks_not_increasing += static_cast<int64_t>(m.sim_tick) <= previous_tick;
+      previous_tick = static_cast<int64_t>(m.sim_tick);
+      EXPECT_LE(m.pose_sequence, newest_sent);
+      const long bin = std::lround(1000 * (0.07 - m.pose.position_m().z())) + 2;
+      if (bin >= 0 && bin <= 10) {
+        force_at_depth_mm[bin] += m.force_n.z();
+        ++samples_at_depth_mm[bin];
+      }
+    }
+    std::this_thread::sleep_until(next);
+  }
+  EXPECT_EQ(ticks_not_increasing, 0);
+  // One model per tick once poses flow: at least half the poses' worth even on a busy machine
+  // (the daemon runs at its own rate; this checks the stream, not the speed).
+  EXPECT_GT(models, kPoses / 2);
+  for (int bin = 0; bin <= 10; ++bin) {
+    ASSERT_GT(samples_at_depth_mm[bin], 0) << bin - 2 << " mm";
+    force_at_depth_mm[bin] /= samples_at_depth_mm[bin];
+  }
+  // No force above the surface (-2 mm: the surface is 2 mm away); then it grows with the
+  // depth and pushes the probe out (+z).
+  EXPECT_EQ(force_at_depth_mm[0], 0.0);
+  EXPECT_GT(force_at_depth_mm[2 + 2], 0.0);
+  EXPECT_GT(force_at_depth_mm[2 + 5], force_at_depth_mm[2 + 2]);
+  EXPECT_GT(force_at_depth_mm[2 + 8], force_at_depth_mm[2 + 5]);
+}
+
+TEST(DaemonTest, ViewerReceivesTheMeshAndFramesThatChangeWhenTheProbeMoves) {
+  DaemonProcess daemon(DaemonConfigText(""));
+  ASSERT_TRUE(daemon.running());
+  UdpTestClient viewer(daemon.udp_port());
+  const std::optional<Received> welcome = viewer.Handshake(
+      viewer.MakeHello(wire::Role::Viewer, {wire::StreamRate(wire::Stream::VertexFrames, 60)}));
+  ASSERT_TRUE(welcome && Is<protocol::Welcome>(*welcome));
+  const protocol::ObjectSummary object = As<protocol::Welcome>(*welcome).object;
+
+  // The mesh: both parts, asking for missing chunks until complete (bounded rounds).
+  protocol::MeshPartAssembler rest(object.vertex_count), triangles(object.triangle_count);
+  for (wire::MeshPart part : {wire::MeshPart::RestPositions, wire::MeshPart::Triangles}) {
+    protocol::MeshRequest request;
+    request.object_id = object.object_id;
+    request.part = part;
+    viewer.Send(wire::Channel::Control, request);
+  }
+  protocol::VertexFrameAssembler frames(object.vertex_count);
+  for (int round = 0; round < 200 && !(rest.complete() && triangles.complete()); ++round) {
+    std::optional<Received> r = viewer.Receive(20);
+    if (!r) continue;
+    if (const auto* chunk = std::get_if<protocol::MeshChunk>(&r->datagram.message))
+      (chunk->part == wire::MeshPart::RestPositions ? rest : triangles).Apply(*chunk);
+    if (const auto* f = std::get_if<protocol::VertexFrameChunk>(&r->datagram.message))
+      frames.Apply(*f);
+  }
+  ASSERT_TRUE(rest.complete());
+  ASSERT_TRUE(triangles.complete());
+  EXPECT_EQ(rest.mesh_version(), object.mesh_version);
+  for (uint32_t index : triangles.indices()) EXPECT_LT(index, object.vertex_count);
+
+  // A frame at rest (no gravity in the test scene: the surface is the rest shape).
+  for (int i = 0; i < 300 && !frames.newest_complete(); ++i)
+    if (std::optional<Received> r = viewer.Receive(20))
+      if (const auto* f = std::get_if<protocol::VertexFrameChunk>(&r->datagram.message))
+        frames.Apply(*f);
+  ASSERT_TRUE(frames.newest_complete());
+  const std::vector<float> at_rest(frames.positions().begin(), frames.positions().end());
+  float rest_error = 0;
+  for (size_t k = 0; k < at_rest.size(); ++k)
+    rest_error = std::max(rest_error, std::abs(at_rest[k] - rest.positions()[k]));
+  EXPECT_LT(rest_error, 1e-5f);  // within the 16-bit quantization of a 0.4 m box (6 um)
+
+  // A haptic client presses 8 mm into the top face; the viewer's surface follows.
+  UdpTestClient haptic(daemon.udp_port());
+  ASSERT_TRUE(haptic.Handshake(haptic.MakeHello(wire::Role::Haptic, {})));
+  float moved = 0;
+  for (int i = 0; i < 600 && moved < 1e-3f; ++i) {
+    haptic.Send(wire::Channel::Probe, PoseAtDepth(0.008));
+    while (haptic.Receive(0)) {
+    }
+    while (std::optional<Received> r = viewer.Receive(0)) {
+      if (const auto* f = std::get_if<protocol::VertexFrameChunk>(&r->datagram.message))
+        frames.Apply(*f);
+    }
+    moved = 0;
+    for (size_t k = 0; k < at_rest.size(); ++k)
+      moved = std::max(moved, std::abs(frames.positions()[k] - at_rest[k]));
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  EXPECT_GE(moved, 1e-3f);  // the pressed region moved by a millimetre or more
+}
+
+TEST(DaemonTest, SilentSessionTimesOutAndFreesItsProbe) {
+  DaemonProcess daemon(DaemonConfigText(
+      "[sessions]\nmax_haptic_sessions = 1\nwarn_after_ms = 100\ndrop_after_ms = 300\n"));
+  ASSERT_TRUE(daemon.running());
+  UdpTestClient first(daemon.udp_port());
+  ASSERT_TRUE(first.Handshake(first.MakeHello(wire::Role::Haptic, {})));
+  UdpTestClient second(daemon.udp_port());
+  std::optional<Received> refused = second.Handshake(second.MakeHello(wire::Role::Haptic, {}));
+  ASSERT_TRUE(refused && Is<protocol::Reject>(*refused));
+  EXPECT_EQ(As<protocol::Reject>(*refused).reason, wire::RejectReason::RoleUnavailable);
+
+  // The first client goes silent: within a few seconds it gets Goodbye(Timeout).
+  const std::optional<Received> bye =
+      first.ReceiveUntil([](const Received& r) { return Is<protocol::Goodbye>(r); }, 5000);
+  ASSERT_TRUE(bye);
+  EXPECT_EQ(As<protocol::Goodbye>(*bye).reason, wire::GoodbyeReason::Timeout);
+  // Its probe is free again.
+  UdpTestClient third(daemon.udp_port());
+  std::optional<Received> welcome;
+  for (int attempt = 0; attempt < 20; ++attempt) {
+    welcome = third.Handshake(third.MakeHello(wire::Role::Haptic, {}));
+    if (welcome && Is<protocol::Welcome>(*welcome)) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  ASSERT_TRUE(welcome && Is<protocol::Welcome>(*welcome));
+  const std::string metrics = HttpGet(daemon.http_port(), "/metrics");
+  EXPECT_GE(MetricValue(metrics, "hapfem_sessions_timed_out_total"), 1.0);
+}
+
+TEST(DaemonTest, FullServerRejectsWithASmallReject) {
+  DaemonProcess daemon(DaemonConfigText("[sessions]\nmax_sessions = 1\n"));
+  ASSERT_TRUE(daemon.running());
+  UdpTestClient first(daemon.udp_port());
+  ASSERT_TRUE(first.Handshake(first.MakeHello(wire::Role::Observer, {})));
+  UdpTestClient second(daemon.udp_port());
+  const std::optional<Received> reject =
+      second.Handshake(second.MakeHello(wire::Role::Observer, {}));
+  ASSERT_TRUE(reject && Is<protocol::Reject>(*reject));
+  EXPECT_EQ(As<protocol::Reject>(*reject).reason, wire::RejectReason::ServerFull);
+  EXPECT_LE(reject->size, 208u);  // no larger than the Connect it answers
+}
+
+TEST(DaemonTest, UnvalidatedAddressesNeverGetMoreBytesThanTheySent) {
+  DaemonProcess daemon(DaemonConfigText(""));
+  ASSERT_TRUE(daemon.running());
+  UdpTestClient stranger(daemon.udp_port());
+  protocol::Encoder encoder;
+  // Hellos of every size from far too small to padded, Connects with forged cookies, noise.
+  for (int padding = 0; padding <= 200; padding += 20) {
+    protocol::Hello hello = stranger.MakeHello(wire::Role::Haptic, {});
+    hello.padding_bytes = static_cast<size_t>(padding);
+    stranger.Send(wire::Channel::Control, hello);
+  }
+  protocol::Connect forged;
+  forged.cookie.Assign(std::vector<uint8_t>(32, 0xAB));
+  forged.hello = stranger.MakeHello(wire::Role::Haptic, {});
+  forged.hello.padding_bytes = 0;
+  for (int i = 0; i < 10; ++i) stranger.Send(wire::Channel::Control, forged);
+  std::vector<uint8_t> noise(300);
+  for (int i = 0; i < 10; ++i) {
+    for (size_t k = 0; k < noise.size(); ++k) noise[k] = static_cast<uint8_t>(k * 31 + i);
+    stranger.SendRaw({noise.data(), static_cast<size_t>(20 + 28 * i)});
+  }
+  while (stranger.Receive(300)) {
+  }
+  EXPECT_GT(stranger.bytes_received(), 0u);  // the padded Hellos got challenges
+  EXPECT_LE(stranger.bytes_received(), stranger.bytes_sent());
+
+  // The daemon's own ledger: every datagram applied or dropped for one reason.
+  const std::string metrics = HttpGet(daemon.http_port(), "/metrics");
+  const double received = MetricValue(metrics, "hapfem_datagrams_received_total");
+  double dropped = 0;
+  std::regex drop(R"(hapfem_datagrams_dropped_total\{reason="[a-z_]+"\} (\d+))");
+  for (auto it = std::sregex_iterator(metrics.begin(), metrics.end(), drop);
+       it != std::sregex_iterator(); ++it)
+    dropped += std::stod((*it)[1]);
+  EXPECT_EQ(received, 31.0);
+  EXPECT_EQ(MetricValue(metrics, "hapfem_datagrams_applied_total") + dropped, received);
+  EXPECT_LE(MetricValue(metrics, "hapfem_unvalidated_bytes_sent_total"),
+            MetricValue(metrics, "hapfem_unvalidated_bytes_received_total"));
+}
+
+TEST(DaemonTest, SigtermRampsDownAndSaysGoodbyeToEveryClient) {
+  DaemonProcess daemon(DaemonConfigText(""));
+  ASSERT_TRUE(daemon.running());
+  UdpTestClient haptic(daemon.udp_port()), viewer(daemon.udp_port());
+  ASSERT_TRUE(haptic.Handshake(haptic.MakeHello(wire::Role::Haptic, {})));
+  ASSERT_TRUE(viewer.Handshake(viewer.MakeHello(wire::Role::Viewer, {})));
+  for (int i = 0; i < 100; ++i) {
+    haptic.Send(wire::Channel::Probe, PoseAtDepth(0.005));
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  daemon.Signal(SIGTERM);
+  bool ramping_seen = false;
+  const std::optional<Received> bye_haptic = haptic.ReceiveUntil(
+      [&](const Received& r) {
+        if (const auto* m = std::get_if<protocol::ContactModel>(&r.datagram.message))
+          ramping_seen |= (m->flags & static_cast<uint32_t>(wire::ContactFlags::RampingDown)) != 0;
+        return Is<protocol::Goodbye>(r);
+      },
+      3000);
+  const std::optional<Received> bye_viewer =
+      viewer.ReceiveUntil([](const Received& r) { return Is<protocol::Goodbye>(r); }, 3000);
+  ASSERT_TRUE(bye_haptic);
+  ASSERT_TRUE(bye_viewer);
+  EXPECT_EQ(As<protocol::Goodbye>(*bye_haptic).reason, wire::GoodbyeReason::ServerShutdown);
+  EXPECT_EQ(As<protocol::Goodbye>(*bye_viewer).reason, wire::GoodbyeReason::ServerShutdown);
+  EXPECT_TRUE(ramping_seen);
+  EXPECT_EQ(daemon.WaitForExit(5000), 0) << daemon.ReadLog();
+}
+
+TEST(DaemonTest, MetricsAndHealthAnswerOverHttp) {
+  DaemonProcess daemon(DaemonConfigText(""));
+  ASSERT_TRUE(daemon.running());
+  ASSERT_NE(daemon.http_port(), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  const std::string metrics = HttpGet(daemon.http_port(), "/metrics");
+  EXPECT_EQ(metrics.rfind("HTTP/1.0 200 OK", 0), 0u) << metrics;
+  EXPECT_GT(MetricValue(metrics, "hapfem_ticks_run_total"), 0.0);
+  EXPECT_FALSE(std::isnan(MetricValue(metrics, "hapfem_tick_step_seconds{quantile=\"0.99\"}")));
+  const std::string health = HttpGet(daemon.http_port(), "/healthz");
+  EXPECT_EQ(health.rfind("HTTP/1.0 200 OK", 0), 0u) << health;
+  EXPECT_EQ(HttpGet(daemon.http_port(), "/nope").rfind("HTTP/1.0 404", 0), 0u);
+}
+
+TEST(DaemonTest, ConfigErrorsExitBeforeAnySocketOpens) {
+  DaemonProcess daemon(DaemonConfigText("[loop]\ntick_rate_hz = -5.0\n"),
+                       DaemonProcess::Start::kExpectFailure);
+  EXPECT_FALSE(daemon.running());
+  EXPECT_EQ(daemon.exit_status(), 2);
+  EXPECT_NE(daemon.ReadLog().find("loop.tick_rate_hz"), std::string::npos) << daemon.ReadLog();
+}
+
+}  // namespace
+}  // namespace hapfem::server::testing

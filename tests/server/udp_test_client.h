@@ -1,0 +1,65 @@
+#pragma once
+// A minimal protocol client for the integration tests: one UDP socket on 127.0.0.1, the
+// envelope bookkeeping (sequences, echo, control ack) and the handshake. It counts every byte
+// both ways, for the anti-amplification test. Every receive is bounded by a timeout.
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "protocol/codec.h"
+
+namespace hapfem::server::testing {
+
+struct Received {
+  protocol::Datagram datagram;
+  size_t size = 0;
+};
+
+class UdpTestClient {
+ public:
+  explicit UdpTestClient(uint16_t server_port);
+  ~UdpTestClient();
+
+  /// Sends bytes as they are.
+  void SendRaw(std::span<const uint8_t> bytes);
+  /// Sends a message on a channel with a full envelope; Control messages take the next control
+  /// sequence unless `repeat_control` (unreliable ones: Ping, Pong, Goodbye).
+  size_t Send(wire::Channel channel, const protocol::Message& message, bool repeat_control = false);
+  /// The next datagram that decodes, within timeout_ms (undecodable ones are counted).
+  std::optional<Received> Receive(int timeout_ms);
+  /// Receives until pred holds for a datagram (returned) or timeout_ms passes.
+  std::optional<Received> ReceiveUntil(const std::function<bool(const Received&)>& pred,
+                                       int timeout_ms);
+
+  /// A Hello of `role` padded to 256 bytes.
+  protocol::Hello MakeHello(wire::Role role, std::vector<wire::StreamRate> streams) const;
+  /// Hello -> Challenge -> Connect -> Welcome or Reject (returned as received).
+  std::optional<Received> Handshake(const protocol::Hello& hello, int timeout_ms = 3000);
+
+  uint64_t session_id() const { return session_id_; }
+  uint64_t bytes_sent() const { return bytes_sent_; }
+  uint64_t bytes_received() const { return bytes_received_; }
+  uint64_t undecodable() const { return undecodable_; }
+
+ private:
+  bool SequenceNewerThanAck(uint32_t sequence) const {
+    return static_cast<int32_t>(sequence - control_ack_) > 0;
+  }
+
+  int fd_ = -1;
+  uint16_t server_port_;
+  uint64_t session_id_ = 0;
+  uint32_t sequence_[7] = {};
+  uint32_t control_sequence_ = 0;
+  protocol::Envelope newest_;
+  uint32_t control_ack_ = 0;
+  uint64_t bytes_sent_ = 0, bytes_received_ = 0, undecodable_ = 0;
+  protocol::Encoder encoder_;
+};
+
+int64_t SteadyNowNs();
+
+}  // namespace hapfem::server::testing
