@@ -1,5 +1,17 @@
 # hapfem_server: the daemon's parts (loop, simulation, sessions, network, metrics, config);
 # hapfemd: the daemon.
+# The recording format: C++ from server/recording.fbs at build time.
+find_package(FlatBuffers 2 REQUIRED CONFIG)
+set(HAPFEM_RECORDING_GENERATED ${CMAKE_CURRENT_BINARY_DIR}/generated)
+add_custom_command(
+  OUTPUT ${HAPFEM_RECORDING_GENERATED}/server/recording_generated.h
+  COMMAND flatbuffers::flatc --cpp --scoped-enums -o ${HAPFEM_RECORDING_GENERATED}/server
+          ${CMAKE_CURRENT_SOURCE_DIR}/recording.fbs
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/recording.fbs
+  COMMENT "flatc: C++ code for server/recording.fbs")
+add_custom_target(hapfem_recording_generated
+                  DEPENDS ${HAPFEM_RECORDING_GENERATED}/server/recording_generated.h)
+
 add_library(hapfem_server STATIC
   clock.cc
   control_channel.cc
@@ -15,6 +27,8 @@ add_library(hapfem_server STATIC
   network.cc
   rate_limiter.cc
   realtime.cc
+  recorder.cc
+  replay.cc
   scene_loader.cc
   scene_runtime.cc
   session_manager.cc
@@ -22,13 +36,16 @@ add_library(hapfem_server STATIC
   simulation.cc
   tick_schedule.cc
 )
+add_dependencies(hapfem_server hapfem_recording_generated)
 target_include_directories(hapfem_server PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(hapfem_server SYSTEM PUBLIC ${HAPFEM_RECORDING_GENERATED})
 find_package(spdlog REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 find_path(ASIO_INCLUDE_DIR asio.hpp REQUIRED)
 target_include_directories(hapfem_server SYSTEM PUBLIC ${ASIO_INCLUDE_DIR})
 target_compile_definitions(hapfem_server PUBLIC ASIO_STANDALONE ASIO_NO_DEPRECATED)
+target_compile_definitions(hapfem_server PRIVATE HAPFEM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(hapfem_server PUBLIC hapfem_solver hapfem_io hapfem_protocol Eigen3::Eigen
                       spdlog::spdlog PkgConfig::SODIUM PRIVATE hapfem_warnings)
 

@@ -176,6 +176,7 @@ DaemonConfig ParseDaemonConfig(std::string_view toml_text, const std::string& so
   c.scene = io::ReadSceneSections(&root, source, base_dir);
   root.Finish();
   io::FinishSceneConfig(document, &c.scene);
+  c.scene.text = c.text;
   if (c.scene.method != io::SolverMethod::kGrouped) {
     io::ThrowInputError(source, c.scene.key_lines.LineOf("solver.method"),
                         "solver.method: hapfemd runs the grouped solver only");

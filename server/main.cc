@@ -23,6 +23,8 @@
 #include "server/metrics_page.h"
 #include "server/network.h"
 #include "server/realtime.h"
+#include "server/recorder.h"
+#include "server/replay.h"
 #include "server/scene_loader.h"
 #include "server/simulation.h"
 
@@ -35,17 +37,24 @@ struct Flags {
   std::string config = "configs/default.toml";
   DaemonOverrides overrides;
   bool check_config = false;
+  ReplayOptions replay;
 };
 
-SimulationSettings SimulationSettingsOf(const DaemonConfig& c, int notify_fd) {
-  SimulationSettings s;
-  s.tick_rate_hz = c.tick_rate_hz;
-  s.probe_radius_m = c.probe.radius_m;
-  s.pose_timeout_ns = c.probe.pose_timeout_ms * 1'000'000LL;
-  s.frame_every_ticks =
-      std::max(1, static_cast<int>(std::lround(c.tick_rate_hz / c.frames.max_rate_hz)));
-  s.notify_fd = notify_fd;
-  return s;
+int RunReplay(const ReplayOptions& options) {
+  try {
+    const ReplayReport r = Replay(options);
+    std::cout << "hapfemd: replayed " << r.ticks << " ticks of " << options.recording.string()
+              << ": " << r.forces << " forces, " << r.mismatches
+              << " differ from the recording (largest difference " << r.max_difference_n << " N)\n";
+    if (!r.same_build) {
+      std::cout << "hapfemd: recorded by \"" << r.recorded_build << "\", replayed by \""
+                << BuildFingerprint() << "\": bit-exact replay needs the same build\n";
+    }
+    return r.mismatches == 0 ? 0 : 1;
+  } catch (const std::exception& e) {
+    std::cerr << "hapfemd: " << e.what() << "\n";
+    return 2;
+  }
 }
 
 int Run(const Flags& flags) {
@@ -62,7 +71,7 @@ int Run(const Flags& flags) {
 
   const int notify_fd = eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
   LoopMetrics metrics;
-  Simulation simulation(SimulationSettingsOf(config, notify_fd), std::move(scene), &metrics);
+  Simulation simulation(SimulationSettingsFrom(config, notify_fd), std::move(scene), &metrics);
   asio::io_context io;
   std::unique_ptr<Network> network;
   std::unique_ptr<HttpServer> http;
@@ -90,6 +99,15 @@ int Run(const Flags& flags) {
     std::cerr << "hapfemd: " << e.what() << "\n";
     close(notify_fd);
     return 2;
+  }
+  if (!config.recording.record_at_start.empty()) {
+    const std::string error = network->sessions().StartRecording(config.recording.record_at_start,
+                                                                 0, 0, MonotonicNowNs());
+    if (!error.empty()) {
+      std::cerr << "hapfemd: recording.record_at_start: " << error << "\n";
+      close(notify_fd);
+      return 2;
+    }
   }
   if (flags.check_config) {
     std::cout << "hapfemd: " << config.source << ": ok; "
@@ -198,6 +216,18 @@ int main(int argc, char** argv) {
   app.add_flag("--check-config", flags.check_config,
                "check the config, the scene and the ports, then exit");
   app.set_version_flag("--version", std::string("hapfemd ") + HAPFEM_VERSION);
+  app.add_option("--replay", flags.replay.recording,
+                 "replay a recording without a network, compare its forces, and exit");
+  app.add_option("--replay-forces", flags.replay.forces_csv,
+                 "with --replay: write the forces (CSV: tick, slot, N)");
+  app.add_option("--replay-frames", flags.replay.frames_dir,
+                 "with --replay: write the body as .vtu files into this folder");
+  app.add_option("--replay-frames-every", flags.replay.frames_every_ticks,
+                 "with --replay-frames: ticks between files")
+      ->capture_default_str();
+  app.add_flag("--replay-real-time", flags.replay.real_time,
+               "with --replay: pace the ticks as recorded");
   CLI11_PARSE(app, argc, argv);
+  if (!flags.replay.recording.empty()) return hapfem::server::RunReplay(flags.replay);
   return hapfem::server::Run(flags);
 }

@@ -36,7 +36,6 @@ SessionManager::SessionManager(const DaemonConfig& config, Simulation* simulatio
       scene_(simulation->current_scene()),
       loader_(config.scene_directory, config.contact) {
   next_mesh_version_ = scene_->summary().mesh_version + 1;
-  last_housekeeping_ns_ = now_ns;
 }
 
 SessionManager::~SessionManager() {
@@ -442,19 +441,70 @@ void SessionManager::OnCommand(Session* s, const protocol::Command& m, int64_t n
                                    std::to_string(s->id));
       return;
     }
-    case wire::CommandKind::StartRecording:
+    case wire::CommandKind::StartRecording: {
+      const std::string error =
+          StartRecording(std::string(m.argument.view()), s->id, m.command_id, now_ns);
+      if (!error.empty()) SendResult(s->id, m.command_id, wire::ErrorCode::BadValue, error, now_ns);
+      return;
+    }
     case wire::CommandKind::StopRecording:
-      return SendResult(s->id, m.command_id, wire::ErrorCode::NotAllowed,
-                        "recording is not available in this version", now_ns);
+      if (!recorder_) {
+        return SendResult(s->id, m.command_id, wire::ErrorCode::BadValue, "not recording", now_ns);
+      }
+      c.kind = SimCommand::Kind::kStopRecording;
+      break;
   }
-  c.serial = next_command_serial_;
-  if (!sim_->commands().TryPush(c)) {
-    return SendResult(s->id, m.command_id, wire::ErrorCode::Busy, "command queue full", now_ns);
-  }
-  ++next_command_serial_;
-  pending_commands_.push_back({c.serial, s->id, m.command_id});
   Log(spdlog::level::info, std::string("command ") + wire::EnumNameCommandKind(m.kind) +
                                " from session " + std::to_string(s->id));
+  PushCommand(c, {0, s->id, m.command_id, c.kind == SimCommand::Kind::kStopRecording}, now_ns);
+}
+
+bool SessionManager::PushCommand(const SimCommand& command, const PendingCommand& pending,
+                                 int64_t now_ns) {
+  SimCommand c = command;
+  c.serial = next_command_serial_;
+  if (!sim_->commands().TryPush(c)) {
+    if (pending.session_id != 0) {
+      SendResult(pending.session_id, pending.command_id, wire::ErrorCode::Busy,
+                 "command queue full", now_ns);
+    }
+    return false;
+  }
+  ++next_command_serial_;
+  PendingCommand p = pending;
+  p.serial = c.serial;
+  pending_commands_.push_back(p);
+  return true;
+}
+
+std::string SessionManager::StartRecording(const std::string& file_name, uint64_t session_id,
+                                           uint32_t command_id, int64_t now_ns) {
+  if (recorder_) return "already recording to " + recorder_->path().string();
+  const std::filesystem::path name(file_name);
+  if (file_name.empty() || name.has_parent_path() || file_name == "." || file_name == "..")
+    return "\"" + file_name + "\": give a file name in the recording directory, without folders";
+  const std::filesystem::path path = config_.recording.directory / name;
+  try {
+    std::filesystem::create_directories(config_.recording.directory);
+    RecordingHeader header;
+    header.config_source = config_.source;
+    header.config_text = config_.text;
+    header.scene_source = scene_->scene().config.source;
+    header.scene_text = scene_->scene().config.text;
+    header.group_count = scene_->num_groups();
+    recorder_ = std::make_unique<Recorder>(path, header);
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  SimCommand c;
+  c.kind = SimCommand::Kind::kStartRecording;
+  c.recorder = recorder_.get();
+  if (!PushCommand(c, {0, session_id, command_id}, now_ns)) {
+    recorder_.reset();
+    return "command queue full";
+  }
+  Log(spdlog::level::info, "recording to " + path.string());
+  return "";
 }
 
 }  // namespace hapfem::server

@@ -23,6 +23,7 @@
 #include "server/daemon_config.h"
 #include "server/net_counters.h"
 #include "server/rate_limiter.h"
+#include "server/recorder.h"
 #include "server/scene_loader.h"
 #include "server/session.h"
 #include "server/simulation.h"
@@ -55,6 +56,10 @@ class SessionManager {
   /// After the simulation published a tick (and on a timer): sends the streams that are due,
   /// retransmits, keeps sessions alive or drops them, finishes scene loads and commands.
   void Service(int64_t now_ns);
+  /// Starts recording into `file_name` in the recording directory (recording.record_at_start,
+  /// or a StartRecording command of the session). @returns an error, or "" when started.
+  std::string StartRecording(const std::string& file_name, uint64_t session_id, uint32_t command_id,
+                             int64_t now_ns);
   /// SIGTERM: ramps every force to zero, then says goodbye to every client.
   void BeginShutdown(int64_t now_ns);
   /// The shutdown is done: forces at zero (or the ramp timed out) and every goodbye sent.
@@ -137,19 +142,22 @@ class SessionManager {
   // Commands waiting for the simulation (or the loader).
   struct PendingCommand {
     uint64_t serial;
-    uint64_t session_id;
+    uint64_t session_id;  // 0: no session to answer
     uint32_t command_id;
+    bool finishes_recording = false;  // kStopRecording: close the file once applied
   };
+  bool PushCommand(const SimCommand& command, const PendingCommand& pending, int64_t now_ns);
   std::deque<PendingCommand> pending_commands_;
   uint64_t next_command_serial_ = 1;
   SceneLoader loader_;
   uint64_t load_session_id_ = 0;
   uint32_t load_command_id_ = 0;
 
+  std::unique_ptr<Recorder> recorder_;  // while recording (and until the stop is applied)
+
   bool shutting_down_ = false;
   int64_t shutdown_started_ns_ = 0;
   bool goodbyes_started_ = false;
-  int64_t last_housekeeping_ns_ = 0;
   std::vector<LogLine> log_;
 };
 

@@ -136,7 +136,16 @@ void SessionManager::FinishCommands(int64_t now_ns) {
   while (!pending_commands_.empty() && pending_commands_.front().serial <= tick_.commands_applied) {
     const PendingCommand c = pending_commands_.front();
     pending_commands_.pop_front();
-    SendResult(c.session_id, c.command_id, wire::ErrorCode::None, "", now_ns);
+    std::string detail;
+    if (c.finishes_recording && recorder_) {
+      recorder_->Finish();
+      detail =
+          std::to_string(recorder_->ticks_written()) + " ticks in " + recorder_->path().string();
+      Log(spdlog::level::info, "recording stopped: " + detail);
+      recorder_.reset();
+    }
+    if (c.session_id != 0)
+      SendResult(c.session_id, c.command_id, wire::ErrorCode::None, detail, now_ns);
   }
 }
 

@@ -19,6 +19,7 @@ namespace hapfem::server {
 inline constexpr int kMaxProbes = 8;
 
 class SceneRuntime;
+class Recorder;
 
 /// The newest pose of one probe (network thread -> simulation thread).
 struct ProbeInput {
@@ -37,12 +38,35 @@ struct SimCommand {
     kReset,  // the body back to rest
     kPause,  // stop stepping (contact forces are still computed)
     kResume,
-    kSwapScene,  // switch to `scene` (built off the simulation thread; ownership passes)
-    kShutDown,   // ramp every force to zero; the loop stops when they are
+    kSwapScene,       // switch to `scene` (built off the simulation thread; ownership passes)
+    kShutDown,        // ramp every force to zero; the loop stops when they are
+    kStartRecording,  // reset the body and the force guards, then record every tick
+    kStopRecording,
   };
   Kind kind = Kind::kReset;
   uint64_t serial = 0;  // the caller's count; TickOutput.commands_applied reports progress
-  SceneRuntime* scene = nullptr;
+  SceneRuntime* scene = nullptr;  // kSwapScene: the scene (ownership passes)
+  Recorder* recorder = nullptr;   // kStartRecording: where to record (the caller owns it)
+};
+
+/// One probe slot in a recorded tick.
+struct ProbeRecord {
+  uint8_t slot = 0;
+  ProbeInput input;
+  Vec3 force_n = Vec3::Zero();
+  uint32_t flags = 0;
+};
+
+/// Everything a tick needs to be replayed, and the forces it sent (simulation thread ->
+/// recorder's writer thread).
+struct TickRecord {
+  int64_t tick = 0, missed = 0, start_ns = 0;
+  bool paused = false;  // before this tick's commands
+  static constexpr int kMaxCommands = 16;
+  int command_count = 0;
+  SimCommand commands[kMaxCommands];  // applied at the start of the tick, in order
+  int probe_count = 0;
+  ProbeRecord probes[kMaxProbes];  // the slots held by a session
 };
 
 /// One probe's result in a tick.

@@ -3,8 +3,10 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "protocol/wire.h"
+#include "server/recorder.h"
 
 namespace hapfem::server {
 namespace {
@@ -12,6 +14,17 @@ namespace {
 constexpr uint32_t Bit(wire::ContactFlags f) { return static_cast<uint32_t>(f); }
 
 }  // namespace
+
+SimulationSettings SimulationSettingsFrom(const DaemonConfig& c, int notify_fd) {
+  SimulationSettings s;
+  s.tick_rate_hz = c.tick_rate_hz;
+  s.probe_radius_m = c.probe.radius_m;
+  s.pose_timeout_ns = c.probe.pose_timeout_ms * 1'000'000LL;
+  s.frame_every_ticks =
+      std::max(1, static_cast<int>(std::lround(c.tick_rate_hz / c.frames.max_rate_hz)));
+  s.notify_fd = notify_fd;
+  return s;
+}
 
 Simulation::Simulation(const SimulationSettings& settings, std::unique_ptr<SceneRuntime> scene,
                        LoopMetrics* metrics)
@@ -25,9 +38,7 @@ void Simulation::ApplyCommands(bool* reset_happened) noexcept {
   while (std::optional<SimCommand> c = commands_.TryPop()) {
     switch (c->kind) {
       case SimCommand::Kind::kReset:
-        // Same sizes: copies into the existing vectors, no allocation.
-        scene_->state().positions_m = scene_->model().rest_positions_m();
-        scene_->state().velocities_m_per_s.setZero();
+        scene_->solver().ResetToRest(&scene_->state());
         *reset_happened = true;
         break;
       case SimCommand::Kind::kPause:
@@ -51,6 +62,27 @@ void Simulation::ApplyCommands(bool* reset_happened) noexcept {
       case SimCommand::Kind::kShutDown:
         shutting_down_ = true;
         break;
+      case SimCommand::Kind::kStartRecording:
+        // A replay starts from a solver just built: the body at rest, fresh force guards.
+        scene_->solver().ResetToRest(&scene_->state());
+        for (int i = 0; i < kMaxProbes; ++i) guards_[i] = ForceGuard(inputs_[i].guard);
+        *reset_happened = true;
+        recorder_ = c->recorder;
+        record_.command_count = 0;
+        record_.paused = paused_;
+        break;
+      case SimCommand::Kind::kStopRecording:
+        recorder_ = nullptr;
+        break;
+    }
+    const bool recordable =
+        c->kind != SimCommand::Kind::kStartRecording && c->kind != SimCommand::Kind::kStopRecording;
+    if (recorder_ && recordable) {
+      if (record_.command_count < TickRecord::kMaxCommands) {
+        record_.commands[record_.command_count++] = *c;
+      } else {
+        metrics_->record_dropped.fetch_add(1, std::memory_order_relaxed);
+      }
     }
     commands_applied_ = c->serial;
   }
@@ -58,6 +90,8 @@ void Simulation::ApplyCommands(bool* reset_happened) noexcept {
 
 void Simulation::RunTick(const TickSchedule::Tick& tick, int64_t start_ns) noexcept {
   bool reset_happened = false;
+  record_.command_count = 0;
+  record_.paused = paused_;
   ApplyCommands(&reset_happened);
 
   // The newest pose of every probe slot.
@@ -95,6 +129,7 @@ void Simulation::RunTick(const TickSchedule::Tick& tick, int64_t start_ns) noexc
   out.commands_applied = commands_applied_;
   out.paused = paused_;
   GuardForces(tick, start_ns, solver_reset, reset_happened, &out);
+  if (recorder_) Record(tick, start_ns, out);
   outputs_.Publish();
 
   if (tick.index % settings_.frame_every_ticks == 0) scene_->PublishSurface(tick.index);
@@ -102,6 +137,23 @@ void Simulation::RunTick(const TickSchedule::Tick& tick, int64_t start_ns) noexc
     const uint64_t one = 1;
     [[maybe_unused]] const ssize_t n = write(settings_.notify_fd, &one, sizeof one);
   }
+}
+
+void Simulation::Record(const TickSchedule::Tick& tick, int64_t start_ns,
+                        const TickOutput& out) noexcept {
+  record_.tick = tick.index;
+  record_.missed = tick.missed;
+  record_.start_ns = start_ns;
+  record_.probe_count = 0;
+  for (int i = 0; i < kMaxProbes; ++i) {
+    if (inputs_[i].session_id == 0) continue;
+    ProbeRecord& p = record_.probes[record_.probe_count++];
+    p.slot = static_cast<uint8_t>(i);
+    p.input = inputs_[i];
+    p.force_n = out.probes[i].force_n;
+    p.flags = out.probes[i].flags;
+  }
+  if (!recorder_->Push(record_)) metrics_->record_dropped.fetch_add(1, std::memory_order_relaxed);
 }
 
 void Simulation::GuardForces(const TickSchedule::Tick& tick, int64_t start_ns, bool solver_reset,

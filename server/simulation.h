@@ -10,6 +10,7 @@
 
 #include <memory>
 
+#include "server/daemon_config.h"
 #include "server/fixed_rate_loop.h"
 #include "server/scene_runtime.h"
 #include "server/sim_types.h"
@@ -25,6 +26,10 @@ struct SimulationSettings {
   int frame_every_ticks = 8;             // publish the surface every this many ticks
   int notify_fd = -1;                    // eventfd written after every tick; -1: none
 };
+
+/// The settings of a daemon config. @param notify_fd the eventfd to write after each tick (-1:
+/// none).
+SimulationSettings SimulationSettingsFrom(const DaemonConfig& config, int notify_fd);
 
 class Simulation final : public TickBody {
  public:
@@ -52,6 +57,7 @@ class Simulation final : public TickBody {
 
  private:
   void ApplyCommands(bool* reset_happened) noexcept;
+  void Record(const TickSchedule::Tick& tick, int64_t start_ns, const TickOutput& out) noexcept;
   void GuardForces(const TickSchedule::Tick& tick, int64_t start_ns, bool solver_reset,
                    bool reset_happened, TickOutput* out) noexcept;
 
@@ -72,6 +78,8 @@ class Simulation final : public TickBody {
   bool paused_ = false;
   bool shutting_down_ = false;
   bool finished_ = false;
+  Recorder* recorder_ = nullptr;  // while recording
+  TickRecord record_;             // the tick being recorded
 };
 
 }  // namespace hapfem::server

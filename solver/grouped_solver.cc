@@ -361,7 +361,7 @@ bool GroupedSolver::Combine(BodyState* state) {
   return healthy;
 }
 
-void GroupedSolver::Reset(BodyState* state) {
+void GroupedSolver::ResetToRest(BodyState* state) {
   state->positions_m = model_->rest_positions_m();
   state->velocities_m_per_s.setZero();
   for (GroupWork& w : work_) {
@@ -369,7 +369,6 @@ void GroupedSolver::Reset(BodyState* state) {
     w.rotation = Eigen::Quaterniond::Identity();
   }
   std::fill(predicted_.begin(), predicted_.end(), Vec3::Zero());
-  ++resets_;
 }
 
 GroupedStepReport GroupedSolver::Step(BodyState* state) noexcept {
@@ -390,7 +389,8 @@ GroupedStepReport GroupedSolver::Step(BodyState* state) noexcept {
     report.rotation_iterations_max =
         std::max(report.rotation_iterations_max, w.rotation_iterations);
   if (!Combine(state) || !std::isfinite(report.gap_m)) {
-    Reset(state);
+    ResetToRest(state);
+    ++resets_;
     report.outcome = GroupedOutcome::kReset;
   }
   stepping_ = nullptr;

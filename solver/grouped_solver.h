@@ -89,6 +89,9 @@ class GroupedSolver {
   int num_groups() const { return static_cast<int>(groups_.size()); }
   const std::vector<int>& group_of_tet() const { return group_of_tet_; }
   const std::vector<GroupSummary>& group_summary() const { return summary_; }
+  /// Puts the body at rest and forgets every warm start (constraint forces, rotations), so
+  /// that the following steps are those of a solver just built. Realtime-safe.
+  void ResetToRest(BodyState* state);
   /// Scales the model's external loads from the next step on (1 by default). Realtime-safe.
   void set_load_scale(double scale) { load_scale_ = scale; }
   /// Forces on the nodes (contact), N, (3 * num_nodes), world, applied in every following step
@@ -137,7 +140,6 @@ class GroupedSolver {
   // q = S p for constraint vectors indexed by copy (entry of each node's first copy unused).
   void ApplyInterface(const std::vector<Vec3>& p, std::vector<Vec3>* q);
   bool Combine(BodyState* state);
-  void Reset(BodyState* state);
 
   const FemModel* model_;
   GroupedSolverSettings settings_;

@@ -204,6 +204,7 @@ SceneConfig ParseSceneConfig(std::string_view toml_text, const std::string& sour
   SceneConfig scene = ReadSceneSections(&root, source, base_dir);
   root.Finish();
   FinishSceneConfig(document, &scene);
+  scene.text = std::string(toml_text);
   return scene;
 }
 

@@ -25,6 +25,7 @@ enum class SolverMethod {
 /// A scene as written in its file, checked for syntax, types and unknown keys.
 struct SceneConfig {
   std::string source;               // file name (or label), for messages
+  std::string text;                 // the TOML text it was parsed from
   std::optional<BoxMeshSpec> box;   // [mesh.box]; exclusive with mesh_file
   std::filesystem::path mesh_file;  // [mesh] file, resolved against the scene's folder
   double length_unit_m = 1.0;       // [mesh] length_unit_m: file length unit, m

@@ -3,21 +3,28 @@ add_executable(hapfem_server_tests
   cookie_jar_test.cc
   force_guard_test.cc
   latency_histogram_test.cc
+  replay_test.cc
   simulation_test.cc
   tick_schedule_test.cc
   triple_buffer_test.cc
 )
+target_compile_definitions(hapfem_server_tests PRIVATE HAPFEM_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
 target_link_libraries(hapfem_server_tests PRIVATE hapfem_server GTest::gtest_main hapfem_warnings)
 gtest_discover_tests(hapfem_server_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
 
 # Integration tests: the real daemon over 127.0.0.1.
+add_library(hapfem_test_client STATIC poke_client.cc udp_test_client.cc)
+target_link_libraries(hapfem_test_client PUBLIC hapfem_protocol GTest::gtest PRIVATE hapfem_warnings)
+add_executable(hapfem-poke poke_main.cc)
+target_link_libraries(hapfem-poke PRIVATE hapfem_test_client hapfem_warnings)
+
 add_executable(hapfem_daemon_tests
   daemon_process.cc
   daemon_test.cc
-  udp_test_client.cc
 )
 target_compile_definitions(hapfem_daemon_tests PRIVATE HAPFEMD_PATH="$<TARGET_FILE:hapfemd>")
-target_link_libraries(hapfem_daemon_tests PRIVATE hapfem_protocol GTest::gtest_main hapfem_warnings)
+target_link_libraries(hapfem_daemon_tests PRIVATE hapfem_test_client GTest::gtest_main
+                      hapfem_warnings)
 add_dependencies(hapfem_daemon_tests hapfemd)
 gtest_discover_tests(hapfem_daemon_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
                      PROPERTIES TIMEOUT 120)

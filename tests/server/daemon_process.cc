@@ -129,6 +129,47 @@ int DaemonProcess::WaitForExit(int timeout_ms) {
   return -1;
 }
 
+int RunHapfemd(const std::vector<std::string>& arguments, int timeout_ms, std::string* output) {
+  int pipe_fds[2];
+  if (pipe(pipe_fds) != 0) return -1;
+  const pid_t pid = fork();
+  if (pid == 0) {
+    dup2(pipe_fds[1], STDOUT_FILENO);
+    dup2(pipe_fds[1], STDERR_FILENO);
+    close(pipe_fds[0]);
+    close(pipe_fds[1]);
+    std::vector<char*> argv{const_cast<char*>(HAPFEMD_PATH)};
+    for (const std::string& a : arguments) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(HAPFEMD_PATH, argv.data());
+    _exit(127);
+  }
+  close(pipe_fds[1]);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+  int status = 0;
+  bool exited = false;
+  char buffer[4096];
+  while (std::chrono::steady_clock::now() < deadline) {
+    pollfd p{pipe_fds[0], POLLIN, 0};
+    if (poll(&p, 1, 20) > 0) {
+      const ssize_t n = read(pipe_fds[0], buffer, sizeof buffer);
+      if (n > 0) output->append(buffer, n);
+    }
+    if (waitpid(pid, &status, WNOHANG) == pid) {
+      exited = true;
+      break;
+    }
+  }
+  if (!exited) {
+    kill(pid, SIGKILL);
+    waitpid(pid, nullptr, 0);
+  }
+  ssize_t n;
+  while ((n = read(pipe_fds[0], buffer, sizeof buffer)) > 0) output->append(buffer, n);
+  close(pipe_fds[0]);
+  return exited && WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
 std::string HttpGet(uint16_t port, const std::string& path) {
   const int fd = socket(AF_INET, SOCK_STREAM, 0);
   timeval timeout{5, 0};

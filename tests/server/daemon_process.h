@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace hapfem::server::testing {
 
@@ -44,6 +45,10 @@ class DaemonProcess {
 
 /// A daemon config: the daemon sections given, on any free ports, with the small test beam.
 std::string DaemonConfigText(const std::string& daemon_sections);
+
+/// Runs hapfemd with the arguments until it exits (bounded by timeout_ms, then killed).
+/// @returns its exit status (-1 on timeout) and its output in *output.
+int RunHapfemd(const std::vector<std::string>& arguments, int timeout_ms, std::string* output);
 
 /// GET path from 127.0.0.1:port; returns status line + body ("" on failure). Bounded: 5 s.
 std::string HttpGet(uint16_t port, const std::string& path);

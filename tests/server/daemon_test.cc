@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <regex>
 #include <thread>
 
@@ -303,6 +304,100 @@ TEST(DaemonTest, MetricsAndHealthAnswerOverHttp) {
   const std::string health = HttpGet(daemon.http_port(), "/healthz");
   EXPECT_EQ(health.rfind("HTTP/1.0 200 OK", 0), 0u) << health;
   EXPECT_EQ(HttpGet(daemon.http_port(), "/nope").rfind("HTTP/1.0 404", 0), 0u);
+}
+
+// Sends a command and waits for its result.
+std::optional<protocol::CommandResult> Command(UdpTestClient* client, wire::CommandKind kind,
+                                               const std::string& argument, uint32_t id,
+                                               int timeout_ms = 5000) {
+  protocol::Command c;
+  c.command_id = id;
+  c.kind = kind;
+  c.argument.Assign(argument);
+  client->Send(wire::Channel::Control, c);
+  const std::optional<Received> r = client->ReceiveUntil(
+      [&](const Received& d) {
+        const auto* result = std::get_if<protocol::CommandResult>(&d.datagram.message);
+        return result && result->command_id == id;
+      },
+      timeout_ms);
+  if (!r) return std::nullopt;
+  return As<protocol::CommandResult>(*r);
+}
+
+TEST(DaemonTest, RecordingByCommandReplaysToTheSameForcesBitForBit) {
+  DaemonProcess daemon(DaemonConfigText(""));
+  ASSERT_TRUE(daemon.running());
+  UdpTestClient operator_client(daemon.udp_port());
+  ASSERT_TRUE(operator_client.Handshake(operator_client.MakeHello(wire::Role::Viewer, {})));
+  const auto started =
+      Command(&operator_client, wire::CommandKind::StartRecording, "poke.hfrec", 1);
+  ASSERT_TRUE(started);
+  EXPECT_EQ(started->error, wire::ErrorCode::None) << started->detail.view();
+  EXPECT_EQ(Command(&operator_client, wire::CommandKind::StartRecording, "again.hfrec", 2)->error,
+            wire::ErrorCode::BadValue);  // one recording at a time
+
+  UdpTestClient haptic(daemon.udp_port());
+  ASSERT_TRUE(haptic.Handshake(haptic.MakeHello(wire::Role::Haptic, {})));
+  for (int i = 0; i < 400; ++i) {
+    haptic.Send(wire::Channel::Probe, PoseAtDepth(0.008 * std::min(1.0, i / 200.0)));
+    while (haptic.Receive(0)) {
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  const auto stopped = Command(&operator_client, wire::CommandKind::StopRecording, "", 3);
+  ASSERT_TRUE(stopped);
+  EXPECT_EQ(stopped->error, wire::ErrorCode::None);
+  EXPECT_NE(stopped->detail.view().find("ticks in"), std::string_view::npos);
+
+  std::string output;
+  const std::string file = (daemon.directory() / "recordings" / "poke.hfrec").string();
+  EXPECT_EQ(RunHapfemd({"--replay", file}, 60000, &output), 0) << output;
+  EXPECT_NE(output.find(", 0 differ from the recording"), std::string::npos) << output;
+}
+
+TEST(DaemonTest, CommandsResetPauseAndLoadAnotherSceneWhileTheLoopRuns) {
+  DaemonProcess daemon(DaemonConfigText(""));
+  ASSERT_TRUE(daemon.running());
+  // Another scene in the scene folder (the config's): a shorter beam.
+  std::ofstream(daemon.directory() / "short.toml")
+      << "[mesh.box]\ncells = [4, 2, 2]\nsize_m = [0.2, 0.1, 0.1]\norigin_m = [0.0, -0.05, -0.05]\n"
+         "[material]\nyoungs_modulus_pa = 5.0e5\npoisson_ratio = 0.3\ndensity_kg_per_m3 = 1000.0\n"
+         "[[boundary.fixed_box]]\nmin_m = [-0.001, -1.0, -1.0]\nmax_m = [0.001, 1.0, 1.0]\n"
+         "[groups]\ncount = 2\n";
+  UdpTestClient viewer(daemon.udp_port());
+  const std::optional<Received> welcome = viewer.Handshake(
+      viewer.MakeHello(wire::Role::Viewer, {wire::StreamRate(wire::Stream::VertexFrames, 30)}));
+  ASSERT_TRUE(welcome && Is<protocol::Welcome>(*welcome));
+  const uint32_t first_version = As<protocol::Welcome>(*welcome).object.mesh_version;
+
+  for (auto [kind, id] : {std::pair{wire::CommandKind::Pause, 1u},
+                          {wire::CommandKind::Resume, 2u},
+                          {wire::CommandKind::Reset, 3u}}) {
+    const auto result = Command(&viewer, kind, "", id);
+    ASSERT_TRUE(result) << id;
+    EXPECT_EQ(result->error, wire::ErrorCode::None) << id;
+  }
+  const auto missing = Command(&viewer, wire::CommandKind::LoadScene, "nope.toml", 4);
+  ASSERT_TRUE(missing);
+  EXPECT_EQ(missing->error, wire::ErrorCode::BadValue);
+  EXPECT_NE(missing->detail.view().find("nope.toml"), std::string_view::npos);
+  EXPECT_EQ(Command(&viewer, wire::CommandKind::LoadScene, "../etc/passwd", 5)->error,
+            wire::ErrorCode::BadValue);
+
+  const auto loaded = Command(&viewer, wire::CommandKind::LoadScene, "short.toml", 6, 30000);
+  ASSERT_TRUE(loaded);
+  EXPECT_EQ(loaded->error, wire::ErrorCode::None) << loaded->detail.view();
+  // Frames now come from the new mesh (its own version and vertex count).
+  const std::optional<Received> frame = viewer.ReceiveUntil(
+      [&](const Received& r) {
+        const auto* f = std::get_if<protocol::VertexFrameChunk>(&r.datagram.message);
+        return f && f->mesh_version != first_version;
+      },
+      3000);
+  ASSERT_TRUE(frame);
+  const std::string metrics = HttpGet(daemon.http_port(), "/metrics");
+  EXPECT_GT(MetricValue(metrics, "hapfem_ticks_run_total"), 0.0);
 }
 
 TEST(DaemonTest, ConfigErrorsExitBeforeAnySocketOpens) {

@@ -1,0 +1,126 @@
+#include "server/recorder.h"
+
+#include <chrono>
+#include <stdexcept>
+#include <vector>
+
+#include "server/recording_generated.h"
+
+namespace hapfem::server {
+namespace {
+
+namespace rec = hapfem::recording;
+
+rec::Vec3d ToRecord(const Vec3& v) { return rec::Vec3d(v.x(), v.y(), v.z()); }
+
+rec::CommandKind ToRecord(SimCommand::Kind kind) {
+  switch (kind) {
+    case SimCommand::Kind::kReset:
+      return rec::CommandKind::Reset;
+    case SimCommand::Kind::kPause:
+      return rec::CommandKind::Pause;
+    case SimCommand::Kind::kResume:
+      return rec::CommandKind::Resume;
+    case SimCommand::Kind::kSwapScene:
+      return rec::CommandKind::SwapScene;
+    default:
+      return rec::CommandKind::ShutDown;
+  }
+}
+
+void WriteRecord(std::ofstream* out, flatbuffers::FlatBufferBuilder* b) {
+  out->write(reinterpret_cast<const char*>(b->GetBufferPointer()), b->GetSize());
+}
+
+}  // namespace
+
+std::string BuildFingerprint() {
+  std::string fingerprint = "gcc " __VERSION__;
+#if defined(__AVX2__) && defined(__FMA__)
+  fingerprint += ", x86-64-v3";
+#else
+  fingerprint += ", baseline";
+#endif
+  return fingerprint;
+}
+
+Recorder::Recorder(const std::filesystem::path& path, const RecordingHeader& header)
+    : path_(path),
+      out_(path, std::ios::binary | std::ios::trunc),
+      queue_(std::make_unique<SpscQueue<TickRecord, 2048>>()) {
+  if (!out_) throw std::runtime_error(path.string() + ": cannot create the recording");
+  flatbuffers::FlatBufferBuilder b;
+  const auto h = rec::CreateHeaderDirect(b, 1, HAPFEM_VERSION, BuildFingerprint().c_str(),
+                                         header.config_source.c_str(), header.config_text.c_str(),
+                                         header.scene_source.c_str(), header.scene_text.c_str(),
+                                         header.group_count);
+  b.FinishSizePrefixed(rec::CreateRecord(b, rec::Entry::Header, h.Union()),
+                       rec::RecordIdentifier());
+  WriteRecord(&out_, &b);
+  if (!out_) throw std::runtime_error(path.string() + ": cannot write the recording");
+  writer_ = std::thread([this] { WriterLoop(); });
+}
+
+Recorder::~Recorder() { Finish(); }
+
+void Recorder::AddScene(uint64_t serial, std::string source, std::string text, int group_count) {
+  std::lock_guard<std::mutex> lock(scenes_mutex_);
+  scenes_[serial] = {std::move(source), std::move(text), group_count};
+}
+
+void Recorder::Finish() {
+  if (!writer_.joinable()) return;
+  finishing_.store(true);
+  writer_.join();
+  out_.close();
+}
+
+void Recorder::WriterLoop() {
+  for (;;) {
+    bool any = false;
+    while (std::optional<TickRecord> r = queue_->TryPop()) {
+      Write(*r);
+      any = true;
+    }
+    if (!any) {
+      if (finishing_.load()) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+  }
+  out_.flush();
+}
+
+void Recorder::Write(const TickRecord& r) {
+  flatbuffers::FlatBufferBuilder b(1024);
+  std::vector<flatbuffers::Offset<rec::Command>> commands;
+  for (int i = 0; i < r.command_count; ++i) {
+    flatbuffers::Offset<rec::Scene> scene = 0;
+    if (r.commands[i].kind == SimCommand::Kind::kSwapScene) {
+      std::lock_guard<std::mutex> lock(scenes_mutex_);
+      const auto it = scenes_.find(r.commands[i].serial);
+      if (it != scenes_.end()) {
+        scene = rec::CreateSceneDirect(b, it->second.source.c_str(), it->second.text.c_str(),
+                                       it->second.group_count);
+      }
+    }
+    commands.push_back(rec::CreateCommand(b, ToRecord(r.commands[i].kind), scene));
+  }
+  std::vector<rec::Probe> probes;
+  for (int i = 0; i < r.probe_count; ++i) {
+    const ProbeRecord& p = r.probes[i];
+    const ProbeInput& in = p.input;
+    probes.emplace_back(
+        p.slot, in.session_id, in.pose_sequence, in.received_ns, ToRecord(in.position_m),
+        rec::Quatd(in.orientation.w(), in.orientation.x(), in.orientation.y(), in.orientation.z()),
+        ToRecord(in.velocity_m_per_s), in.guard.hold_ticks, in.guard.ramp_ticks,
+        in.guard.max_force_n, in.guard.max_change_n, ToRecord(p.force_n), p.flags);
+  }
+  const auto tick =
+      rec::CreateTickDirect(b, r.tick, r.missed, r.start_ns, r.paused, &commands, &probes);
+  b.FinishSizePrefixed(rec::CreateRecord(b, rec::Entry::Tick, tick.Union()),
+                       rec::RecordIdentifier());
+  WriteRecord(&out_, &b);
+  written_.fetch_add(1, std::memory_order_relaxed);
+}
+
+}  // namespace hapfem::server

@@ -1,0 +1,71 @@
+#pragma once
+// Writes a recording (server/recording.fbs; docs/OPERATIONS.md "Recording and replay"): the
+// simulation thread pushes one TickRecord per tick into a lock-free queue (realtime-safe; a
+// full queue drops the record and counts it), and a writer thread of the recorder's own encodes
+// and writes them. Scenes swapped in while recording are added by the network thread.
+
+#include <atomic>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "server/sim_types.h"
+#include "server/spsc_queue.h"
+
+namespace hapfem::server {
+
+struct RecordingHeader {
+  std::string config_source;
+  std::string config_text;   // the daemon config with its scene
+  std::string scene_source;  // the scene being simulated: the config itself, or a scene file
+  std::string scene_text;    // that scene's text (the config's text for the config's scene)
+  int group_count = 0;
+};
+
+/// The build's fingerprint: compiler and instruction set, which bit-exact replay depends on.
+std::string BuildFingerprint();
+
+class Recorder {
+ public:
+  /// Creates the file, writes the header and starts the writer thread.
+  /// @throws std::runtime_error naming the file if it cannot be created.
+  Recorder(const std::filesystem::path& path, const RecordingHeader& header);
+  ~Recorder();  // Finish()
+
+  /// Simulation thread. @returns false if the queue was full (the record is lost; the caller
+  /// counts it). Realtime-safe.
+  bool Push(const TickRecord& record) { return queue_->TryPush(record); }
+
+  /// Network thread: the text of the scene a kSwapScene command of this serial brings in
+  /// (before the command is pushed to the simulation).
+  void AddScene(uint64_t serial, std::string source, std::string text, int group_count);
+  /// Writes what is queued and closes the file. Call when the simulation no longer pushes.
+  void Finish();
+
+  const std::filesystem::path& path() const { return path_; }
+  int64_t ticks_written() const { return written_.load(); }
+
+ private:
+  struct SceneText {
+    std::string source, text;
+    int group_count;
+  };
+  void WriterLoop();
+  void Write(const TickRecord& record);
+
+  std::filesystem::path path_;
+  std::ofstream out_;
+  std::unique_ptr<SpscQueue<TickRecord, 2048>> queue_;  // 2 s at 1 kHz
+  std::mutex scenes_mutex_;                             // network thread <-> writer thread only
+  std::map<uint64_t, SceneText> scenes_;
+  std::atomic<bool> finishing_{false};
+  std::atomic<int64_t> written_{0};
+  std::thread writer_;
+};
+
+}  // namespace hapfem::server
