@@ -1,5 +1,6 @@
 #include "server/daemon_config.h"
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -14,8 +15,8 @@ using io::ConfigSection;
 void ReadInt(ConfigSection& s, std::string_view key, long long lo, long long hi, int* out) {
   if (std::optional<long long> v = s.Integer(key)) {
     if (*v < lo || *v > hi) {
-      s.Fail(key, "= " + std::to_string(*v) + ": must be in [" + std::to_string(lo) + ", " +
-                      std::to_string(hi) + "]");
+      s.FailValue(key, std::to_string(*v),
+                  "in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
     }
     *out = static_cast<int>(*v);
   }
@@ -28,9 +29,10 @@ void ReadPort(ConfigSection& s, std::string_view key, uint16_t* out) {
 void ReadReal(ConfigSection& s, std::string_view key, double lo, double hi, double* out) {
   if (std::optional<double> v = s.Real(key)) {
     if (!(*v >= lo && *v <= hi)) {  // NaN fails
-      std::ostringstream m;
-      m << "= " << *v << ": must be in [" << lo << ", " << hi << "]";
-      s.Fail(key, m.str());
+      std::ostringstream value, range;
+      value << *v;
+      range << "in [" << lo << ", " << hi << "]";
+      s.FailValue(key, value.str(), range.str());
     }
     *out = *v;
   }
@@ -43,20 +45,21 @@ void ReadPath(ConfigSection& s, std::string_view key, const std::filesystem::pat
 // Null if the value is allowed, else what is allowed.
 const char* BindAddressProblem(const std::string& address) {
   if (address == "127.0.0.1" || address == "::1" || address == "localhost") return nullptr;
-  return "only loopback (127.0.0.1, ::1) is allowed without the authenticated mode, which this "
+  return "loopback (127.0.0.1 or ::1): other addresses need the authenticated mode, which this "
          "version does not have";
 }
 const char* LogLevelProblem(const std::string& level) {
   for (const char* l : {"trace", "debug", "info", "warn", "error", "critical", "off"})
     if (level == l) return nullptr;
-  return "must be trace, debug, info, warn, error, critical or off";
+  return "trace, debug, info, warn, error, critical or off";
 }
 
 void ReadNetwork(ConfigSection& root, DaemonConfig* c) {
   std::optional<ConfigSection> s = root.Section("network");
   if (!s) return;
   if (auto address = s->String("bind_address")) {
-    if (const char* problem = BindAddressProblem(*address)) s->Fail("bind_address", problem);
+    if (const char* problem = BindAddressProblem(*address))
+      s->FailValue("bind_address", "\"" + *address + "\"", problem);
     c->network.bind_address = *address == "localhost" ? "127.0.0.1" : *address;
   }
   ReadPort(*s, "port", &c->network.port);
@@ -115,7 +118,7 @@ void ReadLoopAndHaptics(ConfigSection& root, DaemonConfig* c) {
     ReadReal(*s, "max_rate_hz", 1, 1000, &c->frames.max_rate_hz);
     if (auto encoding = s->String("encoding")) {
       if (*encoding != "quantized16" && *encoding != "float32") {
-        s->Fail("encoding", "= \"" + *encoding + "\": must be \"quantized16\" or \"float32\"");
+        s->FailValue("encoding", "\"" + *encoding + "\"", "\"quantized16\" or \"float32\"");
       }
       c->frames.quantized = *encoding == "quantized16";
     }
@@ -133,7 +136,8 @@ void ReadOperations(ConfigSection& root, const std::filesystem::path& base_dir, 
   }
   if (std::optional<ConfigSection> s = root.Section("logging")) {
     if (auto level = s->String("level")) {
-      if (const char* problem = LogLevelProblem(*level)) s->Fail("level", problem);
+      if (const char* problem = LogLevelProblem(*level))
+        s->FailValue("level", "\"" + *level + "\"", problem);
       c->logging.level = *level;
     }
     ReadPath(*s, "file", base_dir, &c->logging.file);
@@ -177,23 +181,35 @@ DaemonConfig ParseDaemonConfig(std::string_view toml_text, const std::string& so
   root.Finish();
   io::FinishSceneConfig(document, &c.scene);
   c.scene.text = c.text;
-  if (c.scene.method != io::SolverMethod::kGrouped) {
-    io::ThrowInputError(source, c.scene.key_lines.LineOf("solver.method"),
+  CheckSceneForDaemon(c.scene, c.tick_rate_hz);
+  return c;
+}
+
+void CheckSceneForDaemon(const io::SceneConfig& scene, double tick_rate_hz) {
+  if (scene.method != io::SolverMethod::kGrouped) {
+    io::ThrowInputError(scene.source, scene.key_lines.LineOf("solver.method"),
                         "solver.method: hapfemd runs the grouped solver only");
   }
-  return c;
+  const double dt = scene.grouped.timestep_s;
+  if (std::abs(dt * tick_rate_hz - 1.0) > 1e-9) {
+    std::ostringstream m;
+    m << "time.timestep_s = " << dt
+      << ": must be one tick, 1 / loop.tick_rate_hz = " << 1.0 / tick_rate_hz
+      << " s, for the body to move in real time";
+    io::ThrowInputError(scene.source, scene.key_lines.LineOf("time.timestep_s"), m.str());
+  }
 }
 
 void ApplyOverrides(const DaemonOverrides& o, DaemonConfig* c) {
   if (o.bind_address) {
     if (const char* problem = BindAddressProblem(*o.bind_address))
-      throw io::InputError("--bind " + *o.bind_address + ": " + problem);
+      throw io::InputError("--bind " + *o.bind_address + ": must be " + problem);
     c->network.bind_address = *o.bind_address == "localhost" ? "127.0.0.1" : *o.bind_address;
   }
   if (o.port) c->network.port = *o.port;
   if (o.log_level) {
     if (const char* problem = LogLevelProblem(*o.log_level))
-      throw io::InputError("--log-level " + *o.log_level + ": " + problem);
+      throw io::InputError("--log-level " + *o.log_level + ": must be " + problem);
     c->logging.level = *o.log_level;
   }
 }

@@ -96,6 +96,10 @@ DaemonConfig ParseDaemonConfig(std::string_view toml_text, const std::string& so
                                const std::filesystem::path& base_dir);
 DaemonConfig ReadDaemonConfig(const std::filesystem::path& path);
 
+/// A scene the daemon can run at tick_rate_hz: the grouped solver, and a time step of one tick
+/// (so that the body moves in real time). @throws io::InputError naming the key.
+void CheckSceneForDaemon(const io::SceneConfig& scene, double tick_rate_hz);
+
 /// Command-line values that replace the config's (hapfemd --bind, --port, --log-level).
 struct DaemonOverrides {
   std::optional<std::string> bind_address;

@@ -63,7 +63,7 @@ int Run(const Flags& flags) {
   try {
     config = ReadDaemonConfig(flags.config);
     ApplyOverrides(flags.overrides, &config);
-    scene = SceneLoader::Build(config.scene, config.contact, 1);
+    scene = SceneLoader::Build(config.scene, config.contact, config.tick_rate_hz, 1);
   } catch (const std::exception& e) {
     std::cerr << "hapfemd: " << e.what() << "\n";
     return 2;

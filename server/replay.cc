@@ -59,13 +59,13 @@ class RecordReader {
 };
 
 std::unique_ptr<SceneRuntime> BuildRecordedScene(io::SceneConfig scene, int group_count,
-                                                 const SphereContactSettings& contact,
+                                                 const DaemonConfig& config,
                                                  uint32_t mesh_version) {
   if (group_count > 0) {  // the count the recording ran with, not a new timing
     scene.auto_group_count = false;
     scene.grouped.partition.groups = group_count;
   }
-  return SceneLoader::Build(std::move(scene), contact, mesh_version);
+  return SceneLoader::Build(std::move(scene), config.contact, config.tick_rate_hz, mesh_version);
 }
 
 std::filesystem::path FolderOf(const std::string& source) {
@@ -111,10 +111,9 @@ ReplayReport Replay(const ReplayOptions& options) {
   }
   uint32_t mesh_version = 1;
   LoopMetrics metrics;
-  Simulation sim(
-      SimulationSettingsFrom(config, -1),
-      BuildRecordedScene(config.scene, header->group_count(), config.contact, mesh_version++),
-      &metrics);
+  Simulation sim(SimulationSettingsFrom(config, -1),
+                 BuildRecordedScene(config.scene, header->group_count(), config, mesh_version++),
+                 &metrics);
 
   std::FILE* csv = nullptr;
   if (!options.forces_csv.empty()) {
@@ -152,7 +151,7 @@ ReplayReport Replay(const ReplayOptions& options) {
           command.scene =
               BuildRecordedScene(
                   io::ParseSceneConfig(scene->text()->str(), scene_source, FolderOf(scene_source)),
-                  scene->group_count(), config.contact, mesh_version++)
+                  scene->group_count(), config, mesh_version++)
                   .release();
         }
         if (command.kind == SimCommand::Kind::kPause) paused = true;

@@ -6,8 +6,9 @@
 
 namespace hapfem::server {
 
-SceneLoader::SceneLoader(std::filesystem::path directory, const SphereContactSettings& contact)
-    : directory_(std::move(directory)), contact_(contact) {}
+SceneLoader::SceneLoader(std::filesystem::path directory, const SphereContactSettings& contact,
+                         double tick_rate_hz)
+    : directory_(std::move(directory)), contact_(contact), tick_rate_hz_(tick_rate_hz) {}
 
 SceneLoader::~SceneLoader() {
   if (worker_.joinable()) worker_.join();
@@ -15,10 +16,8 @@ SceneLoader::~SceneLoader() {
 
 std::unique_ptr<SceneRuntime> SceneLoader::Build(io::SceneConfig config,
                                                  const SphereContactSettings& contact,
-                                                 uint32_t mesh_version) {
-  if (config.method != io::SolverMethod::kGrouped) {
-    throw io::InputError(config.source + ": solver.method: hapfemd runs the grouped solver only");
-  }
+                                                 double tick_rate_hz, uint32_t mesh_version) {
+  CheckSceneForDaemon(config, tick_rate_hz);
   return std::make_unique<SceneRuntime>(io::BuildScene(std::move(config)), contact, mesh_version);
 }
 
@@ -36,7 +35,7 @@ bool SceneLoader::Start(const std::string& file_name, uint32_t mesh_version, std
   done_.store(false);
   worker_ = std::thread([this, path = directory_ / name, mesh_version] {
     try {
-      result_ = Build(io::ReadSceneConfig(path), contact_, mesh_version);
+      result_ = Build(io::ReadSceneConfig(path), contact_, tick_rate_hz_, mesh_version);
     } catch (const std::exception& e) {
       error_ = e.what();
     }

@@ -9,13 +9,15 @@
 #include <string>
 #include <thread>
 
+#include "server/daemon_config.h"
 #include "server/scene_runtime.h"
 
 namespace hapfem::server {
 
 class SceneLoader {
  public:
-  SceneLoader(std::filesystem::path directory, const SphereContactSettings& contact);
+  SceneLoader(std::filesystem::path directory, const SphereContactSettings& contact,
+              double tick_rate_hz);
   ~SceneLoader();  // waits for a load in progress
 
   /// Starts loading `file_name` (a plain name in the scene directory).
@@ -25,14 +27,16 @@ class SceneLoader {
   /// When the load has finished: true, with *scene set, or *error (the file's message).
   bool Poll(std::unique_ptr<SceneRuntime>* scene, std::string* error);
 
-  /// A scene as loaded at start-up or by a command (same rules); @throws io::InputError.
+  /// A scene as loaded at start-up or by a command (same rules: CheckSceneForDaemon).
+  /// @throws io::InputError.
   static std::unique_ptr<SceneRuntime> Build(io::SceneConfig config,
                                              const SphereContactSettings& contact,
-                                             uint32_t mesh_version);
+                                             double tick_rate_hz, uint32_t mesh_version);
 
  private:
   std::filesystem::path directory_;
   SphereContactSettings contact_;
+  double tick_rate_hz_;
   std::thread worker_;
   std::atomic<bool> done_{false};
   std::unique_ptr<SceneRuntime> result_;  // written by the worker before done_

@@ -34,7 +34,7 @@ SessionManager::SessionManager(const DaemonConfig& config, Simulation* simulatio
           config.sessions.max_pending_handshakes * 1000.0 / config.sessions.cookie_lifetime_ms,
           config.sessions.max_pending_handshakes),
       scene_(simulation->current_scene()),
-      loader_(config.scene_directory, config.contact) {
+      loader_(config.scene_directory, config.contact, config.tick_rate_hz) {
   next_mesh_version_ = scene_->summary().mesh_version + 1;
 }
 

@@ -76,6 +76,13 @@ void ConfigSection::Fail(std::string_view key, const std::string& message) const
   ThrowInputError(document_->source(), node ? LineOfNode(*node) : 0, PathOf(key) + ": " + message);
 }
 
+void ConfigSection::FailValue(std::string_view key, const std::string& value,
+                              const std::string& allowed) const {
+  const toml::node* node = table_->get(key);
+  ThrowInputError(document_->source(), node ? LineOfNode(*node) : 0,
+                  PathOf(key) + " = " + value + ": must be " + allowed);
+}
+
 void ConfigSection::FailType(std::string_view key, const toml::node& node,
                              const std::string& expected) const {
   Fail(key, "expected " + expected + ", got " + TypeName(node));

@@ -84,6 +84,9 @@ class ConfigSection {
 
   /// "source:line: <section.key>: message" (line of the key when it is set).
   [[noreturn]] void Fail(std::string_view key, const std::string& message) const;
+  /// "source:line: <section.key> = <value>: must be <allowed>", as the solver's checks say it.
+  [[noreturn]] void FailValue(std::string_view key, const std::string& value,
+                              const std::string& allowed) const;
   /// Dotted path of a key in this section.
   std::string PathOf(std::string_view key) const;
 
