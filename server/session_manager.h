@@ -100,6 +100,7 @@ class SessionManager {
   M& Compose() {
     return out_.message.emplace<M>();
   }
+  void FillEnvelope(Session* s, wire::Channel channel, uint32_t sequence, int64_t now_ns);
   void Transmit(Session* s, wire::Channel channel, int64_t now_ns);
   bool TransmitReliable(Session* s, int64_t now_ns);
   void SendBytes(Session* s, std::span<const uint8_t> bytes, int64_t now_ns);

@@ -43,20 +43,27 @@ void SessionManager::SendBytes(Session* s, std::span<const uint8_t> bytes, int64
   s->ack_owed_since_ns = 0;  // every datagram carries control_ack
 }
 
-void SessionManager::Transmit(Session* s, wire::Channel channel, int64_t now_ns) {
+void SessionManager::FillEnvelope(Session* s, wire::Channel channel, uint32_t sequence,
+                                  int64_t now_ns) {
   protocol::Envelope& e = out_.envelope;
   e.version = wire::kProtocolVersion;
   e.session_id = s->id;
   e.channel = channel;
-  // Unreliable Control datagrams repeat the newest reliable sequence (docs/PROTOCOL.md 4).
-  e.sequence = channel == wire::Channel::Control ? s->control.newest_sequence()
-                                                 : ++s->sent_sequence[static_cast<size_t>(channel)];
+  e.sequence = sequence;
   e.send_time_ns = now_ns;
   e.echo_channel = s->newest_received.channel;
   e.echo_sequence = s->newest_received.sequence;
   e.echo_send_time_ns = s->newest_received.send_time_ns;
   e.echo_hold_ns = now_ns - s->newest_received_ns;
   e.control_ack = s->control_in.ack();
+}
+
+void SessionManager::Transmit(Session* s, wire::Channel channel, int64_t now_ns) {
+  // Unreliable Control datagrams repeat the newest reliable sequence (docs/PROTOCOL.md 4).
+  FillEnvelope(s, channel,
+               channel == wire::Channel::Control ? s->control.newest_sequence()
+                                                 : ++s->sent_sequence[static_cast<size_t>(channel)],
+               now_ns);
   const std::span<const uint8_t> bytes = encoder_.Encode(out_);
   if (!bytes.empty()) SendBytes(s, bytes, now_ns);
 }
@@ -67,17 +74,7 @@ bool SessionManager::TransmitReliable(Session* s, int64_t now_ns) {
                                  ": control window full, a reliable message was not sent");
     return false;
   }
-  protocol::Envelope& e = out_.envelope;
-  e.version = wire::kProtocolVersion;
-  e.session_id = s->id;
-  e.channel = wire::Channel::Control;
-  e.sequence = s->control.next_sequence();
-  e.send_time_ns = now_ns;
-  e.echo_channel = s->newest_received.channel;
-  e.echo_sequence = s->newest_received.sequence;
-  e.echo_send_time_ns = s->newest_received.send_time_ns;
-  e.echo_hold_ns = now_ns - s->newest_received_ns;
-  e.control_ack = s->control_in.ack();
+  FillEnvelope(s, wire::Channel::Control, s->control.next_sequence(), now_ns);
   const std::span<const uint8_t> bytes = encoder_.Encode(out_);
   if (bytes.empty()) return false;
   const int64_t timeout_ns = s->clock.valid() ? 2 * s->clock.smoothed_rtt_ns() : 0;

@@ -8,30 +8,22 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 build=${1:-build/release}
 work=$(mktemp -d)
-daemon=
-trap '[ -n "$daemon" ] && kill "$daemon" 2>/dev/null; rm -rf "$work"' EXIT
+source scripts/lib/daemon.sh
+trap 'StopDaemon; rm -rf "$work"' EXIT
 
 sed -e 's/^http_port = .*/http_port = 0/' -e 's/^log_interval_s = .*/log_interval_s = 1.0/' \
   configs/default.toml > "$work/default.toml"
-"$build/server/hapfemd" --config "$work/default.toml" --port 0 2> "$work/log" &
-daemon=$!
-for _ in $(seq 100); do
-  ports=$(sed -n 's/.*listening on udp 127\.0\.0\.1:\([0-9]*\), metrics http 127\.0\.0\.1:\([0-9]*\).*/\1 \2/p' "$work/log")
-  [ -n "$ports" ] && break
-  sleep 0.1
-done
-[ -n "$ports" ] || { cat "$work/log"; exit 1; }
-read -r udp http <<< "$ports"
+StartDaemon "$build" "$work/default.toml" "$work/log"
 sleep 1
-"$build/tests/server/hapfem-poke" "$udp"
-"$build/tests/server/hapfem-poke" "$udp"
+"$build/tests/server/hapfem-poke" "$UDP_PORT"
+"$build/tests/server/hapfem-poke" "$UDP_PORT"
 
 # GET /metrics over bash's /dev/tcp (loopback only).
-exec 3<>"/dev/tcp/127.0.0.1/$http"
+exec 3<>"/dev/tcp/127.0.0.1/$HTTP_PORT"
 printf 'GET /metrics HTTP/1.0\r\nHost: 127.0.0.1\r\n\r\n' >&3
 metrics=$(cat <&3)
 exec 3>&-
-kill -TERM "$daemon"; wait "$daemon" || true; daemon=
+StopDaemon
 
 value() { awk -v k="$1" '$1 == k { print $2 }' <<< "$metrics"; }
 us() { awk -v s="$1" 'BEGIN { printf "%.0f", s * 1e6 }'; }

@@ -17,31 +17,11 @@
 
 #include <gtest/gtest.h>
 
+#include "test_scene_text.h"
+
 namespace hapfem::server::testing {
-namespace {
-
-constexpr char kScene[] = R"(
-[mesh.box]
-cells = [8, 2, 2]
-size_m = [0.4, 0.1, 0.1]
-origin_m = [0.0, -0.05, -0.05]
-[material]
-youngs_modulus_pa = 5.0e5
-poisson_ratio = 0.3
-density_kg_per_m3 = 1000.0
-[damping]
-alpha_per_s = 30.0
-[[boundary.fixed_box]]
-min_m = [-0.001, -1.0, -1.0]
-max_m = [0.001, 1.0, 1.0]
-[groups]
-count = 2
-)";
-
-}  // namespace
-
 std::string DaemonConfigText(const std::string& daemon_sections) {
-  return "[metrics]\nhttp_port = 0\nlog_interval_s = 1.0\n" + daemon_sections + kScene;
+  return "[metrics]\nhttp_port = 0\nlog_interval_s = 1.0\n" + daemon_sections + kSmallBeamScene;
 }
 
 DaemonProcess::DaemonProcess(const std::string& config_text, Start expect) {
