@@ -4,6 +4,7 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <chrono>
 #include <memory>
 #include <vector>
 
@@ -21,6 +22,7 @@ void SetUpLogging(const LoggingSettings& settings) {
   logger->set_pattern("%Y-%m-%dT%H:%M:%S.%e %^%l%$ %v");
   logger->flush_on(spdlog::level::warn);
   spdlog::set_default_logger(logger);
+  spdlog::flush_every(std::chrono::seconds(1));  // a thread of spdlog's own
 }
 
 void ReopenLogFile(const LoggingSettings& settings) {
@@ -28,6 +30,7 @@ void ReopenLogFile(const LoggingSettings& settings) {
   spdlog::default_logger()->flush();
   SetUpLogging(settings);
   spdlog::info("log file reopened");
+  spdlog::default_logger()->flush();
 }
 
 }  // namespace hapfem::server

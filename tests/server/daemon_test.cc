@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fstream>
 #include <regex>
+#include <set>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -136,11 +137,27 @@ TEST(DaemonTest, ViewerReceivesTheMeshAndFramesThatChangeWhenTheProbeMoves) {
     viewer.Send(wire::Channel::Control, request);
   }
   protocol::VertexFrameAssembler frames(object.vertex_count);
+  // The first time, every other chunk is "lost"; then MissingChunks asks for the rest.
+  int mesh_chunks = 0;
   for (int round = 0; round < 200 && !(rest.complete() && triangles.complete()); ++round) {
     std::optional<Received> r = viewer.Receive(20);
-    if (!r) continue;
-    if (const auto* chunk = std::get_if<protocol::MeshChunk>(&r->datagram.message))
+    if (!r) {
+      for (auto [part, assembler] : {std::pair{wire::MeshPart::RestPositions, &rest},
+                                     {wire::MeshPart::Triangles, &triangles}}) {
+        if (assembler->complete()) continue;
+        protocol::MissingChunks missing;
+        missing.object_id = object.object_id;
+        missing.mesh_version = object.mesh_version;
+        missing.part = part;
+        assembler->Missing(&missing.chunk_indices);
+        viewer.Send(wire::Channel::Control, missing);
+      }
+      continue;
+    }
+    if (const auto* chunk = std::get_if<protocol::MeshChunk>(&r->datagram.message)) {
+      if (++mesh_chunks % 2 == 0 && mesh_chunks < 20) continue;  // lost
       (chunk->part == wire::MeshPart::RestPositions ? rest : triangles).Apply(*chunk);
+    }
     if (const auto* f = std::get_if<protocol::VertexFrameChunk>(&r->datagram.message))
       frames.Apply(*f);
   }
@@ -179,6 +196,85 @@ TEST(DaemonTest, ViewerReceivesTheMeshAndFramesThatChangeWhenTheProbeMoves) {
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   EXPECT_GE(moved, 1e-3f);  // the pressed region moved by a millimetre or more
+}
+
+TEST(DaemonTest, TwoHapticClientsProbeTheBodyAtOnce) {
+  DaemonProcess daemon(DaemonConfigText(""));
+  ASSERT_TRUE(daemon.running());
+  UdpTestClient a(daemon.udp_port()), b(daemon.udp_port());
+  ASSERT_TRUE(a.Handshake(a.MakeHello(wire::Role::Haptic, {})));
+  ASSERT_TRUE(b.Handshake(b.MakeHello(wire::Role::Haptic, {})));
+  double force_a = 0, force_b = 0;
+  std::set<int> probes;
+  for (int i = 0; i < 500; ++i) {
+    protocol::ProbePose pa = PoseAtDepth(0.006), pb = PoseAtDepth(0.006);
+    pb.pose = wire::Pose(wire::Vec3(0.2f, 0.0f, pa.pose.position_m().z()), wire::Quat(1, 0, 0, 0));
+    a.Send(wire::Channel::Probe, pa);
+    b.Send(wire::Channel::Probe, pb);
+    for (auto [client, force] : {std::pair{&a, &force_a}, {&b, &force_b}}) {
+      while (std::optional<Received> r = client->Receive(0)) {
+        if (const auto* m = std::get_if<protocol::ContactModel>(&r->datagram.message)) {
+          *force = std::max(*force, static_cast<double>(m->force_n.z()));
+          probes.insert(m->probe_id);
+        }
+      }
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  EXPECT_EQ(probes.size(), 2u);  // each has its own probe
+  // (Each push bends the beam away from the other probe: the peak force of each is compared.)
+  EXPECT_GT(force_a, 0.1);
+  EXPECT_GT(force_b, 0.1);
+}
+
+TEST(DaemonTest, ObserverGetsStats) {
+  DaemonProcess daemon(DaemonConfigText(""));
+  ASSERT_TRUE(daemon.running());
+  UdpTestClient observer(daemon.udp_port());
+  ASSERT_TRUE(observer.Handshake(
+      observer.MakeHello(wire::Role::Observer, {wire::StreamRate(wire::Stream::Stats, 10)})));
+  std::vector<protocol::Stats> stats;
+  for (int i = 0; i < 100 && stats.size() < 3; ++i) {
+    if (std::optional<Received> r = observer.Receive(50))
+      if (const auto* s = std::get_if<protocol::Stats>(&r->datagram.message)) stats.push_back(*s);
+  }
+  ASSERT_EQ(stats.size(), 3u);
+  EXPECT_GT(stats[2].sim_tick, stats[0].sim_tick);
+  EXPECT_EQ(stats[2].sessions, 1);
+  EXPECT_GT(stats[2].step_ms_median, 0.0f);
+  EXPECT_GE(stats[2].step_ms_p99, stats[2].step_ms_median);
+  EXPECT_GE(stats[2].datagrams_received, 2u);  // its Hello and Connect
+}
+
+TEST(DaemonTest, SighupReopensTheLogFile) {
+  DaemonProcess daemon(DaemonConfigText("[logging]\nfile = \"hapfemd.log\"\n"));
+  ASSERT_TRUE(daemon.running());
+  const std::filesystem::path log = daemon.directory() / "hapfemd.log";
+  ASSERT_TRUE(std::filesystem::exists(log));
+  std::filesystem::rename(log, daemon.directory() / "hapfemd.log.1");  // as logrotate does
+  daemon.Signal(SIGHUP);
+  for (int i = 0; i < 100 && !std::filesystem::exists(log); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_TRUE(std::filesystem::exists(log));
+  for (int i = 0; i < 100 && std::filesystem::file_size(log) == 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  std::ifstream in(log);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("log file reopened"), std::string::npos) << text;
+}
+
+TEST(DaemonTest, PortInUseIsAClearErrorAndExitCode2) {
+  DaemonProcess first(DaemonConfigText(""));
+  ASSERT_TRUE(first.running());
+  std::ofstream(first.directory() / "second.toml") << DaemonConfigText("");
+  std::string output;
+  EXPECT_EQ(RunHapfemd({"--config", (first.directory() / "second.toml").string(), "--port",
+                        std::to_string(first.udp_port())},
+                       30000, &output),
+            2);
+  EXPECT_NE(output.find("cannot bind UDP 127.0.0.1:" + std::to_string(first.udp_port())),
+            std::string::npos)
+      << output;
 }
 
 TEST(DaemonTest, SilentSessionTimesOutAndFreesItsProbe) {
