@@ -12,7 +12,6 @@
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
-#include <regex>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -48,17 +47,21 @@ DaemonProcess::DaemonProcess(const std::string& config_text, Start expect) {
   log_fd_ = pipe_fds[0];
   fcntl(log_fd_, F_SETFL, O_NONBLOCK);
 
-  const std::regex listening(
-      R"(listening on udp 127\.0\.0\.1:(\d+)(, metrics http 127\.0\.0\.1:(\d+))?)");
+  // "listening on udp 127.0.0.1:P[, metrics http 127.0.0.1:Q]" (no std::regex: GCC 12 warns
+  // falsely in it under the sanitizers).
+  const std::string udp = "listening on udp 127.0.0.1:", http = ", metrics http 127.0.0.1:";
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-  std::smatch m;
   while (std::chrono::steady_clock::now() < deadline) {
     pollfd p{log_fd_, POLLIN, 0};
     poll(&p, 1, 100);
     ReadLog();
-    if (std::regex_search(log_, m, listening)) {
-      udp_port_ = static_cast<uint16_t>(std::stoi(m[1]));
-      if (m[3].matched) http_port_ = static_cast<uint16_t>(std::stoi(m[3]));
+    const size_t at = log_.find(udp);
+    const size_t end = at == std::string::npos ? at : log_.find('\n', at);
+    if (end != std::string::npos) {
+      const std::string line = log_.substr(at, end - at);
+      udp_port_ = static_cast<uint16_t>(std::stoi(line.substr(udp.size())));
+      if (const size_t h = line.find(http); h != std::string::npos)
+        http_port_ = static_cast<uint16_t>(std::stoi(line.substr(h + http.size())));
       return;
     }
     int status;

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <regex>
 #include <set>
 #include <thread>
 
@@ -349,10 +348,9 @@ TEST(DaemonTest, UnvalidatedAddressesNeverGetMoreBytesThanTheySent) {
   const std::string metrics = HttpGet(daemon.http_port(), "/metrics");
   const double received = MetricValue(metrics, "hapfem_datagrams_received_total");
   double dropped = 0;
-  std::regex drop(R"(hapfem_datagrams_dropped_total\{reason="[a-z_]+"\} (\d+))");
-  for (auto it = std::sregex_iterator(metrics.begin(), metrics.end(), drop);
-       it != std::sregex_iterator(); ++it)
-    dropped += std::stod((*it)[1]);
+  const std::string drop = "\nhapfem_datagrams_dropped_total{reason=\"";
+  for (size_t at = metrics.find(drop); at != std::string::npos; at = metrics.find(drop, at + 1))
+    dropped += std::stod(metrics.substr(metrics.find("} ", at) + 2));
   EXPECT_EQ(received, 31.0);
   EXPECT_EQ(MetricValue(metrics, "hapfem_datagrams_applied_total") + dropped, received);
   EXPECT_LE(MetricValue(metrics, "hapfem_unvalidated_bytes_sent_total"),
