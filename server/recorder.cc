@@ -35,12 +35,15 @@ void WriteRecord(std::ofstream* out, flatbuffers::FlatBufferBuilder* b) {
 }  // namespace
 
 std::string BuildFingerprint() {
-  std::string fingerprint = "gcc " __VERSION__;
+  // Optimisation level and sanitizers change how floating-point expressions are contracted
+  // (FMA) and scheduled, so they are part of it.
+  std::string fingerprint = "gcc " __VERSION__ ", " HAPFEM_BUILD_TYPE;
 #if defined(__AVX2__) && defined(__FMA__)
   fingerprint += ", x86-64-v3";
 #else
   fingerprint += ", baseline";
 #endif
+  if (*HAPFEM_SANITIZE) fingerprint += ", sanitize=" HAPFEM_SANITIZE;
   return fingerprint;
 }
 

@@ -14,6 +14,7 @@
 #include "protocol/messages.h"
 #include "server/control_channel.h"
 #include "server/cookie_jar.h"
+#include "server/force_guard.h"
 
 namespace hapfem::server {
 
@@ -39,7 +40,8 @@ struct Session {
   std::string name;
   wire::DeviceLimits device_limits;
   StreamGrants grants;
-  int probe_slot = -1;  // the simulation's probe slot, for sessions that send poses
+  int probe_slot = -1;       // the simulation's probe slot, for sessions that send poses
+  ForceGuardSettings guard;  // the server's force limits, clamped to the device's
 
   // Envelope state.
   std::array<uint32_t, 7> sent_sequence{};  // per channel, the last sent (Control: see control)

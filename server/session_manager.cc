@@ -171,6 +171,9 @@ Session* SessionManager::Open(const asio::ip::udp::endpoint& from, const Cookie&
   s.device_limits = hello.device_limits;
   s.grants = grants;
   s.probe_slot = slot;
+  s.guard = config_.force;
+  s.guard.max_force_n =
+      std::min(s.guard.max_force_n, static_cast<double>(hello.device_limits.max_force_n()));
   s.control_in = ControlReceiver(in_.envelope.sequence + 1);
   s.newest_received = in_.envelope;
   s.newest_received_ns = now_ns;
@@ -182,6 +185,7 @@ Session* SessionManager::Open(const asio::ip::udp::endpoint& from, const Cookie&
     ProbeInput& in = sim_->probe_slot(slot).write_slot();
     in = ProbeInput();
     in.session_id = id;  // holds the slot; no pose yet
+    in.guard = s.guard;
     sim_->probe_slot(slot).Publish();
   }
   ++counters_.sessions_opened;

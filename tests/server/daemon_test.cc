@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <set>
 #include <thread>
@@ -78,6 +79,7 @@ TEST(DaemonTest, HapticSessionGetsAForceEveryTickThatGrowsAsTheProbePushesIn) {
   std::vector<double> force_at_depth_mm(11, 0.0);  // -2 .. 8 mm
   std::vector<int> samples_at_depth_mm(11, 0);
   int64_t models = 0, previous_tick = -1, ticks_not_increasing = 0;
+  bool clamped = false;
   uint32_t newest_sent = 0;
   double depth_m = 0;
   auto next = std::chrono::steady_clock::now();
@@ -94,6 +96,9 @@ TEST(DaemonTest, HapticSessionGetsAForceEveryTickThatGrowsAsTheProbePushesIn) {
       ticks_not_increasing += static_cast<int64_t>(m.sim_tick) <= previous_tick;
       previous_tick = static_cast<int64_t>(m.sim_tick);
       EXPECT_LE(m.pose_sequence, newest_sent);
+      const double magnitude = std::hypot(m.force_n.x(), m.force_n.y(), m.force_n.z());
+      EXPECT_LE(magnitude, 3.3 + 1e-6);  // the device's limit from its Hello
+      clamped |= (m.flags & static_cast<uint32_t>(wire::ContactFlags::Clamped)) != 0;
       const long bin = std::lround(1000 * (0.07 - m.pose.position_m().z())) + 2;
       if (bin >= 0 && bin <= 10) {
         force_at_depth_mm[bin] += m.force_n.z();
@@ -116,6 +121,8 @@ TEST(DaemonTest, HapticSessionGetsAForceEveryTickThatGrowsAsTheProbePushesIn) {
   EXPECT_GT(force_at_depth_mm[2 + 2], 0.0);
   EXPECT_GT(force_at_depth_mm[2 + 5], force_at_depth_mm[2 + 2]);
   EXPECT_GT(force_at_depth_mm[2 + 8], force_at_depth_mm[2 + 5]);
+  std::printf("force at depth (mm: N): 2: %.3f  5: %.3f  8: %.3f; clamped: %d\n",
+              force_at_depth_mm[4], force_at_depth_mm[7], force_at_depth_mm[10], clamped);
 }
 
 TEST(DaemonTest, ViewerReceivesTheMeshAndFramesThatChangeWhenTheProbeMoves) {
@@ -136,11 +143,13 @@ TEST(DaemonTest, ViewerReceivesTheMeshAndFramesThatChangeWhenTheProbeMoves) {
     viewer.Send(wire::Channel::Control, request);
   }
   protocol::VertexFrameAssembler frames(object.vertex_count);
-  // The first time, every other chunk is "lost"; then MissingChunks asks for the rest.
+  // The first time, every other chunk is "lost"; MissingChunks asks for what is missing when no
+  // mesh chunk came for 50 ms (frames keep arriving meanwhile). Bounded: 10 s.
   int mesh_chunks = 0;
-  for (int round = 0; round < 200 && !(rest.complete() && triangles.complete()); ++round) {
-    std::optional<Received> r = viewer.Receive(20);
-    if (!r) {
+  int64_t last_chunk_ns = SteadyNowNs();
+  const int64_t deadline_ns = SteadyNowNs() + 10'000'000'000;
+  while (!(rest.complete() && triangles.complete()) && SteadyNowNs() < deadline_ns) {
+    if (SteadyNowNs() - last_chunk_ns > 50'000'000) {
       for (auto [part, assembler] : {std::pair{wire::MeshPart::RestPositions, &rest},
                                      {wire::MeshPart::Triangles, &triangles}}) {
         if (assembler->complete()) continue;
@@ -151,15 +160,19 @@ TEST(DaemonTest, ViewerReceivesTheMeshAndFramesThatChangeWhenTheProbeMoves) {
         assembler->Missing(&missing.chunk_indices);
         viewer.Send(wire::Channel::Control, missing);
       }
-      continue;
+      last_chunk_ns = SteadyNowNs();
     }
+    std::optional<Received> r = viewer.Receive(10);
+    if (!r) continue;
     if (const auto* chunk = std::get_if<protocol::MeshChunk>(&r->datagram.message)) {
+      last_chunk_ns = SteadyNowNs();
       if (++mesh_chunks % 2 == 0 && mesh_chunks < 20) continue;  // lost
       (chunk->part == wire::MeshPart::RestPositions ? rest : triangles).Apply(*chunk);
     }
     if (const auto* f = std::get_if<protocol::VertexFrameChunk>(&r->datagram.message))
       frames.Apply(*f);
   }
+  EXPECT_GT(mesh_chunks, 3);  // some came twice: the re-request worked
   ASSERT_TRUE(rest.complete());
   ASSERT_TRUE(triangles.complete());
   EXPECT_EQ(rest.mesh_version(), object.mesh_version);

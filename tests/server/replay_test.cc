@@ -43,7 +43,7 @@ TEST(ReplayTest, RecordedPokeOfTheDefaultBeamReplaysToTheSameForces) {
   EXPECT_GT(r.forces, 2000);
   if (r.same_build) {
     EXPECT_EQ(r.mismatches, 0);
-    EXPECT_EQ(ReadFile(csv), ReadFile(HAPFEM_TEST_DATA "/poke_beam_forces.csv"));
+    EXPECT_TRUE(ReadFile(csv) == ReadFile(HAPFEM_TEST_DATA "/poke_beam_forces.csv"));
   } else {
     // Another compiler or instruction set rounds differently: close, not identical.
     EXPECT_LT(r.max_difference_n, 1e-3) << "recorded by " << r.recorded_build;
