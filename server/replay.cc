@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -33,7 +34,8 @@ class RecordReader {
     bytes << in.rdbuf();
     data_ = bytes.str();
   }
-  /// The next record, or null at the end. @throws std::runtime_error if it is damaged.
+  /// The next record (valid until the next call), or null at the end.
+  /// @throws std::runtime_error if it is damaged.
   const rec::Record* Next() {
     if (offset_ == data_.size()) return nullptr;
     const auto* at = reinterpret_cast<const uint8_t*>(data_.data()) + offset_;
@@ -41,11 +43,16 @@ class RecordReader {
     if (left < 4) Fail("truncated record");
     const uint32_t size = flatbuffers::ReadScalar<uint32_t>(at);
     if (size > left - 4) Fail("truncated record");
-    flatbuffers::Verifier verifier(at, size + 4);
+    // Records follow each other unaligned in the file: each is read from an 8-byte-aligned
+    // copy (its structs hold doubles).
+    aligned_.resize((size + 4 + 7) / 8);
+    std::memcpy(aligned_.data(), at, size + 4);
+    const auto* record = reinterpret_cast<const uint8_t*>(aligned_.data());
+    flatbuffers::Verifier verifier(record, size + 4);
     if (!rec::VerifySizePrefixedRecordBuffer(verifier)) Fail("damaged record");
     offset_ += size + 4;
     ++index_;
-    return rec::GetSizePrefixedRecord(at);
+    return rec::GetSizePrefixedRecord(record);
   }
   [[noreturn]] void Fail(const std::string& what) const {
     throw std::runtime_error(path_ + ": record " + std::to_string(index_) + ": " + what);
@@ -54,6 +61,7 @@ class RecordReader {
  private:
   std::string path_;
   std::string data_;
+  std::vector<uint64_t> aligned_;  // the current record
   size_t offset_ = 0;
   int64_t index_ = 0;
 };
