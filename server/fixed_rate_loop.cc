@@ -14,7 +14,9 @@ void RunFixedRateLoop(Clock* clock, const LoopSettings& settings, TickBody* body
     clock->SleepUntilNs(schedule.next_deadline_ns());
     const int64_t start_ns = clock->NowNs();
     const TickSchedule::Tick tick = schedule.Begin(start_ns);
-    metrics->period_error.Record(tick.lateness_ns);
+    // How late the wake-up was against the first deadline it missed: with skipped ticks that
+    // is more than a period.
+    metrics->period_error.Record(tick.lateness_ns + tick.missed * settings.period_ns);
     body->RunTick(tick, start_ns);
     metrics->step_time.Record(clock->NowNs() - start_ns);
     metrics->ticks_run.store(schedule.ticks_run(), std::memory_order_relaxed);

@@ -32,7 +32,7 @@ void Value(std::string* out, const char* name, const char* type, const char* hel
 std::string PrometheusText(const LoopMetrics& loop, const SessionManager& sessions) {
   std::string out;
   const auto load = [](const std::atomic<int64_t>& a) { return a.load(std::memory_order_relaxed); };
-  Summary(&out, "hapfem_tick_period_error_seconds", "Start of each tick minus its deadline.",
+  Summary(&out, "hapfem_tick_period_error_seconds", "Start of each tick minus the earliest deadline not yet run (more than a period when ticks were skipped).",
           loop.period_error);
   Summary(&out, "hapfem_tick_step_seconds", "Time each tick took (contact, step, publish).",
           loop.step_time);

@@ -93,7 +93,7 @@ struct TickOutput {
 
 /// Counters and histograms of the loop, written by the simulation thread only, read by any.
 struct LoopMetrics {
-  LatencyHistogram period_error;  // tick start minus its deadline
+  LatencyHistogram period_error;  // tick start minus the earliest deadline not yet run
   LatencyHistogram step_time;     // tick start to tick end
   std::atomic<int64_t> ticks_run{0}, ticks_missed{0}, ticks_late{0};
   std::atomic<int64_t> resets{0};             // solver resets (NaN, runaway)

@@ -3,16 +3,17 @@
 # default beam), pokes it twice with hapfem-poke (one pose per millisecond, 2.3 s each), then
 # reads /metrics and prints the step time and tick period error (p50, p99, p99.9, max), the
 # ticks run, missed and late, and compares them with the targets. Not part of ctest.
-# Usage: bench/loop/loop_figures.sh [build dir, default build/release]
+# Usage: bench/loop/loop_figures.sh [build dir, default build/release] [SCHED_FIFO priority, 0: off]
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 build=${1:-build/release}
+fifo=${2:-0}
 work=$(mktemp -d)
 source scripts/lib/daemon.sh
 trap 'StopDaemon; rm -rf "$work"' EXIT
 
 sed -e 's/^http_port = .*/http_port = 0/' -e 's/^log_interval_s = .*/log_interval_s = 1.0/' \
-  configs/default.toml > "$work/default.toml"
+  -e "s/^fifo_priority = .*/fifo_priority = $fifo/" configs/default.toml > "$work/default.toml"
 StartDaemon "$build" "$work/default.toml" "$work/log"
 sleep 1
 "$build/tests/server/hapfem-poke" "$UDP_PORT"
@@ -31,6 +32,7 @@ run=$(value hapfem_ticks_run_total); missed=$(value hapfem_ticks_missed_total)
 late=$(value hapfem_ticks_late_total)
 step99=$(value 'hapfem_tick_step_seconds{quantile="0.99"}')
 echo "hapfemd loop, configs/default.toml ($(grep -o '[0-9]* tets' "$work/log" | head -1)), one haptic client at 1 kHz"
+grep 'realtime:' "$work/log" | sed 's/^[^ ]* //' || echo "realtime: SCHED_OTHER"
 printf 'step time:          p50 %s us  p99 %s us  p99.9 %s us  max %s us\n' \
   "$(us "$(value 'hapfem_tick_step_seconds{quantile="0.5"}')")" "$(us "$step99")" \
   "$(us "$(value 'hapfem_tick_step_seconds{quantile="0.999"}')")" "$(us "$(value hapfem_tick_step_seconds_max)")"

@@ -91,6 +91,8 @@ TEST(SimulationTest, OverrunsAreSkippedNotCaughtUpAndEveryTickIsAccounted) {
   EXPECT_EQ(h.metrics.ticks_run.load() + h.metrics.ticks_missed.load(), expected);
   EXPECT_EQ(h.metrics.step_time.count(), h.metrics.ticks_run.load());
   EXPECT_EQ(h.metrics.step_time.max_ns(), 3'500'000);
+  // Tick 13 started 2.5 ms after tick 11's deadline (the first it skipped).
+  EXPECT_EQ(h.metrics.period_error.max_ns(), 2'500'000);
 }
 
 TEST(SimulationTest, LateWakeUpsAreCountedLate) {
