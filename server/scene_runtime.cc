@@ -8,15 +8,6 @@
 namespace hapfem::server {
 namespace {
 
-// Nodes on the boundary, ascending: the surface vertices viewers are sent.
-std::vector<int> SurfaceNodes(const TetMesh& mesh) {
-  std::vector<int> nodes;
-  for (const Triangle& t : mesh.surface()) nodes.insert(nodes.end(), t.begin(), t.end());
-  std::sort(nodes.begin(), nodes.end());
-  nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
-  return nodes;
-}
-
 SurfaceFrame EmptyFrame(size_t vertices) {
   SurfaceFrame f;
   f.positions_m.assign(3 * vertices, 0.0f);
@@ -33,7 +24,7 @@ SceneRuntime::SceneRuntime(io::Scene scene, const SphereContactSettings& contact
                            uint32_t mesh_version)
     : scene_(std::move(scene)),
       solver_(nullptr),
-      contact_(scene_.model.get(), scene_.config.grouped.timestep_s, contact),
+      contact_(*scene_.model, scene_.config.grouped.timestep_s, contact),
       state_(RestState(*scene_.model)),
       surface_nodes_(SurfaceNodes(scene_.model->mesh())),
       frames_(EmptyFrame(surface_nodes_.size())) {

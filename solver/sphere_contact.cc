@@ -7,27 +7,23 @@
 
 namespace hapfem {
 
-SphereContact::SphereContact(const FemModel* model, double timestep_s,
-                             const SphereContactSettings& settings)
-    : model_(model), settings_(settings) {
+SphereContact::SphereContact(const FemModel& model, double timestep_s,
+                             const SphereContactSettings& settings) {
   RequireValue(timestep_s > 0, "time.timestep_s", timestep_s, "> 0");
   RequireValue(settings.stiffness_scale > 0 && settings.stiffness_scale <= 1,
                "contact.stiffness_scale", settings.stiffness_scale, "in (0, 1]");
   RequireValue(settings.damping_ratio >= 0 && settings.damping_ratio <= 1, "contact.damping_ratio",
                settings.damping_ratio, "in [0, 1]");
-  std::vector<uint8_t> on_surface(model->num_nodes(), 0);
-  for (const Triangle& t : model->mesh().surface())
-    for (int v : t) on_surface[v] = 1;
-  for (int i = 0; i < model->num_nodes(); ++i) {
-    if (!on_surface[i] || model->is_fixed()[i]) continue;
-    const double m = model->node_mass_kg()[i];
+  for (int i : SurfaceNodes(model.mesh())) {
+    if (model.is_fixed()[i]) continue;
+    const double m = model.node_mass_kg()[i];
     const double k = settings.stiffness_scale * m / (timestep_s * timestep_s);
     surface_nodes_.push_back(i);
     stiffness_n_per_m_.push_back(k);
     damping_n_s_per_m_.push_back(settings.damping_ratio * 2.0 * std::sqrt(k * m));
   }
   touched_.reserve(surface_nodes_.size());
-  node_forces_ = Eigen::VectorXd::Zero(model->num_dofs());
+  node_forces_ = Eigen::VectorXd::Zero(model.num_dofs());
 }
 
 void SphereContact::Compute(std::span<const SphereProbe> probes, const Eigen::VectorXd& positions_m,

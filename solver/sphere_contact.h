@@ -48,9 +48,9 @@ struct SphereContactSettings {
 
 class SphereContact {
  public:
-  /// @param model must outlive this. @param timestep_s > 0.
+  /// Takes the model's free surface nodes and their springs. @param timestep_s > 0.
   /// @throws ValidationError naming the setting (contact.stiffness_scale, ...).
-  SphereContact(const FemModel* model, double timestep_s, const SphereContactSettings& settings);
+  SphereContact(const FemModel& model, double timestep_s, const SphereContactSettings& settings);
 
   /// Computes the contact forces of the probes on the body at `positions_m` /
   /// `velocities_m_per_s` (3 * num_nodes), and each probe's reaction (reactions.size() ==
@@ -61,13 +61,9 @@ class SphereContact {
 
   /// The forces on every node from the last Compute, N, (3 * num_nodes), world.
   const Eigen::VectorXd& node_forces() const { return node_forces_; }
-  /// Nodes that can be touched: free nodes on the surface, ascending.
-  const std::vector<int>& surface_nodes() const { return surface_nodes_; }
 
  private:
-  const FemModel* model_;
-  SphereContactSettings settings_;
-  std::vector<int> surface_nodes_;
+  std::vector<int> surface_nodes_;  // the nodes that can be touched: free ones on the surface
   std::vector<double> stiffness_n_per_m_;  // per surface node
   std::vector<double> damping_n_s_per_m_;  // per surface node
   std::vector<int> touched_;               // nodes with a nonzero force, to clear next time

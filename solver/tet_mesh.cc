@@ -146,6 +146,14 @@ void WarnIfNonManifold(const std::vector<Triangle>& surface, std::vector<std::st
 
 }  // namespace
 
+std::vector<int> SurfaceNodes(const TetMesh& mesh) {
+  std::vector<int> nodes;
+  for (const Triangle& t : mesh.surface()) nodes.insert(nodes.end(), t.begin(), t.end());
+  std::sort(nodes.begin(), nodes.end());
+  nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+  return nodes;
+}
+
 double SignedTetVolume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   return (b - a).dot((c - a).cross(d - a)) / 6.0;
 }

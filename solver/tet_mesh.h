@@ -82,6 +82,9 @@ class TetMesh {
   Vec3 bounds_max_ = Vec3::Zero();
 };
 
+/// The nodes of the mesh's boundary triangles, ascending, each once.
+std::vector<int> SurfaceNodes(const TetMesh& mesh);
+
 /// Signed volume of the tetrahedron (a, b, c, d), m^3.
 double SignedTetVolume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
 

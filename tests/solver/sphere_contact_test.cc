@@ -32,7 +32,7 @@ ProbeReaction PressAndSettle(const FemModel& model, const SphereProbe& probe, in
   GroupedSolverSettings settings;
   settings.partition.groups = 4;
   GroupedSolver solver(&model, settings);
-  SphereContact contact(&model, kDt, {});
+  SphereContact contact(model, kDt, {});
   solver.set_contact_forces(&contact.node_forces());
   BodyState state = RestState(model);
   ProbeReaction reaction;
@@ -45,7 +45,7 @@ ProbeReaction PressAndSettle(const FemModel& model, const SphereProbe& probe, in
 
 TEST(SphereContactTest, ProbeAwayFromTheBodyTouchesNothing) {
   const FemModel model = ClampedBeam();
-  SphereContact contact(&model, kDt, {});
+  SphereContact contact(model, kDt, {});
   const BodyState state = RestState(model);
   SphereProbe probe = ProbeAtTip(-0.01);  // 1 cm above the surface
   ProbeReaction reaction;
@@ -57,7 +57,7 @@ TEST(SphereContactTest, ProbeAwayFromTheBodyTouchesNothing) {
 
 TEST(SphereContactTest, NodeForcesBalanceTheProbeReactionAndPushOutward) {
   const FemModel model = ClampedBeam();
-  SphereContact contact(&model, kDt, {});
+  SphereContact contact(model, kDt, {});
   const BodyState state = RestState(model);
   const SphereProbe probe = ProbeAtTip(0.005);
   ProbeReaction reaction;
@@ -95,7 +95,7 @@ TEST(SphereContactTest, ForceAtRestGrowsWithTheDepthOfThePush) {
 
 TEST(SphereContactTest, ComputeDoesNotAllocate) {
   const FemModel model = ClampedBeam();
-  SphereContact contact(&model, kDt, {});
+  SphereContact contact(model, kDt, {});
   const BodyState state = RestState(model);
   const SphereProbe probes[2] = {ProbeAtTip(0.004), ProbeAtTip(-0.01)};
   ProbeReaction reactions[2];
@@ -111,7 +111,7 @@ TEST(SphereContactTest, SettingsOutOfRangeAreRefusedByName) {
   EXPECT_THROW(
       {
         try {
-          SphereContact(&model, kDt, {.stiffness_scale = 2.0});
+          SphereContact(model, kDt, {.stiffness_scale = 2.0});
         } catch (const ValidationError& e) {
           EXPECT_EQ(e.field(), "contact.stiffness_scale");
           throw;

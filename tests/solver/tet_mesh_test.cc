@@ -1,5 +1,7 @@
 #include "solver/tet_mesh.h"
 
+#include <algorithm>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -52,6 +54,18 @@ TEST(TetMeshTest, SurfaceIsClosedAndOutward) {
     EXPECT_GT(area_normal.dot(centroid - centre), 0) << "triangle faces inward";
   }
   EXPECT_NEAR(volume, size.prod(), 1e-14);
+}
+
+TEST(TetMeshTest, SurfaceNodesAreTheBoundaryNodesOnce) {
+  // 3 x 3 x 3 cells: 4^3 = 64 nodes, of which the 2^3 = 8 inside touch no boundary face.
+  const TetMesh mesh = GenerateBoxMesh({{3, 3, 3}, Vec3(1, 1, 1), Vec3::Zero(), 5});
+  const std::vector<int> nodes = SurfaceNodes(mesh);
+  EXPECT_EQ(nodes.size(), 56u);
+  EXPECT_TRUE(std::is_sorted(nodes.begin(), nodes.end()));
+  for (int n : nodes) {
+    const Vec3& x = mesh.rest_positions()[n];
+    EXPECT_TRUE((x.array() < 1e-12).any() || (x.array() > 1 - 1e-12).any()) << n;
+  }
 }
 
 TEST(TetMeshTest, RejectsEmptyMesh) {
