@@ -42,11 +42,14 @@ void ReadPath(ConfigSection& s, std::string_view key, const std::filesystem::pat
   if (std::optional<std::string> v = s.String(key)) *out = v->empty() ? "" : base_dir / *v;
 }
 
-// Null if the value is allowed, else what is allowed.
-const char* BindAddressProblem(const std::string& address) {
-  if (address == "127.0.0.1" || address == "::1" || address == "localhost") return nullptr;
-  return "loopback (127.0.0.1 or ::1): other addresses need the authenticated mode, which this "
-         "version does not have";
+// Sets the address if it is allowed: null, or what is allowed.
+const char* SetBindAddress(const std::string& address, NetworkSettings* network) {
+  if (address != "127.0.0.1" && address != "::1" && address != "localhost") {
+    return "loopback (127.0.0.1 or ::1): other addresses need the authenticated mode, which "
+           "this version does not have";
+  }
+  network->bind_address = address == "localhost" ? "127.0.0.1" : address;
+  return nullptr;
 }
 const char* LogLevelProblem(const std::string& level) {
   for (const char* l : {"trace", "debug", "info", "warn", "error", "critical", "off"})
@@ -58,9 +61,8 @@ void ReadNetwork(ConfigSection& root, DaemonConfig* c) {
   std::optional<ConfigSection> s = root.Section("network");
   if (!s) return;
   if (auto address = s->String("bind_address")) {
-    if (const char* problem = BindAddressProblem(*address))
+    if (const char* problem = SetBindAddress(*address, &c->network))
       s->FailValue("bind_address", "\"" + *address + "\"", problem);
-    c->network.bind_address = *address == "localhost" ? "127.0.0.1" : *address;
   }
   ReadPort(*s, "port", &c->network.port);
   ReadInt(*s, "socket_buffer_bytes", 65536, 1 << 28, &c->network.socket_buffer_bytes);
@@ -181,8 +183,16 @@ DaemonConfig ParseDaemonConfig(std::string_view toml_text, const std::string& so
   root.Finish();
   io::FinishSceneConfig(document, &c.scene);
   c.scene.text = c.text;
-  CheckSceneForDaemon(c.scene, c.tick_rate_hz);
   return c;
+}
+
+std::optional<std::string> FileNameProblem(const std::string& name, const std::string& folder) {
+  const std::filesystem::path path(name);
+  if (!name.empty() && !path.has_parent_path() && !path.is_absolute() && name != "." &&
+      name != "..") {
+    return std::nullopt;
+  }
+  return "\"" + name + "\": give a file name in the " + folder + " directory, without folders";
 }
 
 void CheckSceneForDaemon(const io::SceneConfig& scene, double tick_rate_hz) {
@@ -202,9 +212,8 @@ void CheckSceneForDaemon(const io::SceneConfig& scene, double tick_rate_hz) {
 
 void ApplyOverrides(const DaemonOverrides& o, DaemonConfig* c) {
   if (o.bind_address) {
-    if (const char* problem = BindAddressProblem(*o.bind_address))
+    if (const char* problem = SetBindAddress(*o.bind_address, &c->network))
       throw io::InputError("--bind " + *o.bind_address + ": must be " + problem);
-    c->network.bind_address = *o.bind_address == "localhost" ? "127.0.0.1" : *o.bind_address;
   }
   if (o.port) c->network.port = *o.port;
   if (o.log_level) {

@@ -90,11 +90,16 @@ struct DaemonConfig {
   std::string text;                       // the whole file, as read (recordings keep it)
 };
 
-/// Parses a daemon config. @param base_dir resolves relative paths (the file's folder).
+/// Parses a daemon config. @param base_dir resolves relative paths (the file's folder). The
+/// scene's fit for the daemon is checked when it is built (SceneLoader::Build).
 /// @throws io::InputError "source:line: key: what is wrong".
 DaemonConfig ParseDaemonConfig(std::string_view toml_text, const std::string& source,
                                const std::filesystem::path& base_dir);
 DaemonConfig ReadDaemonConfig(const std::filesystem::path& path);
+
+/// Null if `name` is a plain file name (no folders, not "." or ".."), as the LoadScene and
+/// StartRecording commands must give one; else the error, naming it and `folder` ("scene").
+std::optional<std::string> FileNameProblem(const std::string& name, const std::string& folder);
 
 /// A scene the daemon can run at tick_rate_hz: the grouped solver, and a time step of one tick
 /// (so that the body moves in real time). @throws io::InputError naming the key.

@@ -87,7 +87,7 @@ class Connection : public std::enable_shared_from_this<Connection> {
 }  // namespace
 
 HttpServer::HttpServer(asio::io_context* io, uint16_t port, Handler handler)
-    : io_(io), acceptor_(*io), handler_(std::move(handler)) {
+    : acceptor_(*io), handler_(std::move(handler)) {
   const asio::ip::tcp::endpoint local(asio::ip::address_v4::loopback(), port);
   acceptor_.open(local.protocol());
   acceptor_.set_option(asio::ip::tcp::acceptor::reuse_address(true));

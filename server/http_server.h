@@ -29,7 +29,6 @@ class HttpServer {
  private:
   void Accept();
 
-  asio::io_context* io_;
   asio::ip::tcp::acceptor acceptor_;
   Handler handler_;
 };

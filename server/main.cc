@@ -33,6 +33,18 @@ namespace {
 
 constexpr int64_t kShutdownLimitNs = 900'000'000;  // goodbyes or not, exit within a second
 
+// The eventfd the simulation thread writes after every tick; closed last.
+struct NotifyFd {
+  int fd = eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
+  ~NotifyFd() { close(fd); }
+};
+
+// The network thread's log lines, written by the thread that calls it.
+void WriteLog(SessionManager* sessions) {
+  for (const LogLine& line : sessions->TakeLog())
+    spdlog::log(static_cast<spdlog::level::level_enum>(line.level), "{}", line.text);
+}
+
 struct Flags {
   std::string config = "configs/default.toml";
   DaemonOverrides overrides;
@@ -69,9 +81,9 @@ int Run(const Flags& flags) {
     return 2;
   }
 
-  const int notify_fd = eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
+  const NotifyFd notify;
   LoopMetrics metrics;
-  Simulation simulation(SimulationSettingsFrom(config, notify_fd), std::move(scene), &metrics);
+  Simulation simulation(SimulationSettingsFrom(config, notify.fd), std::move(scene), &metrics);
   asio::io_context io;
   std::unique_ptr<Network> network;
   std::unique_ptr<HttpServer> http;
@@ -79,7 +91,7 @@ int Run(const Flags& flags) {
   int64_t last_tick_change_ns = MonotonicNowNs();
   int64_t last_ticks = 0;
   try {
-    network = std::make_unique<Network>(&io, config, &simulation, notify_fd);
+    network = std::make_unique<Network>(&io, config, &simulation, notify.fd);
     if (config.metrics.http) {
       http =
           std::make_unique<HttpServer>(&io, config.metrics.http_port, [&](const std::string& path) {
@@ -97,30 +109,25 @@ int Run(const Flags& flags) {
     }
   } catch (const std::exception& e) {
     std::cerr << "hapfemd: " << e.what() << "\n";
-    close(notify_fd);
     return 2;
-  }
-  if (!config.recording.record_at_start.empty()) {
-    const std::string error = network->sessions().StartRecording(config.recording.record_at_start,
-                                                                 0, 0, MonotonicNowNs());
-    if (!error.empty()) {
-      std::cerr << "hapfemd: recording.record_at_start: " << error << "\n";
-      close(notify_fd);
-      return 2;
-    }
   }
   if (flags.check_config) {
     std::cout << "hapfemd: " << config.source << ": ok; "
               << simulation.current_scene()->description() << "\n";
-    close(notify_fd);
     return 0;
   }
-
+  if (!config.recording.record_at_start.empty()) {
+    const auto [code, error] =
+        network->sessions().StartRecording(config.recording.record_at_start, 0, 0);
+    if (code != wire::ErrorCode::None) {
+      std::cerr << "hapfemd: recording.record_at_start: " << error << "\n";
+      return 2;
+    }
+  }
   try {
     SetUpLogging(config.logging);
   } catch (const std::exception& e) {
     std::cerr << "hapfemd: logging.file: " << e.what() << "\n";
-    close(notify_fd);
     return 2;
   }
   spdlog::info("hapfemd {} starting: {}", HAPFEM_VERSION,
@@ -140,17 +147,16 @@ int Run(const Flags& flags) {
   // Signals: SIGINT/SIGTERM stop (forces ramp to zero, clients get goodbyes), SIGHUP reopens
   // the log file.
   asio::signal_set signals(io, SIGINT, SIGTERM, SIGHUP);
-  int64_t shutdown_started_ns = 0;
+  SessionManager& sessions = network->sessions();
   std::function<void(const std::error_code&, int)> on_signal = [&](const std::error_code& error,
                                                                    int signal) {
     if (error) return;
     if (signal == SIGHUP) {
       ReopenLogFile(config.logging);
-    } else if (shutdown_started_ns == 0) {
+    } else if (sessions.shutdown_started_ns() == 0) {
       spdlog::info("signal {}: stopping", signal);
-      shutdown_started_ns = MonotonicNowNs();
       sd_notify(0, "STOPPING=1");
-      network->sessions().BeginShutdown(shutdown_started_ns);
+      sessions.BeginShutdown(MonotonicNowNs());
     }
     signals.async_wait(on_signal);
   };
@@ -161,8 +167,7 @@ int Run(const Flags& flags) {
   int64_t last_watchdog_ns = 0, last_log_ns = MonotonicNowNs();
   LoopLogWindow window;
   network->Start([&](int64_t now_ns) {
-    for (const LogLine& line : network->sessions().TakeLog())
-      spdlog::log(static_cast<spdlog::level::level_enum>(line.level), "{}", line.text);
+    WriteLog(&sessions);
     const int64_t ticks = metrics.ticks_run.load(std::memory_order_relaxed);
     if (ticks != last_ticks) {
       last_ticks = ticks;
@@ -174,11 +179,12 @@ int Run(const Flags& flags) {
       last_watchdog_ns = now_ns;
     }
     if (now_ns - last_log_ns > static_cast<int64_t>(config.metrics.log_interval_s * 1e9)) {
-      spdlog::info("{}", window.Line(metrics, network->sessions()));
+      spdlog::info("{}", window.Line(metrics, sessions));
       last_log_ns = now_ns;
     }
-    if (shutdown_started_ns != 0 && (network->sessions().shutdown_complete() ||
-                                     now_ns - shutdown_started_ns > kShutdownLimitNs)) {
+    const int64_t shutdown_started_ns = sessions.shutdown_started_ns();
+    if (shutdown_started_ns != 0 &&
+        (sessions.shutdown_complete() || now_ns - shutdown_started_ns > kShutdownLimitNs)) {
       io.stop();
     }
   });
@@ -190,13 +196,10 @@ int Run(const Flags& flags) {
   io.run();
   stop.store(true);
   sim_thread.join();
-  for (const LogLine& line : network->sessions().TakeLog())
-    spdlog::log(static_cast<spdlog::level::level_enum>(line.level), "{}", line.text);
+  WriteLog(&sessions);
   spdlog::info("stopped after {} ticks ({} missed)", metrics.ticks_run.load(),
                metrics.ticks_missed.load());
   spdlog::default_logger()->flush();
-  network.reset();
-  close(notify_fd);
   return 0;
 }
 

@@ -27,12 +27,24 @@ void Value(std::string* out, const char* name, const char* type, const char* hel
   fmt::format_to(std::back_inserter(*out), "{} {}\n", name, value);
 }
 
+// One line per session: name{session="id"} value.
+template <typename ValueOf>
+void PerSession(std::string* out, const SessionManager& sessions, const char* name,
+                const char* type, const char* help, ValueOf value_of) {
+  Metric(out, name, type, help);
+  for (const auto& [id, s] : sessions.sessions())
+    fmt::format_to(std::back_inserter(*out), "{}{{session=\"{:016x}\"}} {}\n", name, id,
+                   value_of(s));
+}
+
 }  // namespace
 
 std::string PrometheusText(const LoopMetrics& loop, const SessionManager& sessions) {
   std::string out;
   const auto load = [](const std::atomic<int64_t>& a) { return a.load(std::memory_order_relaxed); };
-  Summary(&out, "hapfem_tick_period_error_seconds", "Start of each tick minus the earliest deadline not yet run (more than a period when ticks were skipped).",
+  Summary(&out, "hapfem_tick_period_error_seconds",
+          "Start of each tick minus the earliest deadline not yet run (more than a period when "
+          "ticks were skipped).",
           loop.period_error);
   Summary(&out, "hapfem_tick_step_seconds", "Time each tick took (contact, step, publish).",
           loop.step_time);
@@ -52,6 +64,9 @@ std::string PrometheusText(const LoopMetrics& loop, const SessionManager& sessio
   Value(&out, "hapfem_interface_gap_meters", "gauge",
         "Largest distance between copies of a shared node after the last tick's bind.",
         loop.interface_gap_m.load(std::memory_order_relaxed));
+  Value(&out, "hapfem_recording_dropped_total", "counter",
+        "Tick records the recorder could not take (a recording with gaps does not replay).",
+        load(loop.record_dropped));
   Value(&out, "hapfem_sim_tick", "gauge", "Newest tick index seen by the network thread.",
         sessions.newest_tick());
 
@@ -96,27 +111,17 @@ std::string PrometheusText(const LoopMetrics& loop, const SessionManager& sessio
         id, wire::EnumNameRole(s.role), s.counters.received, id, wire::EnumNameRole(s.role),
         s.counters.sent);
   }
-  Metric(&out, "hapfem_session_poses_lost_total", "counter",
-         "Probe poses missing from a session's sequence (loss).");
-  for (const auto& [id, s] : sessions.sessions()) {
-    fmt::format_to(std::back_inserter(out),
-                   "hapfem_session_poses_lost_total{{session=\"{:016x}\"}} {}\n", id,
-                   s.counters.poses_lost);
-  }
-  Metric(&out, "hapfem_session_poses_reordered_total", "counter",
-         "Probe poses older than the newest applied (reordering), dropped.");
-  for (const auto& [id, s] : sessions.sessions()) {
-    fmt::format_to(std::back_inserter(out),
-                   "hapfem_session_poses_reordered_total{{session=\"{:016x}\"}} {}\n", id,
-                   s.counters.poses_reordered);
-  }
-  Metric(&out, "hapfem_session_rtt_seconds", "gauge", "Smoothed round-trip time per session.");
-  for (const auto& [id, s] : sessions.sessions()) {
-    if (!s.clock.valid()) continue;
-    fmt::format_to(std::back_inserter(out),
-                   "hapfem_session_rtt_seconds{{session=\"{:016x}\"}} {:.9f}\n", id,
-                   1e-9 * s.clock.smoothed_rtt_ns());
-  }
+  PerSession(&out, sessions, "hapfem_session_poses_total", "counter",
+             "Probe poses applied per session.", [](const Session& s) { return s.counters.poses; });
+  PerSession(&out, sessions, "hapfem_session_poses_lost_total", "counter",
+             "Probe poses missing from a session's sequence (loss).",
+             [](const Session& s) { return s.counters.poses_lost; });
+  PerSession(&out, sessions, "hapfem_session_poses_reordered_total", "counter",
+             "Probe poses older than the newest applied (reordering), dropped.",
+             [](const Session& s) { return s.counters.poses_reordered; });
+  PerSession(&out, sessions, "hapfem_session_rtt_seconds", "gauge",
+             "Smoothed round-trip time per session (0 before the first echo).",
+             [](const Session& s) { return 1e-9 * s.clock.smoothed_rtt_ns(); });
   return out;
 }
 

@@ -17,7 +17,7 @@ constexpr auto kHousekeepingPeriod = std::chrono::milliseconds(5);
 
 Network::Network(asio::io_context* io, const DaemonConfig& config, Simulation* simulation,
                  int notify_fd)
-    : io_(io), socket_(*io), notify_(*io), timer_(*io) {
+    : socket_(*io), notify_(*io), timer_(*io) {
   const asio::ip::udp::endpoint local(asio::ip::make_address(config.network.bind_address),
                                       config.network.port);
   socket_.open(local.protocol());

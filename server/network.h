@@ -39,7 +39,6 @@ class Network final : public DatagramSink {
   void WaitForTick();
   void ScheduleHousekeeping();
 
-  asio::io_context* io_;
   asio::ip::udp::socket socket_;
   asio::posix::stream_descriptor notify_;
   asio::steady_timer timer_;

@@ -22,18 +22,12 @@ std::unique_ptr<SceneRuntime> SceneLoader::Build(io::SceneConfig config,
 }
 
 bool SceneLoader::Start(const std::string& file_name, uint32_t mesh_version, std::string* error) {
-  if (busy()) {
-    *error = "another scene is being loaded";
-    return false;
-  }
-  const std::filesystem::path name(file_name);
-  if (file_name.empty() || name.has_parent_path() || name.is_absolute() || file_name == "." ||
-      file_name == "..") {
-    *error = "\"" + file_name + "\": give a file name in the scene directory, without folders";
+  if (std::optional<std::string> problem = FileNameProblem(file_name, "scene")) {
+    *error = *problem;
     return false;
   }
   done_.store(false);
-  worker_ = std::thread([this, path = directory_ / name, mesh_version] {
+  worker_ = std::thread([this, path = directory_ / file_name, mesh_version] {
     try {
       result_ = Build(io::ReadSceneConfig(path), contact_, tick_rate_hz_, mesh_version);
     } catch (const std::exception& e) {

@@ -20,8 +20,8 @@ class SceneLoader {
               double tick_rate_hz);
   ~SceneLoader();  // waits for a load in progress
 
-  /// Starts loading `file_name` (a plain name in the scene directory).
-  /// @returns false with *error set if the name is not allowed, or a load is in progress.
+  /// Starts loading `file_name` (a plain name in the scene directory). Not while busy().
+  /// @returns false with *error set if the name is not allowed.
   bool Start(const std::string& file_name, uint32_t mesh_version, std::string* error);
   bool busy() const { return worker_.joinable(); }
   /// When the load has finished: true, with *scene set, or *error (the file's message).

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 
+#include "server/wire_convert.h"
 #include "solver/group_count.h"
 
 namespace hapfem::server {
@@ -12,10 +13,6 @@ SurfaceFrame EmptyFrame(size_t vertices) {
   SurfaceFrame f;
   f.positions_m.assign(3 * vertices, 0.0f);
   return f;
-}
-
-wire::Vec3 ToWire(const Vec3& v) {
-  return {static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z())};
 }
 
 }  // namespace

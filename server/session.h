@@ -29,7 +29,6 @@ struct SessionCounters {
   uint64_t poses = 0;            // probe poses applied
   uint64_t poses_lost = 0;       // gaps in the probe sequence
   uint64_t poses_reordered = 0;  // older than the newest applied (dropped)
-  uint64_t control_duplicates = 0;
 };
 
 struct Session {
@@ -38,7 +37,6 @@ struct Session {
   Cookie cookie{};
   wire::Role role = wire::Role::Observer;
   std::string name;
-  wire::DeviceLimits device_limits;
   StreamGrants grants;
   int probe_slot = -1;       // the simulation's probe slot, for sessions that send poses
   ForceGuardSettings guard;  // the server's force limits, clamped to the device's
@@ -51,7 +49,7 @@ struct Session {
   ControlSender control{2};  // Challenge was Control 1 (stateless); the Welcome is 2
   ControlReceiver control_in;
 
-  int64_t created_ns = 0, last_received_ns = 0, last_sent_ns = 0;
+  int64_t last_received_ns = 0, last_sent_ns = 0;
   bool warned_silent = false;
   uint32_t newest_pose_sequence = 0;
 
@@ -62,6 +60,14 @@ struct Session {
   uint32_t mesh_version = 0;
   std::array<std::vector<uint8_t>, 2> chunks_pending;
   std::array<size_t, 2> chunks_pending_count{};
+  /// Drops the mesh transfer in progress (the scene changed, or a new one starts).
+  void ForgetMeshTransfer(uint32_t new_mesh_version) {
+    for (int p = 0; p < 2; ++p) {
+      chunks_pending[p].clear();
+      chunks_pending_count[p] = 0;
+    }
+    mesh_version = new_mesh_version;
+  }
 
   // Leaving: Goodbye is sent 3 times, 10 ms apart, then the session is removed.
   int goodbyes_left = 0;

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "protocol/chunking.h"
+#include "server/wire_convert.h"
 
 namespace hapfem::server {
 namespace {
@@ -168,7 +169,6 @@ Session* SessionManager::Open(const asio::ip::udp::endpoint& from, const Cookie&
   s.cookie = cookie;
   s.role = hello.role;
   s.name = std::string(hello.client_name.view());
-  s.device_limits = hello.device_limits;
   s.grants = grants;
   s.probe_slot = slot;
   s.guard = config_.force;
@@ -177,7 +177,7 @@ Session* SessionManager::Open(const asio::ip::udp::endpoint& from, const Cookie&
   s.control_in = ControlReceiver(in_.envelope.sequence + 1);
   s.newest_received = in_.envelope;
   s.newest_received_ns = now_ns;
-  s.created_ns = s.last_received_ns = s.last_sent_ns = now_ns;
+  s.last_received_ns = s.last_sent_ns = now_ns;
   s.next_proxy_ns = s.next_frame_ns = s.next_stats_ns = now_ns;
   session_of_peer_[from] = id;
   if (slot >= 0) {
@@ -319,7 +319,6 @@ void SessionManager::OnControl(Session* s, int64_t now_ns) {
 
   switch (s->control_in.Classify(e.sequence)) {
     case ControlReceiver::Order::kDuplicate:
-      ++s->counters.control_duplicates;
       s->ack_owed_since_ns = now_ns;  // our acknowledgement was lost: send it again
       return Drop(DropReason::kDuplicate);
     case ControlReceiver::Order::kAhead:
@@ -370,15 +369,10 @@ void SessionManager::OnProbePose(Session* s, const protocol::ProbePose& pose, in
   in.session_id = s->id;
   in.pose_sequence = sequence;
   in.received_ns = now_ns;
-  const wire::Vec3& p = pose.pose.position_m();
-  const wire::Quat& q = pose.pose.orientation();
-  const wire::Vec3& v = pose.linear_velocity_m_per_s;
-  in.position_m = Vec3(p.x(), p.y(), p.z());
-  in.orientation = Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()).normalized();
-  in.velocity_m_per_s = Vec3(v.x(), v.y(), v.z());
-  in.guard = config_.force;
-  in.guard.max_force_n =
-      std::min(in.guard.max_force_n, static_cast<double>(s->device_limits.max_force_n()));
+  in.position_m = FromWire(pose.pose.position_m());
+  in.orientation = FromWire(pose.pose.orientation());
+  in.velocity_m_per_s = FromWire(pose.linear_velocity_m_per_s);
+  in.guard = s->guard;
   sim_->probe_slot(s->probe_slot).Publish();
   Applied();
 }
@@ -388,13 +382,7 @@ void SessionManager::OnMeshRequest(Session* s, wire::MeshPart part) {
   const int p = part == wire::MeshPart::RestPositions ? 0 : 1;
   const int count = p == 0 ? static_cast<int>(o.vertex_count) : static_cast<int>(o.triangle_count);
   const int per = p == 0 ? protocol::kRestVerticesPerChunk : protocol::kTrianglesPerChunk;
-  if (s->mesh_version != o.mesh_version) {
-    for (int k = 0; k < 2; ++k) {
-      s->chunks_pending[k].clear();
-      s->chunks_pending_count[k] = 0;
-    }
-    s->mesh_version = o.mesh_version;
-  }
+  if (s->mesh_version != o.mesh_version) s->ForgetMeshTransfer(o.mesh_version);
   s->chunks_pending[p].assign(protocol::ChunkCount(count, per), 1);
   s->chunks_pending_count[p] = s->chunks_pending[p].size();
 }
@@ -404,9 +392,9 @@ void SessionManager::OnMissingChunks(Session* s, const protocol::MissingChunks& 
       m.mesh_version != scene_->summary().mesh_version) {
     return;  // about another mesh: the client will see the newer version in the frames
   }
-  std::vector<uint8_t>& pending =
-      s->chunks_pending[m.part == wire::MeshPart::RestPositions ? 0 : 1];
-  size_t& count = s->chunks_pending_count[m.part == wire::MeshPart::RestPositions ? 0 : 1];
+  const int p = m.part == wire::MeshPart::RestPositions ? 0 : 1;
+  std::vector<uint8_t>& pending = s->chunks_pending[p];
+  size_t& count = s->chunks_pending_count[p];
   for (uint16_t index : m.chunk_indices) {
     if (index < pending.size() && !pending[index]) {
       pending[index] = 1;
@@ -432,12 +420,13 @@ void SessionManager::OnCommand(Session* s, const protocol::Command& m, int64_t n
       c.kind = SimCommand::Kind::kResume;
       break;
     case wire::CommandKind::LoadScene: {
-      std::string error;
-      if (!loader_.Start(std::string(m.argument.view()), next_mesh_version_, &error)) {
-        return SendResult(s->id, m.command_id,
-                          loader_.busy() ? wire::ErrorCode::Busy : wire::ErrorCode::BadValue, error,
-                          now_ns);
+      if (loader_.busy() || SwapPending()) {
+        return SendResult(s->id, m.command_id, wire::ErrorCode::Busy,
+                          "another scene is being loaded", now_ns);
       }
+      std::string error;
+      if (!loader_.Start(std::string(m.argument.view()), next_mesh_version_, &error))
+        return SendResult(s->id, m.command_id, wire::ErrorCode::BadValue, error, now_ns);
       ++next_mesh_version_;
       load_session_id_ = s->id;
       load_command_id_ = m.command_id;
@@ -446,9 +435,9 @@ void SessionManager::OnCommand(Session* s, const protocol::Command& m, int64_t n
       return;
     }
     case wire::CommandKind::StartRecording: {
-      const std::string error =
-          StartRecording(std::string(m.argument.view()), s->id, m.command_id, now_ns);
-      if (!error.empty()) SendResult(s->id, m.command_id, wire::ErrorCode::BadValue, error, now_ns);
+      const auto [code, error] =
+          StartRecording(std::string(m.argument.view()), s->id, m.command_id);
+      if (code != wire::ErrorCode::None) SendResult(s->id, m.command_id, code, error, now_ns);
       return;
     }
     case wire::CommandKind::StopRecording:
@@ -460,34 +449,35 @@ void SessionManager::OnCommand(Session* s, const protocol::Command& m, int64_t n
   }
   Log(spdlog::level::info, std::string("command ") + wire::EnumNameCommandKind(m.kind) +
                                " from session " + std::to_string(s->id));
-  PushCommand(c, {0, s->id, m.command_id, c.kind == SimCommand::Kind::kStopRecording}, now_ns);
+  if (!PushCommand(c, {0, s->id, m.command_id}))
+    SendResult(s->id, m.command_id, wire::ErrorCode::Busy, "command queue full", now_ns);
 }
 
-bool SessionManager::PushCommand(const SimCommand& command, const PendingCommand& pending,
-                                 int64_t now_ns) {
-  SimCommand c = command;
-  c.serial = next_command_serial_;
-  if (!sim_->commands().TryPush(c)) {
-    if (pending.session_id != 0) {
-      SendResult(pending.session_id, pending.command_id, wire::ErrorCode::Busy,
-                 "command queue full", now_ns);
-    }
-    return false;
-  }
+bool SessionManager::PushCommand(SimCommand command, PendingCommand pending) {
+  command.serial = next_command_serial_;
+  if (!sim_->commands().TryPush(command)) return false;
   ++next_command_serial_;
-  PendingCommand p = pending;
-  p.serial = c.serial;
-  pending_commands_.push_back(p);
+  pending.serial = command.serial;
+  pending.kind = command.kind;
+  pending_commands_.push_back(pending);
   return true;
 }
 
-std::string SessionManager::StartRecording(const std::string& file_name, uint64_t session_id,
-                                           uint32_t command_id, int64_t now_ns) {
-  if (recorder_) return "already recording to " + recorder_->path().string();
-  const std::filesystem::path name(file_name);
-  if (file_name.empty() || name.has_parent_path() || file_name == "." || file_name == "..")
-    return "\"" + file_name + "\": give a file name in the recording directory, without folders";
-  const std::filesystem::path path = config_.recording.directory / name;
+bool SessionManager::SwapPending() const {
+  return std::any_of(
+      pending_commands_.begin(), pending_commands_.end(),
+      [](const PendingCommand& p) { return p.kind == SimCommand::Kind::kSwapScene; });
+}
+
+std::pair<wire::ErrorCode, std::string> SessionManager::StartRecording(const std::string& file_name,
+                                                                       uint64_t session_id,
+                                                                       uint32_t command_id) {
+  if (recorder_) {
+    return {wire::ErrorCode::BadValue, "already recording to " + recorder_->path().string()};
+  }
+  if (std::optional<std::string> problem = FileNameProblem(file_name, "recording"))
+    return {wire::ErrorCode::BadValue, *problem};
+  const std::filesystem::path path = config_.recording.directory / file_name;
   try {
     std::filesystem::create_directories(config_.recording.directory);
     RecordingHeader header;
@@ -498,17 +488,17 @@ std::string SessionManager::StartRecording(const std::string& file_name, uint64_
     header.group_count = scene_->num_groups();
     recorder_ = std::make_unique<Recorder>(path, header);
   } catch (const std::exception& e) {
-    return e.what();
+    return {wire::ErrorCode::BadValue, e.what()};
   }
   SimCommand c;
   c.kind = SimCommand::Kind::kStartRecording;
   c.recorder = recorder_.get();
-  if (!PushCommand(c, {0, session_id, command_id}, now_ns)) {
+  if (!PushCommand(c, {0, session_id, command_id})) {
     recorder_.reset();
-    return "command queue full";
+    return {wire::ErrorCode::Busy, "command queue full"};
   }
   Log(spdlog::level::info, "recording to " + path.string());
-  return "";
+  return {wire::ErrorCode::None, ""};
 }
 
 }  // namespace hapfem::server

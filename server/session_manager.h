@@ -57,11 +57,14 @@ class SessionManager {
   /// retransmits, keeps sessions alive or drops them, finishes scene loads and commands.
   void Service(int64_t now_ns);
   /// Starts recording into `file_name` in the recording directory (recording.record_at_start,
-  /// or a StartRecording command of the session). @returns an error, or "" when started.
-  std::string StartRecording(const std::string& file_name, uint64_t session_id, uint32_t command_id,
-                             int64_t now_ns);
+  /// or a StartRecording command of the session, which is answered once it took effect).
+  /// @returns None, or the error code with what is wrong.
+  std::pair<wire::ErrorCode, std::string> StartRecording(const std::string& file_name,
+                                                         uint64_t session_id, uint32_t command_id);
   /// SIGTERM: ramps every force to zero, then says goodbye to every client.
   void BeginShutdown(int64_t now_ns);
+  /// When BeginShutdown was called; 0 before.
+  int64_t shutdown_started_ns() const { return shutdown_started_ns_; }
   /// The shutdown is done: forces at zero (or the ramp timed out) and every goodbye sent.
   bool shutdown_complete() const;
 
@@ -142,12 +145,16 @@ class SessionManager {
 
   // Commands waiting for the simulation (or the loader).
   struct PendingCommand {
-    uint64_t serial;
-    uint64_t session_id;  // 0: no session to answer
-    uint32_t command_id;
-    bool finishes_recording = false;  // kStopRecording: close the file once applied
+    uint64_t serial = 0;      // set by PushCommand
+    uint64_t session_id = 0;  // 0: no session to answer
+    uint32_t command_id = 0;
+    SimCommand::Kind kind = SimCommand::Kind::kReset;  // set by PushCommand
   };
-  bool PushCommand(const SimCommand& command, const PendingCommand& pending, int64_t now_ns);
+  // The one way commands reach the simulation: numbered, queued, and remembered until the
+  // simulation reports them applied. False if the queue is full (nothing is remembered).
+  bool PushCommand(SimCommand command, PendingCommand pending);
+  // A scene swap waits for the simulation: one scene is loaded and swapped in at a time.
+  bool SwapPending() const;
   std::deque<PendingCommand> pending_commands_;
   uint64_t next_command_serial_ = 1;
   SceneLoader loader_;
@@ -157,7 +164,7 @@ class SessionManager {
   std::unique_ptr<Recorder> recorder_;  // while recording (and until the stop is applied)
 
   bool shutting_down_ = false;
-  int64_t shutdown_started_ns_ = 0;
+  int64_t shutdown_started_ns_ = 0;  // (shutting_down_ from then on)
   bool goodbyes_started_ = false;
   std::vector<LogLine> log_;
 };

@@ -5,6 +5,7 @@
 
 #include "protocol/chunking.h"
 #include "server/session_manager.h"
+#include "server/wire_convert.h"
 
 namespace hapfem::server {
 namespace {
@@ -14,13 +15,6 @@ constexpr int64_t kErrorSpacingNs = 2'000'000'000;  // one Error per 2 s per ses
 constexpr int64_t kAckDelayNs = 1'000'000;          // a Pong carries an owed ack after this
 constexpr int64_t kShutdownRampTimeoutNs = 500'000'000;
 
-wire::Vec3 ToWire(const Vec3& v) {
-  return {static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z())};
-}
-wire::Pose ToWire(const Vec3& p, const Eigen::Quaterniond& q) {
-  return wire::Pose(ToWire(p), wire::Quat(static_cast<float>(q.w()), static_cast<float>(q.x()),
-                                          static_cast<float>(q.y()), static_cast<float>(q.z())));
-}
 int64_t PeriodNs(float hz) { return static_cast<int64_t>(1e9 / hz); }
 
 // Advances a stream's schedule by one period, or to now if it fell behind by more than one.
@@ -134,7 +128,7 @@ void SessionManager::FinishCommands(int64_t now_ns) {
     const PendingCommand c = pending_commands_.front();
     pending_commands_.pop_front();
     std::string detail;
-    if (c.finishes_recording && recorder_) {
+    if (c.kind == SimCommand::Kind::kStopRecording && recorder_) {
       recorder_->Finish();
       detail =
           std::to_string(recorder_->ticks_written()) + " ticks in " + recorder_->path().string();
@@ -245,10 +239,7 @@ void SessionManager::SendMeshChunks(Session* s, int64_t now_ns) {
   if (s->chunks_pending_count[0] + s->chunks_pending_count[1] == 0) return;
   if (s->mesh_version != scene_->summary().mesh_version) {
     // The scene changed under the transfer: the client asks again for the new mesh.
-    for (int p = 0; p < 2; ++p) {
-      s->chunks_pending[p].clear();
-      s->chunks_pending_count[p] = 0;
-    }
+    s->ForgetMeshTransfer(scene_->summary().mesh_version);
     return;
   }
   int budget = config_.frames.max_chunks_per_tick;
@@ -329,13 +320,15 @@ void SessionManager::Housekeep(int64_t now_ns) {
       SendResult(load_session_id_, load_command_id_, wire::ErrorCode::BadValue, error, now_ns);
     } else {
       Log(spdlog::level::info, "scene loaded: " + loaded->description());
-      SimCommand c{.kind = SimCommand::Kind::kSwapScene,
-                   .serial = next_command_serial_,
-                   .scene = loaded.get()};
-      if (sim_->commands().TryPush(c)) {
+      if (recorder_) {  // the recording keeps the scene's text for its replay
+        recorder_->AddScene(next_command_serial_, loaded->scene().config.source,
+                            loaded->scene().config.text, loaded->num_groups());
+      }
+      SimCommand c;
+      c.kind = SimCommand::Kind::kSwapScene;
+      c.scene = loaded.get();
+      if (PushCommand(c, {0, load_session_id_, load_command_id_})) {
         loaded.release();  // the simulation owns it now
-        ++next_command_serial_;
-        pending_commands_.push_back({c.serial, load_session_id_, load_command_id_});
       } else {
         SendResult(load_session_id_, load_command_id_, wire::ErrorCode::Busy, "command queue full",
                    now_ns);
@@ -378,10 +371,8 @@ void SessionManager::BeginShutdown(int64_t now_ns) {
   if (shutting_down_) return;
   shutting_down_ = true;
   shutdown_started_ns_ = now_ns;
-  if (!sim_->commands().TryPush(
-          {.kind = SimCommand::Kind::kShutDown, .serial = next_command_serial_}))
+  if (!PushCommand({.kind = SimCommand::Kind::kShutDown}, {}))
     Log(spdlog::level::warn, "shutdown: command queue full; goodbyes after the ramp timeout");
-  ++next_command_serial_;
   Log(spdlog::level::info, "shutting down: ramping forces to zero");
 }
 

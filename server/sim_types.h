@@ -83,7 +83,6 @@ struct ProbeOutput {
 /// Everything a tick produced (simulation thread -> network thread).
 struct TickOutput {
   int64_t tick = -1;
-  int64_t time_ns = 0;            // steady clock at the tick's start
   SceneRuntime* scene = nullptr;  // the network thread reads its frames() and immutable parts
   uint64_t commands_applied = 0;  // serial of the newest command applied
   bool paused = false;
@@ -100,8 +99,7 @@ struct LoopMetrics {
   std::atomic<int64_t> solver_iterations{0};  // of the last tick
   std::atomic<int64_t> solver_iterations_max{0};
   std::atomic<double> interface_gap_m{0};  // of the last tick
-  std::atomic<int64_t> commands_dropped{0};
-  std::atomic<int64_t> record_dropped{0};  // records the writer thread could not keep up with
+  std::atomic<int64_t> record_dropped{0};  // tick records (or their commands) not recorded
   static_assert(std::atomic<double>::is_always_lock_free);
 };
 

@@ -17,7 +17,6 @@ constexpr uint32_t Bit(wire::ContactFlags f) { return static_cast<uint32_t>(f); 
 
 SimulationSettings SimulationSettingsFrom(const DaemonConfig& c, int notify_fd) {
   SimulationSettings s;
-  s.tick_rate_hz = c.tick_rate_hz;
   s.probe_radius_m = c.probe.radius_m;
   s.pose_timeout_ns = c.probe.pose_timeout_ms * 1'000'000LL;
   s.frame_every_ticks =
@@ -32,7 +31,7 @@ Simulation::Simulation(const SimulationSettings& settings, std::unique_ptr<Scene
   scene_->solver().set_contact_forces(&scene_->contact().node_forces());
 }
 
-Simulation::~Simulation() = default;
+Simulation::~Simulation() { delete retiring_; }
 
 void Simulation::ApplyCommands(bool* reset_happened) noexcept {
   while (std::optional<SimCommand> c = commands_.TryPop()) {
@@ -49,15 +48,11 @@ void Simulation::ApplyCommands(bool* reset_happened) noexcept {
         break;
       case SimCommand::Kind::kSwapScene:
         // The old scene goes back to the network thread, which deletes it (no free here).
-        if (retired_.TryPush(scene_.get())) {
-          scene_.release();
-          scene_.reset(c->scene);
-          scene_->solver().set_contact_forces(&scene_->contact().node_forces());
-          *reset_happened = true;
-        } else {
-          metrics_->commands_dropped.fetch_add(1, std::memory_order_relaxed);
-          retired_.TryPush(c->scene);  // refused: hand the new one back instead
-        }
+        // With one swap at a time the queue has room; if not, it is handed back next tick.
+        retiring_ = scene_.release();
+        scene_.reset(c->scene);
+        scene_->solver().set_contact_forces(&scene_->contact().node_forces());
+        *reset_happened = true;
         break;
       case SimCommand::Kind::kShutDown:
         shutting_down_ = true;
@@ -93,6 +88,7 @@ void Simulation::RunTick(const TickSchedule::Tick& tick, int64_t start_ns) noexc
   record_.command_count = 0;
   record_.paused = paused_;
   ApplyCommands(&reset_happened);
+  if (retiring_ && retired_.TryPush(retiring_)) retiring_ = nullptr;
 
   // The newest pose of every probe slot.
   for (int i = 0; i < kMaxProbes; ++i) {
@@ -124,7 +120,6 @@ void Simulation::RunTick(const TickSchedule::Tick& tick, int64_t start_ns) noexc
 
   TickOutput& out = outputs_.write_slot();
   out.tick = tick.index;
-  out.time_ns = start_ns;
   out.scene = scene_.get();
   out.commands_applied = commands_applied_;
   out.paused = paused_;

@@ -20,7 +20,6 @@
 namespace hapfem::server {
 
 struct SimulationSettings {
-  double tick_rate_hz = 1000.0;
   double probe_radius_m = 0.02;
   int64_t pose_timeout_ns = 50'000'000;  // no newer pose for this long: hold, then ramp
   int frame_every_ticks = 8;             // publish the surface every this many ticks
@@ -36,7 +35,7 @@ class Simulation final : public TickBody {
   /// Takes ownership of the first scene.
   Simulation(const SimulationSettings& settings, std::unique_ptr<SceneRuntime> scene,
              LoopMetrics* metrics);
-  ~Simulation() override;
+  ~Simulation() override;  // deletes a scene still waiting to be retired
 
   void RunTick(const TickSchedule::Tick& tick, int64_t start_ns) noexcept override;
   bool finished() const override { return finished_; }
@@ -78,8 +77,9 @@ class Simulation final : public TickBody {
   bool paused_ = false;
   bool shutting_down_ = false;
   bool finished_ = false;
-  Recorder* recorder_ = nullptr;  // while recording
-  TickRecord record_;             // the tick being recorded
+  SceneRuntime* retiring_ = nullptr;  // a replaced scene the retired() queue had no room for
+  Recorder* recorder_ = nullptr;      // while recording
+  TickRecord record_;                 // the tick being recorded
 };
 
 }  // namespace hapfem::server

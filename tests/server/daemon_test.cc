@@ -432,6 +432,49 @@ std::optional<protocol::CommandResult> Command(UdpTestClient* client, wire::Comm
   return As<protocol::CommandResult>(*r);
 }
 
+// Another scene for the scene folder (the config's): a shorter beam, as short.toml.
+void WriteShortBeamScene(const std::filesystem::path& directory) {
+  std::ofstream(directory / "short.toml")
+      << "[mesh.box]\ncells = [4, 2, 2]\nsize_m = [0.2, 0.1, 0.1]\norigin_m = [0.0, -0.05, -0.05]\n"
+         "[material]\nyoungs_modulus_pa = 5.0e5\npoisson_ratio = 0.3\ndensity_kg_per_m3 = 1000.0\n"
+         "[[boundary.fixed_box]]\nmin_m = [-0.001, -1.0, -1.0]\nmax_m = [0.001, 1.0, 1.0]\n"
+         "[groups]\ncount = 2\n";
+}
+
+// A haptic client presses the probe in over `ticks` milliseconds, taking what comes back.
+void Press(UdpTestClient* haptic, int ticks) {
+  for (int i = 0; i < ticks; ++i) {
+    haptic->Send(wire::Channel::Probe, PoseAtDepth(0.008 * std::min(1.0, i / 200.0)));
+    while (haptic->Receive(0)) {
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+}
+
+TEST(DaemonTest, RecordingAcrossASceneLoadReplaysToTheSameForces) {
+  DaemonProcess daemon(DaemonConfigText(""));
+  ASSERT_TRUE(daemon.running());
+  WriteShortBeamScene(daemon.directory());
+  UdpTestClient operator_client(daemon.udp_port());
+  ASSERT_TRUE(operator_client.Handshake(operator_client.MakeHello(wire::Role::Viewer, {})));
+  ASSERT_EQ(Command(&operator_client, wire::CommandKind::StartRecording, "swap.hfrec", 1)->error,
+            wire::ErrorCode::None);
+  UdpTestClient haptic(daemon.udp_port());
+  ASSERT_TRUE(haptic.Handshake(haptic.MakeHello(wire::Role::Haptic, {})));
+  Press(&haptic, 150);
+  const auto loaded =
+      Command(&operator_client, wire::CommandKind::LoadScene, "short.toml", 2, 30000);
+  ASSERT_TRUE(loaded);
+  EXPECT_EQ(loaded->error, wire::ErrorCode::None) << loaded->detail.view();
+  Press(&haptic, 150);
+  ASSERT_EQ(Command(&operator_client, wire::CommandKind::StopRecording, "", 3)->error,
+            wire::ErrorCode::None);
+  std::string output;
+  const std::string file = (daemon.directory() / "recordings" / "swap.hfrec").string();
+  EXPECT_EQ(RunHapfemd({"--replay", file}, 60000, &output), 0) << output;
+  EXPECT_NE(output.find(", 0 differ from the recording"), std::string::npos) << output;
+}
+
 TEST(DaemonTest, RecordingByCommandReplaysToTheSameForcesBitForBit) {
   DaemonProcess daemon(DaemonConfigText(""));
   ASSERT_TRUE(daemon.running());
@@ -446,12 +489,7 @@ TEST(DaemonTest, RecordingByCommandReplaysToTheSameForcesBitForBit) {
 
   UdpTestClient haptic(daemon.udp_port());
   ASSERT_TRUE(haptic.Handshake(haptic.MakeHello(wire::Role::Haptic, {})));
-  for (int i = 0; i < 400; ++i) {
-    haptic.Send(wire::Channel::Probe, PoseAtDepth(0.008 * std::min(1.0, i / 200.0)));
-    while (haptic.Receive(0)) {
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
+  Press(&haptic, 400);
   const auto stopped = Command(&operator_client, wire::CommandKind::StopRecording, "", 3);
   ASSERT_TRUE(stopped);
   EXPECT_EQ(stopped->error, wire::ErrorCode::None);
@@ -466,12 +504,7 @@ TEST(DaemonTest, RecordingByCommandReplaysToTheSameForcesBitForBit) {
 TEST(DaemonTest, CommandsResetPauseAndLoadAnotherSceneWhileTheLoopRuns) {
   DaemonProcess daemon(DaemonConfigText(""));
   ASSERT_TRUE(daemon.running());
-  // Another scene in the scene folder (the config's): a shorter beam.
-  std::ofstream(daemon.directory() / "short.toml")
-      << "[mesh.box]\ncells = [4, 2, 2]\nsize_m = [0.2, 0.1, 0.1]\norigin_m = [0.0, -0.05, -0.05]\n"
-         "[material]\nyoungs_modulus_pa = 5.0e5\npoisson_ratio = 0.3\ndensity_kg_per_m3 = 1000.0\n"
-         "[[boundary.fixed_box]]\nmin_m = [-0.001, -1.0, -1.0]\nmax_m = [0.001, 1.0, 1.0]\n"
-         "[groups]\ncount = 2\n";
+  WriteShortBeamScene(daemon.directory());
   UdpTestClient viewer(daemon.udp_port());
   const std::optional<Received> welcome = viewer.Handshake(
       viewer.MakeHello(wire::Role::Viewer, {wire::StreamRate(wire::Stream::VertexFrames, 30)}));
