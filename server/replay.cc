@@ -123,25 +123,23 @@ ReplayReport Replay(const ReplayOptions& options) {
                  BuildRecordedScene(config.scene, header->group_count(), config, mesh_version++),
                  &metrics);
 
-  std::FILE* csv = nullptr;
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> csv(nullptr, &std::fclose);
   if (!options.forces_csv.empty()) {
-    csv = std::fopen(options.forces_csv.c_str(), "w");
+    csv.reset(std::fopen(options.forces_csv.c_str(), "w"));
     if (!csv) throw std::runtime_error(options.forces_csv.string() + ": cannot create");
-    std::fprintf(csv, "tick,slot,fx_n,fy_n,fz_n\n");
+    std::fprintf(csv.get(), "tick,slot,fx_n,fy_n,fz_n\n");
   }
   if (!options.frames_dir.empty()) std::filesystem::create_directories(options.frames_dir);
 
   bool paused = false;
   int64_t first_start_ns = 0;
-  const int64_t wall_start_ns = MonotonicNowNs();
+  SteadyClock clock;
+  const int64_t wall_start_ns = clock.NowNs();
   while (const rec::Record* record = reader.Next()) {
     const rec::Tick* tick = record->entry_as_Tick();
     if (!tick) reader.Fail("not a tick");
     if (report.ticks == 0) first_start_ns = tick->start_ns();
-    if (options.real_time) {
-      SteadyClock clock;
-      clock.SleepUntilNs(wall_start_ns + (tick->start_ns() - first_start_ns));
-    }
+    if (options.real_time) clock.SleepUntilNs(wall_start_ns + (tick->start_ns() - first_start_ns));
 
     // The tick's inputs: pause state, commands, and every probe slot as it was applied.
     if (tick->paused() != paused) {
@@ -152,19 +150,20 @@ ReplayReport Replay(const ReplayOptions& options) {
     if (tick->commands()) {
       for (const rec::Command* c : *tick->commands()) {
         SimCommand command{.kind = FromRecord(c->kind())};
+        std::unique_ptr<SceneRuntime> swapped_in;
         if (command.kind == SimCommand::Kind::kSwapScene) {
           const rec::Scene* scene = c->scene();
           if (!scene || !scene->text()) reader.Fail("a scene swap without its scene");
           const std::string scene_source = scene->source() ? scene->source()->str() : "";
-          command.scene =
-              BuildRecordedScene(
-                  io::ParseSceneConfig(scene->text()->str(), scene_source, FolderOf(scene_source)),
-                  scene->group_count(), config, mesh_version++)
-                  .release();
+          swapped_in = BuildRecordedScene(
+              io::ParseSceneConfig(scene->text()->str(), scene_source, FolderOf(scene_source)),
+              scene->group_count(), config, mesh_version++);
+          command.scene = swapped_in.get();
         }
         if (command.kind == SimCommand::Kind::kPause) paused = true;
         if (command.kind == SimCommand::Kind::kResume) paused = false;
         if (!sim.commands().TryPush(command)) reader.Fail("more commands in a tick than queued");
+        swapped_in.release();  // the simulation owns it now
       }
     }
     ProbeInput inputs[kMaxProbes];
@@ -201,8 +200,9 @@ ReplayReport Replay(const ReplayOptions& options) {
         report.max_difference_n =
             std::max(report.max_difference_n, (replayed - recorded).cwiseAbs().maxCoeff());
         if (csv) {
-          std::fprintf(csv, "%lld,%d,%.17g,%.17g,%.17g\n", static_cast<long long>(tick->tick()),
-                       p->slot(), replayed.x(), replayed.y(), replayed.z());
+          std::fprintf(csv.get(), "%lld,%d,%.17g,%.17g,%.17g\n",
+                       static_cast<long long>(tick->tick()), p->slot(), replayed.x(), replayed.y(),
+                       replayed.z());
         }
       }
     }
@@ -214,7 +214,6 @@ ReplayReport Replay(const ReplayOptions& options) {
       io::WriteVtu(options.frames_dir / name, scene->model().mesh(), scene->state().positions_m);
     }
   }
-  if (csv) std::fclose(csv);
   return report;
 }
 
