@@ -98,15 +98,29 @@ void ReadLoopAndHaptics(ConfigSection& root, DaemonConfig* c) {
     s->Finish();
   }
   if (std::optional<ConfigSection> s = root.Section("probe")) {
-    ReadReal(*s, "radius_m", 1e-4, 1.0, &c->probe.radius_m);
+    if (auto shape = s->String("shape")) {
+      if (*shape != "sphere" && *shape != "capsule") {
+        s->FailValue("shape", "\"" + *shape + "\"", "\"sphere\" or \"capsule\"");
+      }
+      c->probe.tool.shape = *shape == "sphere" ? ToolShape::kSphere : ToolShape::kCapsule;
+    }
+    ReadReal(*s, "radius_m", 1e-4, 1.0, &c->probe.tool.radius_m);
+    ReadReal(*s, "length_m", 0, 10.0, &c->probe.tool.length_m);
+    ReadReal(*s, "coupling_stiffness_n_per_m", 1.0, 1e6, &c->probe.coupling.stiffness_n_per_m);
+    ReadReal(*s, "coupling_damping_n_s_per_m", 0, 1e4, &c->probe.coupling.damping_n_s_per_m);
     ReadInt(*s, "pose_timeout_ms", 1, 10000, &c->probe.pose_timeout_ms);
-    ReadReal(*s, "validity_radius_m", 0, 1.0, &c->probe.validity_radius_m);
     ReadInt(*s, "model_valid_for_ms", 1, 1000, &c->probe.model_valid_for_ms);
+    if (c->probe.tool.shape == ToolShape::kSphere) c->probe.tool.length_m = 0.0;
     s->Finish();
   }
   if (std::optional<ConfigSection> s = root.Section("contact")) {
-    ReadReal(*s, "stiffness_scale", 1e-6, 1.0, &c->contact.stiffness_scale);
-    ReadReal(*s, "damping_ratio", 0, 1.0, &c->contact.damping_ratio);
+    ReadReal(*s, "friction", 0, 10.0, &c->contact.friction);
+    ReadReal(*s, "margin_m", 1e-5, 1.0, &c->contact.margin_m);
+    ReadReal(*s, "gap_tolerance_m", 1e-10, 1e-3, &c->contact.gap_tolerance_m);
+    ReadInt(*s, "max_contacts", 1, 1024, &c->contact.max_contacts);
+    ReadInt(*s, "solver_iterations", 1, 1000, &c->contact.solver_iterations);
+    ReadInt(*s, "fills_per_step", 1, 1000, &c->contact.fills_per_step);
+    ReadInt(*s, "cache_nodes", 1, 1000000, &c->contact.cache_nodes);
     s->Finish();
   }
   if (std::optional<ConfigSection> s = root.Section("force")) {
@@ -114,6 +128,8 @@ void ReadLoopAndHaptics(ConfigSection& root, DaemonConfig* c) {
     ReadInt(*s, "ramp_ticks", 1, 100000, &c->force.ramp_ticks);
     ReadReal(*s, "max_force_n", 0, 1e4, &c->force.max_force_n);
     ReadReal(*s, "max_change_n_per_tick", 1e-6, 1e4, &c->force.max_change_n);
+    ReadReal(*s, "arm_below_n", 0, 1e4, &c->force.arm_below_n);
+    ReadInt(*s, "arm_ticks", 0, 100000, &c->force.arm_ticks);
     s->Finish();
   }
   if (std::optional<ConfigSection> s = root.Section("frames")) {

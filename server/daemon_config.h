@@ -12,7 +12,7 @@
 #include "server/force_guard.h"
 #include "server/sim_types.h"
 #include "solver/io/scene.h"
-#include "solver/sphere_contact.h"
+#include "solver/proxy_contact.h"
 
 namespace hapfem::server {
 
@@ -35,10 +35,10 @@ struct SessionSettings {
 };
 
 struct ProbeSettings {
-  double radius_m = 0.02;            // the interim sphere probe
-  int pose_timeout_ms = 50;          // no newer pose for this long: hold, then ramp to zero
-  double validity_radius_m = 0.005;  // of each contact model
-  int model_valid_for_ms = 5;        // of each contact model
+  ProbeTool tool{ToolShape::kSphere, 0.02, 0.0};  // every probe's tool
+  ProbeCoupling coupling{2000.0, 0.0};  // the server's gains; each device's limits apply too
+  int pose_timeout_ms = 50;             // no newer pose for this long: hold, then ramp to zero
+  int model_valid_for_ms = 5;           // of each contact model
 };
 
 struct FrameSettings {
@@ -78,7 +78,7 @@ struct DaemonConfig {
   double tick_rate_hz = 1000.0;
   int late_threshold_us = 250;  // a tick starting later than this after its deadline is late
   ProbeSettings probe;
-  SphereContactSettings contact;
+  ContactSettings contact;
   ForceGuardSettings force;
   FrameSettings frames;
   MetricsSettings metrics;

@@ -1,6 +1,9 @@
 #include "server/force_guard.h"
 
 #include <algorithm>
+#include <cmath>
+
+#include <Eigen/Eigenvalues>
 
 namespace hapfem::server {
 
@@ -23,6 +26,14 @@ Eigen::Vector3d ForceGuard::Fresh(const Eigen::Vector3d& force) {
     return sent_;
   }
   stale_ = 0;
+  if (!armed_) {
+    small_ticks_ = force.norm() < s_.arm_below_n ? small_ticks_ + 1 : 0;
+    armed_ = small_ticks_ >= s_.arm_ticks;
+    if (!armed_) {
+      last_safe_ = Limit(Eigen::Vector3d::Zero());
+      return last_safe_;
+    }
+  }
   last_safe_ = Limit(force);
   return last_safe_;
 }
@@ -32,7 +43,29 @@ Eigen::Vector3d ForceGuard::Missed() {
   if (stale_ <= s_.hold_ticks) return Limit(last_safe_);
   const int ramped = stale_ - s_.hold_ticks;
   const double scale = std::max(0.0, 1.0 - static_cast<double>(ramped) / s_.ramp_ticks);
+  if (scale == 0.0) Disarm();  // ramped all the way down: the next fresh force arms again
   return Limit(scale * last_safe_);
+}
+
+void ForceGuard::Disarm() {
+  if (s_.arm_ticks == 0) return;
+  armed_ = false;
+  small_ticks_ = 0;
+}
+
+Eigen::Matrix3d LimitStiffness(const Eigen::Matrix3d& k, double max_n_per_m, bool* clamped) {
+  if (!k.allFinite()) {
+    *clamped = true;
+    return Eigen::Matrix3d::Zero();
+  }
+  // The spectral norm from the eigenvalues of K^T K (3x3: closed form, no allocation).
+  const double norm = std::sqrt(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>()
+                                    .computeDirect(k.transpose() * k, Eigen::EigenvaluesOnly)
+                                    .eigenvalues()
+                                    .maxCoeff());
+  if (!(norm > max_n_per_m)) return k;
+  *clamped = true;
+  return k * (max_n_per_m / norm);
 }
 
 Eigen::Vector3d ForceGuard::RampDown() {

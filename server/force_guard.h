@@ -1,8 +1,10 @@
 #pragma once
-// What the haptic device is sent when the simulation cannot give a fresh force (DESIGN.md §6
-// "force safety"): a missed tick repeats the last safe force for up to `hold_ticks`, then the
-// force ramps linearly to zero over `ramp_ticks`; a non-finite force is replaced by zero at
-// once (and the ramp state reset); magnitude and per-tick change are clamped. Realtime-safe.
+// What the haptic device is sent (DESIGN.md §6 "force safety"): a missed tick repeats the last
+// safe force for up to `hold_ticks`, then the force ramps linearly to zero over `ramp_ticks`;
+// a non-finite force is replaced by zero at once (and the ramp state reset); magnitude and
+// per-tick change are clamped. A guard starts disarmed and sends zero until the computed force
+// has stayed below `arm_below_n` for `arm_ticks` ticks in a row, so that a probe that connects
+// (or comes back after a ramp to zero) inside the body feels no jump. Realtime-safe.
 
 #include <cstdint>
 
@@ -15,7 +17,13 @@ struct ForceGuardSettings {
   int ramp_ticks = 50;        // then the ticks over which it ramps to zero
   double max_force_n = 10.0;  // magnitude clamp (the device's limit, from its hello)
   double max_change_n = 1.0;  // slew clamp per tick
+  double arm_below_n = 0.2;   // the force must be below this to arm the guard
+  int arm_ticks = 10;         // for this many ticks in a row (0: armed from the start)
 };
+
+/// K scaled down to a spectral norm of at most `max_n_per_m` (the device's limit). Sets
+/// *clamped when it scaled.
+Eigen::Matrix3d LimitStiffness(const Eigen::Matrix3d& k, double max_n_per_m, bool* clamped);
 
 class ForceGuard {
  public:
@@ -32,6 +40,11 @@ class ForceGuard {
   const ForceGuardSettings& settings() const { return s_; }
   /// Ticks since the last fresh force.
   int stale_ticks() const { return stale_; }
+  /// False while the guard waits for a small force (it sends zero meanwhile).
+  bool armed() const { return armed_; }
+  /// Waits for a small force again (the body was reset under the probe); the force sent slews
+  /// down to zero meanwhile.
+  void Disarm();
 
  private:
   Eigen::Vector3d Limit(const Eigen::Vector3d& wanted);
@@ -40,6 +53,8 @@ class ForceGuard {
   Eigen::Vector3d last_safe_ = Eigen::Vector3d::Zero();  // last fresh force, limited
   Eigen::Vector3d sent_ = Eigen::Vector3d::Zero();
   int stale_ = 0;
+  bool armed_ = s_.arm_ticks == 0;
+  int small_ticks_ = 0;  // consecutive fresh forces below arm_below_n while disarmed
 };
 
 }  // namespace hapfem::server

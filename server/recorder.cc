@@ -53,10 +53,10 @@ Recorder::Recorder(const std::filesystem::path& path, const RecordingHeader& hea
       queue_(std::make_unique<SpscQueue<TickRecord, 2048>>()) {
   if (!out_) throw std::runtime_error(path.string() + ": cannot create the recording");
   flatbuffers::FlatBufferBuilder b;
-  const auto h = rec::CreateHeaderDirect(b, 1, HAPFEM_VERSION, BuildFingerprint().c_str(),
-                                         header.config_source.c_str(), header.config_text.c_str(),
-                                         header.scene_source.c_str(), header.scene_text.c_str(),
-                                         header.group_count);
+  const auto h = rec::CreateHeaderDirect(b, kRecordingFormat, HAPFEM_VERSION,
+                                         BuildFingerprint().c_str(), header.config_source.c_str(),
+                                         header.config_text.c_str(), header.scene_source.c_str(),
+                                         header.scene_text.c_str(), header.group_count);
   b.FinishSizePrefixed(rec::CreateRecord(b, rec::Entry::Header, h.Union()),
                        rec::RecordIdentifier());
   WriteRecord(&out_, &b);
@@ -116,7 +116,9 @@ void Recorder::Write(const TickRecord& r) {
         p.slot, in.session_id, in.pose_sequence, in.received_ns, ToRecord(in.position_m),
         rec::Quatd(in.orientation.w(), in.orientation.x(), in.orientation.y(), in.orientation.z()),
         ToRecord(in.velocity_m_per_s), in.guard.hold_ticks, in.guard.ramp_ticks,
-        in.guard.max_force_n, in.guard.max_change_n, ToRecord(p.force_n), p.flags);
+        in.guard.max_force_n, in.guard.max_change_n, in.guard.arm_below_n, in.guard.arm_ticks,
+        in.coupling.stiffness_n_per_m, in.coupling.damping_n_s_per_m, in.max_stiffness_n_per_m,
+        ToRecord(p.force_n), p.flags);
   }
   const auto tick =
       rec::CreateTickDirect(b, r.tick, r.missed, r.start_ns, r.paused, &commands, &probes);

@@ -19,6 +19,9 @@
 
 namespace hapfem::server {
 
+/// The Probe layout of recording.fbs this build writes and replays.
+inline constexpr uint32_t kRecordingFormat = 2;
+
 struct RecordingHeader {
   std::string config_source;
   std::string config_text;   // the daemon config with its scene

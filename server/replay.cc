@@ -105,6 +105,10 @@ ReplayReport Replay(const ReplayOptions& options) {
   if (!header || !header->config_text() || !header->config_source()) {
     reader.Fail("the first record is not a header");
   }
+  if (header->format_version() != kRecordingFormat) {
+    reader.Fail("recording format " + std::to_string(header->format_version()) +
+                ", this build replays format " + std::to_string(kRecordingFormat));
+  }
   ReplayReport report;
   report.recorded_build = header->build() ? header->build()->str() : "";
   report.same_build = report.recorded_build == BuildFingerprint();
@@ -178,7 +182,10 @@ ReplayReport Replay(const ReplayOptions& options) {
         in.orientation = Eigen::Quaterniond(p->orientation().w(), p->orientation().x(),
                                             p->orientation().y(), p->orientation().z());
         in.velocity_m_per_s = FromRecord(p->velocity_m_per_s());
-        in.guard = {p->hold_ticks(), p->ramp_ticks(), p->max_force_n(), p->max_change_n()};
+        in.guard = {p->hold_ticks(),   p->ramp_ticks(),  p->max_force_n(),
+                    p->max_change_n(), p->arm_below_n(), p->arm_ticks()};
+        in.coupling = {p->coupling_stiffness_n_per_m(), p->coupling_damping_n_s_per_m()};
+        in.max_stiffness_n_per_m = p->max_stiffness_n_per_m();
       }
     }
     for (int i = 0; i < kMaxProbes; ++i) {

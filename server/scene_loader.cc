@@ -6,7 +6,7 @@
 
 namespace hapfem::server {
 
-SceneLoader::SceneLoader(std::filesystem::path directory, const SphereContactSettings& contact,
+SceneLoader::SceneLoader(std::filesystem::path directory, const ContactSettings& contact,
                          double tick_rate_hz)
     : directory_(std::move(directory)), contact_(contact), tick_rate_hz_(tick_rate_hz) {}
 
@@ -15,7 +15,7 @@ SceneLoader::~SceneLoader() {
 }
 
 std::unique_ptr<SceneRuntime> SceneLoader::Build(io::SceneConfig config,
-                                                 const SphereContactSettings& contact,
+                                                 const ContactSettings& contact,
                                                  double tick_rate_hz, uint32_t mesh_version) {
   CheckSceneForDaemon(config, tick_rate_hz);
   return std::make_unique<SceneRuntime>(io::BuildScene(std::move(config)), contact, mesh_version);

@@ -16,8 +16,7 @@ namespace hapfem::server {
 
 class SceneLoader {
  public:
-  SceneLoader(std::filesystem::path directory, const SphereContactSettings& contact,
-              double tick_rate_hz);
+  SceneLoader(std::filesystem::path directory, const ContactSettings& contact, double tick_rate_hz);
   ~SceneLoader();  // waits for a load in progress
 
   /// Starts loading `file_name` (a plain name in the scene directory). Not while busy().
@@ -29,13 +28,12 @@ class SceneLoader {
 
   /// A scene as loaded at start-up or by a command (same rules: CheckSceneForDaemon).
   /// @throws io::InputError.
-  static std::unique_ptr<SceneRuntime> Build(io::SceneConfig config,
-                                             const SphereContactSettings& contact,
+  static std::unique_ptr<SceneRuntime> Build(io::SceneConfig config, const ContactSettings& contact,
                                              double tick_rate_hz, uint32_t mesh_version);
 
  private:
   std::filesystem::path directory_;
-  SphereContactSettings contact_;
+  ContactSettings contact_;
   double tick_rate_hz_;
   std::thread worker_;
   std::atomic<bool> done_{false};

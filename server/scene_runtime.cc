@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 
+#include "server/sim_types.h"
 #include "server/wire_convert.h"
 #include "solver/group_count.h"
 
@@ -17,16 +18,16 @@ SurfaceFrame EmptyFrame(size_t vertices) {
 
 }  // namespace
 
-SceneRuntime::SceneRuntime(io::Scene scene, const SphereContactSettings& contact,
-                           uint32_t mesh_version)
+SceneRuntime::SceneRuntime(io::Scene scene, const ContactSettings& contact, uint32_t mesh_version)
     : scene_(std::move(scene)),
-      solver_(nullptr),
-      contact_(*scene_.model, scene_.config.grouped.timestep_s, contact),
       state_(RestState(*scene_.model)),
       surface_nodes_(SurfaceNodes(scene_.model->mesh())),
       frames_(EmptyFrame(surface_nodes_.size())) {
   GroupCountChoice choice;
   solver_ = io::MakeGroupedSolver(scene_, &choice);
+  ContactSettings settings = contact;
+  settings.max_probes = kMaxProbes;
+  contact_ = std::make_unique<ProxyContact>(scene_.model.get(), solver_.get(), settings);
 
   const TetMesh& mesh = model().mesh();
   std::vector<uint32_t> vertex_of_node(mesh.num_nodes(), std::numeric_limits<uint32_t>::max());

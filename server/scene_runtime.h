@@ -12,7 +12,7 @@
 #include "protocol/messages.h"
 #include "server/triple_buffer.h"
 #include "solver/io/scene.h"
-#include "solver/sphere_contact.h"
+#include "solver/proxy_contact.h"
 
 namespace hapfem::server {
 
@@ -28,7 +28,7 @@ class SceneRuntime {
   /// Builds the solver (timing the group counts when the scene asks for "auto") and the
   /// contact. @param mesh_version distinguishes this scene's mesh from earlier ones.
   /// @throws io::InputError or ValidationError naming the key.
-  SceneRuntime(io::Scene scene, const SphereContactSettings& contact, uint32_t mesh_version);
+  SceneRuntime(io::Scene scene, const ContactSettings& contact, uint32_t mesh_version);
   ~SceneRuntime();
 
   // Immutable after construction: any thread.
@@ -45,7 +45,7 @@ class SceneRuntime {
 
   // Simulation thread only.
   GroupedSolver& solver() { return *solver_; }
-  SphereContact& contact() { return contact_; }
+  ProxyContact& contact() { return *contact_; }
   BodyState& state() { return state_; }
   /// Writes the surface of the current state into the snapshot buffer and publishes it.
   /// Realtime-safe.
@@ -57,7 +57,7 @@ class SceneRuntime {
  private:
   io::Scene scene_;
   std::unique_ptr<GroupedSolver> solver_;
-  SphereContact contact_;
+  std::unique_ptr<ProxyContact> contact_;  // registered with solver_
   BodyState state_;
   std::vector<int> surface_nodes_;  // node of each surface vertex
   std::vector<float> rest_positions_;

@@ -38,8 +38,10 @@ struct Session {
   wire::Role role = wire::Role::Observer;
   std::string name;
   StreamGrants grants;
-  int probe_slot = -1;       // the simulation's probe slot, for sessions that send poses
-  ForceGuardSettings guard;  // the server's force limits, clamped to the device's
+  int probe_slot = -1;                 // the simulation's probe slot, for sessions that send poses
+  ForceGuardSettings guard;            // the server's force limits, clamped to the device's
+  ProbeCoupling coupling;              // the server's coupling gains, clamped to the device's
+  double max_stiffness_n_per_m = 0.0;  // the device's
 
   // Envelope state.
   std::array<uint32_t, 7> sent_sequence{};  // per channel, the last sent (Control: see control)

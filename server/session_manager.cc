@@ -135,9 +135,10 @@ void SessionManager::OnConnect(const asio::ip::udp::endpoint& from, size_t size,
   if (sessions_.size() >= static_cast<size_t>(config_.sessions.max_sessions))
     return Reject(from, size, wire::RejectReason::ServerFull, "no free session", now_ns);
   const protocol::Hello& hello = connect.hello;
-  if (hello.role == wire::Role::Haptic && !(hello.device_limits.max_force_n() > 0)) {
+  if (hello.role == wire::Role::Haptic &&
+      !(hello.device_limits.max_force_n() > 0 && hello.device_limits.max_stiffness_n_per_m() > 0)) {
     return Reject(from, size, wire::RejectReason::BadRequest,
-                  "a haptic client must give its device limits", now_ns);
+                  "a haptic client must give its device limits (force and stiffness > 0)", now_ns);
   }
   if (Open(from, cookie, hello, now_ns) == nullptr) {
     return Reject(from, size, wire::RejectReason::RoleUnavailable, "no free probe", now_ns);
@@ -174,6 +175,12 @@ Session* SessionManager::Open(const asio::ip::udp::endpoint& from, const Cookie&
   s.guard = config_.force;
   s.guard.max_force_n =
       std::min(s.guard.max_force_n, static_cast<double>(hello.device_limits.max_force_n()));
+  s.max_stiffness_n_per_m = hello.device_limits.max_stiffness_n_per_m();
+  s.coupling.stiffness_n_per_m =
+      std::min(config_.probe.coupling.stiffness_n_per_m, s.max_stiffness_n_per_m);
+  s.coupling.damping_n_s_per_m =
+      std::min(config_.probe.coupling.damping_n_s_per_m,
+               static_cast<double>(hello.device_limits.max_damping_n_s_per_m()));
   s.control_in = ControlReceiver(in_.envelope.sequence + 1);
   s.newest_received = in_.envelope;
   s.newest_received_ns = now_ns;
@@ -186,6 +193,8 @@ Session* SessionManager::Open(const asio::ip::udp::endpoint& from, const Cookie&
     in = ProbeInput();
     in.session_id = id;  // holds the slot; no pose yet
     in.guard = s.guard;
+    in.coupling = s.coupling;
+    in.max_stiffness_n_per_m = s.max_stiffness_n_per_m;
     sim_->probe_slot(slot).Publish();
   }
   ++counters_.sessions_opened;
@@ -373,6 +382,8 @@ void SessionManager::OnProbePose(Session* s, const protocol::ProbePose& pose, in
   in.orientation = FromWire(pose.pose.orientation());
   in.velocity_m_per_s = FromWire(pose.linear_velocity_m_per_s);
   in.guard = s->guard;
+  in.coupling = s->coupling;
+  in.max_stiffness_n_per_m = s->max_stiffness_n_per_m;
   sim_->probe_slot(s->probe_slot).Publish();
   Applied();
 }

@@ -175,14 +175,15 @@ void SessionManager::SendContactModel(Session* s, const ProbeOutput& p, int64_t 
   m.pose_sequence = p.pose_sequence;
   m.pose = ToWire(p.position_m, p.orientation);
   m.force_n = ToWire(p.force_n);
-  // The interim sphere contact gives no stiffness or compliance: the device renders the force
-  // and the contacts' geometry (docs/OPERATIONS.md "Contact").
-  for (int k = 0; k < p.reaction.reported; ++k) {
-    const NodeContact& c = p.reaction.contacts[k];
+  m.torque_n_m = ToWire(p.torque_n_m);
+  m.stiffness_n_per_m = ToWire(p.stiffness_n_per_m);
+  for (int k = 0; k < p.contact.reported; ++k) {
+    const ContactReport& c = p.contact.contacts[k];
     m.contacts.PushBack(wire::Contact(ToWire(c.point_m), ToWire(c.normal),
-                                      static_cast<float>(c.gap_m), wire::Mat3()));
+                                      static_cast<float>(c.gap_m), ToWire(c.compliance_m_per_n)));
   }
-  m.validity_radius_m = static_cast<float>(config_.probe.validity_radius_m);
+  // The model knows every contact within the margin of the proxy.
+  m.validity_radius_m = static_cast<float>(config_.contact.margin_m);
   m.valid_for_ns = static_cast<uint32_t>(config_.probe.model_valid_for_ms * 1'000'000);
   m.flags = p.flags;
   m.sim_tick = static_cast<uint64_t>(tick_.tick);
@@ -195,8 +196,9 @@ void SessionManager::SendProxyStates(Session* s, int64_t now_ns) {
     if (p.session_id == 0 || p.pose_sequence == 0) continue;
     auto& m = Compose<protocol::ProxyState>();
     m.probe_id = static_cast<uint8_t>(slot);
-    m.pose = ToWire(p.position_m, p.orientation);
-    m.in_contact = p.reaction.contact_count > 0;
+    m.pose = ToWire(p.contact.proxy_position_m, p.contact.proxy_orientation);
+    m.linear_velocity_m_per_s = ToWire(p.contact.proxy_velocity_m_per_s);
+    m.in_contact = p.contact.contact_count > 0;
     m.sim_tick = static_cast<uint64_t>(tick_.tick);
     Transmit(s, wire::Channel::Proxy, now_ns);
   }

@@ -11,7 +11,7 @@
 
 #include "server/force_guard.h"
 #include "server/latency_histogram.h"
-#include "solver/sphere_contact.h"
+#include "solver/proxy_contact.h"
 
 namespace hapfem::server {
 
@@ -29,7 +29,9 @@ struct ProbeInput {
   Vec3 position_m = Vec3::Zero();  // world
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
   Vec3 velocity_m_per_s = Vec3::Zero();
-  ForceGuardSettings guard;  // the server's limits, clamped to the device's
+  ForceGuardSettings guard;               // the server's limits, clamped to the device's
+  ProbeCoupling coupling;                 // the server's gains, clamped to the device's
+  double max_stiffness_n_per_m = 1000.0;  // the device's limit on the stiffness it is sent
 };
 
 /// A command for the simulation thread (network thread -> simulation thread).
@@ -73,11 +75,15 @@ struct TickRecord {
 struct ProbeOutput {
   uint64_t session_id = 0;  // the session whose pose it was computed from; 0: free slot
   uint32_t pose_sequence = 0;
-  Vec3 position_m = Vec3::Zero();
+  Vec3 position_m = Vec3::Zero();  // the device pose it was computed at
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
-  Vec3 force_n = Vec3::Zero();  // on the device, after the force guard, world
-  ProbeReaction reaction;       // the contact before the guard
-  uint32_t flags = 0;           // wire::ContactFlags bits
+  // What the device is sent, after the force guard (scaled with the force, zero when the
+  // guard sends no computed force), world.
+  Vec3 force_n = Vec3::Zero();
+  Vec3 torque_n_m = Vec3::Zero();
+  Mat3 stiffness_n_per_m = Mat3::Zero();
+  ProbeResult contact;  // the contact before the guard (proxy, contacts)
+  uint32_t flags = 0;   // wire::ContactFlags bits
 };
 
 /// Everything a tick produced (simulation thread -> network thread).

@@ -17,7 +17,7 @@ constexpr uint32_t Bit(wire::ContactFlags f) { return static_cast<uint32_t>(f); 
 
 SimulationSettings SimulationSettingsFrom(const DaemonConfig& c, int notify_fd) {
   SimulationSettings s;
-  s.probe_radius_m = c.probe.radius_m;
+  s.tool = c.probe.tool;
   s.pose_timeout_ns = c.probe.pose_timeout_ms * 1'000'000LL;
   s.frame_every_ticks =
       std::max(1, static_cast<int>(std::lround(c.tick_rate_hz / c.frames.max_rate_hz)));
@@ -27,9 +27,7 @@ SimulationSettings SimulationSettingsFrom(const DaemonConfig& c, int notify_fd) 
 
 Simulation::Simulation(const SimulationSettings& settings, std::unique_ptr<SceneRuntime> scene,
                        LoopMetrics* metrics)
-    : settings_(settings), metrics_(metrics), scene_(std::move(scene)) {
-  scene_->solver().set_contact_forces(&scene_->contact().node_forces());
-}
+    : settings_(settings), metrics_(metrics), scene_(std::move(scene)) {}
 
 Simulation::~Simulation() { delete retiring_; }
 
@@ -38,6 +36,7 @@ void Simulation::ApplyCommands(bool* reset_happened) noexcept {
     switch (c->kind) {
       case SimCommand::Kind::kReset:
         scene_->solver().ResetToRest(&scene_->state());
+        scene_->contact().Reset();
         *reset_happened = true;
         break;
       case SimCommand::Kind::kPause:
@@ -51,7 +50,6 @@ void Simulation::ApplyCommands(bool* reset_happened) noexcept {
         // With one swap at a time the queue has room; if not, it is handed back next tick.
         retiring_ = scene_.release();
         scene_.reset(c->scene);
-        scene_->solver().set_contact_forces(&scene_->contact().node_forces());
         *reset_happened = true;
         break;
       case SimCommand::Kind::kShutDown:
@@ -60,6 +58,7 @@ void Simulation::ApplyCommands(bool* reset_happened) noexcept {
       case SimCommand::Kind::kStartRecording:
         // A replay starts from a solver just built: the body at rest, fresh force guards.
         scene_->solver().ResetToRest(&scene_->state());
+        scene_->contact().Reset();
         for (int i = 0; i < kMaxProbes; ++i) guards_[i] = ForceGuard(inputs_[i].guard);
         *reset_happened = true;
         recorder_ = c->recorder;
@@ -98,18 +97,22 @@ void Simulation::RunTick(const TickSchedule::Tick& tick, int64_t start_ns) noexc
       inputs_[i] = in;
     }
     const ProbeInput& in = inputs_[i];
-    const bool active = in.session_id != 0 && in.pose_sequence != 0;
-    spheres_[i].centre_m = in.position_m;
-    spheres_[i].velocity_m_per_s = in.velocity_m_per_s;
-    spheres_[i].radius_m = active ? settings_.probe_radius_m : 0.0;
+    ProbeDrive& d = drives_[i];
+    d.active = in.session_id != 0 && in.pose_sequence != 0;
+    d.tool = settings_.tool;
+    d.position_m = in.position_m;
+    d.orientation = in.orientation;
+    d.velocity_m_per_s = in.velocity_m_per_s;
+    d.coupling = in.coupling;
   }
 
-  // Contact at the current state, then the step with its forces (paused: contact only).
+  // The step with the proxies in contact (paused: the contact of the frozen body only).
   BodyState& state = scene_->state();
-  scene_->contact().Compute(spheres_, state.positions_m, state.velocities_m_per_s, reactions_);
   bool solver_reset = false;
-  if (!paused_) {
-    const GroupedStepReport report = scene_->solver().Step(&state);
+  if (paused_) {
+    scene_->contact().Hold(drives_, state, results_);
+  } else {
+    const GroupedStepReport report = scene_->contact().Step(drives_, &state, results_);
     solver_reset = report.outcome == GroupedOutcome::kReset;
     metrics_->solver_iterations.store(report.bind_iterations, std::memory_order_relaxed);
     if (report.bind_iterations > metrics_->solver_iterations_max.load(std::memory_order_relaxed))
@@ -123,6 +126,10 @@ void Simulation::RunTick(const TickSchedule::Tick& tick, int64_t start_ns) noexc
   out.scene = scene_.get();
   out.commands_applied = commands_applied_;
   out.paused = paused_;
+  // A body reset under a probe (command, scene swap, or the solver's own) can put it inside
+  // the body: its force arms again.
+  if (reset_happened || solver_reset)
+    for (ForceGuard& g : guards_) g.Disarm();
   GuardForces(tick, start_ns, solver_reset, reset_happened, &out);
   if (recorder_) Record(tick, start_ns, out);
   outputs_.Publish();
@@ -161,12 +168,13 @@ void Simulation::GuardForces(const TickSchedule::Tick& tick, int64_t start_ns, b
     p.pose_sequence = in.pose_sequence;
     p.position_m = in.position_m;
     p.orientation = in.orientation;
-    p.reaction = reactions_[i];
+    const ProbeResult& contact = results_[i];
+    p.contact = contact;
     p.flags = 0;
-    if (in.session_id == 0) {
-      p.force_n.setZero();
-      continue;
-    }
+    p.force_n.setZero();
+    p.torque_n_m.setZero();
+    p.stiffness_n_per_m.setZero();
+    if (in.session_id == 0) continue;
     ForceGuard& guard = guards_[i];
     const bool stale =
         in.pose_sequence == 0 || start_ns - in.received_ns > settings_.pose_timeout_ns;
@@ -183,11 +191,21 @@ void Simulation::GuardForces(const TickSchedule::Tick& tick, int64_t start_ns, b
       const int64_t missed = std::min<int64_t>(
           tick.missed, guard.settings().hold_ticks + guard.settings().ramp_ticks + 1);
       for (int64_t k = 0; k < missed; ++k) guard.Missed();
-      p.force_n = guard.Fresh(reactions_[i].force_n);
-      if ((p.force_n - reactions_[i].force_n).norm() > 1e-9 * (1.0 + reactions_[i].force_n.norm()))
-        p.flags |= Bit(wire::ContactFlags::Clamped);
+      p.force_n = guard.Fresh(contact.force_n);
+      bool clamped = (p.force_n - contact.force_n).norm() > 1e-9 * (1.0 + contact.force_n.norm());
+      if (!guard.armed()) {
+        p.flags |= Bit(wire::ContactFlags::Arming);
+      } else {
+        // The local model scales with what the guard let through of the force.
+        const double raw = contact.force_n.norm();
+        const double scale = raw > 0 ? std::min(1.0, p.force_n.norm() / raw) : 1.0;
+        p.torque_n_m = scale * contact.torque_n_m;
+        p.stiffness_n_per_m =
+            LimitStiffness(scale * contact.stiffness_n_per_m, in.max_stiffness_n_per_m, &clamped);
+      }
+      if (clamped) p.flags |= Bit(wire::ContactFlags::Clamped);
     }
-    if (reactions_[i].contact_count > 0) p.flags |= Bit(wire::ContactFlags::InContact);
+    if (contact.contact_count > 0) p.flags |= Bit(wire::ContactFlags::InContact);
     if (paused_) p.flags |= Bit(wire::ContactFlags::Paused);
     if (reset_happened || solver_reset) p.flags |= Bit(wire::ContactFlags::ResetHappened);
     all_zero = all_zero && p.force_n.isZero(0.0);

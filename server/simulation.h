@@ -1,7 +1,8 @@
 #pragma once
 // The body of every tick (the simulation thread's work, DESIGN.md section 2): apply commands,
-// take the newest pose of each probe, compute the probes' contact, step the solver, guard each
-// probe's force (ForceGuard), publish the TickOutput and, at the frame rate, the surface.
+// take the newest pose of each probe, step the body with the probes' proxies in contact
+// (ProxyContact), guard each probe's force (ForceGuard), publish the TickOutput and, at the
+// frame rate, the surface.
 //
 // Threads: RunTick and everything it calls run on the simulation thread and are realtime-safe
 // (no allocation, no lock, no logging, no I/O but one write to the notify eventfd). The
@@ -20,10 +21,10 @@
 namespace hapfem::server {
 
 struct SimulationSettings {
-  double probe_radius_m = 0.02;
-  int64_t pose_timeout_ns = 50'000'000;  // no newer pose for this long: hold, then ramp
-  int frame_every_ticks = 8;             // publish the surface every this many ticks
-  int notify_fd = -1;                    // eventfd written after every tick; -1: none
+  ProbeTool tool{ToolShape::kSphere, 0.02, 0.0};  // every probe's
+  int64_t pose_timeout_ns = 50'000'000;           // no newer pose for this long: hold, then ramp
+  int frame_every_ticks = 8;                      // publish the surface every this many ticks
+  int notify_fd = -1;                             // eventfd written after every tick; -1: none
 };
 
 /// The settings of a daemon config. @param notify_fd the eventfd to write after each tick (-1:
@@ -70,8 +71,8 @@ class Simulation final : public TickBody {
 
   // Simulation thread state.
   ProbeInput inputs_[kMaxProbes];
-  SphereProbe spheres_[kMaxProbes];
-  ProbeReaction reactions_[kMaxProbes];
+  ProbeDrive drives_[kMaxProbes];
+  ProbeResult results_[kMaxProbes];
   ForceGuard guards_[kMaxProbes];
   uint64_t commands_applied_ = 0;
   bool paused_ = false;

@@ -2,6 +2,8 @@
 // Solver values <-> wire structs (float32 on the wire, double in the solver). server/ is the one
 // place that translates between them (STYLE.md "Layout").
 
+#include <array>
+
 #include <Eigen/Geometry>
 
 #include "protocol/wire.h"
@@ -16,6 +18,13 @@ inline wire::Pose ToWire(const Vec3& position_m, const Eigen::Quaterniond& q) {
   return wire::Pose(ToWire(position_m),
                     wire::Quat(static_cast<float>(q.w()), static_cast<float>(q.x()),
                                static_cast<float>(q.y()), static_cast<float>(q.z())));
+}
+/// Row-major on the wire (protocol/hapfem.fbs Mat3).
+inline wire::Mat3 ToWire(const Mat3& m) {
+  std::array<float, 9> rows;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) rows[3 * r + c] = static_cast<float>(m(r, c));
+  return wire::Mat3(flatbuffers::span<const float, 9>(rows));
 }
 inline Vec3 FromWire(const wire::Vec3& v) { return Vec3(v.x(), v.y(), v.z()); }
 /// A unit quaternion (the decoder checked |q| within 1e-3 of 1; this normalises it).

@@ -18,7 +18,9 @@ add_library(hapfem_solver STATIC
   worker_pool.cc
   reference_solver.cc
   sparse_cholesky.cc
-  sphere_contact.cc
+  probe_tool.cc
+  proxy_contact.cc
+  response_cache.cc
   tet_element.cc
   tet_mesh.cc
 )

@@ -38,10 +38,6 @@ GroupSystem::GroupSystem(const FemModel& model, const std::vector<int>& tets,
   std::sort(nodes_.begin(), nodes_.end());
   nodes_.erase(std::unique(nodes_.begin(), nodes_.end()), nodes_.end());
   const int n = num_nodes();
-  const auto local_of = [&](int global) {
-    return static_cast<int>(std::lower_bound(nodes_.begin(), nodes_.end(), global) -
-                            nodes_.begin());
-  };
 
   std::vector<Vec3> local_positions(n);
   for (int i = 0; i < n; ++i) local_positions[i] = model.mesh().rest_positions()[nodes_[i]];
@@ -85,7 +81,7 @@ GroupSystem::GroupSystem(const FemModel& model, const std::vector<int>& tets,
   std::vector<int> tail;
   for (int global : interface_nodes) {
     const int local = local_of(global);
-    if (local == n || nodes_[local] != global || free_index_[local] < 0)
+    if (local < 0 || free_index_[local] < 0)
       throw std::invalid_argument("group system: interface node " + std::to_string(global) +
                                   " is not a free node of the group");
     interface_nodes_.push_back(local);
@@ -97,6 +93,11 @@ GroupSystem::GroupSystem(const FemModel& model, const std::vector<int>& tets,
   for (int i = 0; i < n; ++i) fixed[i] = free_index_[i] < 0;
   if (num_free_nodes() > 0)
     factor_ = std::make_unique<SparseCholesky>(a.ToSparse(fixed), tail, precision);
+}
+
+int GroupSystem::local_of(int global) const {
+  const auto it = std::lower_bound(nodes_.begin(), nodes_.end(), global);
+  return it != nodes_.end() && *it == global ? static_cast<int>(it - nodes_.begin()) : -1;
 }
 
 GroupWork GroupSystem::MakeWork() const {
@@ -212,6 +213,19 @@ void GroupSystem::FinishWithForceChange(GroupWork* w) const {
   }
   factor_->Backward(&w->u);
   for (int f = 0; f < num_free_nodes(); ++f) ToWorld(r, free_nodes_[f], w->u, f, w);
+}
+
+void GroupSystem::UnitResponse(int local, GroupWork* w, Eigen::Ref<Eigen::MatrixXf> out) const {
+  out.setZero();
+  const int free = free_index_[local];
+  if (free < 0) return;
+  for (int d = 0; d < 3; ++d) {
+    w->rhs.setZero();
+    w->rhs[3 * free + d] = 1.0;
+    factor_->Solve(w->rhs, &w->u);
+    for (int f = 0; f < num_free_nodes(); ++f)
+      out.block<3, 1>(3 * free_nodes_[f], d) = w->u.segment<3>(3 * f).cast<float>();
+  }
 }
 
 }  // namespace hapfem

@@ -53,6 +53,8 @@ class GroupSystem {
   int num_free_nodes() const { return static_cast<int>(free_nodes_.size()); }
   /// Global node of each local copy.
   const std::vector<int>& nodes() const { return nodes_; }
+  /// Local index of each global node (-1 for a node the group does not use).
+  int local_of(int global) const;
   /// Local index of each interface node, in the order given at construction.
   const std::vector<int>& interface_nodes() const { return interface_nodes_; }
   /// Lumped mass of each copy from this group's tets, kg.
@@ -86,6 +88,13 @@ class GroupSystem {
   /// solve. First half: the forward substitution and the positions of the interface nodes
   /// only (into work->x). Realtime-safe.
   void SolveInterface(GroupWork* work) const;
+  /// Columns of A_j^-1 for copy `local`, scattered to every copy: rows 3i..3i+2 of `out`
+  /// ((3 * num_nodes) x 3) are the block (A_j^-1)_(i, local), 1/kg, in the group frame (zero
+  /// for fixed copies, and all zero when `local` is fixed). The contact uses them: a force f
+  /// (world) on the copy moves copy i by dt^2 R_j (A_j^-1)_(i, local) R_j^T f within a step.
+  /// Uses work->rhs and work->u as scratch. Realtime-safe.
+  void UnitResponse(int local, GroupWork* work, Eigen::Ref<Eigen::MatrixXf> out) const;
+
   /// Second half, after the caller put the change of the force on each interface node (world,
   /// N) into work->interface: the rest of the solve with that change added (work->force is
   /// not touched). Realtime-safe.

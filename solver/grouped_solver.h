@@ -103,6 +103,8 @@ class GroupedSolver {
   int64_t resets() const { return resets_; }
   /// True when the worker threads are pinned to CPUs (false with one thread).
   bool threads_pinned() const { return pool_->pinned(); }
+  /// R_j of group g from the last step (identity before the first and after a reset).
+  const Eigen::Quaterniond& group_rotation(int g) const { return work_[g].rotation; }
   /// A group's constant system (benchmarks time its bare substitution: the floor).
   const GroupSystem& group(int g) const { return *groups_[g]; }
 

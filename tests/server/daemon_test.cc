@@ -219,7 +219,9 @@ TEST(DaemonTest, TwoHapticClientsProbeTheBodyAtOnce) {
   double force_a = 0, force_b = 0;
   std::set<int> probes;
   for (int i = 0; i < 500; ++i) {
-    protocol::ProbePose pa = PoseAtDepth(0.006), pb = PoseAtDepth(0.006);
+    // From 2 mm above to 6 mm in (a probe that starts inside is not armed).
+    const double depth = -0.002 + 0.008 * std::min(i, 200) / 200.0;
+    protocol::ProbePose pa = PoseAtDepth(depth), pb = PoseAtDepth(depth);
     pb.pose = wire::Pose(wire::Vec3(0.2f, 0.0f, pa.pose.position_m().z()), wire::Quat(1, 0, 0, 0));
     a.Send(wire::Channel::Probe, pa);
     b.Send(wire::Channel::Probe, pb);

@@ -85,7 +85,7 @@ TEST(ReplayTest, RecordingThenReplayingIsBitExact) {
         in.session_id = 7;
         in.pose_sequence = static_cast<uint32_t>(step + 1);
         in.received_ns = t_ns;
-        in.position_m = Vec3(0.35, 0.0, 0.07 - 0.008 * std::min(1.0, step / 200.0));
+        in.position_m = Vec3(0.35, 0.0, 0.072 - 0.01 * std::min(1.0, step / 200.0));
         in.guard = config.force;
         sim.probe_slot(0).Publish();
       }

@@ -42,7 +42,9 @@ class Harness final : public TickBody {
       in.session_id = 42;
       in.pose_sequence = static_cast<uint32_t>(tick.index + 1);
       in.received_ns = start_ns;
-      in.position_m = Vec3(0.4, 0.0, 0.05 + 0.02 - 0.004);  // 4 mm into the tip's top face
+      // From 2 mm above the tip's top face to 4 mm into it over the first 60 ticks.
+      const double depth = -0.002 + 0.006 * std::min<double>(tick.index, 60) / 60.0;
+      in.position_m = Vec3(0.4, 0.0, 0.05 + 0.02 - depth);
       in.guard = guard;
       sim_->probe_slot(0).Publish();
     }
@@ -112,7 +114,7 @@ TEST(SimulationTest, ProbePushingInGetsAnUpwardForce) {
   // The beam springs away and comes back: the force is upward (or zero) at every tick.
   EXPECT_GT(*std::max_element(h.forces.begin(), h.forces.end()), 0.1);
   EXPECT_GE(*std::min_element(h.forces.begin(), h.forces.end()), 0.0);
-  EXPECT_TRUE(h.flags[0] & static_cast<uint32_t>(wire::ContactFlags::InContact));
+  EXPECT_TRUE(h.flags.back() & static_cast<uint32_t>(wire::ContactFlags::InContact));
   EXPECT_EQ(h.last.probes[0].session_id, 42u);
   EXPECT_EQ(h.last.probes[0].pose_sequence, 300u);
 }

@@ -10,8 +10,8 @@ namespace hapfem::server::testing {
 
 inline std::unique_ptr<SceneRuntime> SmallBeam(uint32_t mesh_version = 1) {
   return std::make_unique<SceneRuntime>(
-      io::BuildScene(io::ParseSceneConfig(kSmallBeamScene, "small-beam", ".")),
-      SphereContactSettings{}, mesh_version);
+      io::BuildScene(io::ParseSceneConfig(kSmallBeamScene, "small-beam", ".")), ContactSettings{},
+      mesh_version);
 }
 
 }  // namespace hapfem::server::testing

@@ -1,0 +1,216 @@
+#pragma once
+// Haptic contact (DESIGN.md 3.5): each probe is a rigid tool (sphere or capsule) held by a
+// proxy, a massless copy of the tool tied to the device pose by a virtual coupling (spring k_c,
+// damper b_c, both capped by the device's limits). The proxy never enters the body: proxy and
+// surface meet through unilateral constraints solved within the step, with the body's own
+// contact compliance, so there is no penalty stiffness to tune.
+//
+// One step:
+// 1. The grouped solver steps with the last step's contact forces lambda_prev as node loads.
+// 2. Contacts between each proxy and the surface (free surface nodes, and the interior of
+//    surface triangles) are found within `margin_m`, with their gaps g1 after that step.
+// 3. The change of the contact forces that closes them is found from the contact compliance
+//    W = H C H^T + (1 / k_eff) per probe, with C the response of the nodes to forces within a
+//    step: a force f on a copy in group j moves the group's copies by dt^2 R_j A_j^-1 R_j^T f
+//    (A_j constant, so the columns of A_j^-1 are computed once per touched node and cached,
+//    ResponseCache, and only rotated by R_j). Complementarity: g = g1 + W dlambda >= 0,
+//    lambda_n >= 0, g lambda_n = 0 (an active-set solve, then projected Gauss-Seidel, which
+//    also handles Coulomb friction |lambda_t| <= mu lambda_n).
+// 4. The body takes the displacement C dlambda and the proxies move to x_target + F / k_eff.
+// The force on the device is the constraint reaction F = -sum lambda, in newtons; the torque
+// is about the proxy's reference point. The reported stiffness dF/dx is the static one (what
+// the hand feels when it moves slowly): the linearised statics of the pushing contacts with S
+// the body's static compliance (columns of (K + M/T^2)^-1, cached the same way), the normals
+// turning with the motion, in series with the coupling (StaticStiffness in the .cc).
+//
+// Realtime-safe after construction: nothing allocates in Step, Hold or Reset.
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "solver/body_state.h"
+#include "solver/fem_model.h"
+#include "solver/grouped_solver.h"
+#include "solver/probe_tool.h"
+#include "solver/response_cache.h"
+
+namespace hapfem {
+
+struct ProbeCoupling {
+  double stiffness_n_per_m = 1000.0;  // k_c, > 0
+  double damping_n_s_per_m = 0.0;     // b_c, >= 0
+};
+
+/// One probe's input for a step.
+struct ProbeDrive {
+  bool active = false;  // false: no probe in this slot (its proxy is forgotten)
+  ProbeTool tool;
+  Vec3 position_m = Vec3::Zero();  // device pose, world
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
+  Vec3 velocity_m_per_s = Vec3::Zero();
+  ProbeCoupling coupling;
+};
+
+struct ContactReport {
+  Vec3 point_m = Vec3::Zero();  // on the body's surface
+  Vec3 normal = Vec3::Zero();   // unit, out of the surface towards the proxy
+  double gap_m = 0.0;           // to the proxy's surface after the step (>= 0 up to tolerance)
+  double force_n = 0.0;         // normal force on the body, N
+  Mat3 compliance_m_per_n = Mat3::Zero();  // static compliance of the surface there, world
+};
+
+struct ProbeResult {
+  Vec3 force_n = Vec3::Zero();     // on the device (the body's reaction on the proxy), N, world
+  Vec3 torque_n_m = Vec3::Zero();  // on the proxy about its reference point, N m, world
+  Mat3 stiffness_n_per_m = Mat3::Zero();  // dF/dx of the device position, static, N/m
+  Vec3 proxy_position_m = Vec3::Zero();
+  Eigen::Quaterniond proxy_orientation = Eigen::Quaterniond::Identity();  // the device's
+  Vec3 proxy_velocity_m_per_s = Vec3::Zero();
+  int contact_count = 0;  // contacts pushing (normal force > 0)
+  static constexpr int kMaxReported = 4;
+  ContactReport contacts[kMaxReported];  // the strongest pushing contacts, strongest first
+  int reported = 0;
+};
+
+struct ContactSettings {
+  double friction = 0.0;          // Coulomb coefficient mu, >= 0 (0: frictionless)
+  double margin_m = 0.005;        // contacts are tracked from this gap on, m, > 0
+  double gap_tolerance_m = 1e-7;  // accepted penetration after the solve, m, > 0
+  int max_contacts = 64;          // per step, over every probe (the smallest gaps kept)
+  int solver_iterations = 30;     // Gauss-Seidel sweeps after the active-set solve, >= 1
+  int fills_per_step = 4;         // nodes whose cached columns may be computed per step, >= 1
+  int cache_nodes = 512;          // cached nodes per system, >= 1
+  int max_probes = 8;             // probe slots, >= 1
+};
+
+/// @throws ValidationError naming the key (contact.friction, ...).
+void ValidateContactSettings(const ContactSettings& settings);
+
+class ProxyContact {
+ public:
+  /// Registers its contact forces with `solver` (set_contact_forces) and factors the static
+  /// system. @param model and @param solver must outlive it.
+  ProxyContact(const FemModel* model, GroupedSolver* solver, const ContactSettings& settings);
+  ~ProxyContact();
+
+  /// One step of the body with contact (see the header). `probes.size()` and
+  /// `results.size()` are at most max_probes and equal.
+  GroupedStepReport Step(std::span<const ProbeDrive> probes, BodyState* state,
+                         std::span<ProbeResult> results);
+  /// The contact of a body that does not move (the simulation is paused): the proxies stop at
+  /// its surface and the forces follow from the couplings alone.
+  void Hold(std::span<const ProbeDrive> probes, const BodyState& state,
+            std::span<ProbeResult> results);
+  /// Forgets every proxy, force and cached column (after the body was reset to rest).
+  void Reset();
+
+  const ContactSettings& settings() const { return settings_; }
+  /// The contact forces on the nodes after the last step, N, (3 * num_nodes), world: the
+  /// solver applies them as loads in the next step.
+  const Eigen::VectorXd& node_forces() const { return forces_; }
+  /// Cached columns computed so far (a measure of the cache's work).
+  int64_t fills() const { return fills_; }
+
+ private:
+  struct Copy {
+    int group, local;
+    double share;  // m_copy / m_node
+  };
+  struct Contact {
+    int probe;
+    int64_t key;  // >= 0: node; < 0: -(triangle + 1)
+    int count;    // body point = sum weight[i] x(node[i])
+    int node[3];
+    double weight[3];
+    int unique[3];             // index of each node in unique_
+    Vec3 normal;               // unit, from the tool's axis to the body point
+    Vec3 axis_point;           // on the tool's axis, at the proxy's position before the solve
+    double gap;                // after the solve once solved
+    Vec3 slip;                 // tangential relative displacement in this step before the solve
+    Vec3 lambda_prev, lambda;  // force on the body, N, world
+  };
+  struct Proxy {
+    bool active = false;
+    Vec3 position = Vec3::Zero();       // after the last step
+    Vec3 force_on_body = Vec3::Zero();  // sum of its contacts' lambda after the last step
+    Vec3 start = Vec3::Zero(), target = Vec3::Zero();  // this step: before the solve, x_target
+    double compliance = 0.0;                           // 1 / k_eff, m/N
+  };
+  struct Unique {
+    int node;
+    bool fixed;       // no response at all
+    bool resolved;    // every copy's columns are cached (else a lumped-mass fallback)
+    int first_slot;   // into unique_slots_, one per copy of the node
+    int static_slot;  // -1: no static columns yet (left out of the stiffness this step)
+  };
+
+  void Solve(std::span<const ProbeDrive> probes, BodyState* state, bool body_moves,
+             std::span<ProbeResult> results);
+  void StartProxies(std::span<const ProbeDrive> probes);
+  void FindContacts(std::span<const ProbeDrive> probes, const Eigen::VectorXd& x);
+  void AddContact(const Contact& contact);
+  void MatchPreviousForces();
+  void ResolveNodes(bool body_moves);
+  int FillStep(int group, int local);
+  int FillStatic(int node);
+  Mat3 StepResponse(int a, int b) const;  // 3x3 world block of C between unique nodes
+  void BuildCompliance(bool body_moves);
+  void SolveNormal();
+  void SolveWithFriction();
+  void ApplyCorrection(BodyState* state);
+  void StoreForces();
+  void Report(std::span<const ProbeDrive> probes, const Eigen::VectorXd& x,
+              std::span<ProbeResult> results);
+  Mat3 StaticResponse(int a, int b) const;
+  Mat3 StaticBlock(const Contact& a, const Contact& b) const;  // S between two contacts
+  Mat3 StaticStiffness(double coupling_n_per_m, double radius_m);
+  Vec3 VertexNormal(int node, const Eigen::VectorXd& x) const;
+
+  const FemModel* model_;
+  GroupedSolver* solver_;
+  ContactSettings settings_;
+  double dt_;
+  std::vector<int> surface_nodes_;                        // free surface nodes
+  std::vector<Triangle> triangles_;                       // surface triangles
+  std::vector<int> triangle_offsets_, triangle_indices_;  // triangles of each node (CSR)
+  std::vector<int> copy_offsets_;                         // copies of each node (CSR into copies_)
+  std::vector<Copy> copies_;
+  std::vector<Eigen::VectorXd> ratio_;          // per group, m_copy / m_node of each local copy
+  std::vector<ResponseCache> caches_;           // per group
+  std::vector<GroupWork> scratch_;              // per group, for UnitResponse
+  std::unique_ptr<GroupSystem> static_system_;  // K + M / T^2 of the whole body
+  std::unique_ptr<ResponseCache> static_cache_;
+  GroupWork static_scratch_;
+  double static_scale_;  // T^2: (K + M/T^2)^-1 = T^2 A_T^-1
+
+  // Per-step state, sized at construction.
+  int64_t stamp_ = 0, fills_ = 0;
+  int fills_left_ = 0;
+  std::vector<Proxy> proxies_;
+  std::vector<Contact> contacts_, previous_;
+  std::vector<Mat3> rotations_;                     // R_j of every group this step
+  std::vector<int> candidates_;                     // a probe's candidate nodes
+  std::vector<int64_t> node_mark_, triangle_mark_;  // dedupe within a step and probe
+  std::vector<int> unique_of_;                      // per node: index into unique_, or -1
+  std::vector<Unique> unique_;
+  std::vector<int> unique_slots_;  // per unique node's copy: its cache slot
+  std::vector<Mat3> node_c_;       // unique x unique blocks of C
+  std::vector<Mat3> w_;            // contact x contact blocks of W
+  Eigen::MatrixXd d_;              // normal Delassus operator n_k^T W_kl n_l
+  Eigen::MatrixXd dense_;          // scratch for the active-set and stiffness solves
+  Eigen::VectorXd z_, h_, rhs_;
+  Eigen::MatrixXd solution_;  // W_s^-1 N^T for the stiffness
+  Eigen::VectorXf response_;  // Y v of one copy, for the correction
+  std::vector<int> active_;
+  std::vector<uint8_t> in_active_;
+  std::vector<Vec3> node_force_change_;  // per unique node
+  std::vector<int> forced_nodes_;        // nodes with a nonzero entry in forces_
+  Eigen::VectorXd forces_;               // lambda on the nodes, applied in the next step
+  Eigen::VectorXd positions_before_;
+};
+
+}  // namespace hapfem

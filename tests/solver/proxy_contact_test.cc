@@ -1,0 +1,273 @@
+#include "solver/proxy_contact.h"
+
+#include <gtest/gtest.h>
+
+#include "allocation_counter.h"
+#include "solver/box_mesh.h"
+#include "solver/validation.h"
+
+namespace hapfem {
+namespace {
+
+constexpr double kRadius = 0.02;
+constexpr double kTop = 0.05;  // the beam's top face, m
+
+// The default beam, coarser: 0.4 x 0.1 x 0.1 m clamped at x = 0, no gravity, well damped.
+FemModel ClampedBeam() {
+  TetMesh mesh = GenerateBoxMesh({{16, 4, 4}, Vec3(0.4, 0.1, 0.1), Vec3(0, -0.05, -0.05), 5});
+  BoundaryConditions bc;
+  bc.fixed_nodes = NodesInBox(mesh, {Vec3(-1e-9, -1, -1), Vec3(1e-9, 1, 1)});
+  return FemModel(std::move(mesh), {5e5, 0.3, 1000.0}, {30.0, 0.0}, bc);
+}
+
+GroupedSolverSettings FourGroups() {
+  GroupedSolverSettings settings;
+  settings.partition.groups = 4;
+  return settings;
+}
+
+// A sphere probe whose device is `depth_m` below the top face at (x, 0).
+ProbeDrive SphereAt(double x, double depth_m, double stiffness = 1000.0) {
+  ProbeDrive drive;
+  drive.active = true;
+  drive.tool = {ToolShape::kSphere, kRadius, 0.0};
+  drive.position_m = Vec3(x, 0.0, kTop + kRadius - depth_m);
+  drive.coupling = {stiffness, 0.0};
+  return drive;
+}
+
+struct Rig {
+  explicit Rig(const ContactSettings& settings = {})
+      : model(ClampedBeam()),
+        solver(&model, FourGroups()),
+        contact(&model, &solver, settings),
+        state(RestState(model)) {}
+  ProbeResult Run(const ProbeDrive& drive, int steps) {
+    ProbeResult result;
+    for (int i = 0; i < steps; ++i) {
+      EXPECT_EQ(contact.Step({&drive, 1}, &state, {&result, 1}).outcome, GroupedOutcome::kOk);
+    }
+    return result;
+  }
+  FemModel model;
+  GroupedSolver solver;
+  ProxyContact contact;
+  BodyState state;
+};
+
+// Smallest distance from a surface node to the sphere's centre, minus the radius.
+double SmallestGap(const FemModel& model, const BodyState& state, const Vec3& centre) {
+  double gap = 1e9;
+  for (int i : SurfaceNodes(model.mesh()))
+    gap = std::min(gap, (NodeOf(state.positions_m, i) - centre).norm() - kRadius);
+  return gap;
+}
+
+TEST(ProxyContactTest, ProbeAwayFromTheBodyTouchesNothing) {
+  Rig rig;
+  const ProbeDrive drive = SphereAt(0.3, -0.01);  // 1 cm above the surface
+  const ProbeResult result = rig.Run(drive, 3);
+  EXPECT_EQ(result.contact_count, 0);
+  EXPECT_TRUE(result.force_n.isZero());
+  EXPECT_TRUE(result.stiffness_n_per_m.isZero());
+  EXPECT_LE((result.proxy_position_m - drive.position_m).norm(), 1e-15);
+  EXPECT_TRUE(rig.contact.node_forces().isZero());
+}
+
+TEST(ProxyContactTest, ProxyStaysOutsideAndTheForcePushesTheDeviceOut) {
+  Rig rig;
+  const ProbeDrive drive = SphereAt(0.3, 0.01);
+  for (int step = 0; step < 400; ++step) {
+    ProbeResult result = rig.Run(drive, 1);
+    // Every step ends with the surface outside the proxy (to the solve's tolerance, 0.1 um,
+    // plus what a node between contacts can do: none here, so 1 um).
+    ASSERT_GE(SmallestGap(rig.model, rig.state, result.proxy_position_m), -1e-6) << step;
+    // Massless proxy, no damping: F = k_c (x_proxy - x_device) exactly.
+    EXPECT_LE((result.force_n - 1000.0 * (result.proxy_position_m - drive.position_m)).norm(),
+              1e-9 * (1 + result.force_n.norm()));
+  }
+  const ProbeResult result = rig.Run(drive, 1);
+  EXPECT_GT(result.contact_count, 0);
+  EXPECT_GT(result.force_n.z(), 0.5);  // the body pushes the device up, out of it
+  // The node forces are the reaction's opposite.
+  Vec3 sum = Vec3::Zero();
+  for (int i = 0; i < rig.model.num_nodes(); ++i) sum += NodeOf(rig.contact.node_forces(), i);
+  EXPECT_LE((sum + result.force_n).norm(), 1e-9);
+  for (int k = 1; k < result.reported; ++k)
+    EXPECT_GE(result.contacts[k - 1].force_n, result.contacts[k].force_n);
+  EXPECT_GT(result.contacts[0].normal.z(), 0.9);  // out of the top face
+  EXPECT_GT(result.contacts[0].compliance_m_per_n(2, 2), 0.0);
+}
+
+// The static check: the reported force, applied as an external load on the same nodes,
+// gives the same displacement; frictionless, it is along the surface's normal. The probe
+// presses the middle of a top-face triangle, so that its contact is that face's interior.
+TEST(ProxyContactTest, ReportedForceAsALoadGivesTheSameDisplacement) {
+  Rig rig;
+  int face = -1;
+  Vec3 centroid = Vec3::Zero();
+  for (size_t t = 0; t < rig.model.mesh().surface().size(); ++t) {
+    const Triangle& tri = rig.model.mesh().surface()[t];
+    Vec3 c = Vec3::Zero();
+    for (int v : tri) c += rig.model.mesh().rest_positions()[v] / 3.0;
+    if (std::abs(c.z() - kTop) > 1e-9) continue;
+    if (face < 0 || (c - Vec3(0.2, 0, kTop)).norm() < (centroid - Vec3(0.2, 0, kTop)).norm()) {
+      face = static_cast<int>(t);
+      centroid = c;
+    }
+  }
+  ProbeDrive drive = SphereAt(centroid.x(), 0.002);
+  drive.position_m.y() = centroid.y();
+  const ProbeResult pressed = rig.Run(drive, 1500);
+  ASSERT_GT(pressed.contact_count, 0);
+
+  const Eigen::VectorXd load = rig.contact.node_forces();
+  GroupedSolver loaded(&rig.model, FourGroups());
+  loaded.set_contact_forces(&load);
+  BodyState state = RestState(rig.model);
+  for (int step = 0; step < 1500; ++step) loaded.Step(&state);
+  const Eigen::VectorXd by_contact = rig.state.positions_m - rig.model.rest_positions_m();
+  const Eigen::VectorXd by_load = state.positions_m - rig.model.rest_positions_m();
+  EXPECT_LE((by_contact - by_load).lpNorm<Eigen::Infinity>(),
+            0.02 * by_contact.lpNorm<Eigen::Infinity>());
+
+  const Triangle& tri = rig.model.mesh().surface()[face];
+  const Vec3 a = NodeOf(rig.state.positions_m, tri[0]);
+  const Vec3 normal = (NodeOf(rig.state.positions_m, tri[1]) - a)
+                          .cross(NodeOf(rig.state.positions_m, tri[2]) - a)
+                          .normalized();
+  const double angle = std::acos(pressed.force_n.normalized().dot(normal));
+  EXPECT_LE(angle, 0.02) << "force " << pressed.force_n.transpose() << ", normal "
+                         << normal.transpose() << ", contacts " << pressed.contact_count;
+}
+
+// The stiffness check: K predicts the force change for a small move of the device.
+TEST(ProxyContactTest, StiffnessPredictsTheForceChangeOfASmallMove) {
+  Rig rig;
+  const ProbeResult before = rig.Run(SphereAt(0.2, 0.008), 1500);
+  const Vec3 move(0.0, 0.0, -0.0005);
+  ProbeDrive moved = SphereAt(0.2, 0.008);
+  moved.position_m += move;
+  const ProbeResult after = rig.Run(moved, 1500);
+  const Vec3 predicted = before.stiffness_n_per_m * move;
+  const Vec3 measured = after.force_n - before.force_n;
+  EXPECT_GT(measured.z(), 0.0);
+  EXPECT_LE((predicted - measured).norm(), 0.05 * measured.norm())
+      << "predicted " << predicted.transpose() << ", measured " << measured.transpose();
+  EXPECT_LT(before.stiffness_n_per_m(2, 2), 0.0);
+  EXPECT_GT(before.stiffness_n_per_m(2, 2), -1000.0);  // never stiffer than the coupling
+}
+
+TEST(ProxyContactTest, CapsuleAcrossTheBeamPressesAndFeelsATorqueOffCentre) {
+  Rig rig;
+  ProbeDrive drive;
+  drive.active = true;
+  drive.tool = {ToolShape::kCapsule, 0.01, 0.2};
+  // Lying along y (the tool's z axis turned onto y), centred off the beam's midline so that
+  // the beam is under one half of it.
+  drive.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(-M_PI / 2, Vec3::UnitX()));
+  drive.position_m = Vec3(0.3, 0.06, kTop + 0.01 - 0.004);
+  drive.coupling = {1000.0, 0.0};
+  const ProbeResult result = rig.Run(drive, 600);
+  ASSERT_GT(result.contact_count, 0);
+  EXPECT_GT(result.force_n.z(), 0.0);
+  // The beam (y in [-0.05, 0.05]) pushes up on the part of the tool at y < 0.06: the torque
+  // about the tool's centre turns it about +x... (r = -y, F = +z: r x F = -y x z = -x).
+  EXPECT_LT(result.torque_n_m.x(), 0.0);
+  EXPECT_LE(std::abs(result.torque_n_m.z()), 0.05 * std::abs(result.torque_n_m.x()));
+}
+
+TEST(ProxyContactTest, FrictionResistsADragWithinTheCone) {
+  ContactSettings settings;
+  settings.friction = 0.5;
+  Rig rig(settings);
+  ProbeDrive drive = SphereAt(0.2, 0.008);
+  rig.Run(drive, 500);
+  drive.velocity_m_per_s = Vec3(0.1, 0, 0);
+  ProbeResult result;
+  for (int i = 0; i < 50; ++i) {  // 5 mm along the beam at 0.1 m/s
+    drive.position_m.x() += 1e-4;
+    result = rig.Run(drive, 1);
+  }
+  // Every contact is reported here, so the friction is what the normal forces leave of the
+  // force on the device: F = sum f_n normal_k - sum f_t.
+  ASSERT_GT(result.contact_count, 0);
+  ASSERT_LE(result.contact_count, ProbeResult::kMaxReported);
+  Vec3 friction = -result.force_n;
+  double normal = 0.0;
+  for (int k = 0; k < result.reported; ++k) {
+    friction += result.contacts[k].force_n * result.contacts[k].normal;
+    normal += result.contacts[k].force_n;
+  }
+  EXPECT_GT(friction.x(), 0.1 * normal);  // the tool drags the surface along +x
+  EXPECT_LE(friction.norm(), 0.5 * normal * (1 + 1e-6));
+}
+
+TEST(ProxyContactTest, HeldBodyStopsTheProxyAtItsSurface) {
+  Rig rig;
+  const ProbeDrive drive = SphereAt(0.2, 0.003);
+  ProbeResult result;
+  for (int i = 0; i < 5; ++i) rig.contact.Hold({&drive, 1}, rig.state, {&result, 1});
+  // A body that does not move: the proxy rests on the surface, the coupling spring holds the
+  // whole penetration: 1000 N/m x 3 mm.
+  EXPECT_NEAR(result.force_n.z(), 3.0, 1e-3);
+  EXPECT_TRUE(rig.state.positions_m.isApprox(rig.model.rest_positions_m()));
+}
+
+TEST(ProxyContactTest, StepsAllocateNothing) {
+  Rig rig;
+  const ProbeDrive drive = SphereAt(0.2, 0.005);
+  ProbeResult result;
+  testing::AllocationScope counter;
+  for (int i = 0; i < 50; ++i) rig.contact.Step({&drive, 1}, &rig.state, {&result, 1});
+  EXPECT_EQ(counter.count(), 0);
+  EXPECT_GT(result.contact_count, 0);
+}
+
+TEST(ProxyContactTest, ResetForgetsTheContact) {
+  Rig rig;
+  rig.Run(SphereAt(0.2, 0.005), 20);
+  rig.solver.ResetToRest(&rig.state);
+  rig.contact.Reset();
+  EXPECT_TRUE(rig.contact.node_forces().isZero());
+  const ProbeResult away = rig.Run(SphereAt(0.2, -0.01), 1);
+  EXPECT_TRUE(away.force_n.isZero());
+}
+
+TEST(ProxyContactTest, SettingsAreRefusedByName) {
+  const auto key = [](ContactSettings s) {
+    try {
+      ValidateContactSettings(s);
+    } catch (const ValidationError& e) {
+      return e.field();
+    }
+    return std::string();
+  };
+  ContactSettings s;
+  EXPECT_EQ(key(s), "");
+  s.friction = -1;
+  EXPECT_EQ(key(s), "contact.friction");
+  s = {};
+  s.margin_m = 0;
+  EXPECT_EQ(key(s), "contact.margin_m");
+  s = {};
+  s.max_contacts = 0;
+  EXPECT_EQ(key(s), "contact.max_contacts");
+}
+
+TEST(ProbeToolTest, ClosestPointOnTriangleAndCapsuleAxis) {
+  double w[3];
+  const Vec3 a(0, 0, 0), b(1, 0, 0), c(0, 1, 0);
+  EXPECT_TRUE(
+      ClosestPointOnTriangle(Vec3(0.25, 0.25, 1), a, b, c, w).isApprox(Vec3(0.25, 0.25, 0)));
+  EXPECT_NEAR(w[0], 0.5, 1e-12);
+  EXPECT_TRUE(ClosestPointOnTriangle(Vec3(2, -1, 0), a, b, c, w).isApprox(b));
+  EXPECT_NEAR(w[1], 1.0, 1e-12);
+  const PlacedTool capsule({ToolShape::kCapsule, 0.01, 0.2}, Vec3(1, 2, 3),
+                           Eigen::Quaterniond::Identity());
+  EXPECT_TRUE(capsule.ClosestAxisPoint(Vec3(1, 2, 10)).isApprox(Vec3(1, 2, 3.1)));
+  EXPECT_TRUE(capsule.ClosestAxisPoint(Vec3(5, 2, 3.05)).isApprox(Vec3(1, 2, 3.05)));
+}
+
+}  // namespace
+}  // namespace hapfem
