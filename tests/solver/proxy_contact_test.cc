@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <iostream>
+
 #include "allocation_counter.h"
 #include "solver/box_mesh.h"
 #include "solver/validation.h"
@@ -128,8 +130,9 @@ TEST(ProxyContactTest, ReportedForceAsALoadGivesTheSameDisplacement) {
   for (int step = 0; step < 1500; ++step) loaded.Step(&state);
   const Eigen::VectorXd by_contact = rig.state.positions_m - rig.model.rest_positions_m();
   const Eigen::VectorXd by_load = state.positions_m - rig.model.rest_positions_m();
-  EXPECT_LE((by_contact - by_load).lpNorm<Eigen::Infinity>(),
-            0.02 * by_contact.lpNorm<Eigen::Infinity>());
+  const double difference =
+      (by_contact - by_load).lpNorm<Eigen::Infinity>() / by_contact.lpNorm<Eigen::Infinity>();
+  EXPECT_LE(difference, 0.02);
 
   const Triangle& tri = rig.model.mesh().surface()[face];
   const Vec3 a = NodeOf(rig.state.positions_m, tri[0]);
@@ -137,6 +140,10 @@ TEST(ProxyContactTest, ReportedForceAsALoadGivesTheSameDisplacement) {
                           .cross(NodeOf(rig.state.positions_m, tri[2]) - a)
                           .normalized();
   const double angle = std::acos(pressed.force_n.normalized().dot(normal));
+  std::cout << "static check: force " << pressed.force_n.norm()
+            << " N, displacement under the load "
+            << "differs by " << 100 * difference << " % of the largest, force-normal angle "
+            << angle << " rad\n";
   EXPECT_LE(angle, 0.02) << "force " << pressed.force_n.transpose() << ", normal "
                          << normal.transpose() << ", contacts " << pressed.contact_count;
 }
@@ -152,6 +159,9 @@ TEST(ProxyContactTest, StiffnessPredictsTheForceChangeOfASmallMove) {
   const Vec3 predicted = before.stiffness_n_per_m * move;
   const Vec3 measured = after.force_n - before.force_n;
   EXPECT_GT(measured.z(), 0.0);
+  std::cout << "stiffness check: K_zz " << before.stiffness_n_per_m(2, 2) << " N/m, force change "
+            << measured.norm() << " N, prediction off by "
+            << 100 * (predicted - measured).norm() / measured.norm() << " %\n";
   EXPECT_LE((predicted - measured).norm(), 0.05 * measured.norm())
       << "predicted " << predicted.transpose() << ", measured " << measured.transpose();
   EXPECT_LT(before.stiffness_n_per_m(2, 2), 0.0);
