@@ -62,6 +62,7 @@ find_package(tomlplusplus 3 REQUIRED)
 find_package(CLI11 2 REQUIRED)
 
 add_subdirectory(protocol)
+add_subdirectory(clients)
 add_subdirectory(server)
 add_subdirectory(solver)
 add_subdirectory(solver/experiments)

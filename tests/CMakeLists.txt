@@ -5,6 +5,7 @@ add_subdirectory(solver)
 add_subdirectory(io)
 add_subdirectory(protocol)
 add_subdirectory(server)
+add_subdirectory(clients)
 
 # hapfem-bench runs a small sweep and writes the JSON keys docs/PERFORMANCE.md describes (a
 # smoke test: it measures nothing; timings are the benchmark's business, not ctest's).

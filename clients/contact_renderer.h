@@ -1,0 +1,64 @@
+#pragma once
+// The device side of the haptic contract (DESIGN.md 3.5, docs/PROTOCOL.md "The haptic
+// contract"): a servo loop next to the motors, at 1 kHz or more, renders the force from the
+// newest local contact model the server sent, not from the network:
+//   F(x) = F0 + K (x - x0),   dx = x - x0 held within the model's validity radius,
+// never pulling the hand into the surface (the model's force may shrink to zero on withdrawal,
+// never reverse), cross-fading from the previous model over a few servo ticks, ramping to
+// zero when the newest model expires, and clamped to the device's limits. The motion during
+// the round trip is already in x - x0: that is the delay compensation. Realtime-safe: the
+// renderer allocates nothing.
+
+#include <cstdint>
+
+#include <Eigen/Core>
+
+#include "protocol/messages.h"
+
+namespace hapfem::client {
+
+/// What the renderer needs of a ContactModel, in the device's frame and clock.
+struct LocalContactModel {
+  Eigen::Vector3d x0_m = Eigen::Vector3d::Zero();               // the pose it was computed at
+  Eigen::Vector3d force_n = Eigen::Vector3d::Zero();            // F0, on the device
+  Eigen::Matrix3d stiffness_n_per_m = Eigen::Matrix3d::Zero();  // K = dF/dx
+  double validity_radius_m = 0.0;
+  int64_t expires_ns = 0;  // on the device's clock
+};
+
+/// A ContactModel as the renderer takes it. @param expires_ns its expiry on the local clock:
+/// the model's envelope send time mapped to the local clock plus `valid_for_ns`.
+LocalContactModel ToLocalModel(const protocol::ContactModel& model, int64_t expires_ns);
+
+struct RendererSettings {
+  int crossfade_ticks = 4;               // servo ticks over which a new model takes over, >= 1
+  int ramp_ticks = 50;                   // servo ticks from expiry to zero force, >= 1
+  double max_force_n = 3.3;              // the device's limit
+  double max_stiffness_n_per_m = 400.0;  // the device's limit (K is scaled down to it)
+  bool use_stiffness = true;             // false: render F0 alone (a zero-order hold)
+};
+
+class ContactRenderer {
+ public:
+  explicit ContactRenderer(const RendererSettings& settings);
+
+  /// A newer model arrived (call from the servo thread, or hand it over without locks).
+  void SetModel(const LocalContactModel& model);
+  /// One servo tick: the force to command at device position `x_m`, local time `now_ns`.
+  Eigen::Vector3d Render(const Eigen::Vector3d& x_m, int64_t now_ns);
+
+  const RendererSettings& settings() const { return settings_; }
+  bool has_model() const { return has_model_; }
+
+ private:
+  Eigen::Vector3d Evaluate(const LocalContactModel& model, const Eigen::Vector3d& x) const;
+
+  RendererSettings settings_;
+  LocalContactModel current_, previous_;
+  bool has_model_ = false;
+  int fade_tick_ = 0;      // servo ticks since the current model arrived
+  int expired_ticks_ = 0;  // servo ticks since the current model expired
+  Eigen::Vector3d last_ = Eigen::Vector3d::Zero();
+};
+
+}  // namespace hapfem::client

@@ -1,0 +1,5 @@
+add_executable(hapfem_client_tests
+  contact_renderer_test.cc
+)
+target_link_libraries(hapfem_client_tests PRIVATE hapfem_client GTest::gtest_main hapfem_warnings)
+gtest_discover_tests(hapfem_client_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
