@@ -12,7 +12,7 @@ namespace {
 // the mass term keeps it finite for a body without fixed nodes and is negligible otherwise.
 constexpr double kStaticHorizonS = 100.0;
 // A triangle's closest point nearer than this (in barycentric weight) to an edge belongs to
-// the contacts of its nodes, not to the triangle.
+// the edge's contact, and one near two edges (a corner) to the node's.
 constexpr double kInteriorWeight = 0.02;
 // Tool-to-point distances below this have no direction of their own, m.
 constexpr double kTinyDistanceM = 1e-12;
@@ -124,7 +124,7 @@ ProxyContact::ProxyContact(const FemModel* model, GroupedSolver* solver,
   static_scale_ = kStaticHorizonS * kStaticHorizonS;
 
   const int m = settings.max_contacts;
-  const int max_unique = 3 * m;
+  const int max_unique = 6 * m;  // the contacts' nodes and the nodes forced last step
   int max_group_nodes = 0;
   for (int g = 0; g < groups; ++g)
     max_group_nodes = std::max(max_group_nodes, solver->group(g).num_nodes());
@@ -148,6 +148,7 @@ ProxyContact::ProxyContact(const FemModel* model, GroupedSolver* solver,
   active_.reserve(m);
   in_active_.assign(m, 0);
   node_force_change_.assign(max_unique, Vec3::Zero());
+  previous_force_.assign(max_unique, Vec3::Zero());
   forced_nodes_.reserve(max_unique);
   forces_ = Eigen::VectorXd::Zero(model->num_dofs());
   positions_before_ = model->rest_positions_m();
@@ -273,16 +274,34 @@ void ProxyContact::FindContacts(std::span<const ProbeDrive> probes, const Eigen:
         Vec3 point = ClosestPointOnTriangle(axis, a, b, cpos, w);
         axis = tool.ClosestAxisPoint(point);
         point = ClosestPointOnTriangle(axis, a, b, cpos, w);
-        if (std::min({w[0], w[1], w[2]}) < kInteriorWeight) continue;
+        // A point inside the triangle is the triangle's contact; on an edge, the edge's (one
+        // for both of its triangles); at a corner, the node's (above).
+        int inside = 0;
+        for (double wi : w) inside += wi >= kInteriorWeight;
+        if (inside < 2) continue;
         const double distance = (point - axis).norm();
         if (distance >= reach) continue;
         Contact c{};
         c.probe = static_cast<int>(p);
-        c.key = -(static_cast<int64_t>(t) + 1);
-        c.count = 3;
-        for (int i = 0; i < 3; ++i) {
-          c.node[i] = tri[i];
-          c.weight[i] = w[i];
+        if (inside == 3) {
+          c.key = -(static_cast<int64_t>(t) + 1);
+          for (int i = 0; i < 3; ++i) {
+            c.node[c.count] = tri[i];
+            c.weight[c.count++] = w[i];
+          }
+        } else {
+          double sum = 0.0;
+          for (int i = 0; i < 3; ++i) {
+            if (w[i] < kInteriorWeight) continue;
+            c.node[c.count] = tri[i];
+            c.weight[c.count++] = w[i];
+            sum += w[i];
+          }
+          for (int i = 0; i < 2; ++i) c.weight[i] /= sum;
+          c.edge = (NodeOf(x, c.node[1]) - NodeOf(x, c.node[0])).normalized();
+          const int64_t lo = std::min(c.node[0], c.node[1]), hi = std::max(c.node[0], c.node[1]);
+          c.key = -(static_cast<int64_t>(triangles_.size()) + 1 + lo * model_->num_nodes() + hi);
+          if (HasContact(c.probe, c.key)) continue;
         }
         c.normal = distance > kTinyDistanceM ? Vec3((point - axis) / distance)
                                              : Vec3((b - a).cross(cpos - a).normalized());
@@ -302,6 +321,12 @@ void ProxyContact::FindContacts(std::span<const ProbeDrive> probes, const Eigen:
       moved += c.weight[i] * (NodeOf(x, c.node[i]) - NodeOf(positions_before_, c.node[i]));
     c.slip = moved - c.normal.dot(moved) * c.normal;
   }
+}
+
+bool ProxyContact::HasContact(int probe, int64_t key) const {
+  for (const Contact& c : contacts_)
+    if (c.probe == probe && c.key == key) return true;
+  return false;
 }
 
 void ProxyContact::AddContact(const Contact& contact) {
@@ -349,32 +374,34 @@ int ProxyContact::FillStatic(int node) {
   return slot;
 }
 
+int ProxyContact::AddUnique(int node, bool body_moves) {
+  if (unique_of_[node] >= 0) return unique_of_[node];
+  unique_of_[node] = static_cast<int>(unique_.size());
+  Unique u{node, model_->is_fixed()[node] != 0, true, static_cast<int>(unique_slots_.size()), -1};
+  const int64_t fills_before = fills_;
+  if (!u.fixed) {
+    for (int k = copy_offsets_[node]; k < copy_offsets_[node + 1]; ++k) {
+      const int slot = body_moves ? FillStep(copies_[k].group, copies_[k].local) : -1;
+      if (slot < 0) u.resolved = false;
+      unique_slots_.push_back(slot);
+    }
+    u.static_slot = FillStatic(node);
+  }
+  // One fill of the budget per node, whatever it computed.
+  if (fills_ != fills_before) --fills_left_;
+  previous_force_[unique_.size()] = NodeOf(forces_, node);
+  unique_.push_back(u);
+  return unique_of_[node];
+}
+
 void ProxyContact::ResolveNodes(bool body_moves) {
   unique_.clear();
   unique_slots_.clear();
-  for (Contact& c : contacts_) {
-    for (int i = 0; i < c.count; ++i) {
-      const int node = c.node[i];
-      if (unique_of_[node] < 0) {
-        unique_of_[node] = static_cast<int>(unique_.size());
-        Unique u{node, model_->is_fixed()[node] != 0, true, static_cast<int>(unique_slots_.size()),
-                 -1};
-        const int64_t fills_before = fills_;
-        if (!u.fixed) {
-          for (int k = copy_offsets_[node]; k < copy_offsets_[node + 1]; ++k) {
-            const int slot = body_moves ? FillStep(copies_[k].group, copies_[k].local) : -1;
-            if (slot < 0) u.resolved = false;
-            unique_slots_.push_back(slot);
-          }
-          u.static_slot = FillStatic(node);
-        }
-        // One fill of the budget per node, whatever it computed.
-        if (fills_ != fills_before) --fills_left_;
-        unique_.push_back(u);
-      }
-      c.unique[i] = unique_of_[node];
-    }
-  }
+  for (Contact& c : contacts_)
+    for (int i = 0; i < c.count; ++i) c.unique[i] = AddUnique(c.node[i], body_moves);
+  // The nodes the last step's forces acted on: this step removes them where no contact holds
+  // them any more (the contacts change from tick to tick: a node's force may pass to an edge).
+  for (int node : forced_nodes_) AddUnique(node, body_moves);
 }
 
 Mat3 ProxyContact::StepResponse(int ua, int ub) const {
@@ -441,18 +468,25 @@ void ProxyContact::BuildCompliance(bool body_moves) {
       d_(k, l) = ck.normal.dot(w * cl.normal);
     }
   }
+  // What removing last step's forces would do to each contact's point relative to its proxy:
+  // the body gives back C f_prev, the proxy goes back to its target.
+  for (Contact& c : contacts_) {
+    c.unloaded = -proxies_[c.probe].compliance * proxies_[c.probe].force_on_body;
+    for (int i = 0; i < c.count; ++i)
+      for (int b = 0; b < u; ++b)
+        if (!previous_force_[b].isZero(0.0))
+          c.unloaded.noalias() -= c.weight[i] * (node_c_[static_cast<size_t>(c.unique[i]) * u + b] *
+                                                 previous_force_[b]);
+  }
 }
 
 void ProxyContact::SolveNormal() {
   // Frictionless: lambda_k = z_k n_k. The gaps are affine in z, g = h + D z, with h the gaps
-  // at z = 0 given that the step already applied lambda_prev.
+  // with no contact force at all (the step applied last step's; Unloaded removes them).
   const int m = static_cast<int>(contacts_.size());
   if (m == 0) return;
   for (int k = 0; k < m; ++k) {
-    Vec3 moved = Vec3::Zero();
-    for (int l = 0; l < m; ++l)
-      moved.noalias() -= w_[static_cast<size_t>(k) * m + l] * contacts_[l].lambda_prev;
-    h_[k] = contacts_[k].gap + contacts_[k].normal.dot(moved);
+    h_[k] = contacts_[k].gap + contacts_[k].normal.dot(contacts_[k].unloaded);
     z_[k] = std::max(0.0, contacts_[k].normal.dot(contacts_[k].lambda_prev));
   }
   const double tol = settings_.gap_tolerance_m;
@@ -466,9 +500,15 @@ void ProxyContact::SolveNormal() {
     for (int k = 0; k < m; ++k)
       if (in_active_[k]) active_.push_back(k);
     const int a = static_cast<int>(active_.size());
+    // Contacts on the same nodes (a node and an edge next to it) make D nearly singular; a
+    // compliance of 1e-9 of the mean diagonal keeps the forces bounded and moves the gaps by
+    // far less than the tolerance.
+    double trace = 0.0;
+    for (int i = 0; i < a; ++i) trace += d_(active_[i], active_[i]);
     for (int i = 0; i < a; ++i) {
       rhs_[i] = -h_[active_[i]];
       for (int j = 0; j < a; ++j) dense_(i, j) = d_(active_[i], active_[j]);
+      dense_(i, i) += 1e-9 * trace / a;
     }
     if (!CholeskyInPlace(&dense_, a)) break;  // degenerate: Gauss-Seidel alone below
     CholeskySolveInPlace(dense_, a, rhs_.data());
@@ -517,10 +557,9 @@ void ProxyContact::SolveWithFriction() {
   const int m = static_cast<int>(contacts_.size());
   const double mu = settings_.friction;
   const auto moved = [&](int k) {  // displacement of contact k relative to its proxy, so far
-    Vec3 u = Vec3::Zero();
+    Vec3 u = contacts_[k].unloaded;
     for (int l = 0; l < m; ++l)
-      u.noalias() +=
-          w_[static_cast<size_t>(k) * m + l] * (contacts_[l].lambda - contacts_[l].lambda_prev);
+      u.noalias() += w_[static_cast<size_t>(k) * m + l] * contacts_[l].lambda;
     return u;
   };
   for (Contact& c : contacts_) {
@@ -554,10 +593,9 @@ void ProxyContact::SolveWithFriction() {
 
 void ProxyContact::ApplyCorrection(BodyState* state) {
   const int u = static_cast<int>(unique_.size());
-  for (int i = 0; i < u; ++i) node_force_change_[i].setZero();
+  for (int i = 0; i < u; ++i) node_force_change_[i] = -previous_force_[i];
   for (const Contact& c : contacts_)
-    for (int i = 0; i < c.count; ++i)
-      node_force_change_[c.unique[i]] += c.weight[i] * (c.lambda - c.lambda_prev);
+    for (int i = 0; i < c.count; ++i) node_force_change_[c.unique[i]] += c.weight[i] * c.lambda;
   const double inv_dt = 1.0 / dt_;
   const auto move = [&](int node, const Vec3& dx) {
     NodeOf(state->positions_m, node) += dx;
@@ -669,7 +707,9 @@ Mat3 ProxyContact::StaticStiffness(double coupling_n_per_m, double radius_m) {
   // and the normals turn with the relative motion, dn_k = P_k (dx_k - dc) / d_k
   // (P = I - n n^T, d the distance from the axis). To first order:
   //   dlambda = Q dc,   Q = (N^T S N)^-1 N^T
-  //   dF = H dc,        H = -N Q + G - T Q,   G = sum_k lambda_k P_k / d_k,
+  //   dF = H dc,        H = -N Q + G - T Q,   G = sum_k lambda_k P_k / d_k  (P_k: the
+  //                     directions the normal turns in: all tangents at a node, the one
+  //                     across an edge, none inside a triangle),
   //                     T Q = sum_k (lambda_k / d_k) P_k sum_l S_kl n_l Q_l
   // and the coupling closes it: k_c (dx_d - dc) + dF = 0, so K = dF/dx_d = k_c H (k_c - H)^-1.
   const int a = static_cast<int>(active_.size());
@@ -704,9 +744,17 @@ Mat3 ProxyContact::StaticStiffness(double coupling_n_per_m, double radius_m) {
   for (int k = 0; k < a; ++k) {
     const Contact& ck = contacts_[active_[k]];
     h.noalias() -= ck.normal * solution_.row(k).head<3>();
+    // The normal turns in the directions the contact point cannot slide along: every
+    // tangent at a node, the one across an edge, none on a triangle's interior.
+    Mat3 turning = Mat3::Zero();
+    if (ck.count == 1) turning = Mat3::Identity() - ck.normal * ck.normal.transpose();
+    if (ck.count == 2) {
+      turning =
+          Mat3::Identity() - ck.normal * ck.normal.transpose() - ck.edge * ck.edge.transpose();
+    }
     const double lambda = ck.normal.dot(ck.lambda);
     const double distance = radius_m + std::max(ck.gap, 0.0);
-    const Mat3 turn = (lambda / distance) * (Mat3::Identity() - ck.normal * ck.normal.transpose());
+    const Mat3 turn = (lambda / distance) * turning;
     h += turn;
     Mat3 moved = Mat3::Zero();  // sum_l S_kl n_l Q_l
     for (int l = 0; l < a; ++l)

@@ -7,16 +7,19 @@
 //
 // One step:
 // 1. The grouped solver steps with the last step's contact forces lambda_prev as node loads.
-// 2. Contacts between each proxy and the surface (free surface nodes, and the interior of
-//    surface triangles) are found within `margin_m`, with their gaps g1 after that step.
-// 3. The change of the contact forces that closes them is found from the contact compliance
+// 2. Contacts between each proxy and the surface (free surface nodes, surface edges and the
+//    interior of surface triangles) are found within `margin_m`, with their gaps g1.
+// 3. The contact forces that close them are found from the contact compliance
 //    W = H C H^T + (1 / k_eff) per probe, with C the response of the nodes to forces within a
 //    step: a force f on a copy in group j moves the group's copies by dt^2 R_j A_j^-1 R_j^T f
 //    (A_j constant, so the columns of A_j^-1 are computed once per touched node and cached,
-//    ResponseCache, and only rotated by R_j). Complementarity: g = g1 + W dlambda >= 0,
+//    ResponseCache, and only rotated by R_j). Complementarity, with g0 the gaps once last
+//    step's forces f_prev are taken out again (-C f_prev): g = g0 + W lambda >= 0,
 //    lambda_n >= 0, g lambda_n = 0 (an active-set solve, then projected Gauss-Seidel, which
 //    also handles Coulomb friction |lambda_t| <= mu lambda_n).
-// 4. The body takes the displacement C dlambda and the proxies move to x_target + F / k_eff.
+// 4. The body takes the displacement C (H^T lambda - f_prev), the proxies move to
+//    x_target + F / k_eff. Forces pass between contacts as they change (a node's to an edge's)
+//    without a jump, since every node the last forces acted on takes part.
 // The force on the device is the constraint reaction F = -sum lambda, in newtons; the torque
 // is about the proxy's reference point. The reported stiffness dF/dx is the static one (what
 // the hand feels when it moves slowly): the linearised statics of the pushing contacts with S
@@ -122,15 +125,17 @@ class ProxyContact {
   };
   struct Contact {
     int probe;
-    int64_t key;  // >= 0: node; < 0: -(triangle + 1)
+    int64_t key;  // >= 0: node; < 0: a triangle's interior or an edge (FindContacts)
     int count;    // body point = sum weight[i] x(node[i])
     int node[3];
     double weight[3];
     int unique[3];             // index of each node in unique_
     Vec3 normal;               // unit, from the tool's axis to the body point
+    Vec3 edge;                 // an edge contact's direction (unit; unset otherwise)
     Vec3 axis_point;           // on the tool's axis, at the proxy's position before the solve
     double gap;                // after the solve once solved
     Vec3 slip;                 // tangential relative displacement in this step before the solve
+    Vec3 unloaded;             // relative displacement if last step's forces were removed
     Vec3 lambda_prev, lambda;  // force on the body, N, world
   };
   struct Proxy {
@@ -153,8 +158,10 @@ class ProxyContact {
   void StartProxies(std::span<const ProbeDrive> probes);
   void FindContacts(std::span<const ProbeDrive> probes, const Eigen::VectorXd& x);
   void AddContact(const Contact& contact);
+  bool HasContact(int probe, int64_t key) const;
   void MatchPreviousForces();
   void ResolveNodes(bool body_moves);
+  int AddUnique(int node, bool body_moves);
   int FillStep(int group, int local);
   int FillStatic(int node);
   Mat3 StepResponse(int a, int b) const;  // 3x3 world block of C between unique nodes
@@ -208,6 +215,7 @@ class ProxyContact {
   std::vector<int> active_;
   std::vector<uint8_t> in_active_;
   std::vector<Vec3> node_force_change_;  // per unique node
+  std::vector<Vec3> previous_force_;     // per unique node: last step's force on it
   std::vector<int> forced_nodes_;        // nodes with a nonzero entry in forces_
   Eigen::VectorXd forces_;               // lambda on the nodes, applied in the next step
   Eigen::VectorXd positions_before_;

@@ -7,13 +7,27 @@
 
 namespace hapfem::server::testing {
 
-int64_t Poke(uint16_t port, const PokeSettings& s) {
+PokeResult Poke(uint16_t port, const PokeSettings& s) {
   UdpTestClient client(port);
+  PokeResult result;
   const std::optional<Received> welcome =
       client.Handshake(client.MakeHello(wire::Role::Haptic, {}));
-  if (!welcome || !std::holds_alternative<protocol::Welcome>(welcome->datagram.message)) return 0;
+  if (!welcome || !std::holds_alternative<protocol::Welcome>(welcome->datagram.message))
+    return result;
   const int total_ms = s.settle_ms + 2 * s.ramp_ms + s.hold_ms;
-  int64_t models = 0;
+  // Send time of each pose by its Probe-channel sequence (sequences start at 1 here).
+  std::vector<int64_t> sent_ns(total_ms + 2, 0);
+  uint32_t first_sequence = 0, answered_up_to = 0;
+  const auto take = [&](const Received& r) {
+    const auto* m = std::get_if<protocol::ContactModel>(&r.datagram.message);
+    if (!m) return;
+    ++result.models;
+    const uint32_t k = m->pose_sequence - first_sequence;
+    if (m->pose_sequence > answered_up_to && k < sent_ns.size() && sent_ns[k] > 0) {
+      result.latencies_ns.push_back(r.received_ns - sent_ns[k]);
+      answered_up_to = m->pose_sequence;
+    }
+  };
   auto next = std::chrono::steady_clock::now();
   for (int ms = 0; ms < total_ms; ++ms) {
     const int t = ms - s.settle_ms;  // time into the poke
@@ -28,14 +42,19 @@ int64_t Poke(uint16_t port, const PokeSettings& s) {
                                       static_cast<float>(s.surface_z_m + s.radius_m - depth)),
                            wire::Quat(1, 0, 0, 0));
     client.Send(wire::Channel::Probe, pose);
-    while (std::optional<Received> r = client.Receive(0))
-      models += std::holds_alternative<protocol::ContactModel>(r->datagram.message);
+    const uint32_t sequence = client.last_sequence(wire::Channel::Probe);
+    if (first_sequence == 0) first_sequence = sequence;
+    if (sequence - first_sequence < sent_ns.size())
+      sent_ns[sequence - first_sequence] = SteadyNowNs();
+    // Receive until the next pose is due: poll wakes on arrival, so the times are exact.
     next += std::chrono::milliseconds(1);
-    std::this_thread::sleep_until(next);
+    while (std::chrono::steady_clock::now() < next) {
+      if (std::optional<Received> r = client.Receive(1)) take(*r);
+    }
   }
   protocol::Goodbye bye;
   for (int i = 0; i < 3; ++i) client.Send(wire::Channel::Control, bye, /*repeat_control=*/true);
-  return models;
+  return result;
 }
 
 }  // namespace hapfem::server::testing

@@ -6,6 +6,7 @@
 // 7 mm under its weight.
 
 #include <cstdint>
+#include <vector>
 
 namespace hapfem::server::testing {
 
@@ -17,7 +18,13 @@ struct PokeSettings {
   int settle_ms = 1000, ramp_ms = 500, hold_ms = 300;  // wait, down, hold, then up
 };
 
-/// @returns the contact models received (0 if the handshake failed).
-int64_t Poke(uint16_t port, const PokeSettings& settings);
+struct PokeResult {
+  int64_t models = 0;  // contact models received (0 if the handshake failed)
+  // Per pose: from sending it to receiving the first contact model computed at it (the model
+  // echoes the pose's sequence), ns; poses no model answered are left out.
+  std::vector<int64_t> latencies_ns;
+};
+
+PokeResult Poke(uint16_t port, const PokeSettings& settings);
 
 }  // namespace hapfem::server::testing

@@ -74,6 +74,7 @@ std::optional<Received> UdpTestClient::Receive(int timeout_ms) {
     bytes_received_ += n;
     Received r;
     r.size = static_cast<size_t>(n);
+    r.received_ns = SteadyNowNs();
     if (!protocol::Decode({buffer, r.size}, &r.datagram).ok()) {
       ++undecodable_;
       continue;

@@ -16,6 +16,7 @@ namespace hapfem::server::testing {
 struct Received {
   protocol::Datagram datagram;
   size_t size = 0;
+  int64_t received_ns = 0;  // steady clock when recv returned it
 };
 
 class UdpTestClient {
@@ -40,6 +41,10 @@ class UdpTestClient {
   std::optional<Received> Handshake(const protocol::Hello& hello, int timeout_ms = 3000);
 
   uint64_t session_id() const { return session_id_; }
+  /// The sequence the last datagram sent on `channel` carried.
+  uint32_t last_sequence(wire::Channel channel) const {
+    return sequence_[static_cast<int>(channel)];
+  }
   uint64_t bytes_sent() const { return bytes_sent_; }
   uint64_t bytes_received() const { return bytes_received_; }
   uint64_t undecodable() const { return undecodable_; }

@@ -1,0 +1,95 @@
+#include "bench/haptics/device_run.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "clients/contact_renderer.h"
+
+namespace hapfem::haptics {
+namespace {
+
+constexpr int kApproachTicks = 500, kHoldTicks = 1000, kReleaseTicks = 500, kRestTicks = 500;
+constexpr int kSubsteps = 10;      // device physics per servo tick
+constexpr int kSwingWindow = 300;  // ticks at the end of the hold
+constexpr int64_t kTickNs = 1'000'000;
+
+struct Sent {
+  Vec3 position = Vec3::Zero(), velocity = Vec3::Zero();
+};
+
+}  // namespace
+
+DeviceRunResult RunDevice(HapticRig* rig, const DeviceModel& device, const DeviceRunSettings& s) {
+  const double dt = rig->timestep_s();
+  const double surface = rig->SurfaceZ(s.x_m, s.y_m);
+  const double above = surface + s.radius_m + 0.01,
+               pressed = surface + s.radius_m - s.press_depth_m;
+  const auto target_z = [&](int t) {
+    if (t < kApproachTicks) return above + (pressed - above) * t / kApproachTicks;
+    t -= kApproachTicks;
+    if (t < kHoldTicks) return pressed;
+    t -= kHoldTicks;
+    if (t < kReleaseTicks) return pressed + (above - pressed) * t / kReleaseTicks;
+    return above;
+  };
+  client::RendererSettings rs;
+  rs.max_force_n = device.max_force_n;
+  rs.max_stiffness_n_per_m = device.max_stiffness_n_per_m;
+  rs.use_stiffness = s.local_model;
+  client::ContactRenderer renderer(rs);
+
+  const int total = kApproachTicks + kHoldTicks + kReleaseTicks + kRestTicks;
+  const int delay = std::max(0, s.delay_ticks);
+  std::vector<Sent> poses(total + 1);
+  std::vector<client::LocalContactModel> models(total + 1);
+  Vec3 x(s.x_m, s.y_m, above), v = Vec3::Zero();
+  ProbeDrive drive;
+  drive.active = true;
+  drive.tool = {ToolShape::kSphere, s.radius_m, 0.0};
+  drive.coupling = {std::min(s.coupling_n_per_m, device.max_stiffness_n_per_m), 0.0};
+  DeviceRunResult r;
+  double swing_min = 1e9, swing_max = -1e9, hold_force = 0;
+  for (int t = 0; t < total; ++t) {
+    poses[t] = {x, v};
+    // The server's tick: the pose sent `delay` ticks ago; its model leaves now.
+    const Sent& in = poses[std::max(0, t - delay)];
+    drive.position_m = in.position;
+    drive.velocity_m_per_s = in.velocity;
+    const ProbeResult result = rig->Step(drive);
+    client::LocalContactModel& m = models[t];
+    m.x0_m = in.position;
+    m.force_n = result.force_n;
+    m.stiffness_n_per_m = result.stiffness_n_per_m;
+    m.validity_radius_m = rig->contact().settings().margin_m;
+    // Valid for 5 ms after it arrives (the daemon's expiry must exceed the one-way delay).
+    m.expires_ns = (t + delay + 5) * kTickNs;
+    // The device's servo tick: the model that arrives now, then the force, held over the tick.
+    if (t >= delay) renderer.SetModel(models[t - delay]);
+    const Vec3 f = renderer.Render(x, t * kTickNs);
+    r.max_force_n = std::max(r.max_force_n, f.norm());
+    const Vec3 hand_target(s.x_m, s.y_m, target_z(t));
+    const double h = dt / kSubsteps;
+    for (int k = 0; k < kSubsteps; ++k) {
+      const Vec3 hand = s.hand_stiffness_n_per_m * (hand_target - x) - s.hand_damping_n_s_per_m * v;
+      v += h * (f + hand - device.damping_n_s_per_m * v) / device.mass_kg;
+      r.energy_j += f.dot(v) * h;
+      x += h * v;
+    }
+    if (!x.allFinite() || !f.allFinite()) {
+      r.finite = false;
+      break;
+    }
+    const int hold_end = kApproachTicks + kHoldTicks;
+    if (t >= hold_end - kSwingWindow && t < hold_end) {
+      swing_min = std::min(swing_min, x.z());
+      swing_max = std::max(swing_max, x.z());
+      hold_force += f.z() / kSwingWindow;
+    }
+  }
+  r.hold_swing_m = swing_max - swing_min;
+  r.hold_force_n = hold_force;
+  return r;
+}
+
+}  // namespace hapfem::haptics

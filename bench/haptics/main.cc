@@ -1,0 +1,285 @@
+// hapfem-haptics: issue 7's proof of the haptic contact, as numbers (docs/HAPTICS.md).
+//   static     the reported force, applied as an external load on the same nodes, gives the
+//              same displacement; frictionless, it lies along the surface's normal
+//   stiffness  the reported 3x3 stiffness predicts the force change of a small probe move
+//   stroke     a stroke across the surface at 0.1 m/s: the largest tick-to-tick force change
+//   stability  a simulated device over a simulated network delay: passive and settled, per
+//              device, delay and coupling stiffness, with and without the local model
+// Everything runs in process on the scene (configs/beam.toml by default, with its damping
+// raised to --alpha so that the quasi-static checks settle in a second or two).
+//   build/release/bench/haptics/hapfem-haptics [--json FILE] [--quick]
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "bench/haptics/device_run.h"
+#include "bench/haptics/haptic_rig.h"
+
+namespace hapfem::haptics {
+namespace {
+
+constexpr double kRadius = 0.01;      // m: a stylus ball
+constexpr double kCoupling = 1000.0;  // N/m for the quasi-static checks
+constexpr int kSettleTicks = 2000;
+
+struct Options {
+  std::string scene = "configs/beam.toml";
+  double alpha_per_s = 30.0;
+  std::string json_path;
+  bool quick = false;
+};
+
+io::SceneConfig LoadConfig(const Options& o) {
+  std::ifstream in(o.scene);
+  if (!in) throw std::runtime_error(o.scene + ": cannot be read");
+  std::stringstream text;
+  text << in.rdbuf();
+  io::SceneConfig config = io::ParseSceneConfig(text.str(), o.scene, "configs");
+  config.damping.alpha_per_s = o.alpha_per_s;
+  return config;
+}
+
+// The probe settled at `depth_m` below the (sagged) surface at (x, y): rig, drive and result.
+struct Pressed {
+  ProbeDrive drive;
+  ProbeResult result;
+};
+
+Pressed PressAndSettle(HapticRig* rig, double x, double y, double depth_m) {
+  rig->Settle(kSettleTicks);
+  const double surface = rig->SurfaceZ(x, y);
+  Pressed p;
+  // From 2 mm above to the depth over 200 ticks, then held.
+  for (int t = 0; t <= 200; ++t) {
+    p.drive =
+        SphereDrive(x, y, surface, -0.002 + (depth_m + 0.002) * t / 200.0, kRadius, kCoupling);
+    p.result = rig->Step(p.drive);
+  }
+  for (int t = 0; t < kSettleTicks; ++t) p.result = rig->Step(p.drive);
+  return p;
+}
+
+struct StaticCheck {
+  double force_n, displacement_difference_rel, normal_angle_rad;
+  int contacts;
+};
+
+StaticCheck RunStatic(const io::SceneConfig& config) {
+  HapticRig rig(config, {});
+  Pressed p = PressAndSettle(&rig, 0.2, 0.0, 0.005);
+  // The same forces as a load (with the scene's own loads) on a body without a probe.
+  const Eigen::VectorXd load = rig.contact().node_forces();
+  io::Scene scene = io::BuildScene(config);
+  std::unique_ptr<GroupedSolver> loaded = io::MakeGroupedSolver(scene);
+  loaded->set_contact_forces(&load);
+  BodyState state = RestState(*scene.model);
+  for (int t = 0; t < 2 * kSettleTicks; ++t) loaded->Step(&state);
+  HapticRig unloaded(config, {});
+  unloaded.Settle(2 * kSettleTicks);
+  const Eigen::VectorXd by_contact = rig.state().positions_m - unloaded.state().positions_m;
+  const Eigen::VectorXd by_load = state.positions_m - unloaded.state().positions_m;
+  StaticCheck c;
+  c.force_n = p.result.force_n.norm();
+  c.displacement_difference_rel =
+      (by_contact - by_load).lpNorm<Eigen::Infinity>() / by_contact.lpNorm<Eigen::Infinity>();
+  // The surface's normal under the probe: the strongest contact's.
+  const Vec3 normal = p.result.reported > 0 ? p.result.contacts[0].normal : Vec3::UnitZ();
+  c.normal_angle_rad = std::acos(std::clamp(p.result.force_n.normalized().dot(normal), -1.0, 1.0));
+  c.contacts = p.result.contact_count;
+  return c;
+}
+
+struct StiffnessCheck {
+  std::string direction;
+  double move_m, predicted_n, measured_n, error_rel;
+};
+
+StiffnessCheck RunStiffness(const io::SceneConfig& config, const Vec3& move, std::string name) {
+  HapticRig rig(config, {});
+  Pressed p = PressAndSettle(&rig, 0.2, 0.0, 0.005);
+  const ProbeResult before = p.result;
+  ProbeDrive moved = p.drive;
+  moved.position_m += move;
+  ProbeResult after;
+  for (int t = 0; t < kSettleTicks; ++t) after = rig.Step(moved);
+  const Vec3 predicted = before.stiffness_n_per_m * move;
+  const Vec3 measured = after.force_n - before.force_n;
+  return {std::move(name), move.norm(), predicted.norm(), measured.norm(),
+          (predicted - measured).norm() / measured.norm()};
+}
+
+struct StrokeCheck {
+  double speed_m_per_s, mean_force_n, max_change_n_per_tick;
+};
+
+StrokeCheck RunStroke(const io::SceneConfig& config) {
+  // Along the beam at 3 mm below its sagged surface (its height sampled before the press).
+  HapticRig rig(config, {});
+  rig.Settle(kSettleTicks);
+  const double speed = 0.1, dt = rig.timestep_s(), x0 = 0.1, depth = 0.003;
+  const int ticks = static_cast<int>(0.2 / speed / dt);  // 20 cm along the beam
+  std::vector<double> surface(ticks + 1);
+  for (int t = 0; t <= ticks; ++t) surface[t] = rig.SurfaceZ(x0 + speed * dt * t, 0.0);
+  Pressed p = PressAndSettle(&rig, x0, 0.0, depth);
+  StrokeCheck c{speed, 0.0, 0.0};
+  Vec3 last = p.result.force_n;
+  for (int t = 1; t <= ticks; ++t) {
+    ProbeDrive d = SphereDrive(x0 + speed * dt * t, 0.0, surface[t], depth, kRadius, kCoupling);
+    d.velocity_m_per_s = Vec3(speed, 0, (surface[t] - surface[t - 1]) / dt);
+    const ProbeResult r = rig.Step(d);
+    c.max_change_n_per_tick = std::max(c.max_change_n_per_tick, (r.force_n - last).norm());
+    c.mean_force_n += r.force_n.norm() / ticks;
+    last = r.force_n;
+  }
+  return c;
+}
+
+struct StabilityCell {
+  std::string device;
+  int delay_ms;
+  bool local_model;
+  double coupling_n_per_m;
+  DeviceRunResult run;
+};
+
+std::vector<StabilityCell> RunStability(const io::SceneConfig& config, bool quick) {
+  const std::vector<DeviceModel> devices = {
+      // Effective mass and damping are this bench's assumptions; limits as DESIGN.md 3.5.
+      {"Touch", 0.05, 0.2, 3.3, 400.0},
+      {"omega.x", 0.3, 1.0, 12.0, 5000.0},
+  };
+  const std::vector<int> delays = quick ? std::vector<int>{0, 20} : std::vector<int>{0, 1, 5, 20};
+  std::vector<StabilityCell> cells;
+  HapticRig settled(config, {});
+  settled.Settle(kSettleTicks);
+  for (const DeviceModel& device : devices) {
+    std::vector<double> couplings;
+    for (double k = 100; k < device.max_stiffness_n_per_m; k *= 2) couplings.push_back(k);
+    couplings.push_back(device.max_stiffness_n_per_m);
+    if (quick) couplings = {device.max_stiffness_n_per_m};
+    for (int delay : delays) {
+      for (bool local : {true, false}) {
+        for (double k : couplings) {
+          HapticRig rig(config, {});
+          rig.state() = settled.state();
+          DeviceRunSettings s;
+          s.delay_ticks = delay;
+          s.coupling_n_per_m = k;
+          s.local_model = local;
+          s.radius_m = kRadius;
+          cells.push_back({device.name, delay, local, k, RunDevice(&rig, device, s)});
+        }
+      }
+    }
+  }
+  return cells;
+}
+
+std::string Json(const StaticCheck& st, const std::vector<StiffnessCheck>& stiffness,
+                 const StrokeCheck& stroke, const std::vector<StabilityCell>& cells) {
+  std::ostringstream o;
+  o.precision(6);
+  o << "{\n  \"static\": {\"force_n\": " << st.force_n
+    << ", \"displacement_difference_rel\": " << st.displacement_difference_rel
+    << ", \"normal_angle_rad\": " << st.normal_angle_rad << ", \"contacts\": " << st.contacts
+    << ", \"bound_rel\": 0.02},\n  \"stiffness\": [";
+  for (size_t i = 0; i < stiffness.size(); ++i) {
+    const StiffnessCheck& s = stiffness[i];
+    o << (i ? ", " : "") << "{\"direction\": \"" << s.direction << "\", \"move_m\": " << s.move_m
+      << ", \"predicted_n\": " << s.predicted_n << ", \"measured_n\": " << s.measured_n
+      << ", \"error_rel\": " << s.error_rel << ", \"bound_rel\": 0.05}";
+  }
+  o << "],\n  \"stroke\": {\"speed_m_per_s\": " << stroke.speed_m_per_s
+    << ", \"mean_force_n\": " << stroke.mean_force_n
+    << ", \"max_change_n_per_tick\": " << stroke.max_change_n_per_tick
+    << ", \"clamp_n_per_tick\": 1.0},\n  \"stability\": [\n";
+  for (size_t i = 0; i < cells.size(); ++i) {
+    const StabilityCell& c = cells[i];
+    o << "    {\"device\": \"" << c.device << "\", \"delay_ms\": " << c.delay_ms
+      << ", \"local_model\": " << (c.local_model ? "true" : "false")
+      << ", \"coupling_n_per_m\": " << c.coupling_n_per_m << ", \"energy_j\": " << c.run.energy_j
+      << ", \"hold_swing_m\": " << c.run.hold_swing_m
+      << ", \"hold_force_n\": " << c.run.hold_force_n << ", \"max_force_n\": " << c.run.max_force_n
+      << ", \"stable\": " << (c.run.stable() ? "true" : "false") << "}"
+      << (i + 1 < cells.size() ? "," : "") << "\n";
+  }
+  o << "  ]\n}\n";
+  return o.str();
+}
+
+void PrintSummary(const StaticCheck& st, const std::vector<StiffnessCheck>& stiffness,
+                  const StrokeCheck& stroke, const std::vector<StabilityCell>& cells) {
+  std::fprintf(stderr,
+               "static: force %.3f N, displacement differs by %.4f %% (bound 2 %%), "
+               "force-normal angle %.2e rad, %d contacts\n",
+               st.force_n, 100 * st.displacement_difference_rel, st.normal_angle_rad, st.contacts);
+  for (const StiffnessCheck& s : stiffness)
+    std::fprintf(stderr,
+                 "stiffness, %s move of %.1f mm: predicted %.4f N, measured %.4f N, "
+                 "off by %.2f %% (bound 5 %%)\n",
+                 s.direction.c_str(), 1e3 * s.move_m, s.predicted_n, s.measured_n,
+                 100 * s.error_rel);
+  std::fprintf(stderr,
+               "stroke at %.2f m/s: mean force %.3f N, largest change %.4f N per tick "
+               "(clamp 1 N)\n",
+               stroke.speed_m_per_s, stroke.mean_force_n, stroke.max_change_n_per_tick);
+  std::fprintf(stderr, "stability: highest stable coupling stiffness, N/m (passive and settled)\n");
+  std::fprintf(stderr, "  %-8s %8s %18s %18s\n", "device", "delay", "with local model",
+               "force alone");
+  for (size_t i = 0; i < cells.size();) {
+    const StabilityCell& head = cells[i];
+    double best[2] = {0, 0};
+    size_t j = i;
+    for (; j < cells.size() && cells[j].device == head.device && cells[j].delay_ms == head.delay_ms;
+         ++j) {
+      const StabilityCell& c = cells[j];
+      if (c.run.stable()) {
+        double& b = best[c.local_model ? 0 : 1];
+        b = std::max(b, c.coupling_n_per_m);
+      }
+    }
+    std::fprintf(stderr, "  %-8s %5d ms %18.0f %18.0f\n", head.device.c_str(), head.delay_ms,
+                 best[0], best[1]);
+    i = j;
+  }
+}
+
+}  // namespace
+}  // namespace hapfem::haptics
+
+int main(int argc, char** argv) {
+  using namespace hapfem::haptics;
+  Options o;
+  CLI::App app{"hapfem-haptics: the haptic contact's checks as numbers (docs/HAPTICS.md)"};
+  app.add_option("--scene", o.scene, "scene file (default configs/beam.toml)");
+  app.add_option("--alpha", o.alpha_per_s, "mass damping for the runs, 1/s (default 30)");
+  app.add_option("--json", o.json_path, "write JSON here instead of stdout");
+  app.add_flag("--quick", o.quick, "a short stability sweep (the smoke test)");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    const hapfem::io::SceneConfig config = LoadConfig(o);
+    const StaticCheck st = RunStatic(config);
+    const std::vector<StiffnessCheck> stiffness = {
+        RunStiffness(config, hapfem::Vec3(0, 0, -0.0005), "normal"),
+        RunStiffness(config, hapfem::Vec3(0.0005, 0, 0), "tangential")};
+    const StrokeCheck stroke = RunStroke(config);
+    const std::vector<StabilityCell> cells = RunStability(config, o.quick);
+    PrintSummary(st, stiffness, stroke, cells);
+    const std::string json = Json(st, stiffness, stroke, cells);
+    if (o.json_path.empty()) {
+      std::fputs(json.c_str(), stdout);
+    } else {
+      std::ofstream(o.json_path) << json;
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hapfem-haptics: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
