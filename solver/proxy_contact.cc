@@ -78,6 +78,12 @@ ProxyContact::ProxyContact(const FemModel* model, GroupedSolver* solver,
   for (int i : SurfaceNodes(mesh))
     if (!model->is_fixed()[i]) surface_nodes_.push_back(i);
   triangles_ = mesh.surface();
+  // Deformed edges can be longer than at rest: half as long again.
+  for (const Triangle& t : triangles_)
+    for (int k = 0; k < 3; ++k)
+      search_extra_m_ = std::max(
+          search_extra_m_,
+          1.5 * (mesh.rest_positions()[t[k]] - mesh.rest_positions()[t[(k + 1) % 3]]).norm());
 
   // Triangles of each node, and the copies of each free node, as CSR.
   triangle_offsets_.assign(n + 1, 0);
@@ -133,7 +139,6 @@ ProxyContact::ProxyContact(const FemModel* model, GroupedSolver* solver,
   previous_.reserve(m);
   rotations_.assign(groups, Mat3::Identity());
   candidates_.reserve(surface_nodes_.size());
-  node_mark_.assign(n, -1);
   triangle_mark_.assign(triangles_.size(), -1);
   unique_of_.assign(n, -1);
   unique_.reserve(max_unique);
@@ -239,11 +244,16 @@ void ProxyContact::FindContacts(std::span<const ProbeDrive> probes, const Eigen:
     const PlacedTool tool(probes[p].tool, q.start, probes[p].orientation);
     const double reach = tool.radius_m + settings_.margin_m;
     const int64_t mark = stamp_ * 64 + static_cast<int64_t>(p);
+    // Triangles are searched around the nodes within an edge length of the reach: a tool
+    // between nodes touches their triangles while every node is beyond the margin.
+    const double search = reach + search_extra_m_;
     candidates_.clear();
     for (int node : surface_nodes_) {
       const Vec3 xi = NodeOf(x, node);
       const Vec3 axis = tool.ClosestAxisPoint(xi);
       const double d2 = (xi - axis).squaredNorm();
+      if (d2 >= search * search) continue;
+      candidates_.push_back(node);
       if (d2 >= reach * reach) continue;
       const double distance = std::sqrt(d2);
       Contact c{};
@@ -256,8 +266,6 @@ void ProxyContact::FindContacts(std::span<const ProbeDrive> probes, const Eigen:
       c.axis_point = axis;
       c.gap = distance - tool.radius_m;
       AddContact(c);
-      candidates_.push_back(node);
-      node_mark_[node] = mark;
     }
     // The interior of the triangles around the candidates (a small tool between nodes).
     for (int node : candidates_) {

@@ -183,6 +183,7 @@ class ProxyContact {
   double dt_;
   std::vector<int> surface_nodes_;                        // free surface nodes
   std::vector<Triangle> triangles_;                       // surface triangles
+  double search_extra_m_ = 0.0;                           // 1.5 x the longest surface edge at rest
   std::vector<int> triangle_offsets_, triangle_indices_;  // triangles of each node (CSR)
   std::vector<int> copy_offsets_;                         // copies of each node (CSR into copies_)
   std::vector<Copy> copies_;
@@ -199,10 +200,10 @@ class ProxyContact {
   int fills_left_ = 0;
   std::vector<Proxy> proxies_;
   std::vector<Contact> contacts_, previous_;
-  std::vector<Mat3> rotations_;                     // R_j of every group this step
-  std::vector<int> candidates_;                     // a probe's candidate nodes
-  std::vector<int64_t> node_mark_, triangle_mark_;  // dedupe within a step and probe
-  std::vector<int> unique_of_;                      // per node: index into unique_, or -1
+  std::vector<Mat3> rotations_;         // R_j of every group this step
+  std::vector<int> candidates_;         // a probe's candidate nodes
+  std::vector<int64_t> triangle_mark_;  // dedupe within a step and probe
+  std::vector<int> unique_of_;          // per node: index into unique_, or -1
   std::vector<Unique> unique_;
   std::vector<int> unique_slots_;  // per unique node's copy: its cache slot
   std::vector<Mat3> node_c_;       // unique x unique blocks of C
