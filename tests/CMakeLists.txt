@@ -13,3 +13,9 @@ add_test(NAME hapfem_bench_smoke
          COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:hapfem-bench>
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bench_smoke.json
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/bench_smoke.cmake)
+
+# hapfem-haptics --quick: the haptic checks run and write their JSON (the figures are the
+# tool's business, docs/HAPTICS.md; the physics is asserted by ProxyContactTest).
+add_test(NAME hapfem_haptics_smoke
+         COMMAND hapfem-haptics --quick --json ${CMAKE_CURRENT_BINARY_DIR}/haptics_smoke.json
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

@@ -265,9 +265,11 @@ int main(int argc, char** argv) {
   try {
     const hapfem::io::SceneConfig config = LoadConfig(o);
     const StaticCheck st = RunStatic(config);
-    const std::vector<StiffnessCheck> stiffness = {
-        RunStiffness(config, hapfem::Vec3(0, 0, -0.0005), "normal"),
-        RunStiffness(config, hapfem::Vec3(0.0005, 0, 0), "tangential")};
+    std::vector<StiffnessCheck> stiffness;
+    for (double move : {0.0005, 0.0002}) {
+      stiffness.push_back(RunStiffness(config, hapfem::Vec3(0, 0, -move), "normal"));
+      stiffness.push_back(RunStiffness(config, hapfem::Vec3(move, 0, 0), "tangential"));
+    }
     const StrokeCheck stroke = RunStroke(config);
     const std::vector<StabilityCell> cells = RunStability(config, o.quick);
     PrintSummary(st, stiffness, stroke, cells);

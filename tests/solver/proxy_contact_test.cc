@@ -213,6 +213,21 @@ TEST(ProxyContactTest, FrictionResistsADragWithinTheCone) {
   EXPECT_LE(friction.norm(), 0.5 * normal * (1 + 1e-6));
 }
 
+TEST(ProxyContactTest, TwoProbesPressTheBodyAtOnce) {
+  Rig rig;
+  ProbeDrive drives[2] = {SphereAt(0.15, 0.004), SphereAt(0.35, 0.004)};
+  ProbeResult results[2];
+  for (int i = 0; i < 300; ++i) rig.contact.Step(drives, &rig.state, results);
+  for (const ProbeResult& r : results) {
+    EXPECT_GT(r.contact_count, 0);
+    EXPECT_GT(r.force_n.z(), 0.3);
+  }
+  // The node forces balance both reactions together.
+  Vec3 sum = Vec3::Zero();
+  for (int i = 0; i < rig.model.num_nodes(); ++i) sum += NodeOf(rig.contact.node_forces(), i);
+  EXPECT_LE((sum + results[0].force_n + results[1].force_n).norm(), 1e-9);
+}
+
 TEST(ProxyContactTest, HeldBodyStopsTheProxyAtItsSurface) {
   Rig rig;
   const ProbeDrive drive = SphereAt(0.2, 0.003);
