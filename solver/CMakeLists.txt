@@ -19,7 +19,11 @@ add_library(hapfem_solver STATIC
   reference_solver.cc
   sparse_cholesky.cc
   probe_tool.cc
+  dense_cholesky.cc
   proxy_contact.cc
+  proxy_contact_report.cc
+  proxy_contact_search.cc
+  proxy_contact_solve.cc
   response_cache.cc
   tet_element.cc
   tet_mesh.cc

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The 1 kHz loop's figures under a haptic client: runs hapfemd on configs/default.toml (the
-# default beam), pokes it twice with hapfem-poke (one pose per millisecond, 2.3 s each), then
+# default beam), pokes it twice with hapfem-poke (one pose per millisecond, 2.3 s each; each
+# prints its pose -> force latency), then
 # reads /metrics and prints the step time and tick period error (p50, p99, p99.9, max), the
 # ticks run, missed and late, and compares them with the targets. Not part of ctest.
 # Usage: bench/loop/loop_figures.sh [build dir, default build/release] [SCHED_FIFO priority, 0: off]
