@@ -19,7 +19,7 @@ add_library(hapfem_solver STATIC
   reference_solver.cc
   sparse_cholesky.cc
   probe_tool.cc
-  dense_cholesky.cc
+  dense_solve.cc
   proxy_contact.cc
   proxy_contact_report.cc
   proxy_contact_search.cc

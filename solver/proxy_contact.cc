@@ -110,7 +110,10 @@ ProxyContact::ProxyContact(const FemModel* model, GroupedSolver* solver,
   d_ = Eigen::MatrixXd::Zero(m, m);
   dense_ = Eigen::MatrixXd::Zero(m, m);
   z_ = h_ = rhs_ = Eigen::VectorXd::Zero(m);
-  solution_ = Eigen::MatrixXd::Zero(m, 3);
+  const int stiffness_size = 4 * kStiffnessContacts + 3;
+  stiffness_system_ = Eigen::MatrixXd::Zero(stiffness_size, stiffness_size);
+  stiffness_rhs_ = Eigen::MatrixXd::Zero(stiffness_size, 3);
+  stiffness_pivots_.assign(stiffness_size, 0);
   response_ = Eigen::VectorXf::Zero(3 * max_group_nodes);
   active_.reserve(m);
   in_active_.assign(m, 0);

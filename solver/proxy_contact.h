@@ -24,7 +24,7 @@
 // is about the proxy's reference point. The reported stiffness dF/dx is the static one (what
 // the hand feels when it moves slowly): the linearised statics of the pushing contacts with S
 // the body's static compliance (columns of (K + M/T^2)^-1, cached the same way), the normals
-// turning with the motion, in series with the coupling (StaticStiffness in the .cc).
+// turning with the motion, in series with the coupling (StaticStiffness, proxy_contact_report).
 //
 // Realtime-safe after construction: nothing allocates in Step, Hold or Reset.
 
@@ -211,7 +211,9 @@ class ProxyContact {
   Eigen::MatrixXd d_;              // normal Delassus operator n_k^T W_kl n_l
   Eigen::MatrixXd dense_;          // scratch for the active-set and stiffness solves
   Eigen::VectorXd z_, h_, rhs_;
-  Eigen::MatrixXd solution_;  // W_s^-1 N^T for the stiffness
+  static constexpr int kStiffnessContacts = 16;  // the strongest, for the stiffness
+  Eigen::MatrixXd stiffness_system_, stiffness_rhs_;
+  std::vector<int> stiffness_pivots_;
   Eigen::VectorXf response_;  // Y v of one copy, for the correction
   std::vector<int> active_;
   std::vector<uint8_t> in_active_;

@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "solver/dense_cholesky.h"
+#include "solver/dense_solve.h"
 
 namespace hapfem {
 
@@ -68,69 +68,53 @@ void ProxyContact::Report(std::span<const ProbeDrive> probes, const Eigen::Vecto
 }
 
 Mat3 ProxyContact::StaticStiffness(double coupling_n_per_m, double radius_m) {
-  // Linearised statics of the pushing contacts A (active_) at a fixed active set, for a move
-  // dc of the proxy: the gaps stay closed, n_k . (dx_k - dc) = 0 with dx_k = sum_l S_kl df_l,
-  // and the normals turn with the relative motion, dn_k = P_k (dx_k - dc) / d_k
-  // (P = I - n n^T, d the distance from the axis). To first order:
-  //   dlambda = Q dc,   Q = (N^T S N)^-1 N^T
-  //   dF = H dc,        H = -N Q + G - T Q,   G = sum_k lambda_k P_k / d_k  (P_k: the
-  //                     directions the normal turns in: all tangents at a node, the one
-  //                     across an edge, none inside a triangle),
-  //                     T Q = sum_k (lambda_k / d_k) P_k sum_l S_kl n_l Q_l
-  // and the coupling closes it: k_c (dx_d - dc) + dF = 0, so K = dF/dx_d = k_c H (k_c - H)^-1.
-  const int a = static_cast<int>(active_.size());
-  if (a == 0) return Mat3::Zero();
-  for (int i = 0; i < a; ++i) {
-    const Contact& ci = contacts_[active_[i]];
-    for (int j = 0; j < a; ++j) {
-      w_[static_cast<size_t>(i) * a + j] = StaticBlock(ci, contacts_[active_[j]]);
-    }
-  }
-  // N^T S N, symmetrised (each column is corotated with its own node's group).
-  double trace = 0.0;
-  for (int i = 0; i < a; ++i) {
-    for (int j = 0; j <= i; ++j) {
-      const double sij = contacts_[active_[i]].normal.dot(w_[static_cast<size_t>(i) * a + j] *
-                                                          contacts_[active_[j]].normal);
-      const double sji = contacts_[active_[j]].normal.dot(w_[static_cast<size_t>(j) * a + i] *
-                                                          contacts_[active_[i]].normal);
-      dense_(i, j) = dense_(j, i) = 0.5 * (sij + sji);
-    }
-    trace += dense_(i, i);
-  }
-  // Close contacts make N^T S N nearly singular; a relative 1e-9 keeps Q finite.
-  for (int i = 0; i < a; ++i) dense_(i, i) += 1e-9 * trace / a;
-  if (!CholeskyInPlace(&dense_, a)) return Mat3::Zero();
-  for (int d = 0; d < 3; ++d) {
-    for (int i = 0; i < a; ++i) rhs_[i] = contacts_[active_[i]].normal[d];
-    CholeskySolveInPlace(dense_, a, rhs_.data());
-    solution_.col(d).head(a) = rhs_.head(a);
-  }
-  Mat3 h = Mat3::Zero();
+  // Linearised statics of the strongest pushing contacts (active_) at a fixed active set, for a
+  // move dx_d of the device. Unknowns: the relative motion u_k = dx_k - dc of each contact
+  // point and the proxy, the normal force changes dlambda_k, the proxy's move dc:
+  //   u_k = sum_l S_kl df_l - dc,   df_l = n_l dlambda_l + lambda_l dn_l   (the body's statics)
+  //   n_k . u_k = 0                                                      (the gaps stay closed)
+  //   k_c dc + sum_l df_l = k_c dx_d                                     (the massless proxy)
+  // with the normals turning with the relative motion, dn_k = P_k u_k / d_k (d: the distance
+  // from the tool's axis; P_k the directions the point cannot slide along: every tangent at a
+  // node, the one across an edge, none inside a triangle). The force on the device is
+  // dF = -sum df_l = k_c (dc - dx_d): K = k_c (dc/dx_d - I).
+  if (active_.empty()) return Mat3::Zero();
+  const auto stronger = [&](int a, int b) {
+    return contacts_[a].normal.dot(contacts_[a].lambda) >
+           contacts_[b].normal.dot(contacts_[b].lambda);
+  };
+  std::sort(active_.begin(), active_.end(), stronger);
+  const int a = std::min(static_cast<int>(active_.size()), kStiffnessContacts);
+  const int n = 4 * a + 3, lambda0 = 3 * a, proxy0 = 4 * a;
+  Eigen::MatrixXd& m = stiffness_system_;
+  m.topLeftCorner(n, n).setZero();
   for (int k = 0; k < a; ++k) {
     const Contact& ck = contacts_[active_[k]];
-    h.noalias() -= ck.normal * solution_.row(k).head<3>();
-    // The normal turns in the directions the contact point cannot slide along: every
-    // tangent at a node, the one across an edge, none on a triangle's interior.
-    Mat3 turning = Mat3::Zero();
-    if (ck.count == 1) turning = Mat3::Identity() - ck.normal * ck.normal.transpose();
-    if (ck.count == 2) {
-      turning =
-          Mat3::Identity() - ck.normal * ck.normal.transpose() - ck.edge * ck.edge.transpose();
+    m.block<3, 3>(3 * k, 3 * k).setIdentity();
+    m.block<3, 3>(3 * k, proxy0).setIdentity();
+    m.block<1, 3>(lambda0 + k, 3 * k) = ck.normal.transpose();
+    for (int l = 0; l < a; ++l) {
+      const Contact& cl = contacts_[active_[l]];
+      Mat3 turning = Mat3::Zero();
+      if (cl.count < 3) turning = Mat3::Identity() - cl.normal * cl.normal.transpose();
+      if (cl.count == 2) turning -= cl.edge * cl.edge.transpose();
+      turning *= cl.normal.dot(cl.lambda) / (radius_m + std::max(cl.gap, 0.0));
+      const Mat3 s = StaticBlock(ck, cl);
+      m.block<3, 3>(3 * k, 3 * l) -= s * turning;
+      m.block<3, 1>(3 * k, lambda0 + l) -= s * cl.normal;
+      if (k == 0) {
+        m.block<3, 3>(proxy0, 3 * l) += turning;
+        m.block<3, 1>(proxy0, lambda0 + l) += cl.normal;
+      }
     }
-    const double lambda = ck.normal.dot(ck.lambda);
-    const double distance = radius_m + std::max(ck.gap, 0.0);
-    const Mat3 turn = (lambda / distance) * turning;
-    h += turn;
-    Mat3 moved = Mat3::Zero();  // sum_l S_kl n_l Q_l
-    for (int l = 0; l < a; ++l)
-      moved.noalias() += (w_[static_cast<size_t>(k) * a + l] * contacts_[active_[l]].normal) *
-                         solution_.row(l).head<3>();
-    h.noalias() -= turn * moved;
   }
-  const Mat3 closing = coupling_n_per_m * Mat3::Identity() - h;
-  if (!(std::abs(closing.determinant()) > 1e-12 * std::pow(coupling_n_per_m, 3))) return h;
-  return coupling_n_per_m * h * closing.inverse();
+  m.block<3, 3>(proxy0, proxy0) = coupling_n_per_m * Mat3::Identity();
+  Eigen::MatrixXd& rhs = stiffness_rhs_;
+  rhs.topRows(n).setZero();
+  rhs.block<3, 3>(proxy0, 0) = coupling_n_per_m * Mat3::Identity();
+  if (!LuInPlace(&m, n, stiffness_pivots_.data())) return Mat3::Zero();
+  LuSolveInPlace(m, n, stiffness_pivots_.data(), &rhs);
+  return coupling_n_per_m * (rhs.block<3, 3>(proxy0, 0) - Mat3::Identity());
 }
 
 }  // namespace hapfem

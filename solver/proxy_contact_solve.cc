@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "solver/dense_cholesky.h"
+#include "solver/dense_solve.h"
 
 namespace hapfem {
 
