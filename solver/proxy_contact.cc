@@ -132,14 +132,14 @@ GroupedStepReport ProxyContact::Step(std::span<const ProbeDrive> probes, BodySta
   positions_before_ = state->positions_m;
   const GroupedStepReport report = solver_->Step(state);
   if (report.outcome == GroupedOutcome::kReset) Reset();
-  Solve(probes, state, true, results);
+  Solve(probes, state->positions_m, state, results);
   return report;
 }
 
 void ProxyContact::Hold(std::span<const ProbeDrive> probes, const BodyState& state,
                         std::span<ProbeResult> results) {
   positions_before_ = state.positions_m;
-  Solve(probes, const_cast<BodyState*>(&state), false, results);
+  Solve(probes, state.positions_m, nullptr, results);
 }
 
 void ProxyContact::Reset() {
@@ -152,14 +152,15 @@ void ProxyContact::Reset() {
   static_cache_->Clear();
 }
 
-void ProxyContact::Solve(std::span<const ProbeDrive> probes, BodyState* state, bool body_moves,
-                         std::span<ProbeResult> results) {
+void ProxyContact::Solve(std::span<const ProbeDrive> probes, const Eigen::VectorXd& positions_m,
+                         BodyState* moving, std::span<ProbeResult> results) {
+  const bool body_moves = moving != nullptr;
   ++stamp_;
   fills_left_ = settings_.fills_per_step;
   for (int g = 0; g < solver_->num_groups(); ++g)
     rotations_[g] = solver_->group_rotation(g).toRotationMatrix();
   StartProxies(probes);
-  FindContacts(probes, state->positions_m);
+  FindContacts(probes, positions_m);
   MatchPreviousForces();
   ResolveNodes(body_moves);
   BuildCompliance(body_moves);
@@ -168,9 +169,9 @@ void ProxyContact::Solve(std::span<const ProbeDrive> probes, BodyState* state, b
   } else {
     SolveNormal();
   }
-  if (body_moves) ApplyCorrection(state);
+  if (body_moves) ApplyCorrection(moving);
   StoreForces();
-  Report(probes, state->positions_m, results);
+  Report(probes, positions_m, results);
   for (const Unique& u : unique_) unique_of_[u.node] = -1;
   std::swap(contacts_, previous_);
 }

@@ -153,8 +153,10 @@ class ProxyContact {
     int static_slot;  // -1: no static columns yet (left out of the stiffness this step)
   };
 
-  void Solve(std::span<const ProbeDrive> probes, BodyState* state, bool body_moves,
-             std::span<ProbeResult> results);
+  // The contacts at `positions_m`; `moving` (the state positions_m belongs to) takes the
+  // correction, null for a body that does not move.
+  void Solve(std::span<const ProbeDrive> probes, const Eigen::VectorXd& positions_m,
+             BodyState* moving, std::span<ProbeResult> results);
   void StartProxies(std::span<const ProbeDrive> probes);
   void FindContacts(std::span<const ProbeDrive> probes, const Eigen::VectorXd& x);
   void AddContact(const Contact& contact);
