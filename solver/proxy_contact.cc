@@ -110,7 +110,7 @@ ProxyContact::ProxyContact(const FemModel* model, GroupedSolver* solver,
   d_ = Eigen::MatrixXd::Zero(m, m);
   dense_ = Eigen::MatrixXd::Zero(m, m);
   z_ = h_ = rhs_ = Eigen::VectorXd::Zero(m);
-  const int stiffness_size = 4 * kStiffnessContacts + 3;
+  const int stiffness_size = 7 * kStiffnessContacts + 3;
   stiffness_system_ = Eigen::MatrixXd::Zero(stiffness_size, stiffness_size);
   stiffness_rhs_ = Eigen::MatrixXd::Zero(stiffness_size, 3);
   stiffness_pivots_.assign(stiffness_size, 0);

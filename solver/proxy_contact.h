@@ -129,13 +129,14 @@ class ProxyContact {
     int count;    // body point = sum weight[i] x(node[i])
     int node[3];
     double weight[3];
-    int unique[3];             // index of each node in unique_
-    Vec3 normal;               // unit, from the tool's axis to the body point
-    Vec3 edge;                 // an edge contact's direction (unit; unset otherwise)
-    Vec3 axis_point;           // on the tool's axis, at the proxy's position before the solve
-    double gap;                // after the solve once solved
-    Vec3 slip;                 // tangential relative displacement in this step before the solve
-    Vec3 unloaded;             // relative displacement if last step's forces were removed
+    int unique[3];    // index of each node in unique_
+    Vec3 normal;      // unit, from the tool's axis to the body point
+    Vec3 edge;        // an edge contact's direction (unit; unset otherwise)
+    Vec3 side[2];     // an edge: node 1 - node 0; a triangle: node 1 - node 0, node 2 - node 0
+    Vec3 axis_point;  // on the tool's axis, at the proxy's position before the solve
+    double gap;       // after the solve once solved
+    Vec3 slip;        // tangential relative displacement in this step before the solve
+    Vec3 unloaded;    // relative displacement if last step's forces were removed
     Vec3 lambda_prev, lambda;  // force on the body, N, world
   };
   struct Proxy {
@@ -177,6 +178,8 @@ class ProxyContact {
   Mat3 StaticResponse(int a, int b) const;
   Mat3 StaticBlock(const Contact& a, const Contact& b) const;  // S between two contacts
   Mat3 StaticStiffness(double coupling_n_per_m, double radius_m);
+  Mat3 NodeToContact(int unique, const Contact& c) const;  // S from a contact to a node
+  Mat3 SurfaceTurn(const Contact& turned, const Contact& pushed) const;
   Vec3 VertexNormal(int node, const Eigen::VectorXd& x) const;
 
   const FemModel* model_;
@@ -213,7 +216,7 @@ class ProxyContact {
   Eigen::MatrixXd d_;              // normal Delassus operator n_k^T W_kl n_l
   Eigen::MatrixXd dense_;          // scratch for the active-set and stiffness solves
   Eigen::VectorXd z_, h_, rhs_;
-  static constexpr int kStiffnessContacts = 16;  // the strongest, for the stiffness
+  static constexpr int kStiffnessContacts = 8;  // the strongest, for the stiffness
   Eigen::MatrixXd stiffness_system_, stiffness_rhs_;
   std::vector<int> stiffness_pivots_;
   Eigen::VectorXf response_;  // Y v of one copy, for the correction

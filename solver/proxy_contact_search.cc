@@ -76,6 +76,8 @@ void ProxyContact::FindContacts(std::span<const ProbeDrive> probes, const Eigen:
             c.node[c.count] = tri[i];
             c.weight[c.count++] = w[i];
           }
+          c.side[0] = b - a;
+          c.side[1] = cpos - a;
         } else {
           double sum = 0.0;
           for (int i = 0; i < 3; ++i) {
@@ -85,7 +87,8 @@ void ProxyContact::FindContacts(std::span<const ProbeDrive> probes, const Eigen:
             sum += w[i];
           }
           for (int i = 0; i < 2; ++i) c.weight[i] /= sum;
-          c.edge = (NodeOf(x, c.node[1]) - NodeOf(x, c.node[0])).normalized();
+          c.side[0] = NodeOf(x, c.node[1]) - NodeOf(x, c.node[0]);
+          c.edge = c.side[0].normalized();
           const int64_t lo = std::min(c.node[0], c.node[1]), hi = std::max(c.node[0], c.node[1]);
           c.key = -(static_cast<int64_t>(triangles_.size()) + 1 + lo * model_->num_nodes() + hi);
           if (HasContact(c.probe, c.key)) continue;
