@@ -12,7 +12,7 @@
 // 3. The contact forces that close them are found from the contact compliance
 //    W = H C H^T + (1 / k_eff) per probe, with C the response of the nodes to forces within a
 //    step: a force f on a copy in group j moves the group's copies by dt^2 R_j A_j^-1 R_j^T f
-//    (A_j constant, so the columns of A_j^-1 are computed once per touched node and cached,
+//    (the paper's eq. 9-10 with f in the right-hand side; A_j constant, so the columns of A_j^-1 are computed once per touched node and cached,
 //    ResponseCache, and only rotated by R_j). Complementarity, with g0 the gaps once last
 //    step's forces f_prev are taken out again (-C f_prev): g = g0 + W lambda >= 0,
 //    lambda_n >= 0, g lambda_n = 0 (an active-set solve, then projected Gauss-Seidel, which
