@@ -50,10 +50,7 @@ void ProxyContact::SolveNormal() {
         z_[active_[i]] = rhs_[i];
       }
     }
-    if (changed) {
-      for (int i = 0; i < a; ++i) z_[active_[i]] = std::max(0.0, rhs_[i]);
-      continue;
-    }
+    if (changed) continue;  // the negative ones are out (their z is already zero)
     for (int k = 0; k < m; ++k) {
       if (!in_active_[k] && gap_of(k) < -tol) {
         in_active_[k] = 1;

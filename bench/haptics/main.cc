@@ -51,8 +51,8 @@ struct Pressed {
   ProbeResult result;
 };
 
+// The body must have settled without a probe (HapticRig::Settle).
 Pressed PressAndSettle(HapticRig* rig, double x, double y, double depth_m) {
-  rig->Settle(kSettleTicks);
   const double surface = rig->SurfaceZ(x, y);
   Pressed p;
   // From 2 mm above to the depth over 200 ticks, then held.
@@ -72,6 +72,7 @@ struct StaticCheck {
 
 StaticCheck RunStatic(const io::SceneConfig& config) {
   HapticRig rig(config, {});
+  rig.Settle(kSettleTicks);
   Pressed p = PressAndSettle(&rig, 0.2, 0.0, 0.005);
   // The same forces as a load (with the scene's own loads) on a body without a probe.
   const Eigen::VectorXd load = rig.contact().node_forces();
@@ -102,6 +103,7 @@ struct StiffnessCheck {
 
 StiffnessCheck RunStiffness(const io::SceneConfig& config, const Vec3& move, std::string name) {
   HapticRig rig(config, {});
+  rig.Settle(kSettleTicks);
   Pressed p = PressAndSettle(&rig, 0.2, 0.0, 0.005);
   const ProbeResult before = p.result;
   ProbeDrive moved = p.drive;
