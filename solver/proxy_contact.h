@@ -12,11 +12,11 @@
 // 3. The contact forces that close them are found from the contact compliance
 //    W = H C H^T + (1 / k_eff) per probe, with C the response of the nodes to forces within a
 //    step: a force f on a copy in group j moves the group's copies by dt^2 R_j A_j^-1 R_j^T f
-//    (the paper's eq. 9-10 with f in the right-hand side; A_j constant, so the columns of A_j^-1 are computed once per touched node and cached,
-//    ResponseCache, and only rotated by R_j). Complementarity, with g0 the gaps once last
-//    step's forces f_prev are taken out again (-C f_prev): g = g0 + W lambda >= 0,
-//    lambda_n >= 0, g lambda_n = 0 (an active-set solve, then projected Gauss-Seidel, which
-//    also handles Coulomb friction |lambda_t| <= mu lambda_n).
+//    (the paper's eq. 9-10 with f in the right-hand side; A_j constant, so the columns of A_j^-1
+//    are computed once per touched node and cached, ResponseCache, and only rotated by R_j).
+//    Complementarity, with g0 the gaps once last step's forces f_prev are taken out again (-C
+//    f_prev): g = g0 + W lambda >= 0, lambda_n >= 0, g lambda_n = 0 (an active-set solve, then
+//    projected Gauss-Seidel, which also handles Coulomb friction |lambda_t| <= mu lambda_n).
 // 4. The body takes the displacement C (H^T lambda - f_prev), the proxies move to
 //    x_target + F / k_eff. Forces pass between contacts as they change (a node's to an edge's)
 //    without a jump, since every node the last forces acted on takes part.
@@ -177,9 +177,11 @@ class ProxyContact {
               std::span<ProbeResult> results);
   Mat3 StaticResponse(int a, int b) const;
   Mat3 StaticBlock(const Contact& a, const Contact& b) const;  // S between two contacts
-  Mat3 StaticStiffness(double coupling_n_per_m, double radius_m);
-  Mat3 NodeToContact(int unique, const Contact& c) const;  // S from a contact to a node
-  Mat3 SurfaceTurn(const Contact& turned, const Contact& pushed) const;
+  Mat3 StaticStiffness(double coupling_n_per_m, double radius_m, const Eigen::VectorXd& x);
+  Mat3 ToolTurn(const Contact& c, const Eigen::VectorXd& x, double radius_m) const;
+  Mat3 NodeToContact(int unique, const Contact& c) const;           // S from a contact to a node
+  static void WeightGradients(const Contact& c, Vec3 gradient[3]);  // of the weights, per slide
+  static Mat3 SurfaceTurn(const Contact& turned, const Mat3 node_motion[3]);
   Vec3 VertexNormal(int node, const Eigen::VectorXd& x) const;
 
   const FemModel* model_;
@@ -217,6 +219,9 @@ class ProxyContact {
   Eigen::MatrixXd dense_;          // scratch for the active-set and stiffness solves
   Eigen::VectorXd z_, h_, rhs_;
   static constexpr int kStiffnessContacts = 8;  // the strongest, for the stiffness
+  // The tool's move over which the normal's turn is a secant (ToolTurn): about the device's
+  // move between two contact models (0.1 m/s over a few milliseconds of delay).
+  static constexpr double kTurnSecantM = 0.5e-3;
   Eigen::MatrixXd stiffness_system_, stiffness_rhs_;
   std::vector<int> stiffness_pivots_;
   Eigen::VectorXf response_;  // Y v of one copy, for the correction

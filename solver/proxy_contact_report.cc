@@ -3,8 +3,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "solver/dense_solve.h"
+#include "solver/probe_tool.h"
 
 namespace hapfem {
 
@@ -63,7 +65,7 @@ void ProxyContact::Report(std::span<const ProbeDrive> probes, const Eigen::Vecto
       if (k >= 0) r.contacts[j].compliance_m_per_n = StaticBlock(contacts_[k], contacts_[k]);
     }
 
-    r.stiffness_n_per_m = StaticStiffness(drive.coupling.stiffness_n_per_m, drive.tool.radius_m);
+    r.stiffness_n_per_m = StaticStiffness(drive.coupling.stiffness_n_per_m, drive.tool.radius_m, x);
   }
 }
 
@@ -73,17 +75,70 @@ Mat3 ProxyContact::NodeToContact(int u, const Contact& c) const {
   return s;
 }
 
-Mat3 ProxyContact::SurfaceTurn(const Contact& ck, const Contact& cl) const {
-  // d n_k from the static motion of ck's own nodes under a force change on cl (per newton).
+Mat3 ProxyContact::ToolTurn(const Contact& c, const Eigen::VectorXd& x, double radius_m) const {
+  // The turn of the normal as the tool moves relative to the body (held still): the central
+  // difference, over kTurnSecantM, of the direction from the nearest point of the surface
+  // around the contact's nodes to the tool's axis. P / d at a sharp node, the same across an
+  // edge, none inside a face; where the surface is nearly flat around a node the contact
+  // passes to the faces within a few micrometres, and the secant says so where the tangent
+  // P / d would not (the tool balanced on a point).
+  Vec3 point = Vec3::Zero();
+  for (int i = 0; i < c.count; ++i) point += c.weight[i] * NodeOf(x, c.node[i]);
+  const Vec3 axis = point - (radius_m + std::max(c.gap, 0.0)) * c.normal;
+  const auto away_from_surface = [&](const Vec3& p) {
+    double nearest = std::numeric_limits<double>::infinity();
+    Vec3 direction = -c.normal;
+    for (int i = 0; i < c.count; ++i) {
+      for (int k = triangle_offsets_[c.node[i]]; k < triangle_offsets_[c.node[i] + 1]; ++k) {
+        const Triangle& t = triangles_[triangle_indices_[k]];
+        double weights[3];
+        const Vec3 q =
+            ClosestPointOnTriangle(p, NodeOf(x, t[0]), NodeOf(x, t[1]), NodeOf(x, t[2]), weights);
+        const double distance = (p - q).norm();
+        if (distance < nearest && distance > 0) {
+          nearest = distance;
+          direction = (p - q) / distance;
+        }
+      }
+    }
+    return direction;
+  };
+  Mat3 turn;
+  for (int j = 0; j < 3; ++j) {
+    const Vec3 step = kTurnSecantM * Vec3::Unit(j);
+    // n = -(away from the surface); the tool moving by +step is u = -step relative to it.
+    turn.col(j) =
+        (away_from_surface(axis + step) - away_from_surface(axis - step)) / (2 * kTurnSecantM);
+  }
+  return turn;
+}
+
+void ProxyContact::WeightGradients(const Contact& c, Vec3 gradient[3]) {
+  // d weight_j = gradient_j . v for a slide v of the body point along the surface.
+  for (int j = 0; j < 3; ++j) gradient[j] = Vec3::Zero();
+  if (c.count == 2) {
+    gradient[1] = c.edge / c.side[0].norm();
+    gradient[0] = -gradient[1];
+  } else if (c.count == 3) {
+    // The barycentric gradients of the triangle (node 0, node 0 + side 0, node 0 + side 1).
+    const Vec3 area = c.side[0].cross(c.side[1]);
+    const double area2 = area.squaredNorm();
+    gradient[1] = c.side[1].cross(area) / area2;
+    gradient[2] = area.cross(c.side[0]) / area2;
+    gradient[0] = -gradient[1] - gradient[2];
+  }
+}
+
+Mat3 ProxyContact::SurfaceTurn(const Contact& ck, const Mat3 node_motion[3]) {
+  // d n_k from the motion of ck's own nodes (node_motion[i]: of node i, per unit input).
   if (ck.count == 2) {
     // An edge turns by (dx_1 - dx_0) across it; the normal follows: -e (n . de).
-    const Mat3 spread = NodeToContact(ck.unique[1], cl) - NodeToContact(ck.unique[0], cl);
-    return -(ck.edge * ck.normal.transpose()) * spread / ck.side[0].norm();
+    return -(ck.edge * ck.normal.transpose()) * (node_motion[1] - node_motion[0]) /
+           ck.side[0].norm();
   }
   if (ck.count == 3) {
     // A triangle's normal: P d((b - a) x (c - a)) / |(b - a) x (c - a)|.
-    const Mat3 s0 = NodeToContact(ck.unique[0], cl);
-    const Mat3 db = NodeToContact(ck.unique[1], cl) - s0, dc = NodeToContact(ck.unique[2], cl) - s0;
+    const Mat3 db = node_motion[1] - node_motion[0], dc = node_motion[2] - node_motion[0];
     const auto cross = [](const Vec3& v) {
       Mat3 m;
       m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
@@ -99,19 +154,22 @@ Mat3 ProxyContact::SurfaceTurn(const Contact& ck, const Contact& cl) const {
   return Mat3::Zero();
 }
 
-Mat3 ProxyContact::StaticStiffness(double coupling_n_per_m, double radius_m) {
+Mat3 ProxyContact::StaticStiffness(double coupling_n_per_m, double radius_m,
+                                   const Eigen::VectorXd& x) {
   // Linearised statics of the strongest pushing contacts (active_) at a fixed active set, for a
   // move dx_d of the device. Unknowns per contact: its point's motion relative to the proxy
   // u_k, its normal force change dlambda_k and its normal's turn dn_k; and the proxy's move dc:
-  //   u_k = sum_l S_kl df_l - dc,   df_l = n_l dlambda_l + lambda_l dn_l   (the body's statics)
+  //   u_k = sum_l (S_kl df_l - G_kl u_l) - dc,  df_l = n_l dlambda_l + lambda_l dn_l  (statics)
   //   n_k . u_k = 0                                                      (the gaps stay closed)
-  //   dn_k = P_k u_k / d_k + sum_l M_kl df_l                             (the normals turn)
+  //   dn_k = N_k u_k + sum_l (M_kl df_l - T_kl u_l)                      (the normals turn)
   //   k_c dc + sum_l df_l = k_c dx_d                                     (the massless proxy)
-  // P_k: the directions in which the tool's motion turns the normal (every tangent at a node,
-  // the one across an edge, none inside a triangle; d the distance from the tool's axis);
-  // M_kl: the turn of an edge or triangle itself as its nodes move under the force change
-  // (SurfaceTurn). The force on the device is dF = -sum df_l = k_c (dc - dx_d):
-  // K = k_c (dc/dx_d - I).
+  // S: the static compliance between the contacts' points. G_kl: the tool slides along the
+  // surface by -u_l relative to the body, and contact l's force f_l moves with it to other
+  // weights of its nodes; G_kl is the motion of point k per unit slide (a cantilever is softer
+  // further out: most of dF along the surface). N_k: the turn of the normal as the tool moves
+  // over the surface held still (ToolTurn); M_kl and T_kl: the turn of an edge or triangle itself
+  // as its nodes move under the force change and under the slide (SurfaceTurn). The force on
+  // the device is dF = -sum df_l = k_c (dc - dx_d): K = k_c (dc/dx_d - I).
   if (active_.empty()) return Mat3::Zero();
   const auto stronger = [&](int a, int b) {
     return contacts_[a].normal.dot(contacts_[a].lambda) >
@@ -125,10 +183,7 @@ Mat3 ProxyContact::StaticStiffness(double coupling_n_per_m, double radius_m) {
   m.topLeftCorner(n, n).setZero();
   for (int k = 0; k < a; ++k) {
     const Contact& ck = contacts_[active_[k]];
-    Mat3 tool_turn = Mat3::Zero();
-    if (ck.count < 3) tool_turn = Mat3::Identity() - ck.normal * ck.normal.transpose();
-    if (ck.count == 2) tool_turn -= ck.edge * ck.edge.transpose();
-    tool_turn /= radius_m + std::max(ck.gap, 0.0);
+    const Mat3 tool_turn = ToolTurn(ck, x, radius_m);
     m.block<3, 3>(3 * k, 3 * k).setIdentity();
     m.block<3, 3>(3 * k, proxy0).setIdentity();
     m.block<1, 3>(lambda0 + k, 3 * k) = ck.normal.transpose();
@@ -137,14 +192,30 @@ Mat3 ProxyContact::StaticStiffness(double coupling_n_per_m, double radius_m) {
     for (int l = 0; l < a; ++l) {
       const Contact& cl = contacts_[active_[l]];
       const double lambda_l = cl.normal.dot(cl.lambda);
+      // The motion of ck's nodes per unit force on cl and per unit slide of cl.
+      Vec3 gradient[3];
+      WeightGradients(cl, gradient);
+      Mat3 by_force[3], by_slide[3];
+      Mat3 point_by_force = Mat3::Zero(), point_by_slide = Mat3::Zero();
+      for (int i = 0; i < ck.count; ++i) {
+        by_force[i] = NodeToContact(ck.unique[i], cl);
+        by_slide[i] = Mat3::Zero();
+        for (int j = 0; j < cl.count; ++j)
+          by_slide[i].noalias() +=
+              StaticResponse(ck.unique[i], cl.unique[j]) * cl.lambda * gradient[j].transpose();
+        point_by_force.noalias() += ck.weight[i] * by_force[i];
+        point_by_slide.noalias() += ck.weight[i] * by_slide[i];
+      }
       // df_l = n_l dlambda_l + lambda_l dn_l, as it enters each equation through a 3x3 map.
       const auto add_force = [&](int row, const Mat3& map) {
         m.block<3, 1>(row, lambda0 + l) += map * cl.normal;
         m.block<3, 3>(row, turn0 + 3 * l) += lambda_l * map;
       };
-      add_force(3 * k, -StaticBlock(ck, cl));
-      add_force(turn0 + 3 * k, -SurfaceTurn(ck, cl));
+      add_force(3 * k, -point_by_force);
+      add_force(turn0 + 3 * k, -SurfaceTurn(ck, by_force));
       if (k == 0) add_force(proxy0, Mat3::Identity());
+      m.block<3, 3>(3 * k, 3 * l) += point_by_slide;
+      m.block<3, 3>(turn0 + 3 * k, 3 * l) += SurfaceTurn(ck, by_slide);
     }
   }
   m.block<3, 3>(proxy0, proxy0) = coupling_n_per_m * Mat3::Identity();

@@ -28,12 +28,12 @@ GroupedSolverSettings FourGroups() {
   return settings;
 }
 
-// A sphere probe whose device is `depth_m` below the top face at (x, 0).
-ProbeDrive SphereAt(double x, double depth_m, double stiffness = 1000.0) {
+// A sphere probe whose device is `depth_m` below the top face at (x, y).
+ProbeDrive SphereAt(double x, double depth_m, double stiffness = 1000.0, double y = 0.0) {
   ProbeDrive drive;
   drive.active = true;
   drive.tool = {ToolShape::kSphere, kRadius, 0.0};
-  drive.position_m = Vec3(x, 0.0, kTop + kRadius - depth_m);
+  drive.position_m = Vec3(x, y, kTop + kRadius - depth_m);
   drive.coupling = {stiffness, 0.0};
   return drive;
 }
@@ -148,25 +148,57 @@ TEST(ProxyContactTest, ReportedForceAsALoadGivesTheSameDisplacement) {
                          << normal.transpose() << ", contacts " << pressed.contact_count;
 }
 
-// The stiffness check: K predicts the force change for a small move of the device.
-TEST(ProxyContactTest, StiffnessPredictsTheForceChangeOfASmallMove) {
+// The stiffness check: K predicts the force change for a small move of the device,
+// into the body and along its surface, pressing on a node and inside a face.
+struct StiffnessCase {
+  const char* name;
+  double x, y;
+  Vec3 move;
+  // Sideways on a node of the flat top: the faces around it differ in direction by about
+  // 1e-3 rad, the force's turn over the move (a few mN of about 4 N) is at the level of the
+  // faceting, and no linear model follows it to 5 %; judged against the force change of the
+  // same move into the body instead.
+  bool faceted = false;
+};
+
+class ProxyContactStiffnessTest : public ::testing::TestWithParam<StiffnessCase> {};
+
+TEST_P(ProxyContactStiffnessTest, PredictsTheForceChangeOfASmallMove) {
+  const StiffnessCase& c = GetParam();
   Rig rig;
-  const ProbeResult before = rig.Run(SphereAt(0.2, 0.008), 1500);
-  const Vec3 move(0.0, 0.0, -0.0005);
-  ProbeDrive moved = SphereAt(0.2, 0.008);
-  moved.position_m += move;
+  const ProbeDrive pressed = SphereAt(c.x, 0.008, 1000.0, c.y);
+  const ProbeResult before = rig.Run(pressed, 1500);
+  ProbeDrive moved = pressed;
+  moved.position_m += c.move;
   const ProbeResult after = rig.Run(moved, 1500);
-  const Vec3 predicted = before.stiffness_n_per_m * move;
+  const Vec3 predicted = before.stiffness_n_per_m * c.move;
   const Vec3 measured = after.force_n - before.force_n;
-  EXPECT_GT(measured.z(), 0.0);
-  std::cout << "stiffness check: K_zz " << before.stiffness_n_per_m(2, 2) << " N/m, force change "
-            << measured.norm() << " N, prediction off by "
-            << 100 * (predicted - measured).norm() / measured.norm() << " %\n";
-  EXPECT_LE((predicted - measured).norm(), 0.05 * measured.norm())
+  const double into_body = (before.stiffness_n_per_m * Vec3(0, 0, c.move.norm())).norm();
+  const double scale = c.faceted ? into_body : measured.norm();
+  const double error = (predicted - measured).norm();
+  std::cout << c.name << ": " << before.contact_count << " contact(s), force change "
+            << measured.norm() << " N, prediction off by " << 100 * error / measured.norm()
+            << " % of it, " << 100 * error / into_body << " % of the move's into the body\n";
+  EXPECT_LE(error, 0.05 * scale)
       << "predicted " << predicted.transpose() << ", measured " << measured.transpose();
   EXPECT_LT(before.stiffness_n_per_m(2, 2), 0.0);
   EXPECT_GT(before.stiffness_n_per_m(2, 2), -1000.0);  // never stiffer than the coupling
+  // Never pushing the device away sideways (a tool balanced on a point would).
+  EXPECT_LE(before.stiffness_n_per_m(0, 0), 0.05 * -before.stiffness_n_per_m(2, 2));
+  EXPECT_LE(before.stiffness_n_per_m(1, 1), 0.05 * -before.stiffness_n_per_m(2, 2));
 }
+
+INSTANTIATE_TEST_SUITE_P(
+    Moves, ProxyContactStiffnessTest,
+    ::testing::Values(StiffnessCase{"OnANodeDown", 0.25, 0.0, Vec3(0, 0, -0.0005)},
+                      StiffnessCase{"OnANodeAlong", 0.25, 0.0, Vec3(0.0005, 0, 0), true},
+                      StiffnessCase{"OnANodeAcross", 0.25, 0.0, Vec3(0, 0.0005, 0), true},
+                      StiffnessCase{"InAFaceDown", 0.26, 0.006, Vec3(0, 0, -0.0005)},
+                      StiffnessCase{"InAFaceAlong", 0.26, 0.006, Vec3(0.0005, 0, 0)},
+                      StiffnessCase{"InAFaceAcross", 0.26, 0.006, Vec3(0, 0.0005, 0)},
+                      StiffnessCase{"OnANodeOfAGroupBorderAlong", 0.2, 0.0, Vec3(0.0005, 0, 0),
+                                    true}),
+    [](const ::testing::TestParamInfo<StiffnessCase>& test) { return test.param.name; });
 
 TEST(ProxyContactTest, CapsuleAcrossTheBeamPressesAndFeelsATorqueOffCentre) {
   Rig rig;
