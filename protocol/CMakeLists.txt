@@ -22,11 +22,14 @@ set(HAPFEM_PROTOCOL_PYTHON_DIR ${HAPFEM_PYTHON_OUT} CACHE INTERNAL "generated Py
 
 add_library(hapfem_protocol STATIC
   chunking.cc
+  control_channel.cc
   clock_sync.cc
   codec.cc
   datagram_gate.cc
 )
 add_dependencies(hapfem_protocol hapfem_protocol_generated)
+# Position-independent: the client library's C API is a shared library.
+set_target_properties(hapfem_protocol PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(hapfem_protocol PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(hapfem_protocol SYSTEM PUBLIC ${HAPFEM_GENERATED})
 target_link_libraries(hapfem_protocol PUBLIC flatbuffers::flatbuffers PRIVATE hapfem_warnings)

@@ -89,6 +89,7 @@ class MeshPartAssembler {
   /// A chunk of a newer mesh version restarts the assembly.
   ChunkResult Apply(const MeshChunk& chunk);
 
+  bool started() const { return started_; }
   bool complete() const { return started_ && received_count_ == chunk_count_; }
   uint32_t mesh_version() const { return mesh_version_; }
   /// Indices of chunks not received yet, ascending, as many as fit.

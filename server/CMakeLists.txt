@@ -14,7 +14,6 @@ add_custom_target(hapfem_recording_generated
 
 add_library(hapfem_server STATIC
   clock.cc
-  control_channel.cc
   cookie_jar.cc
   daemon_config.cc
   fixed_rate_loop.cc

@@ -12,11 +12,15 @@
 
 #include "protocol/clock_sync.h"
 #include "protocol/messages.h"
-#include "server/control_channel.h"
+#include "protocol/control_channel.h"
 #include "server/cookie_jar.h"
 #include "server/force_guard.h"
 
 namespace hapfem::server {
+
+using protocol::ControlReceiver;
+using protocol::ControlSender;
+using protocol::SequenceNewer;
 
 /// Granted stream rates, Hz (0: not sent).
 struct StreamGrants {

@@ -3,3 +3,12 @@ add_executable(hapfem_client_tests
 )
 target_link_libraries(hapfem_client_tests PRIVATE hapfem_client GTest::gtest_main hapfem_warnings)
 gtest_discover_tests(hapfem_client_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
+
+# The client library against the real daemon (127.0.0.1 only).
+add_executable(hapfem_client_daemon_tests
+  client_daemon_test.cc
+)
+target_link_libraries(hapfem_client_daemon_tests PRIVATE hapfem_client hapfem_test_daemon
+                      GTest::gtest_main hapfem_warnings)
+gtest_discover_tests(hapfem_client_daemon_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
+                     PROPERTIES TIMEOUT 120)

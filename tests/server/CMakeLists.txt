@@ -18,13 +18,17 @@ target_link_libraries(hapfem_test_client PUBLIC hapfem_protocol GTest::gtest PRI
 add_executable(hapfem-poke poke_main.cc)
 target_link_libraries(hapfem-poke PRIVATE hapfem_test_client hapfem_warnings)
 
+# The real daemon as a child process, for every integration test (server and clients).
+add_library(hapfem_test_daemon STATIC daemon_process.cc)
+target_compile_definitions(hapfem_test_daemon PRIVATE HAPFEMD_PATH="$<TARGET_FILE:hapfemd>")
+target_include_directories(hapfem_test_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hapfem_test_daemon PUBLIC GTest::gtest PRIVATE hapfem_warnings)
+add_dependencies(hapfem_test_daemon hapfemd)
+
 add_executable(hapfem_daemon_tests
-  daemon_process.cc
   daemon_test.cc
 )
-target_compile_definitions(hapfem_daemon_tests PRIVATE HAPFEMD_PATH="$<TARGET_FILE:hapfemd>")
-target_link_libraries(hapfem_daemon_tests PRIVATE hapfem_test_client GTest::gtest_main
-                      hapfem_warnings)
-add_dependencies(hapfem_daemon_tests hapfemd)
+target_link_libraries(hapfem_daemon_tests PRIVATE hapfem_test_client hapfem_test_daemon
+                      GTest::gtest_main hapfem_warnings)
 gtest_discover_tests(hapfem_daemon_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
                      PROPERTIES TIMEOUT 120)

@@ -2,11 +2,15 @@
 
 #include <gtest/gtest.h>
 
-#include "server/control_channel.h"
+#include "protocol/control_channel.h"
 #include "server/rate_limiter.h"
 
 namespace hapfem::server {
 namespace {
+
+using protocol::ControlReceiver;
+using protocol::ControlSender;
+using protocol::SequenceNewer;
 
 const asio::ip::udp::endpoint kPeer(asio::ip::make_address("127.0.0.1"), 40000);
 

@@ -4,7 +4,7 @@
 // covers it and retransmits the same bytes after max(2 x smoothed round trip, 20 ms), doubling
 // up to 1 s, at most 10 times; the receiver processes them in sequence order. Unreliable
 // Control datagrams (Challenge, Ping, Pong, Goodbye) take no sequence of their own: they repeat
-// the newest reliable one and are processed on arrival. Network thread only.
+// the newest reliable one and are processed on arrival. One thread only (the network thread of either side).
 
 #include <array>
 #include <cstdint>
@@ -12,7 +12,7 @@
 
 #include "protocol/wire.h"
 
-namespace hapfem::server {
+namespace hapfem::protocol {
 
 /// Serial-number order (RFC 1982) of 32-bit sequences: a is newer than b.
 inline bool SequenceNewer(uint32_t a, uint32_t b) { return static_cast<int32_t>(a - b) > 0; }
@@ -109,4 +109,4 @@ bool ControlSender::SendAgain(uint32_t sequence, Send send) {
   return false;
 }
 
-}  // namespace hapfem::server
+}  // namespace hapfem::protocol

@@ -1,9 +1,9 @@
-#include "server/control_channel.h"
+#include "protocol/control_channel.h"
 
 #include <algorithm>
 #include <cstring>
 
-namespace hapfem::server {
+namespace hapfem::protocol {
 
 bool ControlSender::Keep(std::span<const uint8_t> bytes, int64_t now_ns, int64_t timeout_ns) {
   if (window_full() || bytes.size() > wire::kMaxDatagramBytes) return false;
@@ -31,4 +31,4 @@ void ControlSender::Acknowledge(uint32_t ack) {
   }
 }
 
-}  // namespace hapfem::server
+}  // namespace hapfem::protocol

@@ -1,0 +1,163 @@
+#include "clients/client.h"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+
+namespace hapfem::client {
+namespace {
+
+constexpr size_t kResultsKept = 64;
+constexpr int kDrainPerWake = 256;  // datagrams handled per wake-up before the timers
+
+}  // namespace
+
+int64_t NowNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+Client::Client(ClientSettings settings)
+    : settings_(std::move(settings)), socket_(settings_.host, settings_.port) {
+  ConnectionEvents events = settings_.events;
+  // Wrap the caller's callbacks: keep the command results, wake Connect on state changes.
+  events.on_command_result =
+      [this, user = settings_.events.on_command_result](const protocol::CommandResult& r) {
+        if (results_.size() == kResultsKept) results_.erase(results_.begin());
+        results_.push_back(r);
+        if (user) user(r);
+      };
+  events.on_state = [this, user = settings_.events.on_state](ConnectionState s) {
+    changed_.notify_all();
+    if (user) user(s);
+  };
+  connection_ = std::make_unique<Connection>(
+      settings_.connection, std::move(events),
+      [this](std::span<const uint8_t> bytes) { return socket_.Send(bytes); });
+}
+
+Client::~Client() { Close(); }
+
+bool Client::Connect(int timeout_ms) {
+  std::unique_lock lock(mutex_);
+  if (connection_->state() == ConnectionState::kIdle) {
+    connection_->Start(NowNs());
+    thread_ = std::thread([this] { Run(); });
+  }
+  changed_.wait_for(lock, std::chrono::milliseconds(timeout_ms), [&] {
+    const ConnectionState s = connection_->state();
+    return s == ConnectionState::kConnected || s == ConnectionState::kClosed;
+  });
+  return connection_->state() == ConnectionState::kConnected;
+}
+
+void Client::Close() {
+  {
+    std::lock_guard lock(mutex_);
+    connection_->Close(NowNs());
+  }
+  // The network thread sends the remaining Goodbyes (10 ms apart) and then stops.
+  if (thread_.joinable()) {
+    for (int i = 0; i < 10; ++i) {
+      {
+        std::lock_guard lock(mutex_);
+        if (connection_->finished()) break;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    stop_ = true;
+    thread_.join();
+  }
+}
+
+void Client::Run() {
+  std::array<uint8_t, 2048> buffer;
+  while (!stop_) {
+    int64_t wait_ns;
+    {
+      std::lock_guard lock(mutex_);
+      wait_ns = connection_->next_poll_ns() - NowNs();
+    }
+    // Rounded up to whole milliseconds (poll's unit), at most 5.
+    const int wait_ms =
+        static_cast<int>(std::clamp<int64_t>((wait_ns + 999'999) / 1'000'000, 0, 5));
+    size_t n = socket_.Receive(buffer, wait_ms);
+    std::lock_guard lock(mutex_);
+    for (int i = 0; n > 0 && i < kDrainPerWake; ++i) {
+      connection_->Receive({buffer.data(), n}, NowNs());
+      n = socket_.Receive(buffer, 0);
+    }
+    connection_->Poll(NowNs());
+  }
+}
+
+uint32_t Client::SendPose(const protocol::ProbePose& pose) {
+  std::lock_guard lock(mutex_);
+  return connection_->SendPose(pose, NowNs());
+}
+
+uint32_t Client::SendCommand(wire::CommandKind kind, std::string_view argument) {
+  std::lock_guard lock(mutex_);
+  return connection_->SendCommand(kind, argument, NowNs());
+}
+
+bool Client::Subscribe(const std::vector<wire::StreamRate>& streams) {
+  std::lock_guard lock(mutex_);
+  return connection_->Subscribe(streams, NowNs());
+}
+
+std::optional<ContactSample> Client::contact_model() const {
+  std::lock_guard lock(mutex_);
+  return connection_->contact_model();
+}
+
+std::optional<protocol::ProxyState> Client::proxy_state() const {
+  std::lock_guard lock(mutex_);
+  return connection_->proxy_state();
+}
+
+std::optional<protocol::Stats> Client::stats() const {
+  std::lock_guard lock(mutex_);
+  return connection_->stats();
+}
+
+std::optional<SurfaceMesh> Client::mesh() const {
+  std::lock_guard lock(mutex_);
+  return connection_->mesh();
+}
+
+std::optional<protocol::CommandResult> Client::command_result(uint32_t command_id) const {
+  std::lock_guard lock(mutex_);
+  for (const protocol::CommandResult& r : results_)
+    if (r.command_id == command_id) return r;
+  return std::nullopt;
+}
+
+std::optional<uint32_t> Client::CopyFrame(std::vector<float>* positions_m) const {
+  std::lock_guard lock(mutex_);
+  if (connection_->counters().frames_completed == 0) return std::nullopt;
+  const std::span<const float> p = connection_->frame_positions();
+  positions_m->assign(p.begin(), p.end());
+  return connection_->newest_frame();
+}
+
+ClientStatus Client::status() const {
+  std::lock_guard lock(mutex_);
+  ClientStatus s;
+  const Connection& c = *connection_;
+  s.state = c.state();
+  s.close_reason = c.close_reason();
+  s.welcome = c.welcome();
+  s.reject = c.reject();
+  s.clock_valid = c.clock().valid();
+  if (s.clock_valid) {
+    s.smoothed_rtt_ns = c.clock().smoothed_rtt_ns();
+    s.min_rtt_ns = c.clock().min_rtt_ns();
+    s.clock_offset_ns = c.clock().offset_ns();
+  }
+  s.counters = c.counters();
+  return s;
+}
+
+}  // namespace hapfem::client

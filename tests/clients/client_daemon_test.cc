@@ -1,0 +1,188 @@
+// The client library against the real hapfemd, over UDP on 127.0.0.1 only. Loops are bounded
+// in count and time; nothing asserts wall-clock speed.
+#include "clients/client.h"
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <thread>
+
+#include "daemon_process.h"
+
+namespace hapfem::client {
+namespace {
+
+using server::testing::DaemonConfigText;
+using server::testing::DaemonProcess;
+
+// The small test beam's top face is at z = 0.05 m; a 2 cm probe touches it at z = 0.07 m.
+protocol::ProbePose PoseAtDepth(double depth_m) {
+  protocol::ProbePose p;
+  p.pose = wire::Pose(wire::Vec3(0.35f, 0.0f, static_cast<float>(0.07 - depth_m)),
+                      wire::Quat(1, 0, 0, 0));
+  return p;
+}
+
+ClientSettings SettingsFor(const DaemonProcess& daemon, wire::Role role) {
+  ClientSettings s;
+  s.port = daemon.udp_port();
+  s.connection.role = role;
+  s.connection.client_name = "client-library-test";
+  return s;
+}
+
+TEST(ClientDaemonTest, HapticClientFeelsTheBeamAndMeasuresItsLatency) {
+  DaemonProcess daemon(DaemonConfigText(""));
+  ASSERT_TRUE(daemon.running());
+  ClientSettings settings = SettingsFor(daemon, wire::Role::Haptic);
+  std::atomic<int> answered{0}, models{0};
+  settings.events.on_pose_answered = [&](uint32_t, int64_t latency_ns) {
+    EXPECT_GT(latency_ns, 0);
+    ++answered;
+  };
+  settings.events.on_contact_model = [&](const ContactSample&) { ++models; };
+  Client client(settings);
+  ASSERT_TRUE(client.Connect());
+  const ClientStatus connected = client.status();
+  ASSERT_TRUE(connected.welcome);
+  EXPECT_EQ(connected.welcome->tick_rate_hz, 1000.0f);
+
+  // From 2 mm above to 6 mm into the top face over 1.2 s, one pose per millisecond, then held.
+  double largest_force = 0;
+  auto next = std::chrono::steady_clock::now();
+  for (int i = 0; i < 1500; ++i) {
+    const double depth = std::min(0.006, -0.002 + 0.008 * i / 1200.0);
+    EXPECT_GT(client.SendPose(PoseAtDepth(depth)), 0u);
+    if (const std::optional<ContactSample> m = client.contact_model()) {
+      const wire::Vec3& f = m->model.force_n;
+      largest_force = std::max<double>(largest_force, std::hypot(f.x(), f.y(), f.z()));
+      EXPECT_GE(m->expires_ns, m->received_ns - 1'000'000);
+    }
+    next += std::chrono::milliseconds(1);
+    std::this_thread::sleep_until(next);
+  }
+  const ClientStatus s = client.status();
+  EXPECT_EQ(s.state, ConnectionState::kConnected);
+  EXPECT_GT(largest_force, 0.3);  // 6 mm into the beam on a 400 N/m device coupling: ~1 N
+  EXPECT_GT(models.load(), 500);  // a model every tick once poses flow (half, on a busy VM)
+  EXPECT_GT(answered.load(), 500);
+  EXPECT_EQ(s.counters.poses_sent, 1500u);
+  EXPECT_TRUE(s.clock_valid);
+  EXPECT_GT(s.smoothed_rtt_ns, 0);
+  EXPECT_EQ(s.counters.undecodable, 0u);
+  client.Close();
+  EXPECT_EQ(client.status().close_reason, CloseReason::kClientGoodbye);
+  // The daemon saw the goodbye: its session is gone from the metrics within a second.
+  bool gone = false;
+  for (int i = 0; i < 100 && !gone; ++i) {
+    gone = server::testing::HttpGet(daemon.http_port(), "/metrics").find("hapfem_sessions 0") !=
+           std::string::npos;
+    if (!gone) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  EXPECT_TRUE(gone);
+}
+
+TEST(ClientDaemonTest, ViewerGetsTheMeshAndCompleteFrames) {
+  DaemonProcess daemon(DaemonConfigText(""));
+  ASSERT_TRUE(daemon.running());
+  ClientSettings settings = SettingsFor(daemon, wire::Role::Viewer);
+  settings.connection.fetch_mesh = true;
+  settings.connection.streams = {wire::StreamRate(wire::Stream::VertexFrames, 60.0f),
+                                 wire::StreamRate(wire::Stream::Stats, 5.0f)};
+  Client client(settings);
+  ASSERT_TRUE(client.Connect());
+  const protocol::ObjectSummary object = client.status().welcome->object;
+  std::optional<SurfaceMesh> mesh;
+  std::vector<float> frame;
+  std::optional<uint32_t> frame_id;
+  for (int i = 0; i < 300 && (!mesh || !frame_id || !client.stats()); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    mesh = client.mesh();
+    frame_id = client.CopyFrame(&frame);
+  }
+  ASSERT_TRUE(mesh);
+  EXPECT_EQ(mesh->rest_positions_m.size(), 3u * object.vertex_count);
+  EXPECT_EQ(mesh->triangles.size(), 3u * object.triangle_count);
+  for (uint32_t index : mesh->triangles) EXPECT_LT(index, object.vertex_count);
+  ASSERT_TRUE(frame_id);
+  ASSERT_EQ(frame.size(), 3u * object.vertex_count);
+  // At rest (no gravity in the test scene) every vertex is where the mesh says.
+  double largest_difference = 0;
+  for (size_t i = 0; i < frame.size(); ++i)
+    largest_difference = std::max(
+        largest_difference, std::abs(static_cast<double>(frame[i] - mesh->rest_positions_m[i])));
+  EXPECT_LT(largest_difference, 1e-3);
+  EXPECT_TRUE(client.stats());
+  EXPECT_GT(client.status().counters.frames_completed, 0u);
+}
+
+TEST(ClientDaemonTest, CommandsAreAnsweredByTheirResults) {
+  DaemonProcess daemon(DaemonConfigText(""));
+  ASSERT_TRUE(daemon.running());
+  Client client(SettingsFor(daemon, wire::Role::Observer));
+  ASSERT_TRUE(client.Connect());
+  const uint32_t id = client.SendCommand(wire::CommandKind::Pause);
+  ASSERT_GT(id, 0u);
+  std::optional<protocol::CommandResult> result;
+  for (int i = 0; i < 200 && !result; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    result = client.command_result(id);
+  }
+  ASSERT_TRUE(result);
+  EXPECT_EQ(result->error, wire::ErrorCode::NotAllowed);  // observers may not command
+
+  Client viewer(SettingsFor(daemon, wire::Role::Viewer));
+  ASSERT_TRUE(viewer.Connect());
+  const uint32_t pause = viewer.SendCommand(wire::CommandKind::Pause);
+  result.reset();
+  for (int i = 0; i < 200 && !result; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    result = viewer.command_result(pause);
+  }
+  ASSERT_TRUE(result);
+  EXPECT_EQ(result->error, wire::ErrorCode::None);
+}
+
+TEST(ClientDaemonTest, ASilentServerMeansNoAnswerAfterTheAttempts) {
+  // A socket of our own on 127.0.0.1 that takes the Hellos and never answers.
+  const int silent = socket(AF_INET, SOCK_DGRAM, 0);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(bind(silent, reinterpret_cast<sockaddr*>(&address), sizeof address), 0);
+  socklen_t length = sizeof address;
+  ASSERT_EQ(getsockname(silent, reinterpret_cast<sockaddr*>(&address), &length), 0);
+  ClientSettings settings;
+  settings.port = ntohs(address.sin_port);
+  settings.connection.hello_attempts = 3;
+  settings.connection.hello_interval_ms = 20;
+  Client client(settings);
+  EXPECT_FALSE(client.Connect(2000));
+  const ClientStatus s = client.status();
+  EXPECT_EQ(s.state, ConnectionState::kClosed);
+  EXPECT_EQ(s.close_reason, CloseReason::kNoAnswer);
+  EXPECT_EQ(s.counters.datagrams_sent, 3u);  // the three Hellos
+  close(silent);
+}
+
+TEST(ClientDaemonTest, AFullServerRejectsWithItsReason) {
+  DaemonProcess daemon(DaemonConfigText("[sessions]\nmax_sessions = 1\n"));
+  ASSERT_TRUE(daemon.running());
+  Client first(SettingsFor(daemon, wire::Role::Viewer));
+  ASSERT_TRUE(first.Connect());
+  Client second(SettingsFor(daemon, wire::Role::Viewer));
+  EXPECT_FALSE(second.Connect());
+  const ClientStatus s = second.status();
+  EXPECT_EQ(s.close_reason, CloseReason::kRejected);
+  ASSERT_TRUE(s.reject);
+  EXPECT_EQ(s.reject->reason, wire::RejectReason::ServerFull);
+}
+
+}  // namespace
+}  // namespace hapfem::client
