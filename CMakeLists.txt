@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(hapfem VERSION 0.1.0 LANGUAGES CXX)
+project(hapfem VERSION 0.1.0 LANGUAGES C CXX)
 
 # Real-time soft-body simulation server for haptics and VR. See README.md.
 
@@ -63,6 +63,7 @@ find_package(CLI11 2 REQUIRED)
 
 add_subdirectory(protocol)
 add_subdirectory(clients)
+add_subdirectory(clients/c_api)
 add_subdirectory(server)
 add_subdirectory(solver)
 add_subdirectory(solver/experiments)

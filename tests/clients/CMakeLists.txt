@@ -12,3 +12,15 @@ target_link_libraries(hapfem_client_daemon_tests PRIVATE hapfem_client hapfem_te
                       GTest::gtest_main hapfem_warnings)
 gtest_discover_tests(hapfem_client_daemon_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
                      PROPERTIES TIMEOUT 120)
+
+# The examples and tools as processes against the real daemon.
+add_executable(hapfem_examples_tests
+  examples_test.cc
+)
+target_compile_definitions(hapfem_examples_tests PRIVATE
+  HAPFEM_C_EXAMPLE="$<TARGET_FILE:hapfem-c-example>")
+target_link_libraries(hapfem_examples_tests PRIVATE hapfem_test_daemon GTest::gtest_main
+                      hapfem_warnings)
+add_dependencies(hapfem_examples_tests hapfem-c-example)
+gtest_discover_tests(hapfem_examples_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
+                     PROPERTIES TIMEOUT 120)

@@ -113,6 +113,11 @@ int DaemonProcess::WaitForExit(int timeout_ms) {
 }
 
 int RunHapfemd(const std::vector<std::string>& arguments, int timeout_ms, std::string* output) {
+  return RunProgram(HAPFEMD_PATH, arguments, timeout_ms, output);
+}
+
+int RunProgram(const std::string& path, const std::vector<std::string>& arguments, int timeout_ms,
+               std::string* output) {
   int pipe_fds[2];
   if (pipe(pipe_fds) != 0) return -1;
   const pid_t pid = fork();
@@ -121,10 +126,10 @@ int RunHapfemd(const std::vector<std::string>& arguments, int timeout_ms, std::s
     dup2(pipe_fds[1], STDERR_FILENO);
     close(pipe_fds[0]);
     close(pipe_fds[1]);
-    std::vector<char*> argv{const_cast<char*>(HAPFEMD_PATH)};
+    std::vector<char*> argv{const_cast<char*>(path.c_str())};
     for (const std::string& a : arguments) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
-    execv(HAPFEMD_PATH, argv.data());
+    execv(path.c_str(), argv.data());
     _exit(127);
   }
   close(pipe_fds[1]);

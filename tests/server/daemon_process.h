@@ -49,6 +49,9 @@ std::string DaemonConfigText(const std::string& daemon_sections);
 /// Runs hapfemd with the arguments until it exits (bounded by timeout_ms, then killed).
 /// @returns its exit status (-1 on timeout) and its output in *output.
 int RunHapfemd(const std::vector<std::string>& arguments, int timeout_ms, std::string* output);
+/// The same for any program (its path and arguments), stdout and stderr both in *output.
+int RunProgram(const std::string& path, const std::vector<std::string>& arguments, int timeout_ms,
+               std::string* output);
 
 /// GET path from 127.0.0.1:port; returns status line + body ("" on failure). Bounded: 5 s.
 std::string HttpGet(uint16_t port, const std::string& path);

@@ -1,0 +1,312 @@
+// The C API over hapfem::client::Client (hapfem_client.h). Every entry point catches every
+// exception: nothing crosses the C boundary but status codes and the thread's error text.
+#include "clients/c_api/hapfem_client.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <exception>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "clients/client.h"
+#include "clients/contact_renderer.h"
+
+struct hapfem_session {
+  std::unique_ptr<hapfem::client::Client> client;
+};
+
+struct hapfem_renderer {
+  explicit hapfem_renderer(const hapfem::client::RendererSettings& s) : renderer(s) {}
+  hapfem::client::ContactRenderer renderer;
+};
+
+namespace {
+
+using hapfem::client::ClientSettings;
+using hapfem::client::CloseReason;
+using hapfem::client::ConnectionState;
+namespace wire = hapfem::wire;
+
+thread_local std::string last_error;
+
+int Fail(int code, std::string text) {
+  last_error = std::move(text);
+  return code;
+}
+
+// Runs f, turning any exception into HAPFEM_E_INTERNAL with its text.
+template <typename F>
+int Guard(F f) {
+  try {
+    last_error.clear();
+    return f();
+  } catch (const std::exception& e) {
+    return Fail(HAPFEM_E_INTERNAL, e.what());
+  } catch (...) {
+    return Fail(HAPFEM_E_INTERNAL, "unknown failure");
+  }
+}
+
+int ClosedStatus(const hapfem::client::ClientStatus& s) {
+  switch (s.close_reason) {
+    case CloseReason::kRejected:
+      return Fail(HAPFEM_E_REJECTED, std::string("rejected by the server: ") +
+                                         wire::EnumNameRejectReason(s.reject->reason) + " " +
+                                         std::string(s.reject->detail.view()));
+    case CloseReason::kNoAnswer:
+      return Fail(HAPFEM_E_NO_ANSWER, "no answer from the server");
+    default:
+      return Fail(HAPFEM_E_CLOSED,
+                  std::string("the session ended: ") + hapfem::client::ToString(s.close_reason));
+  }
+}
+
+}  // namespace
+
+extern "C" {
+
+void hapfem_config_default(hapfem_config* config) {
+  if (config == nullptr) return;
+  *config = hapfem_config{};
+  config->host = "127.0.0.1";
+  config->port = 47600;
+  config->role = HAPFEM_ROLE_HAPTIC;
+  config->client_name = "hapfem-c";
+  config->max_force_n = 3.3;
+  config->max_stiffness_n_per_m = 400.0;
+  config->max_damping_n_s_per_m = 2.0;
+}
+
+int hapfem_open(const hapfem_config* config, int timeout_ms, hapfem_session** session) {
+  if (session != nullptr) *session = nullptr;
+  if (config == nullptr || session == nullptr || config->host == nullptr || timeout_ms < 0 ||
+      config->role < HAPFEM_ROLE_HAPTIC || config->role > HAPFEM_ROLE_LOAD_TEST)
+    return Fail(HAPFEM_E_ARGUMENT, "hapfem_open: null config/session/host, or a bad role");
+  return Guard([&] {
+    ClientSettings s;
+    s.host = config->host;
+    s.port = config->port;
+    s.connection.role = static_cast<wire::Role>(config->role);
+    if (config->client_name != nullptr) s.connection.client_name = config->client_name;
+    s.connection.device_limits = wire::DeviceLimits(
+        static_cast<float>(config->max_force_n), static_cast<float>(config->max_stiffness_n_per_m),
+        static_cast<float>(config->max_damping_n_s_per_m));
+    const auto want = [&](wire::Stream stream, double hz) {
+      if (hz > 0) s.connection.streams.emplace_back(stream, static_cast<float>(hz));
+    };
+    if (config->role == HAPFEM_ROLE_HAPTIC || config->role == HAPFEM_ROLE_LOAD_TEST)
+      want(wire::Stream::ContactModels, 1000.0);
+    want(wire::Stream::ProxyStates, config->proxy_states_hz);
+    want(wire::Stream::VertexFrames, config->vertex_frames_hz);
+    want(wire::Stream::Stats, config->stats_hz);
+    s.connection.fetch_mesh = config->fetch_mesh != 0;
+    std::unique_ptr<hapfem::client::Client> client;
+    try {
+      client = std::make_unique<hapfem::client::Client>(std::move(s));
+    } catch (const std::exception& e) {
+      return Fail(HAPFEM_E_RESOLVE, e.what());
+    }
+    if (!client->Connect(timeout_ms)) {
+      const hapfem::client::ClientStatus status = client->status();
+      if (status.state != ConnectionState::kClosed)
+        return Fail(HAPFEM_E_NO_ANSWER, "no welcome from the server within the timeout");
+      return ClosedStatus(status);
+    }
+    *session = new hapfem_session{std::move(client)};
+    return HAPFEM_OK;
+  });
+}
+
+void hapfem_close(hapfem_session* session) {
+  Guard([&] {
+    delete session;
+    return HAPFEM_OK;
+  });
+}
+
+int hapfem_send_pose(hapfem_session* session, const double position_m[3],
+                     const double orientation[4], const double velocity_m_per_s[3],
+                     uint32_t* sequence) {
+  if (session == nullptr || position_m == nullptr)
+    return Fail(HAPFEM_E_ARGUMENT, "hapfem_send_pose: null session or position");
+  return Guard([&] {
+    hapfem::protocol::ProbePose pose;
+    const double identity[4] = {1, 0, 0, 0};
+    const double* q = orientation != nullptr ? orientation : identity;
+    const auto f = [](double v) { return static_cast<float>(v); };
+    pose.pose = wire::Pose(wire::Vec3(f(position_m[0]), f(position_m[1]), f(position_m[2])),
+                           wire::Quat(f(q[0]), f(q[1]), f(q[2]), f(q[3])));
+    if (velocity_m_per_s != nullptr)
+      pose.linear_velocity_m_per_s =
+          wire::Vec3(f(velocity_m_per_s[0]), f(velocity_m_per_s[1]), f(velocity_m_per_s[2]));
+    const uint32_t sent = session->client->SendPose(pose);
+    if (sent == 0) return ClosedStatus(session->client->status());
+    if (sequence != nullptr) *sequence = sent;
+    return HAPFEM_OK;
+  });
+}
+
+int hapfem_get_contact_model(hapfem_session* session, hapfem_contact_model* model) {
+  if (session == nullptr || model == nullptr)
+    return Fail(HAPFEM_E_ARGUMENT, "hapfem_get_contact_model: null session or model");
+  return Guard([&] {
+    const std::optional<hapfem::client::ContactSample> sample = session->client->contact_model();
+    if (!sample) return Fail(HAPFEM_E_NONE_YET, "no contact model yet");
+    const hapfem::protocol::ContactModel& m = sample->model;
+    *model = hapfem_contact_model{};
+    const auto copy3 = [](const wire::Vec3& v, double* out) {
+      out[0] = v.x();
+      out[1] = v.y();
+      out[2] = v.z();
+    };
+    copy3(m.force_n, model->force_n);
+    copy3(m.torque_n_m, model->torque_n_m);
+    for (int i = 0; i < 9; ++i) model->stiffness_n_per_m[i] = m.stiffness_n_per_m.m()->Get(i);
+    copy3(m.pose.position_m(), model->pose_position_m);
+    const wire::Quat& q = m.pose.orientation();
+    model->pose_orientation[0] = q.w();
+    model->pose_orientation[1] = q.x();
+    model->pose_orientation[2] = q.y();
+    model->pose_orientation[3] = q.z();
+    model->validity_radius_m = m.validity_radius_m;
+    model->received_ns = sample->received_ns;
+    model->expires_ns = sample->expires_ns;
+    model->pose_sequence = m.pose_sequence;
+    model->flags = m.flags;
+    model->sim_tick = m.sim_tick;
+    model->contact_count = static_cast<int>(m.contacts.size());
+    return HAPFEM_OK;
+  });
+}
+
+int hapfem_get_status(hapfem_session* session, hapfem_status* status) {
+  if (session == nullptr || status == nullptr)
+    return Fail(HAPFEM_E_ARGUMENT, "hapfem_get_status: null session or status");
+  return Guard([&] {
+    const hapfem::client::ClientStatus s = session->client->status();
+    *status = hapfem_status{};
+    status->connected = s.state == ConnectionState::kConnected;
+    if (s.welcome) {
+      status->tick_rate_hz = s.welcome->tick_rate_hz;
+      status->vertex_count = s.welcome->object.vertex_count;
+      status->triangle_count = s.welcome->object.triangle_count;
+    }
+    status->rtt_ms = s.smoothed_rtt_ns * 1e-6;
+    status->clock_offset_ms = s.clock_offset_ns * 1e-6;
+    status->datagrams_sent = s.counters.datagrams_sent;
+    status->datagrams_received = s.counters.datagrams_received;
+    const auto& contact = s.counters.channels[static_cast<size_t>(wire::Channel::Contact)];
+    status->contact_models = contact.received;
+    status->contact_models_lost = contact.lost;
+    status->frames_completed = s.counters.frames_completed;
+    return HAPFEM_OK;
+  });
+}
+
+int hapfem_get_mesh(hapfem_session* session, float* positions_m, size_t max_vertices,
+                    uint32_t* triangles, size_t max_triangles, size_t* vertex_count,
+                    size_t* triangle_count) {
+  if (session == nullptr || vertex_count == nullptr || triangle_count == nullptr)
+    return Fail(HAPFEM_E_ARGUMENT, "hapfem_get_mesh: null session or counts");
+  return Guard([&] {
+    const std::optional<hapfem::client::SurfaceMesh> mesh = session->client->mesh();
+    if (!mesh) return Fail(HAPFEM_E_NONE_YET, "no mesh yet (was fetch_mesh set?)");
+    *vertex_count = mesh->rest_positions_m.size() / 3;
+    *triangle_count = mesh->triangles.size() / 3;
+    if (max_vertices < *vertex_count || max_triangles < *triangle_count ||
+        (*vertex_count > 0 && positions_m == nullptr) ||
+        (*triangle_count > 0 && triangles == nullptr))
+      return Fail(HAPFEM_E_TOO_SMALL, "hapfem_get_mesh: the buffers are smaller than the mesh");
+    std::copy(mesh->rest_positions_m.begin(), mesh->rest_positions_m.end(), positions_m);
+    std::copy(mesh->triangles.begin(), mesh->triangles.end(), triangles);
+    return HAPFEM_OK;
+  });
+}
+
+int hapfem_get_frame(hapfem_session* session, float* positions_m, size_t max_vertices,
+                     uint32_t* frame_id) {
+  if (session == nullptr || frame_id == nullptr)
+    return Fail(HAPFEM_E_ARGUMENT, "hapfem_get_frame: null session or frame id");
+  return Guard([&] {
+    std::vector<float> positions;
+    const std::optional<uint32_t> id = session->client->CopyFrame(&positions);
+    if (!id) return Fail(HAPFEM_E_NONE_YET, "no complete vertex frame yet");
+    if (max_vertices < positions.size() / 3 || positions_m == nullptr)
+      return Fail(HAPFEM_E_TOO_SMALL, "hapfem_get_frame: the buffer is smaller than the frame");
+    std::copy(positions.begin(), positions.end(), positions_m);
+    *frame_id = *id;
+    return HAPFEM_OK;
+  });
+}
+
+int hapfem_command(hapfem_session* session, int kind, const char* argument, int timeout_ms) {
+  if (session == nullptr || kind < HAPFEM_COMMAND_RESET || kind > HAPFEM_COMMAND_LOAD_SCENE ||
+      timeout_ms < 0)
+    return Fail(HAPFEM_E_ARGUMENT, "hapfem_command: null session or an unknown command");
+  return Guard([&] {
+    const uint32_t id = session->client->SendCommand(static_cast<wire::CommandKind>(kind),
+                                                     argument != nullptr ? argument : "");
+    if (id == 0) return ClosedStatus(session->client->status());
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+    while (std::chrono::steady_clock::now() < deadline) {
+      if (const auto result = session->client->command_result(id)) {
+        if (result->error == wire::ErrorCode::None) return HAPFEM_OK;
+        return Fail(HAPFEM_E_REJECTED, std::string("command refused: ") +
+                                           wire::EnumNameErrorCode(result->error) + " " +
+                                           std::string(result->detail.view()));
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    return Fail(HAPFEM_E_NO_ANSWER, "no command result within the timeout");
+  });
+}
+
+int64_t hapfem_now_ns(void) { return hapfem::client::NowNs(); }
+
+const char* hapfem_last_error(void) { return last_error.c_str(); }
+
+const char* hapfem_version(void) { return "0.1.0 (protocol 1)"; }
+
+hapfem_renderer* hapfem_renderer_create(double max_force_n, double max_stiffness_n_per_m) {
+  try {
+    hapfem::client::RendererSettings s;
+    s.max_force_n = max_force_n;
+    s.max_stiffness_n_per_m = max_stiffness_n_per_m;
+    return new hapfem_renderer(s);
+  } catch (...) {
+    last_error = "hapfem_renderer_create: out of memory";
+    return nullptr;
+  }
+}
+
+void hapfem_renderer_destroy(hapfem_renderer* renderer) { delete renderer; }
+
+int hapfem_renderer_set_model(hapfem_renderer* renderer, const hapfem_contact_model* model) {
+  if (renderer == nullptr || model == nullptr)
+    return Fail(HAPFEM_E_ARGUMENT, "hapfem_renderer_set_model: null renderer or model");
+  hapfem::client::LocalContactModel m;
+  for (int i = 0; i < 3; ++i) {
+    m.x0_m[i] = model->pose_position_m[i];
+    m.force_n[i] = model->force_n[i];
+  }
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) m.stiffness_n_per_m(r, c) = model->stiffness_n_per_m[3 * r + c];
+  m.validity_radius_m = model->validity_radius_m;
+  m.expires_ns = model->expires_ns;
+  renderer->renderer.SetModel(m);
+  return HAPFEM_OK;
+}
+
+int hapfem_renderer_render(hapfem_renderer* renderer, const double x_m[3], int64_t now_ns,
+                           double force_n[3]) {
+  if (renderer == nullptr || x_m == nullptr || force_n == nullptr)
+    return Fail(HAPFEM_E_ARGUMENT, "hapfem_renderer_render: null renderer, position or force");
+  const Eigen::Vector3d f =
+      renderer->renderer.Render(Eigen::Vector3d(x_m[0], x_m[1], x_m[2]), now_ns);
+  for (int i = 0; i < 3; ++i) force_n[i] = f[i];
+  return HAPFEM_OK;
+}
+
+}  // extern "C"
