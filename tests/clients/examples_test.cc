@@ -22,5 +22,19 @@ TEST(ExamplesTest, TheCExampleConnectsAndFeelsAForce) {
   EXPECT_NE(output.find("largest"), std::string::npos) << output;
 }
 
+TEST(ExamplesTest, ThePythonExampleFeelsAForceAndGetsTheMeshAndAFrame) {
+  DaemonProcess daemon(DaemonConfigText(""));
+  ASSERT_TRUE(daemon.running());
+  std::string output;
+  const int status = RunProgram(
+      "/usr/bin/env",
+      {"PYTHONPATH=" HAPFEM_PYTHON_GENERATED ":" HAPFEM_PYTHON_CLIENT, "/usr/bin/python3",
+       HAPFEM_PYTHON_CLIENT "/example.py", "--port", std::to_string(daemon.udp_port())},
+      60000, &output);
+  EXPECT_EQ(status, 0) << output;
+  EXPECT_NE(output.find("haptic: connected, 1000 Hz"), std::string::npos) << output;
+  EXPECT_NE(output.find("viewer: mesh of"), std::string::npos) << output;
+}
+
 }  // namespace
 }  // namespace hapfem::client

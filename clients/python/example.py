@@ -1,0 +1,72 @@
+#!/usr/bin/python3
+"""hapfem Python client example: a haptic session lowers a probe onto the body until it feels
+0.5 N, and a viewer session downloads the surface mesh and one vertex frame.
+
+    PYTHONPATH=build/release/protocol/python:clients/python \\
+        /usr/bin/python3 clients/python/example.py [--host 127.0.0.1] [--port 47600]
+
+Exit status 0 when both worked (a force of at least 0.3 N felt; the mesh and a frame of the
+surface's size received), 1 otherwise.
+"""
+import argparse
+import math
+import sys
+import time
+
+from hapfem_client import Session, SessionError, wire
+
+
+def feel(host, port):
+    s = Session(host, port, name="hapfem-python-example")
+    w = s.connect()
+    print(f"haptic: connected, {w['tick_rate_hz']:.0f} Hz, {w['vertex_count']} surface vertices")
+    z, felt = 0.11, 0.0
+    next_t = time.monotonic()
+    for _ in range(4000):
+        z -= 0.02e-3  # 2 cm/s from 6 cm over the top face at rest (z = 0.05 m), 2 cm probe
+        s.send_pose((0.2, 0.0, z), velocity_m_per_s=(0.0, 0.0, -0.02))
+        next_t += 0.001
+        s.poll(max(0.0, next_t - time.monotonic()))
+        if s.contact is not None:
+            felt = max(felt, math.sqrt(sum(f * f for f in s.contact.force_n)))
+        if felt >= 0.5:
+            break
+    force = s.contact.force_n if s.contact else (0.0, 0.0, 0.0)
+    print(f"haptic: probe at z = {z:.4f} m, force ({force[0]:.3f}, {force[1]:.3f}, "
+          f"{force[2]:.3f}) N, largest {felt:.3f} N, {s.contact_models} contact models")
+    s.close()
+    return felt >= 0.3
+
+
+def view(host, port):
+    s = Session(host, port, role=wire.ROLE_VIEWER, name="hapfem-python-viewer",
+                streams=[(wire.STREAM_VERTEX_FRAMES, 30.0)], fetch_mesh=True)
+    w = s.connect()
+    deadline = time.monotonic() + 5.0
+    while (s.mesh is None or s.frame is None) and time.monotonic() < deadline:
+        s.poll(0.01)
+    s.close()
+    if s.mesh is None or s.frame is None:
+        print("viewer: no mesh or frame within 5 s")
+        return False
+    rest, triangles = s.mesh
+    print(f"viewer: mesh of {len(rest) // 3} vertices and {len(triangles) // 3} triangles, "
+          f"frame {s.frame_id} of {len(s.frame) // 3} vertices")
+    return len(rest) == 3 * w["vertex_count"] and len(s.frame) == len(rest)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--host", default="127.0.0.1")
+    parser.add_argument("--port", type=int, default=47600)
+    a = parser.parse_args()
+    try:
+        ok = feel(a.host, a.port) and view(a.host, a.port)
+    except SessionError as e:
+        print(f"example.py: {e}", file=sys.stderr)
+        return 1
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,333 @@
+"""One session with hapfemd over UDP (docs/PROTOCOL.md): the handshake, the envelope
+bookkeeping, reliable Control delivery (retransmitted until acknowledged), Ping when idle,
+the newest contact model, the mesh (with MissingChunks) and vertex frames. Single-threaded:
+call poll() often (it handles what arrived and the timers); send_pose() sends at once.
+"""
+import socket
+import time
+
+from . import wire
+
+MS = 1_000_000
+
+
+def now_ns():
+    return time.monotonic_ns()
+
+
+class SessionError(RuntimeError):
+    pass
+
+
+def _newer(a, b):
+    """Serial-number order of 32-bit sequences: a is newer than b."""
+    d = (a - b) & 0xFFFFFFFF
+    return 0 < d < 0x80000000
+
+
+class Session:
+    def __init__(self, host="127.0.0.1", port=47600, role=wire.ROLE_HAPTIC,
+                 name="hapfem-python", limits=(3.3, 400.0, 2.0), streams=(),
+                 fetch_mesh=False):
+        self.role, self.name, self.limits = role, name, limits
+        self.streams = list(streams)
+        if role == wire.ROLE_HAPTIC:
+            self.streams.append((wire.STREAM_CONTACT_MODELS, 1000.0))
+        self.fetch_mesh = fetch_mesh
+        self.socket = socket.socket(socket.getaddrinfo(host, port, type=socket.SOCK_DGRAM)[0][0],
+                                    socket.SOCK_DGRAM)
+        self.socket.connect((host, port))
+        self.session_id = 0
+        self.welcome = None
+        self.connected = False
+        self.closed_reason = None
+        self._sequence = [0] * 7
+        self._newest = wire.EnvelopeFields()
+        self._newest_ns = 0
+        self._last_sent_ns = self._last_received_ns = 0
+        self._control_next = 3      # Hello is Control 1, Connect 2
+        self._control_expected = 3  # the Welcome is the server's Control 2
+        self._pending = {}          # reliable Control sequence -> [bytes, due_ns, timeout_ns, sent]
+        self._ack_owed = False
+        self._rtt_ns = None
+        self.contact = None         # the newest wire.Contact
+        self._contact_sequence = 0
+        self.contact_received_ns = 0
+        self.contact_models = 0
+        self.stats = None
+        self.command_results = {}
+        self._next_command = 1
+        self.mesh = None            # (rest positions [x, y, z, ...], triangles [a, b, c, ...])
+        self._parts = {}
+        self._last_chunk_ns = 0
+        self.frame = None           # the newest complete frame: positions [x, y, z, ...]
+        self.frame_id = None
+        self.frames_completed = 0
+        self._frame_positions = None
+        self._frame_of_vertex = None
+
+    # ------------------------------------------------------------------ sending
+    def _envelope(self, channel, sequence, now):
+        return wire.EnvelopeFields(
+            self.session_id, channel, sequence, now, self._newest.channel,
+            self._newest.sequence, self._newest.send_time_ns,
+            now - self._newest_ns if self._newest_ns else 0,
+            self._control_expected - 1 if self.connected else 0)
+
+    def _send(self, data, now):
+        try:
+            self.socket.send(data)
+        except OSError:
+            return  # e.g. nobody listens (ECONNREFUSED): the timers decide
+        self._last_sent_ns = now
+        if self.connected:
+            self._ack_owed = False
+
+    def _send_reliable(self, kind, now, **values):
+        sequence = self._control_next
+        self._control_next += 1
+        data = wire.encode_simple(self._envelope(wire.CONTROL, sequence, now), kind, **values)
+        timeout = max(20 * MS, 2 * (self._rtt_ns or 0))
+        self._pending[sequence] = [data, now + timeout, timeout, 1]
+        self._send(data, now)
+        return sequence
+
+    def _send_unreliable(self, kind, now, **values):
+        data = wire.encode_simple(self._envelope(wire.CONTROL, self._control_next - 1, now),
+                                  kind, **values)
+        self._send(data, now)
+
+    def send_pose(self, position_m, orientation_wxyz=(1.0, 0.0, 0.0, 0.0),
+                  velocity_m_per_s=(0.0, 0.0, 0.0)):
+        """Sends the probe's pose; returns its sequence (the contact models echo it)."""
+        if not self.connected:
+            raise SessionError("send_pose: not connected")
+        now = now_ns()
+        self._sequence[wire.PROBE] += 1
+        sequence = self._sequence[wire.PROBE]
+        self._send(wire.encode_pose(self._envelope(wire.PROBE, sequence, now), position_m,
+                                    orientation_wxyz, velocity_m_per_s), now)
+        return sequence
+
+    def command(self, kind, argument="", timeout_s=2.0):
+        """Sends a Command and waits for its result: (error code, detail)."""
+        command_id = self._next_command
+        self._next_command += 1
+        self._send_reliable("Command", now_ns(), command_id=command_id, kind=kind,
+                            argument=argument)
+        deadline = time.monotonic() + timeout_s
+        while command_id not in self.command_results and time.monotonic() < deadline:
+            self.poll(0.005)
+        if command_id not in self.command_results:
+            raise SessionError("command: no result within the timeout")
+        return self.command_results.pop(command_id)
+
+    # ------------------------------------------------------------------ connecting
+    def connect(self, timeout_s=6.0, attempts=20, interval_s=0.25):
+        """Hello -> Challenge -> Connect -> Welcome. Raises SessionError on Reject or silence."""
+        deadline = time.monotonic() + timeout_s
+        cookie = None
+        for _ in range(attempts):
+            now = now_ns()
+            if cookie is None:
+                data = wire.encode_hello(self._envelope(wire.CONTROL, 1, now), self.role,
+                                         self.name, self.limits, self.streams)
+            else:
+                data = wire.encode_connect(self._envelope(wire.CONTROL, 2, now), cookie,
+                                           self.role, self.name, self.limits, self.streams)
+            self._send(data, now)
+            answer_by = min(deadline, time.monotonic() + interval_s)
+            while time.monotonic() < answer_by:
+                r = self._receive(max(0.0, answer_by - time.monotonic()))
+                if r is None:
+                    continue
+                if r.kind == "Reject":
+                    raise SessionError(f"rejected: reason {r.message.Reason()}, "
+                                       f"{(r.message.Detail() or b'').decode()}")
+                if r.kind == "Challenge" and cookie is None:
+                    cookie = bytes(r.message.Cookie(i) for i in range(r.message.CookieLength()))
+                    break
+                if r.kind == "Welcome":
+                    return self._on_welcome(r)
+            if time.monotonic() >= deadline:
+                break
+        raise SessionError("no answer from the server")
+
+    def _on_welcome(self, r):
+        w = r.message
+        o = w.Object()
+        self.session_id = w.SessionId()
+        self.welcome = {"tick_rate_hz": w.TickRateHz(), "object_id": o.ObjectId(),
+                        "mesh_version": o.MeshVersion(), "vertex_count": o.VertexCount(),
+                        "triangle_count": o.TriangleCount(),
+                        "ping_interval_ms": w.PingIntervalMs(),
+                        "drop_after_ms": w.DropAfterMs()}
+        self.connected = True
+        self._ack_owed = True
+        n = o.VertexCount()
+        self._frame_positions = [0.0] * (3 * n)
+        self._frame_of_vertex = [None] * n
+        now = now_ns()
+        if self.fetch_mesh:
+            for part in (wire.PART_REST_POSITIONS, wire.PART_TRIANGLES):
+                self._send_reliable("MeshRequest", now, object_id=o.ObjectId(), part=part)
+            self._last_chunk_ns = now
+        self.poll(0)
+        return self.welcome
+
+    def close(self):
+        """Goodbye, three times, 10 ms apart."""
+        if self.connected:
+            for i in range(3):
+                self._send_unreliable("Goodbye", now_ns())
+                if i < 2:
+                    time.sleep(0.01)
+        self.connected = False
+        self.closed_reason = self.closed_reason or "client goodbye"
+        self.socket.close()
+
+    # ------------------------------------------------------------------ receiving
+    def _receive(self, timeout_s):
+        self.socket.settimeout(timeout_s if timeout_s > 0 else 0.0)
+        try:
+            data = self.socket.recv(2048)
+        except (BlockingIOError, socket.timeout, TimeoutError, ConnectionRefusedError):
+            return None
+        r = wire.decode(data)
+        if r is None:
+            return None
+        now = now_ns()
+        e = r.envelope
+        if self.connected and e.session_id != self.session_id:
+            return None
+        if e.echo_sequence and e.echo_send_time_ns:
+            self._rtt_ns = max(0, now - e.echo_send_time_ns - e.echo_hold_ns)
+        self._newest, self._newest_ns, self._last_received_ns = e, now, now
+        return r
+
+    def poll(self, timeout_s=0.0):
+        """Handles every datagram that arrives within timeout_s (at least the waiting ones) and
+        the timers. Returns the number handled."""
+        handled = 0
+        deadline = time.monotonic() + timeout_s
+        while True:
+            r = self._receive(max(0.0, deadline - time.monotonic()) if handled == 0 else 0.0)
+            if r is None:
+                break
+            handled += 1
+            if self.connected:
+                self._handle(r, now_ns())
+        self._timers(now_ns())
+        return handled
+
+    def _handle(self, r, now):
+        e = r.envelope
+        for sequence in [s for s in self._pending if not _newer(s, e.control_ack)]:
+            del self._pending[sequence]
+        if e.channel == wire.CONTROL:
+            if r.kind == "Ping":
+                self._send_unreliable("Pong", now, ping_sequence=e.sequence)
+            elif r.kind == "Goodbye":
+                self.connected = False
+                self.closed_reason = f"server goodbye (reason {r.message.Reason()})"
+            elif r.kind not in ("Pong", "Challenge", "Reject"):
+                if e.sequence != self._control_expected:
+                    self._ack_owed = not _newer(e.sequence, self._control_expected)
+                    return
+                self._control_expected += 1
+                self._ack_owed = True
+                if r.kind == "CommandResult":
+                    m = r.message
+                    self.command_results[m.CommandId()] = (m.Error(),
+                                                           (m.Detail() or b"").decode())
+            return
+        if r.kind == "ContactModel":
+            if self.contact is None or _newer(e.sequence, self._contact_sequence):
+                self._contact_sequence = e.sequence
+                self.contact = wire.contact_of(r.message)
+                self.contact_received_ns = now
+                self.contact_models += 1
+        elif r.kind == "Stats":
+            s = r.message
+            self.stats = {"sim_tick": s.SimTick(), "step_ms_median": s.StepMsMedian(),
+                          "step_ms_p99": s.StepMsP99(), "ticks_missed": s.TicksMissed(),
+                          "sessions": s.Sessions()}
+        elif r.kind == "MeshChunk":
+            self._on_mesh_chunk(r.message, now)
+        elif r.kind == "VertexFrameChunk":
+            self._on_frame_chunk(r.message)
+
+    def _on_mesh_chunk(self, c, now):
+        if self.mesh is not None or c.ObjectId() != self.welcome["object_id"]:
+            return
+        part = self._parts.setdefault(c.Part(), {"version": c.MeshVersion(), "chunks": {},
+                                                 "count": c.ChunkCount()})
+        if c.MeshVersion() != part["version"]:
+            return
+        self._last_chunk_ns = now
+        if c.Part() == wire.PART_REST_POSITIONS:
+            data = [c.PositionsM(i) for i in range(c.PositionsMLength())]
+        else:
+            data = [c.Indices(i) for i in range(c.IndicesLength())]
+        part["chunks"][c.ChunkIndex()] = data
+        done = [p for p in self._parts.values() if len(p["chunks"]) == p["count"]]
+        if len(done) == 2:
+            whole = {k: [x for i in range(p["count"]) for x in p["chunks"][i]]
+                     for k, p in self._parts.items()}
+            self.mesh = (whole[wire.PART_REST_POSITIONS], whole[wire.PART_TRIANGLES])
+
+    def _on_frame_chunk(self, c):
+        if c.MeshVersion() != self.welcome["mesh_version"] or self._frame_positions is None:
+            return
+        frame, first, count = c.FrameId(), c.FirstVertex(), c.Count()
+        if first + count > len(self._frame_of_vertex):
+            return
+        if c.Encoding() == wire.ENCODING_FLOAT32:
+            values = [c.PositionsM(i) for i in range(3 * count)]
+        else:
+            b = c.Bounds()
+            lo, hi = b.MinM(wire.Vec3.Vec3()), b.MaxM(wire.Vec3.Vec3())
+            lo, hi = (lo.X(), lo.Y(), lo.Z()), (hi.X(), hi.Y(), hi.Z())
+            values = [lo[i % 3] + c.Quantized(i) / 65535.0 * (hi[i % 3] - lo[i % 3])
+                      for i in range(3 * count)]
+        for v in range(count):
+            held = self._frame_of_vertex[first + v]
+            if held is not None and not _newer(frame, held):
+                continue
+            self._frame_of_vertex[first + v] = frame
+            self._frame_positions[3 * (first + v):3 * (first + v) + 3] = values[3 * v:3 * v + 3]
+        if all(f == frame for f in self._frame_of_vertex) and frame != self.frame_id:
+            self.frame_id = frame
+            self.frame = list(self._frame_positions)
+            self.frames_completed += 1
+
+    def _timers(self, now):
+        if not self.connected:
+            return
+        if now - self._last_received_ns > self.welcome["drop_after_ms"] * MS:
+            self.connected = False
+            self.closed_reason = "timeout"
+            return
+        for entry in self._pending.values():
+            if now >= entry[1]:
+                if entry[3] >= 11:
+                    self.connected = False
+                    self.closed_reason = "control lost"
+                    return
+                self._send(entry[0], now)
+                entry[2] = min(2 * entry[2], 1000 * MS)
+                entry[1] = now + entry[2]
+                entry[3] += 1
+        if self.fetch_mesh and self.mesh is None and now - self._last_chunk_ns > max(
+                20 * MS, 2 * (self._rtt_ns or 0)):
+            for part_id, part in self._parts.items():
+                missing = [i for i in range(part["count"]) if i not in part["chunks"]]
+                if missing:
+                    self._send_reliable("MissingChunks", now, object_id=self.welcome["object_id"],
+                                        mesh_version=part["version"], part=part_id,
+                                        chunk_indices=missing)
+            self._last_chunk_ns = now
+        if self._ack_owed:
+            self._send_unreliable("Pong", now, ping_sequence=0)
+        elif now - self._last_sent_ns > self.welcome["ping_interval_ms"] * MS:
+            self._send_unreliable("Ping", now)
