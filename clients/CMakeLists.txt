@@ -7,6 +7,8 @@ add_library(hapfem_client STATIC
   client.cc
   connection.cc
   contact_renderer.cc
+  probe_motion.cc
+  server_metrics.cc
   udp_socket.cc
 )
 set_target_properties(hapfem_client PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -333,6 +333,7 @@ void Connection::OnFrameChunk(const protocol::VertexFrameChunk& chunk) {
     ++counters_.frame_chunks_stale;
     return;
   }
+  if (!first_frame_) first_frame_ = chunk.frame_id;
   switch (frames_->Apply(chunk)) {
     case protocol::ChunkResult::kApplied:
       ++counters_.frame_chunks_applied;
@@ -443,5 +444,10 @@ std::span<const float> Connection::frame_positions() const {
 }
 
 uint32_t Connection::newest_frame() const { return frames_ ? frames_->newest_frame() : 0; }
+
+uint64_t Connection::frames_seen() const {
+  if (!first_frame_ || !frames_->any()) return 0;
+  return static_cast<uint32_t>(frames_->newest_frame() - *first_frame_) + 1u;
+}
 
 }  // namespace hapfem::client

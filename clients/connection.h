@@ -152,6 +152,9 @@ class Connection {
   /// Every surface vertex's newest position (3 floats each), empty before the Welcome.
   std::span<const float> frame_positions() const;
   uint32_t newest_frame() const;
+  /// Frames the server sent us since the first chunk we received (frame ids count up by one
+  /// per frame sent to the session), whether or not they completed here.
+  uint64_t frames_seen() const;
   /// Complete once both parts arrived (fetch_mesh).
   const std::optional<SurfaceMesh>& mesh() const { return mesh_; }
 
@@ -220,7 +223,7 @@ class Connection {
   int64_t last_mesh_chunk_ns_ = 0;
   std::optional<SurfaceMesh> mesh_;
   std::unique_ptr<protocol::VertexFrameAssembler> frames_;
-  std::optional<uint32_t> completed_frame_;
+  std::optional<uint32_t> completed_frame_, first_frame_;
 };
 
 }  // namespace hapfem::client

@@ -24,6 +24,8 @@ class UdpSocket {
   /// Waits up to timeout_ms (0: do not wait) for one datagram. @returns its size, 0 if none
   /// came.
   size_t Receive(std::span<uint8_t> buffer, int timeout_ms);
+  /// The descriptor, to wait on several sockets at once (poll).
+  int fd() const { return fd_; }
 
  private:
   int fd_ = -1;

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <thread>
 
+#include "clients/server_metrics.h"
 #include "daemon_process.h"
 
 namespace hapfem::client {
@@ -81,7 +82,7 @@ TEST(ClientDaemonTest, HapticClientFeelsTheBeamAndMeasuresItsLatency) {
   // The daemon saw the goodbye: its session is gone from the metrics within a second.
   bool gone = false;
   for (int i = 0; i < 100 && !gone; ++i) {
-    gone = server::testing::HttpGet(daemon.http_port(), "/metrics").find("hapfem_sessions 0") !=
+    gone = HttpGet("127.0.0.1", daemon.http_port(), "/metrics").find("hapfem_sessions 0") !=
            std::string::npos;
     if (!gone) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }

@@ -22,7 +22,7 @@ target_link_libraries(hapfem-poke PRIVATE hapfem_test_client hapfem_warnings)
 add_library(hapfem_test_daemon STATIC daemon_process.cc)
 target_compile_definitions(hapfem_test_daemon PRIVATE HAPFEMD_PATH="$<TARGET_FILE:hapfemd>")
 target_include_directories(hapfem_test_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(hapfem_test_daemon PUBLIC GTest::gtest PRIVATE hapfem_warnings)
+target_link_libraries(hapfem_test_daemon PUBLIC GTest::gtest hapfem_client PRIVATE hapfem_warnings)
 add_dependencies(hapfem_test_daemon hapfemd)
 
 add_executable(hapfem_daemon_tests

@@ -16,6 +16,8 @@
 
 #include <gtest/gtest.h>
 
+#include "clients/server_metrics.h"
+
 #include "test_scene_text.h"
 
 namespace hapfem::server::testing {
@@ -159,25 +161,7 @@ int RunProgram(const std::string& path, const std::vector<std::string>& argument
 }
 
 std::string HttpGet(uint16_t port, const std::string& path) {
-  const int fd = socket(AF_INET, SOCK_STREAM, 0);
-  timeval timeout{5, 0};
-  setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
-  setsockopt(fd, SOL_SOCKET, SO_SNDTIMEO, &timeout, sizeof timeout);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_port = htons(port);
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  std::string response;
-  if (connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0) {
-    const std::string request = "GET " + path + " HTTP/1.0\r\nHost: 127.0.0.1\r\n\r\n";
-    if (send(fd, request.data(), request.size(), 0) == static_cast<ssize_t>(request.size())) {
-      char buffer[4096];
-      ssize_t n;
-      while ((n = recv(fd, buffer, sizeof buffer, 0)) > 0) response.append(buffer, n);
-    }
-  }
-  close(fd);
-  return response;
+  return client::HttpGet("127.0.0.1", port, path);
 }
 
 }  // namespace hapfem::server::testing

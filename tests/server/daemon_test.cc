@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include "clients/server_metrics.h"
 #include "daemon_process.h"
 #include "protocol/chunking.h"
 #include "udp_test_client.h"
@@ -37,12 +38,7 @@ protocol::ProbePose PoseAtDepth(double depth_m) {
   return p;
 }
 
-// Metric value from /metrics text ("name{labels} value" or "name value"); NaN if absent.
-double MetricValue(const std::string& text, const std::string& name_and_labels) {
-  const size_t at = text.find("\n" + name_and_labels + " ");
-  if (at == std::string::npos) return NAN;
-  return std::stod(text.substr(at + name_and_labels.size() + 2));
-}
+using client::MetricValue;
 
 TEST(DaemonTest, HandshakeGivesAWelcomeWithTheObject) {
   DaemonProcess daemon(DaemonConfigText(""));

@@ -1,0 +1,92 @@
+// hapfem-load: a scripted load on hapfemd, with figures, JSON, thresholds and a plot
+// (docs/CLIENTS.md). Loopback only; bounded in sessions (64) and time (600 s).
+//   hapfem-load --port 47600 --haptic 2 --viewers 2 --duration 10 --motion circle
+//               --json load.json --plot load.png --max-latency-p99-ms 5 --max-loss 0.01
+// Exit status: 0 the run met every threshold given, 3 it did not, 2 bad flags or set-up.
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "clients/load/load_report.h"
+#include "clients/load/load_run.h"
+
+int main(int argc, char** argv) {
+  using namespace hapfem::client;
+  LoadSettings s;
+  LoadThresholds t;
+  std::string json_path, plot_path, centre;
+  CLI::App app{"hapfem-load: a scripted load on hapfemd, measured (docs/CLIENTS.md)"};
+  app.add_option("--host", s.host, "server (loopback only; default 127.0.0.1)");
+  app.add_option("--port", s.port, "server UDP port (default 47600)");
+  app.add_option("--http-port", s.http_port, "server metrics port, 0: do not read (default 47601)");
+  app.add_option("--haptic", s.haptic, "haptic sessions (default 1)")->check(CLI::Range(0, 64));
+  app.add_option("--viewers", s.viewers, "viewer sessions (default 0)")->check(CLI::Range(0, 64));
+  app.add_option("--observers", s.observers, "observer sessions (default 0)")
+      ->check(CLI::Range(0, 64));
+  app.add_option("--pose-rate", s.pose_rate_hz, "poses per second per haptic session (1000)");
+  app.add_option("--frame-rate", s.frame_rate_hz, "vertex frames asked per viewer, Hz (60)");
+  app.add_option("--stats-rate", s.stats_rate_hz, "server stats asked per session, Hz (10)");
+  app.add_option("--duration", s.duration_s, "seconds of load (default 5, at most 600)");
+  app.add_option("--motion", s.motion.kind, "static, poke, circle, walk or replay (poke)");
+  app.add_option("--centre", centre, "x,y,z of the motion's centre, m (0.2,0,0.07)");
+  app.add_option("--depth", s.motion.depth_m, "how far below the centre it presses, m (0.01)");
+  app.add_option("--radius", s.motion.radius_m, "circle / walk radius, m (0.03)");
+  app.add_option("--period", s.motion.period_s, "poke / circle period, s (2)");
+  app.add_option("--speed", s.motion.speed_m_per_s, "walk speed, m/s (0.05)");
+  app.add_option("--replay", s.motion.replay_file, "pose file for --motion replay");
+  app.add_option("--spacing", s.spacing_m, "haptic probes side by side along x, m (0.05)");
+  app.add_option("--window", s.window_s, "time-series resolution, s (0.1)");
+  app.add_option("--json", json_path, "write the figures as JSON here");
+  app.add_option("--plot", plot_path, "write a PNG of latency and jitter over time here");
+  app.add_option("--max-loss", t.max_loss, "fail above this loss of contact models or chunks");
+  app.add_option("--max-latency-p99-ms", t.max_latency_p99_ms, "fail above this p99, ms");
+  app.add_option("--max-latency-p999-ms", t.max_latency_p999_ms, "fail above this p99.9, ms");
+  app.add_option("--min-frame-completeness", t.min_frame_completeness,
+                 "fail below this fraction of frames complete");
+  app.add_option("--min-frame-rate", t.min_frame_rate_hz, "fail below this frame rate, Hz");
+  app.add_option("--max-missed-ticks", t.max_missed_ticks,
+                 "fail above this fraction of the server's ticks missed");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  if (!centre.empty()) {
+    double x, y, z;
+    if (std::sscanf(centre.c_str(), "%lf,%lf,%lf", &x, &y, &z) != 3) {
+      std::fprintf(stderr, "hapfem-load: --centre %s: must be x,y,z in metres\n", centre.c_str());
+      return 2;
+    }
+    s.motion.centre_m = {x, y, z};
+  }
+  LoadResult result;
+  try {
+    result = RunLoad(s);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hapfem-load: %s\n", e.what());
+    return 2;
+  }
+  const LoadFigures figures = Summarise(result);
+  const std::vector<std::string> violations = Violations(figures, t);
+  std::fputs(SummaryText(result, figures).c_str(), stdout);
+  for (const std::string& v : violations) std::printf("THRESHOLD NOT MET: %s\n", v.c_str());
+  const std::string json = Json(result, figures, violations);
+  if (!json_path.empty()) std::ofstream(json_path) << json;
+  if (!plot_path.empty()) {
+    // The plot is drawn by Debian's matplotlib from the JSON.
+    std::string data = json_path;
+    if (data.empty()) {
+      data = plot_path + ".json";
+      std::ofstream(data) << json;
+    }
+    const std::string command = std::string("/usr/bin/python3 '") + HAPFEM_LOAD_PLOT_SCRIPT +
+                                "' '" + data + "' '" + plot_path + "'";
+    if (std::system(command.c_str()) != 0)
+      std::fprintf(stderr, "hapfem-load: the plot failed (%s)\n", command.c_str());
+  }
+  return violations.empty() ? 0 : 3;
+}
