@@ -9,6 +9,7 @@ add_library(hapfem_client STATIC
   contact_renderer.cc
   probe_motion.cc
   server_metrics.cc
+  simulated_device.cc
   udp_socket.cc
 )
 set_target_properties(hapfem_client PROPERTIES POSITION_INDEPENDENT_CODE ON)

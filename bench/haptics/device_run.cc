@@ -5,12 +5,12 @@
 #include <vector>
 
 #include "clients/contact_renderer.h"
+#include "clients/simulated_device.h"
 
 namespace hapfem::haptics {
 namespace {
 
 constexpr int kApproachTicks = 500, kHoldTicks = 1000, kReleaseTicks = 500, kRestTicks = 500;
-constexpr int kSubsteps = 10;      // device physics per servo tick
 constexpr int kSwingWindow = 300;  // ticks at the end of the hold
 constexpr int64_t kTickNs = 1'000'000;
 
@@ -43,7 +43,14 @@ DeviceRunResult RunDevice(HapticRig* rig, const DeviceModel& device, const Devic
   const int delay = std::max(0, s.delay_ticks);
   std::vector<Sent> poses(total + 1);
   std::vector<client::LocalContactModel> models(total + 1);
-  Vec3 x(s.x_m, s.y_m, above), v = Vec3::Zero();
+  client::SimulatedDeviceSettings ds;
+  ds.info = {device.name, device.max_force_n, device.max_stiffness_n_per_m, 0.0};
+  ds.mass_kg = device.mass_kg;
+  ds.damping_n_s_per_m = device.damping_n_s_per_m;
+  ds.hand_stiffness_n_per_m = s.hand_stiffness_n_per_m;
+  ds.hand_damping_n_s_per_m = s.hand_damping_n_s_per_m;
+  ds.servo_period_s = dt;
+  client::SimulatedDevice hand_held(ds, Vec3(s.x_m, s.y_m, above));
   ProbeDrive drive;
   drive.active = true;
   drive.tool = {ToolShape::kSphere, s.radius_m, 0.0};
@@ -51,7 +58,9 @@ DeviceRunResult RunDevice(HapticRig* rig, const DeviceModel& device, const Devic
   DeviceRunResult r;
   double swing_min = 1e9, swing_max = -1e9, hold_force = 0;
   for (int t = 0; t < total; ++t) {
-    poses[t] = {x, v};
+    const client::DeviceState state = hand_held.Read();
+    const Vec3& x = state.position_m;
+    poses[t] = {x, state.velocity_m_per_s};
     // The server's tick: the pose sent `delay` ticks ago; its model leaves now.
     const Sent& in = poses[std::max(0, t - delay)];
     drive.position_m = in.position;
@@ -68,25 +77,21 @@ DeviceRunResult RunDevice(HapticRig* rig, const DeviceModel& device, const Devic
     if (t >= delay) renderer.SetModel(models[t - delay]);
     const Vec3 f = renderer.Render(x, t * kTickNs);
     r.max_force_n = std::max(r.max_force_n, f.norm());
-    const Vec3 hand_target(s.x_m, s.y_m, target_z(t));
-    const double h = dt / kSubsteps;
-    for (int k = 0; k < kSubsteps; ++k) {
-      const Vec3 hand = s.hand_stiffness_n_per_m * (hand_target - x) - s.hand_damping_n_s_per_m * v;
-      v += h * (f + hand - device.damping_n_s_per_m * v) / device.mass_kg;
-      r.energy_j += f.dot(v) * h;
-      x += h * v;
-    }
-    if (!x.allFinite() || !f.allFinite()) {
+    hand_held.set_hand_target(Vec3(s.x_m, s.y_m, target_z(t)));
+    hand_held.Command(f);
+    const Vec3& moved = hand_held.position();
+    if (!moved.allFinite() || !f.allFinite()) {
       r.finite = false;
       break;
     }
     const int hold_end = kApproachTicks + kHoldTicks;
     if (t >= hold_end - kSwingWindow && t < hold_end) {
-      swing_min = std::min(swing_min, x.z());
-      swing_max = std::max(swing_max, x.z());
+      swing_min = std::min(swing_min, moved.z());
+      swing_max = std::max(swing_max, moved.z());
       hold_force += f.z() / kSwingWindow;
     }
   }
+  r.energy_j = hand_held.energy_j();
   r.hold_swing_m = swing_max - swing_min;
   r.hold_force_n = hold_force;
   return r;

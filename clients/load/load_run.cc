@@ -55,13 +55,6 @@ bool IsLoopback(const std::string& host) {
 
 }  // namespace
 
-double Percentile(std::vector<double>* values, double q) {
-  if (values->empty()) return 0.0;
-  std::sort(values->begin(), values->end());
-  const size_t rank = static_cast<size_t>(std::ceil(q * values->size()));
-  return (*values)[std::clamp<size_t>(rank, 1, values->size()) - 1];
-}
-
 ServerCounters ReadServerCounters(const std::string& host, uint16_t http_port) {
   ServerCounters c;
   if (http_port == 0) return c;

@@ -10,6 +10,7 @@
 
 #include "clients/connection.h"
 #include "clients/probe_motion.h"
+#include "clients/statistics.h"
 
 namespace hapfem::client {
 
@@ -70,8 +71,5 @@ struct LoadResult {
 LoadResult RunLoad(const LoadSettings& settings);
 
 ServerCounters ReadServerCounters(const std::string& host, uint16_t http_port);
-
-/// Nearest-rank percentile (q in [0, 1]) of values, sorted in place; 0 if empty.
-double Percentile(std::vector<double>* values, double q);
 
 }  // namespace hapfem::client

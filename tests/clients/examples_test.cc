@@ -98,6 +98,25 @@ TEST(ExamplesTest, TheLoadTesterExitsThreeWhenAThresholdIsMissed) {
   EXPECT_NE(output.find("THRESHOLD NOT MET: pose->force latency p99"), std::string::npos) << output;
 }
 
+// The device bridge with its simulated Touch: the scripted hand pokes the beam, the device
+// feels it, and the rendering does no net work on the device (passive).
+TEST(ExamplesTest, TheDeviceBridgeTouchesTheBeamAndFeelsAForce) {
+  DaemonProcess daemon(DaemonConfigText(""));
+  ASSERT_TRUE(daemon.running());
+  const std::string json = (daemon.directory() / "device.json").string();
+  std::string output;
+  const int status = RunProgram(HAPFEM_DEVICE,
+                                {"--port", std::to_string(daemon.udp_port()), "--duration", "3",
+                                 "--expect-force", "0.3", "--json", json},
+                                30000, &output);
+  EXPECT_EQ(status, 0) << output;
+  std::ifstream in(json);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const size_t at = text.find("\"work_j\": ");
+  ASSERT_NE(at, std::string::npos) << text;
+  EXPECT_LE(std::stod(text.substr(at + 10)), 1e-6) << text;  // passive: 1 uJ of rounding
+}
+
 TEST(ExamplesTest, TheLoadTesterRefusesAnAddressThatIsNotLoopback) {
   std::string output;
   const int status =

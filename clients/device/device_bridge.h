@@ -1,0 +1,36 @@
+#pragma once
+// hapfem-device's servo loop (docs/CLIENTS.md): at the servo rate, read the device, send its
+// pose to hapfemd, take the newest contact model the network thread holds, render the force
+// from it (clients/contact_renderer) and command it. The network never blocks the loop: the
+// pose goes out from this thread in one send, the model is a copy of the newest one.
+
+#include <cstdint>
+#include <functional>
+
+#include "clients/client.h"
+#include "clients/contact_renderer.h"
+#include "clients/haptic_device.h"
+
+namespace hapfem::client {
+
+struct BridgeSettings {
+  double servo_rate_hz = 1000.0;
+  double pose_rate_hz = 1000.0;  // poses sent, at most the servo rate
+  double duration_s = 5.0;
+  RendererSettings renderer;  // its limits are set from the device's
+};
+
+struct BridgeResult {
+  uint64_t servo_ticks = 0;
+  uint64_t late_ticks = 0;  // began more than one period after their time
+  uint64_t poses_sent = 0;
+  uint64_t models_used = 0;  // contact models handed to the renderer
+  double max_force_n = 0;    // rendered
+};
+
+/// Runs the loop for the settings' duration. `every_tick(t_s)` runs first in each tick (a
+/// scripted hand moves the simulated device's target there).
+BridgeResult RunBridge(HapticDevice* device, Client* client, const BridgeSettings& settings,
+                       const std::function<void(double t_s)>& every_tick);
+
+}  // namespace hapfem::client

@@ -1,0 +1,147 @@
+// hapfem-device: the haptic device bridge (docs/CLIENTS.md). A servo loop at 1 kHz or more
+// renders hapfemd's contact models on a device. Ships a simulated device (a point mass held
+// by a scripted hand), so it runs anywhere; a real device plugs in through HapticDevice
+// (clients/haptic_device.h).
+//   hapfem-device --port 47600 --device touch --motion poke --centre 0.1,0,0.08 --depth 0.03
+// Exit status: 0 it ran (and felt --expect-force if given), 1 it felt less, 2 bad flags or no
+// session.
+
+#include <cstdio>
+#include <fstream>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "clients/device/device_bridge.h"
+#include "clients/probe_motion.h"
+#include "clients/simulated_device.h"
+#include "clients/statistics.h"
+
+int main(int argc, char** argv) {
+  using namespace hapfem::client;
+  std::string host = "127.0.0.1", device_name = "touch", centre, json_path;
+  uint16_t port = 47600;
+  BridgeSettings bridge;
+  MotionSettings hand;
+  hand.kind = "poke";
+  hand.centre_m = {0.1, 0.0, 0.08};
+  hand.depth_m = 0.03;
+  hand.period_s = 3.0;
+  bool zero_order_hold = false;
+  double expect_force_n = 0.0;
+  CLI::App app{"hapfem-device: renders hapfemd's contact models on a haptic device"};
+  app.add_option("--host", host, "server (default 127.0.0.1)");
+  app.add_option("--port", port, "server UDP port (default 47600)");
+  app.add_option("--device", device_name,
+                 "simulated device: touch (3.3 N, 400 N/m) or omega "
+                 "(12 N, 5000 N/m)");
+  app.add_option("--servo-rate", bridge.servo_rate_hz, "servo loop rate, Hz (1000)")
+      ->check(CLI::Range(100.0, 10000.0));
+  app.add_option("--pose-rate", bridge.pose_rate_hz, "poses sent, Hz (1000)")
+      ->check(CLI::Range(1.0, 10000.0));
+  app.add_option("--duration", bridge.duration_s, "seconds (default 5, at most 3600)")
+      ->check(CLI::Range(0.0, 3600.0));
+  app.add_option("--motion", hand.kind, "the hand's script: static, poke, circle, walk, replay");
+  app.add_option("--centre", centre, "x,y,z of the hand's script, m (0.1,0,0.08)");
+  app.add_option("--depth", hand.depth_m, "how far below the centre the hand goes, m (0.03)");
+  app.add_option("--radius", hand.radius_m, "circle / walk radius, m");
+  app.add_option("--period", hand.period_s, "poke / circle period, s (3)");
+  app.add_option("--replay", hand.replay_file, "pose file for --motion replay");
+  app.add_flag("--zero-order-hold", zero_order_hold, "render the force alone, not F + K dx");
+  app.add_option("--expect-force", expect_force_n, "exit 1 unless a force this large was felt, N");
+  app.add_option("--json", json_path, "write the figures as JSON here");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  if (!centre.empty()) {
+    double x, y, z;
+    if (std::sscanf(centre.c_str(), "%lf,%lf,%lf", &x, &y, &z) != 3) {
+      std::fprintf(stderr, "hapfem-device: --centre %s: must be x,y,z in metres\n", centre.c_str());
+      return 2;
+    }
+    hand.centre_m = {x, y, z};
+  }
+  SimulatedDeviceSettings ds;
+  if (device_name == "omega") {
+    ds.info = {"simulated omega.x", 12.0, 5000.0, 20.0};
+    ds.mass_kg = 0.3;
+    ds.damping_n_s_per_m = 1.0;
+  } else if (device_name != "touch") {
+    std::fprintf(stderr, "hapfem-device: --device %s: must be touch or omega\n",
+                 device_name.c_str());
+    return 2;
+  }
+  ds.servo_period_s = 1.0 / bridge.servo_rate_hz;
+  bridge.renderer.use_stiffness = !zero_order_hold;
+
+  try {
+    ProbeMotion script(hand);
+    SimulatedDevice device(ds, script.At(0.0));
+    ClientSettings cs;
+    cs.host = host;
+    cs.port = port;
+    cs.connection.client_name = "hapfem-device (" + ds.info.name + ")";
+    cs.connection.device_limits = hapfem::wire::DeviceLimits(
+        static_cast<float>(ds.info.max_force_n), static_cast<float>(ds.info.max_stiffness_n_per_m),
+        static_cast<float>(ds.info.max_damping_n_s_per_m));
+    std::mutex latency_mutex;
+    std::vector<double> latencies_ms;
+    cs.events.on_pose_answered = [&](uint32_t, int64_t ns) {
+      std::lock_guard lock(latency_mutex);
+      latencies_ms.push_back(ns * 1e-6);
+    };
+    Client client(cs);
+    if (!client.Connect()) {
+      std::fprintf(stderr, "hapfem-device: no session with %s:%u: %s\n", host.c_str(), port,
+                   ToString(client.status().close_reason));
+      return 2;
+    }
+    const BridgeResult r = RunBridge(&device, &client, bridge,
+                                     [&](double t) { device.set_hand_target(script.At(t)); });
+    const ClientStatus status = client.status();
+    client.Close();
+    std::vector<double> l;
+    {
+      std::lock_guard lock(latency_mutex);
+      l = latencies_ms;
+    }
+    const double p50 = Percentile(&l, 0.5), p99 = Percentile(&l, 0.99);
+    const auto& contact =
+        status.counters.channels[static_cast<size_t>(hapfem::wire::Channel::Contact)];
+    std::printf("hapfem-device: %s, %.0f Hz servo, %s for %.1f s\n", ds.info.name.c_str(),
+                bridge.servo_rate_hz, hand.kind.c_str(), bridge.duration_s);
+    std::printf("servo: %llu ticks, %llu late; %llu poses sent, %llu models rendered (%llu lost)\n",
+                static_cast<unsigned long long>(r.servo_ticks),
+                static_cast<unsigned long long>(r.late_ticks),
+                static_cast<unsigned long long>(r.poses_sent),
+                static_cast<unsigned long long>(r.models_used),
+                static_cast<unsigned long long>(contact.lost));
+    std::printf("force: largest %.3f N; work on the device %.6f J (<= 0: passive)\n", r.max_force_n,
+                device.energy_j());
+    std::printf("pose -> model latency: p50 %.3f ms, p99 %.3f ms; round trip %.3f ms\n", p50, p99,
+                status.smoothed_rtt_ns * 1e-6);
+    if (!json_path.empty())
+      std::ofstream(json_path) << "{\"device\": \"" << ds.info.name
+                               << "\", \"servo_ticks\": " << r.servo_ticks
+                               << ", \"late_ticks\": " << r.late_ticks
+                               << ", \"poses_sent\": " << r.poses_sent
+                               << ", \"models_used\": " << r.models_used
+                               << ", \"max_force_n\": " << r.max_force_n
+                               << ", \"work_j\": " << device.energy_j()
+                               << ", \"latency_p50_ms\": " << p50 << ", \"latency_p99_ms\": " << p99
+                               << "}\n";
+    if (r.max_force_n < expect_force_n) {
+      std::printf("hapfem-device: felt %.3f N, less than --expect-force %.3f N\n", r.max_force_n,
+                  expect_force_n);
+      return 1;
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hapfem-device: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}
