@@ -117,6 +117,11 @@ std::optional<protocol::ProxyState> Client::proxy_state() const {
   return connection_->proxy_state();
 }
 
+std::vector<protocol::ProxyState> Client::proxy_states() const {
+  std::lock_guard lock(mutex_);
+  return connection_->proxy_states();
+}
+
 std::optional<protocol::Stats> Client::stats() const {
   std::lock_guard lock(mutex_);
   return connection_->stats();

@@ -72,6 +72,8 @@ class Client {
 
   std::optional<ContactSample> contact_model() const;
   std::optional<protocol::ProxyState> proxy_state() const;
+  /// Every probe's newest proxy (those heard of in the last 200 ticks).
+  std::vector<protocol::ProxyState> proxy_states() const;
   std::optional<protocol::Stats> stats() const;
   std::optional<SurfaceMesh> mesh() const;
   /// The result of the command with this id, once it came.

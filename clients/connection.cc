@@ -269,6 +269,7 @@ void Connection::OnStream(const protocol::Datagram& d, int64_t now_ns) {
   } else if (const auto* proxy = std::get_if<protocol::ProxyState>(&d.message)) {
     if (!newest) return;
     proxy_ = *proxy;
+    proxies_[proxy->probe_id] = *proxy;
     if (events_.on_proxy_state) events_.on_proxy_state(*proxy);
   } else if (const auto* stats = std::get_if<protocol::Stats>(&d.message)) {
     if (!newest) return;
@@ -441,6 +442,14 @@ void Connection::Close(int64_t now_ns) {
 
 std::span<const float> Connection::frame_positions() const {
   return frames_ ? frames_->positions() : std::span<const float>();
+}
+
+std::vector<protocol::ProxyState> Connection::proxy_states(uint64_t max_age_ticks) const {
+  std::vector<protocol::ProxyState> states;
+  if (!proxy_) return states;
+  for (const std::optional<protocol::ProxyState>& p : proxies_)
+    if (p && p->sim_tick + max_age_ticks >= proxy_->sim_tick) states.push_back(*p);
+  return states;
 }
 
 uint32_t Connection::newest_frame() const { return frames_ ? frames_->newest_frame() : 0; }

@@ -148,6 +148,8 @@ class Connection {
   const ConnectionCounters& counters() const { return counters_; }
   const std::optional<ContactSample>& contact_model() const { return contact_; }
   const std::optional<protocol::ProxyState>& proxy_state() const { return proxy_; }
+  /// The newest state of every probe heard of within `max_age_ticks` of the newest.
+  std::vector<protocol::ProxyState> proxy_states(uint64_t max_age_ticks = 200) const;
   const std::optional<protocol::Stats>& stats() const { return stats_; }
   /// Every surface vertex's newest position (3 floats each), empty before the Welcome.
   std::span<const float> frame_positions() const;
@@ -208,7 +210,8 @@ class Connection {
   std::optional<protocol::Welcome> welcome_;
   std::optional<protocol::Reject> reject_;
   std::optional<ContactSample> contact_;
-  std::optional<protocol::ProxyState> proxy_;
+  std::optional<protocol::ProxyState> proxy_;              // the newest of any probe
+  std::array<std::optional<protocol::ProxyState>, 256> proxies_;  // by probe id
   std::optional<protocol::Stats> stats_;
   ConnectionCounters counters_;
 

@@ -20,6 +20,8 @@ packages=(
   libsuitesparse-dev                        # CHOLMOD sparse Cholesky
   libsodium-dev                             # keyed MACs of the handshake cookies
   libsystemd-dev                            # sd_notify: READY and WATCHDOG under systemd
+  libglfw3-dev libpng-dev                   # hapfem-view: window + OpenGL, PNG screenshots
+  xvfb xauth libgl1-mesa-dri libglx-mesa0   # hapfem-view headless (tests): X server, Mesa's GL
   python3-matplotlib                        # plots of the benchmark figures (/usr/bin/python3)
   python3-flatbuffers                       # runtime of the generated Python protocol code
 )

@@ -22,11 +22,13 @@ target_compile_definitions(hapfem_examples_tests PRIVATE
   HAPFEM_C_EXAMPLE="$<TARGET_FILE:hapfem-c-example>"
   HAPFEM_LOAD="$<TARGET_FILE:hapfem-load>"
   HAPFEM_DEVICE="$<TARGET_FILE:hapfem-device>"
+  HAPFEM_VIEW="$<TARGET_FILE:hapfem-view>"
   HAPFEM_PYTHON_GENERATED="${HAPFEM_PROTOCOL_PYTHON_DIR}"
   HAPFEM_PYTHON_CLIENT="${PROJECT_SOURCE_DIR}/clients/python")
-target_link_libraries(hapfem_examples_tests PRIVATE hapfem_test_daemon GTest::gtest_main
+find_package(PNG REQUIRED)
+target_link_libraries(hapfem_examples_tests PRIVATE hapfem_test_daemon PNG::PNG GTest::gtest_main
                       hapfem_warnings)
-add_dependencies(hapfem_examples_tests hapfem-c-example hapfem-load hapfem-device
+add_dependencies(hapfem_examples_tests hapfem-c-example hapfem-load hapfem-device hapfem-view
                  hapfem_protocol_generated)
 gtest_discover_tests(hapfem_examples_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
                      PROPERTIES TIMEOUT 120)

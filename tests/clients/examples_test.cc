@@ -1,9 +1,12 @@
 // The client examples (C, Python) and tools against the real hapfemd on 127.0.0.1: each runs
 // as its own process, bounded in time, and must exit 0 having felt a force or got its data.
 #include <gtest/gtest.h>
+#include <png.h>
 
 #include <fstream>
+#include <iostream>
 #include <iterator>
+#include <vector>
 
 #include "daemon_process.h"
 
@@ -115,6 +118,67 @@ TEST(ExamplesTest, TheDeviceBridgeTouchesTheBeamAndFeelsAForce) {
   const size_t at = text.find("\"work_j\": ");
   ASSERT_NE(at, std::string::npos) << text;
   EXPECT_LE(std::stod(text.substr(at + 10)), 1e-6) << text;  // passive: 1 uJ of rounding
+}
+
+// An RGB image read back from a PNG (libpng), rows top first.
+struct Image {
+  int width = 0, height = 0;
+  std::vector<uint8_t> rgb;
+  // The body's colour when lit (orange: red over green over blue); the proxies are red or blue,
+  // the background grey-blue, the text white.
+  bool Body(int x, int y) const {
+    const uint8_t* p = &rgb[3 * (static_cast<size_t>(y) * width + x)];
+    return p[0] > 60 && p[1] > p[0] / 2 && p[2] < p[1] && p[0] - p[2] > 40;
+  }
+};
+
+Image ReadPng(const std::string& path) {
+  Image image;
+  png_image png{};
+  png.version = PNG_IMAGE_VERSION;
+  if (!png_image_begin_read_from_file(&png, path.c_str())) return image;
+  png.format = PNG_FORMAT_RGB;
+  image.rgb.resize(PNG_IMAGE_SIZE(png));
+  if (!png_image_finish_read(&png, nullptr, image.rgb.data(), 0, nullptr)) return Image();
+  image.width = static_cast<int>(png.width);
+  image.height = static_cast<int>(png.height);
+  return image;
+}
+
+// The viewer's headless screenshot (under Xvfb) shows the body, and the body's pixels change
+// when a probe presses it (the test beam has no gravity: at rest it is straight).
+TEST(ExamplesTest, TheViewersScreenshotShowsTheBodyAndChangesWhenAProbePressesIt) {
+  DaemonProcess daemon(DaemonConfigText(""));
+  ASSERT_TRUE(daemon.running());
+  const std::string rest = (daemon.directory() / "rest.png").string();
+  const std::string pressed = (daemon.directory() / "pressed.png").string();
+  const std::vector<std::string> common = {
+      "-a",        "-s",       "-screen 0 1024x768x24",
+      HAPFEM_VIEW, "--port",   std::to_string(daemon.udp_port()),
+      "--width",   "640",      "--height",
+      "480",       "--frames", "20"};
+  std::vector<std::string> at_rest = common, pressing = common;
+  at_rest.insert(at_rest.end(), {"--screenshot", rest});
+  pressing.insert(pressing.end(), {"--screenshot", pressed, "--probe-at", "0.35,0,0.05"});
+  std::string output;
+  ASSERT_EQ(RunProgram("/usr/bin/xvfb-run", at_rest, 60000, &output), 0) << output;
+  ASSERT_EQ(RunProgram("/usr/bin/xvfb-run", pressing, 60000, &output), 0) << output;
+  EXPECT_NE(output.find("probe in contact"), std::string::npos) << output;
+  const Image a = ReadPng(rest), b = ReadPng(pressed);
+  ASSERT_EQ(a.width, 640);
+  ASSERT_EQ(b.width, 640);
+  ASSERT_EQ(a.height, b.height);
+  int body = 0, changed = 0;
+  for (int y = 100; y < a.height; ++y)  // below the text
+    for (int x = 0; x < a.width; ++x) {
+      body += a.Body(x, y);
+      changed += a.Body(x, y) != b.Body(x, y);
+    }
+  const int area = a.width * (a.height - 100);
+  std::cout << "body " << 100.0 * body / area << " % of the image, " << changed
+            << " pixels changed by the press\n";
+  EXPECT_GT(body, area / 20);  // the body fills a good part of the view
+  EXPECT_GT(changed, 500);     // the tip bends and the proxy sits on it
 }
 
 TEST(ExamplesTest, TheLoadTesterRefusesAnAddressThatIsNotLoopback) {
