@@ -152,17 +152,18 @@ TEST(ExamplesTest, TheViewersScreenshotShowsTheBodyAndChangesWhenAProbePressesIt
   ASSERT_TRUE(daemon.running());
   const std::string rest = (daemon.directory() / "rest.png").string();
   const std::string pressed = (daemon.directory() / "pressed.png").string();
+  // Under the sanitizers, the viewer's process takes the suppressions of viewer_leaks.supp.
   const std::vector<std::string> common = {
-      "-a",        "-s",       "-screen 0 1024x768x24",
-      HAPFEM_VIEW, "--port",   std::to_string(daemon.udp_port()),
-      "--width",   "640",      "--height",
-      "480",       "--frames", "20"};
+      "LSAN_OPTIONS=suppressions=" HAPFEM_VIEWER_LEAKS ":print_suppressions=0",
+      "/usr/bin/xvfb-run", "-a", "-s", "-screen 0 1024x768x24", HAPFEM_VIEW,
+      "--port", std::to_string(daemon.udp_port()), "--width", "640", "--height", "480",
+      "--frames", "20"};
   std::vector<std::string> at_rest = common, pressing = common;
   at_rest.insert(at_rest.end(), {"--screenshot", rest});
   pressing.insert(pressing.end(), {"--screenshot", pressed, "--probe-at", "0.35,0,0.05"});
   std::string output;
-  ASSERT_EQ(RunProgram("/usr/bin/xvfb-run", at_rest, 60000, &output), 0) << output;
-  ASSERT_EQ(RunProgram("/usr/bin/xvfb-run", pressing, 60000, &output), 0) << output;
+  ASSERT_EQ(RunProgram("/usr/bin/env", at_rest, 60000, &output), 0) << output;
+  ASSERT_EQ(RunProgram("/usr/bin/env", pressing, 60000, &output), 0) << output;
   EXPECT_NE(output.find("probe in contact"), std::string::npos) << output;
   const Image a = ReadPng(rest), b = ReadPng(pressed);
   ASSERT_EQ(a.width, 640);
