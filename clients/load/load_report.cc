@@ -22,6 +22,8 @@ LoadFigures Summarise(const LoadResult& r) {
   for (const SessionResult& s : r.sessions) {
     ++f.sessions;
     f.connected += s.connected;
+    if (!s.connected && f.first_refusal.empty())
+      f.first_refusal = s.name + ": " + (s.reject.empty() ? ToString(s.close_reason) : s.reject);
     const ConnectionCounters& c = s.counters;
     f.datagrams_sent += c.datagrams_sent;
     f.datagrams_received += c.datagrams_received;
@@ -69,7 +71,8 @@ LoadFigures Summarise(const LoadResult& r) {
 std::vector<std::string> Violations(const LoadFigures& f, const LoadThresholds& t) {
   std::vector<std::string> v;
   if (f.connected < f.sessions)
-    v.push_back(Format("%d of %d sessions did not connect", f.sessions - f.connected, f.sessions));
+    v.push_back(Format("%d of %d sessions did not connect (%s)", f.sessions - f.connected,
+                       f.sessions, f.first_refusal.c_str()));
   const auto above = [&](const std::optional<double>& limit, double value, const char* what) {
     if (limit && value > *limit) v.push_back(Format("%s %.6g above %.6g", what, value, *limit));
   };
@@ -179,7 +182,7 @@ std::string Json(const LoadResult& r, const LoadFigures& f,
       << ", \"contact_models_lost\": " << contact.lost
       << ", \"frames_completed\": " << s.counters.frames_completed
       << ", \"frames_seen\": " << s.frames_seen << ", \"rtt_ms\": " << s.smoothed_rtt_ns * 1e-6
-      << ", \"min_rtt_ms\": " << s.min_rtt_ns * 1e-6 << "}";
+      << ", \"min_rtt_ms\": " << s.min_rtt_ns * 1e-6 << ", \"reject\": \"" << s.reject << "\"}";
   }
   o << "\n  ],\n  \"windows\": [";
   for (size_t i = 0; i < r.windows.size(); ++i) {

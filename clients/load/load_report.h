@@ -12,6 +12,7 @@ namespace hapfem::client {
 
 struct LoadFigures {
   int sessions = 0, connected = 0;
+  std::string first_refusal;  // why the first session that did not connect did not
   uint64_t datagrams_sent = 0, datagrams_received = 0;
   uint64_t poses_sent = 0, poses_answered = 0, poses_late = 0;
   uint64_t models_received = 0, models_lost = 0, models_reordered = 0;

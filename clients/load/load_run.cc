@@ -231,6 +231,9 @@ LoadResult RunLoad(const LoadSettings& s) {
     SessionResult& r = e->result;
     const Connection& c = *e->connection;
     r.close_reason = c.close_reason();
+    if (const std::optional<protocol::Reject>& j = c.reject())
+      r.reject =
+          std::string(wire::EnumNameRejectReason(j->reason)) + " " + std::string(j->detail.view());
     r.counters = c.counters();
     if (c.clock().valid()) {
       r.smoothed_rtt_ns = c.clock().smoothed_rtt_ns();

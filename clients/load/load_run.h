@@ -31,6 +31,7 @@ struct SessionResult {
   wire::Role role = wire::Role::Haptic;
   bool connected = false;  // got its Welcome
   CloseReason close_reason = CloseReason::kNone;
+  std::string reject;  // the server's reason and detail, if it refused the session
   ConnectionCounters counters;
   int64_t smoothed_rtt_ns = 0, min_rtt_ns = 0;
   std::vector<int64_t> latencies_ns;  // pose -> contact model, per answered pose
