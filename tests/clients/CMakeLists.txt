@@ -1,4 +1,5 @@
 add_executable(hapfem_client_tests
+  connection_test.cc
   contact_renderer_test.cc
   probe_motion_test.cc
 )
@@ -7,9 +8,10 @@ gtest_discover_tests(hapfem_client_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
 
 # The client library against the real daemon (127.0.0.1 only).
 add_executable(hapfem_client_daemon_tests
+  c_api_test.cc
   client_daemon_test.cc
 )
-target_link_libraries(hapfem_client_daemon_tests PRIVATE hapfem_client hapfem_test_daemon
+target_link_libraries(hapfem_client_daemon_tests PRIVATE hapfem_client hapfem_c hapfem_test_daemon
                       GTest::gtest_main hapfem_warnings)
 gtest_discover_tests(hapfem_client_daemon_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
                      PROPERTIES TIMEOUT 120)
