@@ -12,6 +12,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(HAPFEM_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(HAPFEM_BUILD_BENCH "Build the benchmarks (bench/) and their smoke tests" ON)
 option(HAPFEM_WERROR "Treat warnings in project code as errors" ON)
 set(HAPFEM_SANITIZE "" CACHE STRING "Sanitizers to build with: '', 'address,undefined' or 'thread'")
 
@@ -72,7 +73,9 @@ add_subdirectory(solver)
 add_subdirectory(solver/experiments)
 add_subdirectory(solver/io)
 add_subdirectory(solver/demo)
-add_subdirectory(bench)
+if(HAPFEM_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
 
 if(HAPFEM_BUILD_TESTS)
   enable_testing()

@@ -7,6 +7,7 @@ add_library(hapfem_client STATIC
   client.cc
   connection.cc
   contact_renderer.cc
+  device_bridge.cc
   probe_motion.cc
   server_metrics.cc
   simulated_device.cc

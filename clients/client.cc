@@ -162,6 +162,7 @@ ClientStatus Client::status() const {
     s.clock_offset_ns = c.clock().offset_ns();
   }
   s.counters = c.counters();
+  s.frames_seen = c.frames_seen();
   return s;
 }
 

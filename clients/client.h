@@ -44,6 +44,7 @@ struct ClientStatus {
   bool clock_valid = false;
   int64_t smoothed_rtt_ns = 0, min_rtt_ns = 0, clock_offset_ns = 0;  // offset: server - local
   ConnectionCounters counters;
+  uint64_t frames_seen = 0;  // vertex frames the server sent (Connection::frames_seen)
 };
 
 /// The monotonic clock every time of the library is in (ns): poses, expiries, latencies.

@@ -210,7 +210,7 @@ class Connection {
   std::optional<protocol::Welcome> welcome_;
   std::optional<protocol::Reject> reject_;
   std::optional<ContactSample> contact_;
-  std::optional<protocol::ProxyState> proxy_;              // the newest of any probe
+  std::optional<protocol::ProxyState> proxy_;                     // the newest of any probe
   std::array<std::optional<protocol::ProxyState>, 256> proxies_;  // by probe id
   std::optional<protocol::Stats> stats_;
   ConnectionCounters counters_;

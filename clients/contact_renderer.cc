@@ -43,11 +43,17 @@ void ContactRenderer::SetModel(const LocalContactModel& model) {
                     .maxCoeff());
   if (norm > settings_.max_stiffness_n_per_m)
     m.stiffness_n_per_m *= settings_.max_stiffness_n_per_m / norm;
+  // The fade starts from what was rendered: an expired model only with what is left of it.
+  previous_scale_ = has_model_ ? RampFactor() : 1.0;
   previous_ = has_model_ ? current_ : m;
   current_ = m;
   has_model_ = true;
   fade_tick_ = 0;
   expired_ticks_ = 0;
+}
+
+double ContactRenderer::RampFactor() const {
+  return std::max(0.0, 1.0 - static_cast<double>(expired_ticks_) / settings_.ramp_ticks);
 }
 
 Eigen::Vector3d ContactRenderer::Evaluate(const LocalContactModel& m,
@@ -68,16 +74,19 @@ Eigen::Vector3d ContactRenderer::Render(const Eigen::Vector3d& x_m, int64_t now_
   Eigen::Vector3d f = Evaluate(current_, x_m);
   if (fade_tick_ < settings_.crossfade_ticks) {
     const double a = static_cast<double>(fade_tick_ + 1) / settings_.crossfade_ticks;
-    f = a * f + (1.0 - a) * Evaluate(previous_, x_m);
+    f = a * f + (1.0 - a) * previous_scale_ * Evaluate(previous_, x_m);
     ++fade_tick_;
   }
   if (now_ns >= current_.expires_ns) {
     ++expired_ticks_;
-    f *= std::max(0.0, 1.0 - static_cast<double>(expired_ticks_) / settings_.ramp_ticks);
+    f *= RampFactor();
   }
   const double n = f.norm();
   if (n > settings_.max_force_n) f *= settings_.max_force_n / n;
   if (!f.allFinite()) f.setZero();
+  const Eigen::Vector3d change = f - last_;
+  const double c = change.norm();
+  if (c > settings_.max_change_n_per_tick) f = last_ + change * (settings_.max_change_n_per_tick / c);
   return last_ = f;
 }
 

@@ -35,6 +35,9 @@ struct RendererSettings {
   int ramp_ticks = 50;                   // servo ticks from expiry to zero force, >= 1
   double max_force_n = 3.3;              // the device's limit
   double max_stiffness_n_per_m = 400.0;  // the device's limit (K is scaled down to it)
+  // Slew clamp per servo tick, N: the server clamps what it sends, this clamps what reaches the
+  // motors, whatever arrived (a corrupted datagram that still decoded, a bad driver reading).
+  double max_change_n_per_tick = 1.0;
   bool use_stiffness = true;             // false: render F0 alone (a zero-order hold)
 };
 
@@ -52,12 +55,14 @@ class ContactRenderer {
 
  private:
   Eigen::Vector3d Evaluate(const LocalContactModel& model, const Eigen::Vector3d& x) const;
+  double RampFactor() const;  // what is left of the current model after its expiry, 1..0
 
   RendererSettings settings_;
   LocalContactModel current_, previous_;
   bool has_model_ = false;
   int fade_tick_ = 0;      // servo ticks since the current model arrived
   int expired_ticks_ = 0;  // servo ticks since the current model expired
+  double previous_scale_ = 1.0;  // the previous model's ramp factor when it was replaced
   Eigen::Vector3d last_ = Eigen::Vector3d::Zero();
 };
 

@@ -57,7 +57,8 @@ class ControlSender {
     int transmissions = 0;
     int64_t due_ns = 0, timeout_ns = 0;
     uint16_t size = 0;
-    std::array<uint8_t, wire::kMaxDatagramBytes> bytes;
+    // Aligned as a receive buffer is: FlatBuffers reads its fields in place.
+    alignas(8) std::array<uint8_t, wire::kMaxDatagramBytes> bytes;
   };
   std::array<Kept, kWindow> kept_{};
   uint32_t next_;

@@ -6,7 +6,9 @@ add_subdirectory(io)
 add_subdirectory(protocol)
 add_subdirectory(server)
 add_subdirectory(clients)
+add_subdirectory(reliability)
 
+if(HAPFEM_BUILD_BENCH)
 # hapfem-bench runs a small sweep and writes the JSON keys docs/PERFORMANCE.md describes (a
 # smoke test: it measures nothing; timings are the benchmark's business, not ctest's).
 add_test(NAME hapfem_bench_smoke
@@ -19,3 +21,4 @@ add_test(NAME hapfem_bench_smoke
 add_test(NAME hapfem_haptics_smoke
          COMMAND hapfem-haptics --quick --json ${CMAKE_CURRENT_BINARY_DIR}/haptics_smoke.json
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endif()

@@ -10,18 +10,19 @@
 #include <fstream>
 #include <mutex>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
-#include "clients/device/device_bridge.h"
+#include "clients/device_bridge.h"
 #include "clients/probe_motion.h"
 #include "clients/simulated_device.h"
 #include "clients/statistics.h"
 
 int main(int argc, char** argv) {
   using namespace hapfem::client;
-  std::string host = "127.0.0.1", device_name = "touch", centre, json_path;
+  std::string host = "127.0.0.1", device_name = "touch", centre, json_path, record_path;
   uint16_t port = 47600;
   BridgeSettings bridge;
   MotionSettings hand;
@@ -52,6 +53,8 @@ int main(int argc, char** argv) {
   app.add_flag("--zero-order-hold", zero_order_hold, "render the force alone, not F + K dx");
   app.add_option("--expect-force", expect_force_n, "exit 1 unless a force this large was felt, N");
   app.add_option("--json", json_path, "write the figures as JSON here");
+  app.add_option("--record-poses", record_path,
+                 "write the device's poses here (a pose file for hapfem-load --motion replay)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -100,8 +103,15 @@ int main(int argc, char** argv) {
                    ToString(client.status().close_reason));
       return 2;
     }
-    const BridgeResult r = RunBridge(&device, &client, bridge,
-                                     [&](double t) { device.set_hand_target(script.At(t)); });
+    // The poses the servo loop sends, kept in memory reserved before the loop starts.
+    std::vector<std::pair<double, Eigen::Vector3d>> poses;
+    if (!record_path.empty())
+      poses.reserve(static_cast<size_t>(bridge.duration_s * bridge.servo_rate_hz) + 1);
+    const BridgeResult r = RunBridge(&device, &client, bridge, [&](double t) {
+      device.set_hand_target(script.At(t));
+      if (!record_path.empty() && poses.size() < poses.capacity())
+        poses.emplace_back(t, device.position());
+    });
     const ClientStatus status = client.status();
     client.Close();
     std::vector<double> l;
@@ -134,6 +144,17 @@ int main(int argc, char** argv) {
                                << ", \"work_j\": " << device.energy_j()
                                << ", \"latency_p50_ms\": " << p50 << ", \"latency_p99_ms\": " << p99
                                << "}\n";
+    if (!record_path.empty()) {
+      std::ofstream out(record_path);
+      out << "# hapfem-device " << ds.info.name << ": t_s x_m y_m z_m, one line per servo tick\n";
+      out.precision(9);
+      for (const auto& [t, p] : poses)
+        out << t << ' ' << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
+      if (!out) {
+        std::fprintf(stderr, "hapfem-device: %s: cannot be written\n", record_path.c_str());
+        return 2;
+      }
+    }
     if (r.max_force_n < expect_force_n) {
       std::printf("hapfem-device: felt %.3f N, less than --expect-force %.3f N\n", r.max_force_n,
                   expect_force_n);

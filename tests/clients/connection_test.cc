@@ -19,8 +19,10 @@ class ScriptedServer {
   std::vector<protocol::Datagram> received;
   Connection::Send Sink() {
     return [this](std::span<const uint8_t> bytes) {
+      // Copied into an aligned buffer, as a socket's receiver would have it.
+      const std::vector<uint8_t> copy(bytes.begin(), bytes.end());
       protocol::Datagram d;
-      EXPECT_TRUE(protocol::Decode(bytes, &d).ok());
+      EXPECT_TRUE(protocol::Decode(copy, &d).ok());
       received.push_back(d);
       return true;
     };

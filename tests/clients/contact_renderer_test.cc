@@ -24,6 +24,7 @@ RendererSettings Settings() {
   s.ramp_ticks = 10;
   s.max_force_n = 3.3;
   s.max_stiffness_n_per_m = 400;
+  s.max_change_n_per_tick = 100;  // off, but in SlewsAtMostItsClampPerTick
   return s;
 }
 
@@ -67,6 +68,47 @@ TEST(ContactRendererTest, RampsToZeroWhenTheModelExpires) {
   for (int k = 1; k <= 10; ++k)
     EXPECT_NEAR(r.Render(x0, (2 + k) * kTickNs).z(), 2.0 * (1.0 - k / 10.0), 1e-12) << k;
   EXPECT_TRUE(r.Render(x0, 20 * kTickNs).isZero());
+}
+
+// After an expiry (a network blackout) the next model fades in from what was rendered — the
+// ramped-down force — not from the stale model's full force (found by the fault matrix: a
+// 2 N jump in one tick after a 300 ms blackout).
+TEST(ContactRendererTest, AModelAfterAnExpiryFadesInFromWhatWasRendered) {
+  RendererSettings s = Settings();
+  s.crossfade_ticks = 4;
+  ContactRenderer r(s);
+  r.SetModel(Press(2.0, /*expires_ns=*/3 * kTickNs));
+  const Eigen::Vector3d x0(0, 0, 0.01);
+  Eigen::Vector3d last = Eigen::Vector3d::Zero();
+  for (int k = 0; k < 20; ++k) last = r.Render(x0, k * kTickNs);
+  EXPECT_TRUE(last.isZero());  // ramped out
+  r.SetModel(Press(2.0, /*expires_ns=*/100 * kTickNs));
+  for (int k = 20; k < 30; ++k) {
+    const Eigen::Vector3d f = r.Render(x0, k * kTickNs);
+    EXPECT_LE((f - last).norm(), 0.5 + 1e-12) << k;  // 2 N over 4 ticks
+    last = f;
+  }
+  EXPECT_NEAR(last.z(), 2.0, 1e-12);
+}
+
+TEST(ContactRendererTest, SlewsAtMostItsClampPerTick) {
+  RendererSettings s = Settings();
+  s.max_change_n_per_tick = 1.0;
+  ContactRenderer r(s);
+  r.SetModel(Press(3.0));
+  const Eigen::Vector3d x0(0, 0, 0.01);
+  EXPECT_NEAR(r.Render(x0, 0).z(), 1.0, 1e-12);  // from zero, 1 N per tick
+  EXPECT_NEAR(r.Render(x0, kTickNs).z(), 2.0, 1e-12);
+  EXPECT_NEAR(r.Render(x0, 2 * kTickNs).z(), 3.0, 1e-12);
+  LocalContactModel flipped = Press(3.0);  // a model pulling the other way at once
+  flipped.force_n = -flipped.force_n;
+  r.SetModel(flipped);
+  Eigen::Vector3d last = r.Render(x0, 3 * kTickNs);
+  for (int k = 4; k < 20; ++k) {
+    const Eigen::Vector3d f = r.Render(x0, k * kTickNs);
+    EXPECT_LE((f - last).norm(), 1.0 + 1e-12);
+    last = f;
+  }
 }
 
 TEST(ContactRendererTest, ClampsTheForceAndRefusesNonFiniteModels) {

@@ -188,6 +188,33 @@ TEST(ExamplesTest, TheViewersScreenshotShowsTheBodyAndChangesWhenAProbePressesIt
   EXPECT_GT(changed, 500);     // the tip bends and the proxy sits on it
 }
 
+// A recorded pose file: the device bridge records its poses, the load tester replays them.
+TEST(ExamplesTest, TheLoadTesterReplaysThePosesTheDeviceBridgeRecorded) {
+  DaemonProcess daemon(DaemonConfigText(""));
+  ASSERT_TRUE(daemon.running());
+  const std::string poses = (daemon.directory() / "poses.txt").string();
+  std::string output;
+  ASSERT_EQ(RunProgram(HAPFEM_DEVICE,
+                       {"--port", std::to_string(daemon.udp_port()), "--duration", "1",
+                        "--record-poses", poses},
+                       30000, &output),
+            0)
+      << output;
+  std::ifstream in(poses);
+  int lines = 0;
+  for (std::string line; std::getline(in, line);) lines += !line.empty() && line[0] != '#';
+  EXPECT_EQ(lines, 1000);  // one per servo tick
+  output.clear();
+  EXPECT_EQ(RunProgram(HAPFEM_LOAD,
+                       {"--port", std::to_string(daemon.udp_port()), "--http-port", "0",
+                        "--duration", "1", "--motion", "replay", "--replay", poses, "--max-loss",
+                        "0.05"},
+                       30000, &output),
+            0)
+      << output;
+  EXPECT_NE(output.find("1 haptic (replay"), std::string::npos) << output;
+}
+
 TEST(ExamplesTest, TheLoadTesterRefusesAnAddressThatIsNotLoopback) {
   std::string output;
   const int status =

@@ -1,4 +1,4 @@
-#include "clients/device/device_bridge.h"
+#include "clients/device_bridge.h"
 
 #include <algorithm>
 #include <chrono>
@@ -19,6 +19,7 @@ BridgeResult RunBridge(HapticDevice* device, Client* client, const BridgeSetting
   const int64_t start = NowNs();
   const int64_t ticks = static_cast<int64_t>(s.duration_s * s.servo_rate_hz);
   uint32_t newest_model = 0;
+  Eigen::Vector3d last = Eigen::Vector3d::Zero();
   for (int64_t tick = 0; tick < ticks; ++tick) {
     const int64_t due = start + tick * period_ns;
     std::this_thread::sleep_until(
@@ -50,6 +51,8 @@ BridgeResult RunBridge(HapticDevice* device, Client* client, const BridgeSetting
     const Eigen::Vector3d f = renderer.Render(state.position_m, NowNs());
     device->Command(f);
     r.max_force_n = std::max(r.max_force_n, f.norm());
+    r.max_force_change_n = std::max(r.max_force_change_n, (f - last).norm());
+    last = f;
     ++r.servo_ticks;
   }
   return r;

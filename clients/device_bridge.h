@@ -1,5 +1,6 @@
 #pragma once
-// hapfem-device's servo loop (docs/CLIENTS.md): at the servo rate, read the device, send its
+// The device bridge's servo loop (hapfem-device, docs/CLIENTS.md; a driver's program can run
+// it too): at the servo rate, read the device, send its
 // pose to hapfemd, take the newest contact model the network thread holds, render the force
 // from it (clients/contact_renderer) and command it. The network never blocks the loop: the
 // pose goes out from this thread in one send, the model is a copy of the newest one.
@@ -25,7 +26,8 @@ struct BridgeResult {
   uint64_t late_ticks = 0;  // began more than one period after their time
   uint64_t poses_sent = 0;
   uint64_t models_used = 0;  // contact models handed to the renderer
-  double max_force_n = 0;    // rendered
+  double max_force_n = 0;         // rendered
+  double max_force_change_n = 0;  // rendered, from one tick to the next
 };
 
 /// Runs the loop for the settings' duration. `every_tick(t_s)` runs first in each tick (a

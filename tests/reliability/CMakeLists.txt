@@ -1,0 +1,13 @@
+# Reliability (issue 9, docs/RELIABILITY.md): the fault-injection proxy and what runs through it.
+add_library(hapfem_fault_proxy STATIC fault_proxy.cc)
+target_include_directories(hapfem_fault_proxy PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hapfem_fault_proxy PRIVATE hapfem_warnings)
+
+add_executable(hapfem_reliability_tests
+  fault_matrix_test.cc
+  fault_proxy_test.cc
+)
+target_link_libraries(hapfem_reliability_tests PRIVATE hapfem_fault_proxy hapfem_client
+                      hapfem_test_daemon GTest::gtest_main hapfem_warnings)
+gtest_discover_tests(hapfem_reliability_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
+                     PROPERTIES TIMEOUT 120)
