@@ -40,16 +40,12 @@ TEST(CApiTest, BadArgumentsAreRefusedWithAnError) {
 }
 
 TEST(CApiTest, ASilentServerIsNoAnswerWithinTheTimeout) {
-  const int silent = socket(AF_INET, SOCK_DGRAM, 0);
-  sockaddr_in address{};
-  address.sin_family = AF_INET;
-  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ASSERT_EQ(bind(silent, reinterpret_cast<sockaddr*>(&address), sizeof address), 0);
-  socklen_t length = sizeof address;
-  ASSERT_EQ(getsockname(silent, reinterpret_cast<sockaddr*>(&address), &length), 0);
+  uint16_t silent_port = 0;
+  const int silent = server::testing::BindLoopbackUdp(&silent_port);
+  ASSERT_GE(silent, 0);
   hapfem_config config;
   hapfem_config_default(&config);
-  config.port = ntohs(address.sin_port);
+  config.port = silent_port;
   hapfem_session* session = nullptr;
   EXPECT_EQ(hapfem_open(&config, 300, &session), HAPFEM_E_NO_ANSWER);
   EXPECT_EQ(session, nullptr);

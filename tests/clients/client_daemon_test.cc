@@ -152,15 +152,11 @@ TEST(ClientDaemonTest, CommandsAreAnsweredByTheirResults) {
 
 TEST(ClientDaemonTest, ASilentServerMeansNoAnswerAfterTheAttempts) {
   // A socket of our own on 127.0.0.1 that takes the Hellos and never answers.
-  const int silent = socket(AF_INET, SOCK_DGRAM, 0);
-  sockaddr_in address{};
-  address.sin_family = AF_INET;
-  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ASSERT_EQ(bind(silent, reinterpret_cast<sockaddr*>(&address), sizeof address), 0);
-  socklen_t length = sizeof address;
-  ASSERT_EQ(getsockname(silent, reinterpret_cast<sockaddr*>(&address), &length), 0);
+  uint16_t silent_port = 0;
+  const int silent = server::testing::BindLoopbackUdp(&silent_port);
+  ASSERT_GE(silent, 0);
   ClientSettings settings;
-  settings.port = ntohs(address.sin_port);
+  settings.port = silent_port;
   settings.connection.hello_attempts = 3;
   settings.connection.hello_interval_ms = 20;
   Client client(settings);

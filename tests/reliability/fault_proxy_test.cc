@@ -15,21 +15,12 @@
 #include <thread>
 #include <vector>
 
+#include "daemon_process.h"
+
 namespace hapfem::reliability {
 namespace {
 
-// A bound socket on 127.0.0.1.
-int Bound(uint16_t* port) {
-  const int s = socket(AF_INET, SOCK_DGRAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  EXPECT_EQ(bind(s, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
-  socklen_t length = sizeof a;
-  getsockname(s, reinterpret_cast<sockaddr*>(&a), &length);
-  *port = ntohs(a.sin_port);
-  return s;
-}
+using server::testing::BindLoopbackUdp;
 
 // Sends datagrams 0..n-1 (a 4-byte number and padding) through the proxy, 1 per 100 us, and
 // returns the numbers the far side received, in order (intact ones only).
@@ -70,7 +61,7 @@ std::vector<uint32_t> Through(FaultProxy* proxy, int server, int n, int* damaged
 
 TEST(FaultProxyTest, LossIsSeededAndEveryDatagramIsAccounted) {
   uint16_t port;
-  const int server = Bound(&port);
+  const int server = BindLoopbackUdp(&port);
   Impairment m;
   m.loss = 0.2;
   FaultProxy proxy(port, m, {}, 7);
@@ -87,7 +78,7 @@ TEST(FaultProxyTest, LossIsSeededAndEveryDatagramIsAccounted) {
 
 TEST(FaultProxyTest, DuplicationReorderingAndDamageHappenAsAsked) {
   uint16_t port;
-  const int server = Bound(&port);
+  const int server = BindLoopbackUdp(&port);
   Impairment m;
   m.duplicate = 0.1;
   m.reorder = 0.1;
@@ -118,7 +109,7 @@ TEST(FaultProxyTest, DuplicationReorderingAndDamageHappenAsAsked) {
 
 TEST(FaultProxyTest, ABlackoutPassesNothing) {
   uint16_t port;
-  const int server = Bound(&port);
+  const int server = BindLoopbackUdp(&port);
   FaultProxy proxy(port, {}, {}, 3);
   proxy.Blackout(0, 10000);
   int damaged = 0;

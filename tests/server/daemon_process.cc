@@ -160,6 +160,22 @@ int RunProgram(const std::string& path, const std::vector<std::string>& argument
   return exited && WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
+int BindLoopbackUdp(uint16_t* port) {
+  const int s = socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  socklen_t length = sizeof a;
+  if (s < 0 || bind(s, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 ||
+      getsockname(s, reinterpret_cast<sockaddr*>(&a), &length) != 0) {
+    ADD_FAILURE() << "cannot bind a UDP socket on 127.0.0.1";
+    if (s >= 0) close(s);
+    return -1;
+  }
+  *port = ntohs(a.sin_port);
+  return s;
+}
+
 std::string HttpGet(uint16_t port, const std::string& path) {
   return client::HttpGet("127.0.0.1", port, path);
 }

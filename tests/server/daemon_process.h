@@ -53,6 +53,10 @@ int RunHapfemd(const std::vector<std::string>& arguments, int timeout_ms, std::s
 int RunProgram(const std::string& path, const std::vector<std::string>& arguments, int timeout_ms,
                std::string* output);
 
+/// A UDP socket bound to 127.0.0.1 on a free port (*port), for a peer that never answers or
+/// a far side of the tests' own; -1 (and a test failure) if it cannot be made. Close it.
+int BindLoopbackUdp(uint16_t* port);
+
 /// GET path from 127.0.0.1:port; returns status line + body ("" on failure). Bounded: 5 s.
 std::string HttpGet(uint16_t port, const std::string& path);
 
