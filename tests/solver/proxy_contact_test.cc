@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <iostream>
 
 #include "allocation_counter.h"
@@ -139,7 +140,7 @@ TEST(ProxyContactTest, ReportedForceAsALoadGivesTheSameDisplacement) {
   const Vec3 normal = (NodeOf(rig.state.positions_m, tri[1]) - a)
                           .cross(NodeOf(rig.state.positions_m, tri[2]) - a)
                           .normalized();
-  const double angle = std::acos(pressed.force_n.normalized().dot(normal));
+  const double angle = std::acos(std::clamp(pressed.force_n.normalized().dot(normal), -1.0, 1.0));
   std::cout << "static check: force " << pressed.force_n.norm()
             << " N, displacement under the load "
             << "differs by " << 100 * difference << " % of the largest, force-normal angle "
