@@ -116,7 +116,8 @@ void Connection::SendUnreliable(int64_t now_ns) {
 }
 
 int64_t Connection::RetransmitTimeoutNs() const {
-  return clock_.valid() ? 2 * clock_.smoothed_rtt_ns() : protocol::ControlSender::kMinTimeoutNs;
+  return std::max<int64_t>(protocol::ControlSender::kMinTimeoutNs,
+                           clock_.valid() ? 2 * clock_.smoothed_rtt_ns() : 0);
 }
 
 void Connection::SetState(ConnectionState state, CloseReason reason) {
@@ -301,9 +302,8 @@ void Connection::OnMeshChunk(const protocol::MeshChunk& chunk, int64_t now_ns) {
 
 void Connection::RequestMissingChunks(int64_t now_ns) {
   if (!rest_part_ || mesh_) return;
-  const int64_t wait = std::max<int64_t>(protocol::ControlSender::kMinTimeoutNs,
-                                         clock_.valid() ? 2 * clock_.smoothed_rtt_ns() : 0);
-  if (now_ns - last_mesh_chunk_ns_ < wait) return;
+  // Missing chunks are asked for after the time a reliable datagram waits for its ack.
+  if (now_ns - last_mesh_chunk_ns_ < RetransmitTimeoutNs()) return;
   bool asked = false;
   for (wire::MeshPart p : {wire::MeshPart::RestPositions, wire::MeshPart::Triangles}) {
     const protocol::MeshPartAssembler& part =

@@ -86,7 +86,8 @@ Eigen::Vector3d ContactRenderer::Render(const Eigen::Vector3d& x_m, int64_t now_
   if (!f.allFinite()) f.setZero();
   const Eigen::Vector3d change = f - last_;
   const double c = change.norm();
-  if (c > settings_.max_change_n_per_tick) f = last_ + change * (settings_.max_change_n_per_tick / c);
+  if (c > settings_.max_change_n_per_tick)
+    f = last_ + change * (settings_.max_change_n_per_tick / c);
   return last_ = f;
 }
 

@@ -38,7 +38,7 @@ struct RendererSettings {
   // Slew clamp per servo tick, N: the server clamps what it sends, this clamps what reaches the
   // motors, whatever arrived (a corrupted datagram that still decoded, a bad driver reading).
   double max_change_n_per_tick = 1.0;
-  bool use_stiffness = true;             // false: render F0 alone (a zero-order hold)
+  bool use_stiffness = true;  // false: render F0 alone (a zero-order hold)
 };
 
 class ContactRenderer {
@@ -60,8 +60,8 @@ class ContactRenderer {
   RendererSettings settings_;
   LocalContactModel current_, previous_;
   bool has_model_ = false;
-  int fade_tick_ = 0;      // servo ticks since the current model arrived
-  int expired_ticks_ = 0;  // servo ticks since the current model expired
+  int fade_tick_ = 0;            // servo ticks since the current model arrived
+  int expired_ticks_ = 0;        // servo ticks since the current model expired
   double previous_scale_ = 1.0;  // the previous model's ramp factor when it was replaced
   Eigen::Vector3d last_ = Eigen::Vector3d::Zero();
 };

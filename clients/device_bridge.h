@@ -25,7 +25,7 @@ struct BridgeResult {
   uint64_t servo_ticks = 0;
   uint64_t late_ticks = 0;  // began more than one period after their time
   uint64_t poses_sent = 0;
-  uint64_t models_used = 0;  // contact models handed to the renderer
+  uint64_t models_used = 0;       // contact models handed to the renderer
   double max_force_n = 0;         // rendered
   double max_force_change_n = 0;  // rendered, from one tick to the next
 };

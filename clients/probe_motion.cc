@@ -1,12 +1,21 @@
 #include "clients/probe_motion.h"
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
 
 namespace hapfem::client {
+
+std::optional<Eigen::Vector3d> ParsePoint(const std::string& text) {
+  double x, y, z;
+  char rest;
+  if (std::sscanf(text.c_str(), "%lf,%lf,%lf%c", &x, &y, &z, &rest) != 3) return std::nullopt;
+  if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z)) return std::nullopt;
+  return Eigen::Vector3d(x, y, z);
+}
 
 ProbeMotion::ProbeMotion(const MotionSettings& settings)
     : s_(settings), random_(settings.seed), walk_(settings.centre_m), walk_velocity_(0, 0, 0) {

@@ -9,6 +9,7 @@
 //   replay   a pose file: lines "t_s x_m y_m z_m" ('#' starts a comment), linear between
 //            lines, looped
 #include <cstdint>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -27,6 +28,10 @@ struct MotionSettings {
   std::string replay_file;
   uint32_t seed = 1;
 };
+
+/// A point given on a command line as "x,y,z" (metres); nullopt if it is not three finite
+/// numbers.
+std::optional<Eigen::Vector3d> ParsePoint(const std::string& text);
 
 class ProbeMotion {
  public:

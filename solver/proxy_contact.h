@@ -179,7 +179,6 @@ class ProxyContact {
   Mat3 StaticBlock(const Contact& a, const Contact& b) const;  // S between two contacts
   Mat3 StaticStiffness(double coupling_n_per_m, double radius_m, const Eigen::VectorXd& x);
   Mat3 ToolTurn(const Contact& c, const Eigen::VectorXd& x, double radius_m) const;
-  Mat3 NodeToContact(int unique, const Contact& c) const;           // S from a contact to a node
   static void WeightGradients(const Contact& c, Vec3 gradient[3]);  // of the weights, per slide
   static Mat3 SurfaceTurn(const Contact& turned, const Mat3 node_motion[3]);
   Vec3 VertexNormal(int node, const Eigen::VectorXd& x) const;

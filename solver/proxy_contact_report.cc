@@ -69,12 +69,6 @@ void ProxyContact::Report(std::span<const ProbeDrive> probes, const Eigen::Vecto
   }
 }
 
-Mat3 ProxyContact::NodeToContact(int u, const Contact& c) const {
-  Mat3 s = Mat3::Zero();
-  for (int j = 0; j < c.count; ++j) s.noalias() += c.weight[j] * StaticResponse(u, c.unique[j]);
-  return s;
-}
-
 Mat3 ProxyContact::ToolTurn(const Contact& c, const Eigen::VectorXd& x, double radius_m) const {
   // The turn of the normal as the tool moves relative to the body (held still): the central
   // difference, over kTurnSecantM, of the direction from the nearest point of the surface
@@ -181,6 +175,8 @@ Mat3 ProxyContact::StaticStiffness(double coupling_n_per_m, double radius_m,
   const int lambda0 = 3 * a, turn0 = 4 * a, proxy0 = 7 * a, n = 7 * a + 3;
   Eigen::MatrixXd& m = stiffness_system_;
   m.topLeftCorner(n, n).setZero();
+  Vec3 gradients[kStiffnessContacts][3];
+  for (int l = 0; l < a; ++l) WeightGradients(contacts_[active_[l]], gradients[l]);
   for (int k = 0; k < a; ++k) {
     const Contact& ck = contacts_[active_[k]];
     const Mat3 tool_turn = ToolTurn(ck, x, radius_m);
@@ -192,17 +188,18 @@ Mat3 ProxyContact::StaticStiffness(double coupling_n_per_m, double radius_m,
     for (int l = 0; l < a; ++l) {
       const Contact& cl = contacts_[active_[l]];
       const double lambda_l = cl.normal.dot(cl.lambda);
-      // The motion of ck's nodes per unit force on cl and per unit slide of cl.
-      Vec3 gradient[3];
-      WeightGradients(cl, gradient);
+      // The motion of ck's nodes per unit force on cl and per unit slide of cl, from the same
+      // node-to-node blocks.
+      const Vec3* gradient = gradients[l];
       Mat3 by_force[3], by_slide[3];
       Mat3 point_by_force = Mat3::Zero(), point_by_slide = Mat3::Zero();
       for (int i = 0; i < ck.count; ++i) {
-        by_force[i] = NodeToContact(ck.unique[i], cl);
-        by_slide[i] = Mat3::Zero();
-        for (int j = 0; j < cl.count; ++j)
-          by_slide[i].noalias() +=
-              StaticResponse(ck.unique[i], cl.unique[j]) * cl.lambda * gradient[j].transpose();
+        by_force[i] = by_slide[i] = Mat3::Zero();
+        for (int j = 0; j < cl.count; ++j) {
+          const Mat3 s_ij = StaticResponse(ck.unique[i], cl.unique[j]);
+          by_force[i].noalias() += cl.weight[j] * s_ij;
+          by_slide[i].noalias() += s_ij * cl.lambda * gradient[j].transpose();
+        }
         point_by_force.noalias() += ck.weight[i] * by_force[i];
         point_by_slide.noalias() += ck.weight[i] * by_slide[i];
       }

@@ -61,12 +61,12 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   if (!centre.empty()) {
-    double x, y, z;
-    if (std::sscanf(centre.c_str(), "%lf,%lf,%lf", &x, &y, &z) != 3) {
+    const std::optional<Eigen::Vector3d> point = ParsePoint(centre);
+    if (!point) {
       std::fprintf(stderr, "hapfem-device: --centre %s: must be x,y,z in metres\n", centre.c_str());
       return 2;
     }
-    hand.centre_m = {x, y, z};
+    hand.centre_m = *point;
   }
   SimulatedDeviceSettings ds;
   if (device_name == "omega") {

@@ -13,6 +13,7 @@
 
 #include "clients/load/load_report.h"
 #include "clients/load/load_run.h"
+#include "clients/probe_motion.h"
 
 int main(int argc, char** argv) {
   using namespace hapfem::client;
@@ -56,12 +57,12 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   if (!centre.empty()) {
-    double x, y, z;
-    if (std::sscanf(centre.c_str(), "%lf,%lf,%lf", &x, &y, &z) != 3) {
+    const std::optional<Eigen::Vector3d> point = ParsePoint(centre);
+    if (!point) {
       std::fprintf(stderr, "hapfem-load: --centre %s: must be x,y,z in metres\n", centre.c_str());
       return 2;
     }
-    s.motion.centre_m = {x, y, z};
+    s.motion.centre_m = *point;
   }
   LoadResult result;
   try {

@@ -19,6 +19,7 @@
 #include <CLI/CLI.hpp>
 
 #include "clients/client.h"
+#include "clients/probe_motion.h"
 #include "clients/view/png_file.h"
 #include "clients/view/scene_view.h"
 
@@ -52,12 +53,6 @@ std::string Format(const char* format, auto... values) {
   char line[256];
   std::snprintf(line, sizeof line, format, values...);
   return line;
-}
-
-std::optional<Eigen::Vector3d> ParsePoint(const std::string& text) {
-  double x, y, z;
-  if (std::sscanf(text.c_str(), "%lf,%lf,%lf", &x, &y, &z) != 3) return std::nullopt;
-  return Eigen::Vector3d(x, y, z);
 }
 
 int Run(const Options& o) {

@@ -79,3 +79,18 @@ TEST(ProbeMotionTest, BadInputIsAnErrorNamingWhatAndWhere) {
 
 }  // namespace
 }  // namespace hapfem::client
+
+namespace hapfem::client {
+namespace {
+
+TEST(ParsePointTest, TakesThreeFiniteNumbersAndNothingElse) {
+  ASSERT_TRUE(ParsePoint("0.2,0,0.07"));
+  EXPECT_EQ(*ParsePoint("0.2,0,0.07"), Eigen::Vector3d(0.2, 0, 0.07));
+  EXPECT_FALSE(ParsePoint("0.2,0"));
+  EXPECT_FALSE(ParsePoint("0.2,0,0.07,1"));
+  EXPECT_FALSE(ParsePoint("nan,0,0"));
+  EXPECT_FALSE(ParsePoint("x,y,z"));
+}
+
+}  // namespace
+}  // namespace hapfem::client
