@@ -1,7 +1,6 @@
 #include "server/daemon_config.h"
 
 #include <cmath>
-#include <fstream>
 #include <sstream>
 
 #include "solver/io/input_error.h"
@@ -240,11 +239,8 @@ void ApplyOverrides(const DaemonOverrides& o, DaemonConfig* c) {
 }
 
 DaemonConfig ReadDaemonConfig(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) io::ThrowInputError(path.string(), 0, "cannot open config file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return ParseDaemonConfig(text.str(), path.string(), path.parent_path());
+  return ParseDaemonConfig(io::ReadWholeFile(path, "config file"), path.string(),
+                           path.parent_path());
 }
 
 }  // namespace hapfem::server

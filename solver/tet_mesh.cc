@@ -12,6 +12,10 @@ namespace {
 // (a regular tet has 1/(6 sqrt 2) ~ 0.118); its stiffness would be numerically singular.
 constexpr double kDegenerateVolumeRatio = 1e-9;
 
+// No coordinate beyond this (1,000 km): volumes and stiffnesses of the products of coordinates
+// stay far from overflow, and no haptic scene is that large.
+constexpr double kMaxCoordinateM = 1e6;
+
 // Outward faces of a positively oriented tet, indexed by the local vertex they are opposite.
 constexpr int kFaceOpposite[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
 
@@ -35,6 +39,12 @@ void CheckNodesAndIndices(const std::vector<Vec3>& x, const std::vector<Tet>& te
   for (int i = 0; i < static_cast<int>(x.size()); ++i) {
     if (!x[i].allFinite()) {
       throw MeshError("node " + std::to_string(i) + ": position is not finite", -1, i);
+    }
+    if (x[i].cwiseAbs().maxCoeff() > kMaxCoordinateM) {
+      std::ostringstream m;
+      m << "node " << i << ": coordinate " << x[i].cwiseAbs().maxCoeff()
+        << " m out of range (at most " << kMaxCoordinateM << " m from the origin)";
+      throw MeshError(m.str(), -1, i);
     }
   }
   const int n = static_cast<int>(x.size());

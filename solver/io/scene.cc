@@ -1,8 +1,6 @@
 #include "solver/io/scene.h"
 
 #include <algorithm>
-#include <fstream>
-#include <sstream>
 
 #include "solver/io/input_error.h"
 #include "solver/io/mesh_file.h"
@@ -209,11 +207,7 @@ SceneConfig ParseSceneConfig(std::string_view toml_text, const std::string& sour
 }
 
 SceneConfig ReadSceneConfig(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) ThrowInputError(path.string(), 0, "cannot open scene file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return ParseSceneConfig(text.str(), path.string(), path.parent_path());
+  return ParseSceneConfig(ReadWholeFile(path, "scene file"), path.string(), path.parent_path());
 }
 
 Scene BuildScene(SceneConfig config) {

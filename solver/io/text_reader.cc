@@ -2,8 +2,6 @@
 
 #include <charconv>
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 namespace hapfem::io {
 namespace {
@@ -13,11 +11,7 @@ bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' ||
 }  // namespace
 
 TextReader TextReader::Open(const std::filesystem::path& path, char comment_char) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) ThrowInputError(path.string(), 0, "cannot open file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return TextReader(path.string(), text.str(), comment_char);
+  return TextReader(path.string(), ReadWholeFile(path, "mesh file"), comment_char);
 }
 
 TextReader::TextReader(std::string source, std::string text, char comment_char)
@@ -61,7 +55,7 @@ long long TextReader::Integer(size_t i, const std::string& what) const {
   long long value = 0;
   const auto [end, error] = std::from_chars(t.data(), t.data() + t.size(), value);
   if (error != std::errc() || end != t.data() + t.size()) {
-    FailWith("expected " + what + " (an integer), got '" + std::string(t) + "'");
+    FailWith("expected " + what + " (an integer), got '" + Printable(t) + "'");
   }
   return value;
 }
@@ -72,7 +66,7 @@ double TextReader::Real(size_t i, const std::string& what) const {
   double value = 0;
   const auto [end, error] = std::from_chars(t.data(), t.data() + t.size(), value);
   if (error != std::errc() || end != t.data() + t.size() || !std::isfinite(value)) {
-    FailWith("expected " + what + " (a finite number), got '" + std::string(t) + "'");
+    FailWith("expected " + what + " (a finite number), got '" + Printable(t) + "'");
   }
   return value;
 }
@@ -82,7 +76,7 @@ void TextReader::RequireTokens(size_t n, const std::string& what) const {
 }
 
 void TextReader::Fail(const std::string& expected) const {
-  FailWith("expected " + expected + ", got '" + std::string(line_) + "'");
+  FailWith("expected " + expected + ", got '" + Printable(line_) + "'");
 }
 
 void TextReader::FailWith(const std::string& message) const {

@@ -88,7 +88,7 @@ TEST(GmshReaderTest, RejectsTruncatedFileAndUnknownFormat) {
   EXPECT_EQ(ReadError(truncated),
             truncated.string() + ":6: expected a node line 'tag x y z', got end of file");
   EXPECT_THAT(ReadError(dir.Write("t.obj", "v 0 0 0\n")), HasSubstr("unknown mesh format '.obj'"));
-  EXPECT_THAT(ReadError(dir.path() / "missing.msh"), HasSubstr("missing.msh: cannot open file"));
+  EXPECT_THAT(ReadError(dir.path() / "missing.msh"), HasSubstr("missing.msh: cannot open mesh file"));
 }
 
 }  // namespace
