@@ -7,8 +7,9 @@ add_executable(hapfem_reliability_tests
   bad_input_test.cc
   fault_matrix_test.cc
   fault_proxy_test.cc
+  hostile_values_test.cc
 )
 target_link_libraries(hapfem_reliability_tests PRIVATE hapfem_fault_proxy hapfem_client
-                      hapfem_test_daemon GTest::gtest_main hapfem_warnings)
+                      hapfem_test_daemon hapfem_test_client GTest::gmock GTest::gtest_main hapfem_warnings)
 gtest_discover_tests(hapfem_reliability_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
                      PROPERTIES TIMEOUT 120)
