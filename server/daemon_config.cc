@@ -177,6 +177,10 @@ void ReadOperations(ConfigSection& root, const std::filesystem::path& base_dir, 
     ReadPath(*s, "directory", base_dir, &c->scene_directory);
     s->Finish();
   }
+  if (std::optional<ConfigSection> s = root.Section("testing")) {
+    if (auto on = s->Boolean("fault_injection")) c->fault_injection = *on;
+    s->Finish();
+  }
 }
 
 }  // namespace

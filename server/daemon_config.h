@@ -86,6 +86,7 @@ struct DaemonConfig {
   RealtimeSettings realtime;
   RecordingSettings recording;
   std::filesystem::path scene_directory;  // LoadScene finds scene files here
+  bool fault_injection = false;           // [testing]: InjectStall / InjectNaN commands accepted
   io::SceneConfig scene;                  // the scene it starts with
   std::string text;                       // the whole file, as read (recordings keep it)
 };

@@ -23,6 +23,8 @@ rec::CommandKind ToRecord(SimCommand::Kind kind) {
       return rec::CommandKind::Resume;
     case SimCommand::Kind::kSwapScene:
       return rec::CommandKind::SwapScene;
+    case SimCommand::Kind::kInjectNaN:
+      return rec::CommandKind::InjectNaN;
     default:
       return rec::CommandKind::ShutDown;
   }

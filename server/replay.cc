@@ -92,6 +92,8 @@ SimCommand::Kind FromRecord(rec::CommandKind kind) {
       return SimCommand::Kind::kSwapScene;
     case rec::CommandKind::ShutDown:
       return SimCommand::Kind::kShutDown;
+    case rec::CommandKind::InjectNaN:
+      return SimCommand::Kind::kInjectNaN;
   }
   return SimCommand::Kind::kReset;
 }

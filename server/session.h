@@ -11,8 +11,8 @@
 #include <asio/ip/udp.hpp>
 
 #include "protocol/clock_sync.h"
-#include "protocol/messages.h"
 #include "protocol/control_channel.h"
+#include "protocol/messages.h"
 #include "server/cookie_jar.h"
 #include "server/force_guard.h"
 

@@ -4,7 +4,9 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <optional>
 
 #include "protocol/chunking.h"
 #include "server/wire_convert.h"
@@ -15,6 +17,15 @@ namespace {
 constexpr size_t kMinHelloBytes = 256;  // docs/PROTOCOL.md section 4
 
 int64_t Ms(int64_t ns) { return ns / 1'000'000; }
+
+// An InjectStall argument: milliseconds in [1, 10000].
+std::optional<int> StallMs(std::string_view text) {
+  int ms = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), ms);
+  if (error != std::errc() || end != text.data() + text.size() || ms < 1 || ms > 10'000)
+    return std::nullopt;
+  return ms;
+}
 
 std::string Describe(const asio::ip::udp::endpoint& peer) {
   return peer.address().to_string() + ":" + std::to_string(peer.port());
@@ -457,6 +468,24 @@ void SessionManager::OnCommand(Session* s, const protocol::Command& m, int64_t n
       }
       c.kind = SimCommand::Kind::kStopRecording;
       break;
+    case wire::CommandKind::InjectStall:
+    case wire::CommandKind::InjectNaN: {
+      if (!config_.fault_injection) {
+        return SendResult(s->id, m.command_id, wire::ErrorCode::NotAllowed,
+                          "fault injection is off (testing.fault_injection)", now_ns);
+      }
+      c.kind = SimCommand::Kind::kInjectNaN;
+      if (m.kind == wire::CommandKind::InjectStall) {
+        const std::optional<int> ms = StallMs(m.argument.view());
+        if (!ms) {
+          return SendResult(s->id, m.command_id, wire::ErrorCode::BadValue,
+                            "InjectStall: give the stall in ms, an integer in [1, 10000]", now_ns);
+        }
+        c.kind = SimCommand::Kind::kInjectStall;
+        c.stall_ns = *ms * 1'000'000LL;
+      }
+      break;
+    }
   }
   Log(spdlog::level::info, std::string("command ") + wire::EnumNameCommandKind(m.kind) +
                                " from session " + std::to_string(s->id));

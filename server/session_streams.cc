@@ -228,7 +228,9 @@ void SessionManager::SendStats(Session* s, int64_t now_ns) {
   st.step_ms_median = static_cast<float>(1e-6 * m.step_time.QuantileNs(0.5));
   st.step_ms_p99 = static_cast<float>(1e-6 * m.step_time.QuantileNs(0.99));
   st.step_ms_max = static_cast<float>(1e-6 * m.step_time.max_ns());
-  st.ticks_missed = static_cast<uint64_t>(m.ticks_missed.load(std::memory_order_relaxed));
+  // The tick's own accounting (the loop's counters may already be a tick further).
+  st.ticks_run = static_cast<uint64_t>(tick_.ticks_run);
+  st.ticks_missed = static_cast<uint64_t>(tick_.ticks_missed);
   st.resets = static_cast<uint64_t>(m.resets.load(std::memory_order_relaxed));
   st.sessions = static_cast<uint16_t>(sessions_.size());
   st.datagrams_received = counters_.received;

@@ -44,11 +44,14 @@ struct SimCommand {
     kShutDown,        // ramp every force to zero; the loop stops when they are
     kStartRecording,  // reset the body and the force guards, then record every tick
     kStopRecording,
+    kInjectStall,  // test hook: the simulation thread sleeps `stall_ns` in this tick
+    kInjectNaN,    // test hook: a node of the body becomes NaN before the step
   };
   Kind kind = Kind::kReset;
   uint64_t serial = 0;  // the caller's count; TickOutput.commands_applied reports progress
   SceneRuntime* scene = nullptr;  // kSwapScene: the scene (ownership passes)
   Recorder* recorder = nullptr;   // kStartRecording: where to record (the caller owns it)
+  int64_t stall_ns = 0;           // kInjectStall
 };
 
 /// One probe slot in a recorded tick.
@@ -93,6 +96,8 @@ struct TickOutput {
   uint64_t commands_applied = 0;  // serial of the newest command applied
   bool paused = false;
   bool shut_down = false;  // every force has ramped to zero after kShutDown
+  // The loop's accounting as of this tick: ticks_run + ticks_missed = tick + 1.
+  int64_t ticks_run = 0, ticks_missed = 0;
   ProbeOutput probes[kMaxProbes];
 };
 

@@ -2,8 +2,11 @@
 
 #include <unistd.h>
 
+#include <time.h>
+
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "protocol/wire.h"
 #include "server/recorder.h"
@@ -68,9 +71,24 @@ void Simulation::ApplyCommands(bool* reset_happened) noexcept {
       case SimCommand::Kind::kStopRecording:
         recorder_ = nullptr;
         break;
+      case SimCommand::Kind::kInjectStall: {
+        // A step that overruns: the ticks due meanwhile are skipped and counted as missed.
+        const timespec stall{static_cast<time_t>(c->stall_ns / 1'000'000'000),
+                             static_cast<long>(c->stall_ns % 1'000'000'000)};
+        clock_nanosleep(CLOCK_MONOTONIC, 0, &stall, nullptr);
+        break;
+      }
+      case SimCommand::Kind::kInjectNaN: {
+        // A numerical fault: the step's result is not finite, so the solver resets the body.
+        BodyState& state = scene_->state();
+        state.positions_m[state.positions_m.size() - 1] = std::numeric_limits<double>::quiet_NaN();
+        break;
+      }
     }
-    const bool recordable =
-        c->kind != SimCommand::Kind::kStartRecording && c->kind != SimCommand::Kind::kStopRecording;
+    // A stall's effect is in the ticks it made the loop miss, which are recorded.
+    const bool recordable = c->kind != SimCommand::Kind::kStartRecording &&
+                            c->kind != SimCommand::Kind::kStopRecording &&
+                            c->kind != SimCommand::Kind::kInjectStall;
     if (recorder_ && recordable) {
       if (record_.command_count < TickRecord::kMaxCommands) {
         record_.commands[record_.command_count++] = *c;
@@ -126,6 +144,10 @@ void Simulation::RunTick(const TickSchedule::Tick& tick, int64_t start_ns) noexc
   out.scene = scene_.get();
   out.commands_applied = commands_applied_;
   out.paused = paused_;
+  ++ticks_run_;
+  ticks_missed_ += tick.missed;
+  out.ticks_run = ticks_run_;
+  out.ticks_missed = ticks_missed_;
   // A body reset under a probe (command, scene swap, or the solver's own) can put it inside
   // the body: its force arms again.
   if (reset_happened || solver_reset)

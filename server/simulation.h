@@ -75,6 +75,7 @@ class Simulation final : public TickBody {
   ProbeResult results_[kMaxProbes];
   ForceGuard guards_[kMaxProbes];
   uint64_t commands_applied_ = 0;
+  int64_t ticks_run_ = 0, ticks_missed_ = 0;  // the loop's accounting, as the ticks arrive
   bool paused_ = false;
   bool shutting_down_ = false;
   bool finished_ = false;

@@ -188,6 +188,7 @@ class RandomMessages {
                      static_cast<uint16_t>(rng_()),
                      rng_(),
                      rng_(),
+                     rng_(),
                      rng_()};
       case 14:
         return Command{static_cast<uint32_t>(rng_()), Pick<w::CommandKind>(),

@@ -8,6 +8,8 @@ add_executable(hapfem_reliability_tests
   fault_matrix_test.cc
   fault_proxy_test.cc
   hostile_values_test.cc
+  paced_poses.cc
+  step_faults_test.cc
 )
 target_link_libraries(hapfem_reliability_tests PRIVATE hapfem_fault_proxy hapfem_client
                       hapfem_test_daemon hapfem_test_client GTest::gmock GTest::gtest_main hapfem_warnings)
