@@ -25,7 +25,8 @@ struct NetworkSettings {
 struct SessionSettings {
   int max_sessions = 16;
   int max_haptic_sessions = 4;         // <= kMaxProbes
-  int max_pending_handshakes = 64;     // challenges outstanding within a cookie lifetime
+  int max_pending_handshakes = 4096;   // challenges within a cookie lifetime, in total
+  double source_handshakes_per_s = 4;  // Hellos answered per source address (burst: 2 s of it)
   double source_packets_per_s = 4000;  // per-source token bucket rate (burst: 1/4 s of it)
   int cookie_lifetime_ms = 5000;
   int ping_interval_ms = 1000;

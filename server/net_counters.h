@@ -24,7 +24,7 @@ enum class DropReason : uint8_t {
   // After decoding.
   kRateLimited,       // the source's token bucket was empty
   kHelloTooSmall,     // a Hello below 256 bytes: answering it would amplify
-  kHandshakeLimited,  // more challenges outstanding than sessions.max_pending_handshakes
+  kHandshakeLimited,  // a Hello over its source's share, or over the total per cookie lifetime
   kNoSession,         // unknown session id, or a session message without one
   kWrongSource,       // a known session id from another address or port
   kClosing,           // the session is saying goodbye

@@ -41,6 +41,8 @@ SessionManager::SessionManager(const DaemonConfig& config, Simulation* simulatio
       cookies_(config.sessions.cookie_lifetime_ms, Ms(now_ns)),
       source_limiter_(config.sessions.source_packets_per_s,
                       std::max(8.0, config.sessions.source_packets_per_s / 4)),
+      source_handshake_limiter_(config.sessions.source_handshakes_per_s,
+                                std::max(2.0, 2 * config.sessions.source_handshakes_per_s)),
       // About max_pending_handshakes challenges per cookie lifetime, at most.
       handshake_limiter_(
           config.sessions.max_pending_handshakes * 1000.0 / config.sessions.cookie_lifetime_ms,
@@ -110,7 +112,12 @@ void SessionManager::OnHello(const asio::ip::udp::endpoint& from, size_t size, i
     Applied();
     return Reject(from, size, wire::RejectReason::ShuttingDown, "the server is stopping", now_ns);
   }
-  if (!handshake_limiter_.TryTake(now_ns)) return Drop(DropReason::kHandshakeLimited);
+  // Each source its share first, so that a flood from some addresses cannot take every
+  // challenge from the others; then the total.
+  if (!source_handshake_limiter_.Allow(from.address(), now_ns) ||
+      !handshake_limiter_.TryTake(now_ns)) {
+    return Drop(DropReason::kHandshakeLimited);
+  }
   auto& challenge = Compose<protocol::Challenge>();
   const Cookie cookie = cookies_.Make(from, Ms(now_ns));
   challenge.cookie.Assign(cookie);

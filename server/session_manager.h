@@ -129,6 +129,7 @@ class SessionManager {
   DatagramSink* sink_;
   CookieJar cookies_;
   SourceRateLimiter source_limiter_;
+  SourceRateLimiter source_handshake_limiter_;
   TokenBucket handshake_limiter_;
   protocol::Encoder encoder_;
   protocol::Datagram in_;   // the datagram being handled

@@ -7,6 +7,7 @@ add_executable(hapfem_reliability_tests
   bad_input_test.cc
   fault_matrix_test.cc
   fault_proxy_test.cc
+  flood_test.cc
   hostile_values_test.cc
   paced_poses.cc
   step_faults_test.cc

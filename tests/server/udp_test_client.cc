@@ -18,11 +18,12 @@ int64_t SteadyNowNs() {
       .count();
 }
 
-UdpTestClient::UdpTestClient(uint16_t server_port) : server_port_(server_port) {
+UdpTestClient::UdpTestClient(uint16_t server_port, uint8_t loopback_host)
+    : server_port_(server_port) {
   fd_ = socket(AF_INET, SOCK_DGRAM, 0);
   sockaddr_in local{};
   local.sin_family = AF_INET;
-  local.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  local.sin_addr.s_addr = htonl((127u << 24) | loopback_host);  // 127.0.0.<host>
   EXPECT_EQ(bind(fd_, reinterpret_cast<sockaddr*>(&local), sizeof local), 0);
   sockaddr_in server{};
   server.sin_family = AF_INET;

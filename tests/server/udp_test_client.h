@@ -21,7 +21,8 @@ struct Received {
 
 class UdpTestClient {
  public:
-  explicit UdpTestClient(uint16_t server_port);
+  /// @param loopback_host binds to 127.0.0.<loopback_host> (a source address of its own).
+  explicit UdpTestClient(uint16_t server_port, uint8_t loopback_host = 1);
   ~UdpTestClient();
 
   /// Sends bytes as they are.
