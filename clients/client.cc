@@ -20,21 +20,65 @@ int64_t NowNs() {
 
 Client::Client(ClientSettings settings)
     : settings_(std::move(settings)), socket_(settings_.host, settings_.port) {
-  ConnectionEvents events = settings_.events;
+  events_ = settings_.events;
   // Wrap the caller's callbacks: keep the command results, wake Connect on state changes.
-  events.on_command_result =
+  events_.on_command_result =
       [this, user = settings_.events.on_command_result](const protocol::CommandResult& r) {
         if (results_.size() == kResultsKept) results_.erase(results_.begin());
         results_.push_back(r);
         if (user) user(r);
       };
-  events.on_state = [this, user = settings_.events.on_state](ConnectionState s) {
+  events_.on_state = [this, user = settings_.events.on_state](ConnectionState s) {
     changed_.notify_all();
     if (user) user(s);
   };
-  connection_ = std::make_unique<Connection>(
-      settings_.connection, std::move(events),
+  connection_ = MakeConnection();
+}
+
+std::unique_ptr<Connection> Client::MakeConnection() {
+  return std::make_unique<Connection>(
+      settings_.connection, events_,
       [this](std::span<const uint8_t> bytes) { return socket_.Send(bytes); });
+}
+
+void Client::MaybeReconnect(int64_t now_ns) {
+  if (!settings_.reconnect.enabled || closing_) return;
+  const Connection& c = *connection_;
+  bool start_over = false;
+  if (c.state() != ConnectionState::kClosed) closed_seen_ns_ = 0;
+  if (c.state() == ConnectionState::kConnected) {
+    start_over = now_ns - c.last_received_ns() > settings_.reconnect.silence_ms * 1'000'000LL;
+  } else if (c.state() == ConnectionState::kClosed) {
+    switch (c.close_reason()) {
+      case CloseReason::kRejected: {
+        // What a later handshake can get past; not a bad request or another version.
+        const wire::RejectReason r = c.reject()->reason;
+        start_over = r == wire::RejectReason::ShuttingDown || r == wire::RejectReason::ServerFull ||
+                     r == wire::RejectReason::RoleUnavailable ||
+                     r == wire::RejectReason::CookieExpired ||
+                     r == wire::RejectReason::CookieInvalid;
+        break;
+      }
+      case CloseReason::kNone:
+      case CloseReason::kClientGoodbye:
+        break;
+      case CloseReason::kNoAnswer:
+      case CloseReason::kTimeout:
+      case CloseReason::kControlLost:
+      case CloseReason::kServerGoodbye:
+        start_over = true;
+    }
+    // A refused or unanswered handshake waits before the next (no flood of our own); a lost
+    // session starts over at once.
+    if (closed_seen_ns_ == 0) closed_seen_ns_ = now_ns;
+    const bool wait =
+        c.close_reason() == CloseReason::kRejected || c.close_reason() == CloseReason::kNoAnswer;
+    if (wait && now_ns - closed_seen_ns_ < settings_.reconnect.retry_ms * 1'000'000LL) return;
+  }
+  if (!start_over) return;
+  connection_ = MakeConnection();
+  connection_->Start(now_ns);
+  ++reconnects_;
 }
 
 Client::~Client() { Close(); }
@@ -55,6 +99,7 @@ bool Client::Connect(int timeout_ms) {
 void Client::Close() {
   {
     std::lock_guard lock(mutex_);
+    closing_ = true;
     connection_->Close(NowNs());
   }
   // The network thread sends the remaining Goodbyes (10 ms apart) and then stops.
@@ -89,6 +134,7 @@ void Client::Run() {
       n = socket_.Receive(buffer, 0);
     }
     connection_->Poll(NowNs());
+    MaybeReconnect(NowNs());
   }
 }
 
@@ -163,6 +209,7 @@ ClientStatus Client::status() const {
   }
   s.counters = c.counters();
   s.frames_seen = c.frames_seen();
+  s.reconnects = reconnects_;
   return s;
 }
 

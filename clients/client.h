@@ -28,11 +28,20 @@
 
 namespace hapfem::client {
 
+/// Starting over when the session ends or the server falls silent (a server restart): a new
+/// handshake, retried until Close(). Off: a closed session stays closed.
+struct ReconnectSettings {
+  bool enabled = false;
+  int silence_ms = 500;  // connected, but nothing from the server for this long
+  int retry_ms = 250;    // after a Reject or no answer, the wait before the next handshake
+};
+
 struct ClientSettings {
   std::string host = "127.0.0.1";
   uint16_t port = 47600;
   ConnectionSettings connection;
   ConnectionEvents events;
+  ReconnectSettings reconnect;
 };
 
 /// A snapshot of the session.
@@ -45,6 +54,7 @@ struct ClientStatus {
   int64_t smoothed_rtt_ns = 0, min_rtt_ns = 0, clock_offset_ns = 0;  // offset: server - local
   ConnectionCounters counters;
   uint64_t frames_seen = 0;  // vertex frames the server sent (Connection::frames_seen)
+  uint64_t reconnects = 0;   // new handshakes started by ReconnectSettings
 };
 
 /// The monotonic clock every time of the library is in (ns): poses, expiries, latencies.
@@ -61,7 +71,8 @@ class Client {
   /// Starts the network thread and the handshake; waits up to timeout_ms for the Welcome.
   /// @returns true once connected; false if rejected, unanswered or still waiting (status()).
   bool Connect(int timeout_ms = 6000);
-  /// Says Goodbye (when connected), stops the network thread. Idempotent.
+  /// Says Goodbye (when connected), stops the network thread (and any reconnecting).
+  /// Idempotent.
   void Close();
 
   /// Any thread. @returns the pose's Probe-channel sequence (0 if not connected).
@@ -86,13 +97,21 @@ class Client {
 
  private:
   void Run();
+  std::unique_ptr<Connection> MakeConnection();
+  // With reconnecting on: a new Connection, started, when the session ended for a reason a
+  // new handshake can mend, or the server fell silent.
+  void MaybeReconnect(int64_t now_ns);
 
   ClientSettings settings_;
+  ConnectionEvents events_;  // the caller's, wrapped
   UdpSocket socket_;
   mutable std::recursive_mutex mutex_;  // the connection and what follows; callbacks re-enter
   std::unique_ptr<Connection> connection_;
   std::vector<protocol::CommandResult> results_;  // the last few
   std::condition_variable_any changed_;
+  bool closing_ = false;
+  uint64_t reconnects_ = 0;
+  int64_t closed_seen_ns_ = 0;  // when MaybeReconnect first saw the connection closed
   std::atomic<bool> stop_{false};
   std::thread thread_;
 };

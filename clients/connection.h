@@ -146,6 +146,8 @@ class Connection {
   wire::GoodbyeReason server_goodbye() const { return server_goodbye_; }
   const protocol::ClockSync& clock() const { return clock_; }
   const ConnectionCounters& counters() const { return counters_; }
+  /// When the last datagram from the server arrived (0: none yet).
+  int64_t last_received_ns() const { return last_received_ns_; }
   const std::optional<ContactSample>& contact_model() const { return contact_; }
   const std::optional<protocol::ProxyState>& proxy_state() const { return proxy_; }
   /// The newest state of every probe heard of within `max_age_ticks` of the newest.

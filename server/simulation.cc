@@ -213,6 +213,8 @@ void Simulation::GuardForces(const TickSchedule::Tick& tick, int64_t start_ns, b
       const int64_t missed = std::min<int64_t>(
           tick.missed, guard.settings().hold_ticks + guard.settings().ramp_ticks + 1);
       for (int64_t k = 0; k < missed; ++k) guard.Missed();
+      // No proxy while the tool is in the body: zero, and no arming until it is out.
+      if (contact.waiting_for_clearance) guard.Disarm();
       p.force_n = guard.Fresh(contact.force_n);
       bool clamped = (p.force_n - contact.force_n).norm() > 1e-9 * (1.0 + contact.force_n.norm());
       if (!guard.armed()) {

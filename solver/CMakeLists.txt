@@ -21,6 +21,7 @@ add_library(hapfem_solver STATIC
   probe_tool.cc
   dense_solve.cc
   proxy_contact.cc
+  proxy_contact_clearance.cc
   proxy_contact_report.cc
   proxy_contact_search.cc
   proxy_contact_solve.cc

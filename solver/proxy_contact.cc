@@ -159,7 +159,7 @@ void ProxyContact::Solve(std::span<const ProbeDrive> probes, const Eigen::Vector
   fills_left_ = settings_.fills_per_step;
   for (int g = 0; g < solver_->num_groups(); ++g)
     rotations_[g] = solver_->group_rotation(g).toRotationMatrix();
-  StartProxies(probes);
+  StartProxies(probes, positions_m);
   FindContacts(probes, positions_m);
   MatchPreviousForces();
   ResolveNodes(body_moves);
@@ -176,7 +176,7 @@ void ProxyContact::Solve(std::span<const ProbeDrive> probes, const Eigen::Vector
   std::swap(contacts_, previous_);
 }
 
-void ProxyContact::StartProxies(std::span<const ProbeDrive> probes) {
+void ProxyContact::StartProxies(std::span<const ProbeDrive> probes, const Eigen::VectorXd& x) {
   for (size_t p = 0; p < proxies_.size(); ++p) {
     Proxy& q = proxies_[p];
     const bool active = p < probes.size() && probes[p].active &&
@@ -187,6 +187,8 @@ void ProxyContact::StartProxies(std::span<const ProbeDrive> probes) {
     }
     const ProbeDrive& d = probes[p];
     if (!q.active) {
+      q.waiting = !ToolClear(PlacedTool(d.tool, d.position_m, d.orientation), x);
+      if (q.waiting) continue;
       q.active = true;
       q.position = d.position_m;
       q.force_on_body.setZero();

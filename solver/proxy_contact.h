@@ -74,6 +74,10 @@ struct ProbeResult {
   Eigen::Quaterniond proxy_orientation = Eigen::Quaterniond::Identity();  // the device's
   Vec3 proxy_velocity_m_per_s = Vec3::Zero();
   int contact_count = 0;  // contacts pushing (normal force > 0)
+  // No proxy yet: the tool overlapped the body where it would have started (a probe that
+  // connected, or was there when the body was reset, inside the body). Zero force until the
+  // tool is clear of the body; the proxy starts there.
+  bool waiting_for_clearance = false;
   static constexpr int kMaxReported = 4;
   ContactReport contacts[kMaxReported];  // the strongest pushing contacts, strongest first
   int reported = 0;
@@ -141,6 +145,7 @@ class ProxyContact {
   };
   struct Proxy {
     bool active = false;
+    bool waiting = false;  // inactive: its tool overlapped the body when it would have started
     Vec3 position = Vec3::Zero();       // after the last step
     Vec3 force_on_body = Vec3::Zero();  // sum of its contacts' lambda after the last step
     Vec3 start = Vec3::Zero(), target = Vec3::Zero();  // this step: before the solve, x_target
@@ -158,7 +163,10 @@ class ProxyContact {
   // correction, null for a body that does not move.
   void Solve(std::span<const ProbeDrive> probes, const Eigen::VectorXd& positions_m,
              BodyState* moving, std::span<ProbeResult> results);
-  void StartProxies(std::span<const ProbeDrive> probes);
+  void StartProxies(std::span<const ProbeDrive> probes, const Eigen::VectorXd& x);
+  // No surface within the tool's radius and its centre outside the body
+  // (proxy_contact_clearance.cc).
+  bool ToolClear(const PlacedTool& tool, const Eigen::VectorXd& x) const;
   void FindContacts(std::span<const ProbeDrive> probes, const Eigen::VectorXd& x);
   void AddContact(const Contact& contact);
   bool HasContact(int probe, int64_t key) const;

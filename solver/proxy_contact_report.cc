@@ -16,7 +16,9 @@ void ProxyContact::Report(std::span<const ProbeDrive> probes, const Eigen::Vecto
   for (size_t p = 0; p < results.size(); ++p) {
     ProbeResult& r = results[p];
     r = ProbeResult();
-    if (p >= proxies_.size() || !proxies_[p].active) continue;
+    if (p >= proxies_.size()) continue;
+    r.waiting_for_clearance = proxies_[p].waiting;
+    if (!proxies_[p].active) continue;
     Proxy& q = proxies_[p];
     const ProbeDrive& drive = probes[p];
     r.force_n = -q.force_on_body;

@@ -51,6 +51,10 @@ int main(int argc, char** argv) {
   app.add_option("--period", hand.period_s, "poke / circle period, s (3)");
   app.add_option("--replay", hand.replay_file, "pose file for --motion replay");
   app.add_flag("--zero-order-hold", zero_order_hold, "render the force alone, not F + K dx");
+  bool no_reconnect = false;
+  app.add_flag("--no-reconnect", no_reconnect,
+               "end with the session instead of starting over (the default: a new handshake "
+               "after 500 ms of silence or a lost session, e.g. a server restart)");
   app.add_option("--expect-force", expect_force_n, "exit 1 unless a force this large was felt, N");
   app.add_option("--json", json_path, "write the figures as JSON here");
   app.add_option("--record-poses", record_path,
@@ -88,6 +92,7 @@ int main(int argc, char** argv) {
     cs.host = host;
     cs.port = port;
     cs.connection.client_name = "hapfem-device (" + ds.info.name + ")";
+    cs.reconnect.enabled = !no_reconnect;
     cs.connection.device_limits = hapfem::wire::DeviceLimits(
         static_cast<float>(ds.info.max_force_n), static_cast<float>(ds.info.max_stiffness_n_per_m),
         static_cast<float>(ds.info.max_damping_n_s_per_m));
@@ -124,12 +129,15 @@ int main(int argc, char** argv) {
         status.counters.channels[static_cast<size_t>(hapfem::wire::Channel::Contact)];
     std::printf("hapfem-device: %s, %.0f Hz servo, %s for %.1f s\n", ds.info.name.c_str(),
                 bridge.servo_rate_hz, hand.kind.c_str(), bridge.duration_s);
-    std::printf("servo: %llu ticks, %llu late; %llu poses sent, %llu models rendered (%llu lost)\n",
-                static_cast<unsigned long long>(r.servo_ticks),
-                static_cast<unsigned long long>(r.late_ticks),
-                static_cast<unsigned long long>(r.poses_sent),
-                static_cast<unsigned long long>(r.models_used),
-                static_cast<unsigned long long>(contact.lost));
+    std::printf(
+        "servo: %llu ticks, %llu late; %llu poses sent, %llu models rendered (%llu lost in the "
+        "last session); %llu reconnects\n",
+        static_cast<unsigned long long>(r.servo_ticks),
+        static_cast<unsigned long long>(r.late_ticks),
+        static_cast<unsigned long long>(r.poses_sent),
+        static_cast<unsigned long long>(r.models_used),
+        static_cast<unsigned long long>(contact.lost),
+        static_cast<unsigned long long>(status.reconnects));
     std::printf("force: largest %.3f N; work on the device %.6f J (<= 0: passive)\n", r.max_force_n,
                 device.energy_j());
     std::printf("pose -> model latency: p50 %.3f ms, p99 %.3f ms; round trip %.3f ms\n", p50, p99,

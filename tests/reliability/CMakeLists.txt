@@ -9,10 +9,14 @@ add_executable(hapfem_reliability_tests
   fault_proxy_test.cc
   flood_test.cc
   hostile_values_test.cc
+  lifetime_test.cc
   paced_poses.cc
   step_faults_test.cc
 )
 target_link_libraries(hapfem_reliability_tests PRIVATE hapfem_fault_proxy hapfem_client
                       hapfem_test_daemon hapfem_test_client GTest::gmock GTest::gtest_main hapfem_warnings)
+target_compile_definitions(hapfem_reliability_tests PRIVATE
+  HAPFEM_DEVICE="$<TARGET_FILE:hapfem-device>")
+add_dependencies(hapfem_reliability_tests hapfem-device)
 gtest_discover_tests(hapfem_reliability_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
                      PROPERTIES TIMEOUT 120)

@@ -20,6 +20,7 @@
 #include "clients/simulated_device.h"
 #include "daemon_process.h"
 #include "fault_proxy.h"
+#include "short_sessions.h"
 
 namespace hapfem::reliability {
 namespace {
@@ -30,10 +31,6 @@ using client::ConnectionState;
 using server::testing::DaemonConfigText;
 using server::testing::DaemonProcess;
 
-// Sessions drop after 1 s of silence here (the default 10 s would make the long blackout slow).
-constexpr char kSessions[] =
-    "[sessions]\nping_interval_ms = 200\nwarn_after_ms = 500\n"
-    "drop_after_ms = 1000\n";
 constexpr uint32_t kSeed = 20261215;
 constexpr double kRunS = 3.0;
 constexpr int kBlackoutAtMs = 1000;
@@ -99,7 +96,7 @@ class FaultMatrixTest : public ::testing::TestWithParam<Cell> {};
 
 TEST_P(FaultMatrixTest, NothingOutOfOrderOrTwiceForcesInsideTheClampsSessionAsExpected) {
   const Cell& cell = GetParam();
-  DaemonProcess daemon(DaemonConfigText(kSessions));
+  DaemonProcess daemon(DaemonConfigText(kShortSessions));
   ASSERT_TRUE(daemon.running());
   FaultProxy proxy(daemon.udp_port(), cell.impairment, cell.impairment, kSeed);
 

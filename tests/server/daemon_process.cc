@@ -25,7 +25,7 @@ std::string DaemonConfigText(const std::string& daemon_sections) {
   return "[metrics]\nhttp_port = 0\nlog_interval_s = 1.0\n" + daemon_sections + kSmallBeamScene;
 }
 
-DaemonProcess::DaemonProcess(const std::string& config_text, Start expect) {
+DaemonProcess::DaemonProcess(const std::string& config_text, Start expect, uint16_t udp_port) {
   char pattern[] = "/tmp/hapfemd-test-XXXXXX";
   directory_ = mkdtemp(pattern);
   const std::filesystem::path config = directory_ / "hapfemd.toml";
@@ -41,7 +41,8 @@ DaemonProcess::DaemonProcess(const std::string& config_text, Start expect) {
     dup2(pipe_fds[1], STDERR_FILENO);
     close(pipe_fds[0]);
     close(pipe_fds[1]);
-    execl(HAPFEMD_PATH, HAPFEMD_PATH, "--config", config.c_str(), "--port", "0",
+    const std::string port = std::to_string(udp_port);
+    execl(HAPFEMD_PATH, HAPFEMD_PATH, "--config", config.c_str(), "--port", port.c_str(),
           static_cast<char*>(nullptr));
     _exit(127);
   }

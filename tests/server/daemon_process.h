@@ -17,7 +17,9 @@ class DaemonProcess {
   /// Starts hapfemd with `config_text` (ports are set to 0 by the caller's text or here).
   /// Fails the test (and leaves running() false) if it does not report its ports in 30 s.
   enum class Start { kExpectRunning, kExpectFailure };
-  explicit DaemonProcess(const std::string& config_text, Start expect = Start::kExpectRunning);
+  /// @param udp_port the UDP port to bind (0: any free one).
+  explicit DaemonProcess(const std::string& config_text, Start expect = Start::kExpectRunning,
+                         uint16_t udp_port = 0);
   ~DaemonProcess();  // SIGKILL if still running
 
   bool running() const { return pid_ > 0; }

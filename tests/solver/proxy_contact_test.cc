@@ -293,6 +293,47 @@ TEST(ProxyContactTest, ResetForgetsTheContact) {
   EXPECT_TRUE(away.force_n.isZero());
 }
 
+// A probe that starts with its centre inside the body (it connected there, or the body was
+// reset under it) gets no proxy, and so no force, until its tool is out; found by the
+// reliability suite: a proxy started inside was pushed away from the surface around it, deeper
+// in, and held the device with the clamped force for good.
+TEST(ProxyContactTest, AProbeStartingInsideTheBodyWaitsUntilItIsOut) {
+  Rig rig;
+  const ProbeDrive inside = SphereAt(0.2, 0.04);  // the centre 2 cm below the top face
+  for (int step = 0; step < 20; ++step) {
+    const ProbeResult r = rig.Run(inside, 1);
+    ASSERT_TRUE(r.waiting_for_clearance) << step;
+    EXPECT_TRUE(r.force_n.isZero());
+    EXPECT_EQ(r.contact_count, 0);
+  }
+  EXPECT_TRUE(rig.contact.node_forces().isZero());
+  // Dipping in with the centre outside is an ordinary press: the proxy starts at once.
+  const ProbeResult dipping = rig.Run(SphereAt(0.2, 0.01), 200);
+  EXPECT_FALSE(dipping.waiting_for_clearance);
+  EXPECT_GT(dipping.force_n.z(), 0.5);
+  // After a reset with the probe inside, it waits again; out of the body, it starts.
+  rig.solver.ResetToRest(&rig.state);
+  rig.contact.Reset();
+  EXPECT_TRUE(rig.Run(inside, 1).waiting_for_clearance);
+  const ProbeResult out = rig.Run(SphereAt(0.2, -0.01), 1);
+  EXPECT_FALSE(out.waiting_for_clearance);
+  EXPECT_TRUE(out.force_n.isZero());
+  EXPECT_GT(rig.Run(SphereAt(0.2, 0.01), 200).force_n.z(), 0.5);
+}
+
+TEST(ProxyContactTest, ACapsuleThroughTheBodyWaitsThoughBothEndsAreOutside) {
+  Rig rig;
+  ProbeDrive drive;
+  drive.active = true;
+  drive.tool = {ToolShape::kCapsule, 0.005, 0.3};  // along z through the beam (0.1 m thick)
+  drive.position_m = Vec3(0.2, 0.0, 0.0);
+  drive.coupling = {1000.0, 0.0};
+  ASSERT_GT(drive.tool.length_m / 2, kTop);  // its ends are above and below the beam
+  EXPECT_TRUE(rig.Run(drive, 1).waiting_for_clearance);
+  drive.position_m.y() = 0.2;  // beside the beam
+  EXPECT_FALSE(rig.Run(drive, 1).waiting_for_clearance);
+}
+
 TEST(ProxyContactTest, SettingsAreRefusedByName) {
   const auto key = [](ContactSettings s) {
     try {
