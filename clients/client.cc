@@ -18,6 +18,12 @@ int64_t NowNs() {
       .count();
 }
 
+bool UseKeyFile(const std::string& path, ConnectionSettings* settings, std::string* error) {
+  if (path.empty()) return true;
+  settings->key = protocol::ReadKeyFile(path, error);
+  return settings->key.has_value();
+}
+
 Client::Client(ClientSettings settings)
     : settings_(std::move(settings)), socket_(settings_.host, settings_.port) {
   events_ = settings_.events;

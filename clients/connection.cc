@@ -63,6 +63,10 @@ Connection::Connection(ConnectionSettings settings, ConnectionEvents events, Sen
       send_(std::move(send)),
       pose_sent_ns_(kPoseHistory, 0),
       pose_sequence_of_slot_(kPoseHistory, 0) {
+  if (settings_.key) {
+    handshake_sealer_.emplace(*settings_.key);
+    key_pair_ = protocol::KeyPair::Generate();
+  }
   hello_.role = settings_.role;
   hello_.client_name.Assign(
       std::string_view(settings_.client_name).substr(0, protocol::kMaxNameBytes));
@@ -95,7 +99,7 @@ std::span<const uint8_t> Connection::Transmit(wire::Channel channel, uint32_t se
   e.echo_hold_ns = newest_received_ns_ > 0 ? now_ns - newest_received_ns_ : 0;
   e.control_ack = state_ == ConnectionState::kConnected ? control_in_.ack() : 0;
   const std::span<const uint8_t> bytes = encoder_.Encode(out_);
-  if (bytes.empty() || !send_(bytes)) return bytes;
+  if (bytes.empty() || !SendOut(bytes)) return bytes;
   ++counters_.datagrams_sent;
   counters_.bytes_sent += bytes.size();
   last_sent_ns_ = now_ns;
@@ -118,6 +122,26 @@ void Connection::SendUnreliable(int64_t now_ns) {
 int64_t Connection::RetransmitTimeoutNs() const {
   return std::max<int64_t>(protocol::ControlSender::kMinTimeoutNs,
                            clock_.valid() ? 2 * clock_.smoothed_rtt_ns() : 0);
+}
+
+bool Connection::SendOut(std::span<const uint8_t> plain) {
+  if (!handshake_sealer_) return send_(plain);
+  const std::span<const uint8_t> sealed =
+      sealer_.ready() ? sealer_.Seal(plain, sealed_) : handshake_sealer_->Seal(plain, sealed_);
+  return !sealed.empty() && send_(sealed);
+}
+
+std::span<const uint8_t> Connection::Unseal(std::span<const uint8_t> bytes) {
+  const std::optional<protocol::SealedHeader> header = protocol::ReadSealedHeader(bytes);
+  std::span<const uint8_t> plain;
+  if (header && header->kind == protocol::kSealedHandshake) {
+    plain = handshake_sealer_->Open(bytes, opened_);
+  } else if (header && sealer_.ready() &&
+             sealer_.Open(bytes, opened_, &plain) != protocol::SessionSealer::Opened::kOk) {
+    plain = {};
+  }
+  if (plain.empty()) ++counters_.unauthenticated;
+  return plain;
 }
 
 void Connection::SetState(ConnectionState state, CloseReason reason) {
@@ -145,6 +169,7 @@ void Connection::SendHandshake(int64_t now_ns) {
     c.cookie = cookie_;
     c.hello = hello_;
     c.hello.padding_bytes = 0;
+    if (handshake_sealer_) c.public_key.Assign(key_pair_.public_key);
     Transmit(wire::Channel::Control, 2, now_ns);
   }
   ++handshake_attempts_;
@@ -168,6 +193,10 @@ void Connection::Receive(std::span<const uint8_t> bytes, int64_t now_ns) {
   last_now_ns_ = now_ns;
   ++counters_.datagrams_received;
   counters_.bytes_received += bytes.size();
+  if (handshake_sealer_) {
+    bytes = Unseal(bytes);
+    if (bytes.empty()) return;
+  }
   if (!protocol::Decode(bytes, &in_).ok()) {
     ++counters_.undecodable;
     return;
@@ -200,6 +229,15 @@ void Connection::OnHandshake(const protocol::Datagram& d, int64_t now_ns) {
   } else if (const auto* welcome = std::get_if<protocol::Welcome>(&d.message)) {
     if (control_in_.Classify(d.envelope.sequence) != protocol::ControlReceiver::Order::kNext)
       return;
+    if (handshake_sealer_) {
+      // The session's keys, from the server's public key in the Welcome.
+      protocol::PublicKey server{};
+      protocol::SessionKeys keys;
+      if (welcome->public_key.size() != server.size()) return;
+      std::copy(welcome->public_key.begin(), welcome->public_key.end(), server.begin());
+      if (!protocol::ClientSessionKeys(key_pair_, server, *settings_.key, &keys)) return;
+      sealer_ = protocol::SessionSealer(welcome->session_id, keys);
+    }
     control_in_.Advance();
     welcome_ = *welcome;
     session_id_ = welcome->session_id;
@@ -373,7 +411,7 @@ void Connection::Poll(int64_t now_ns) {
   if (now_ns - last_received_ns_ >= w.drop_after_ms * kMs)
     return SetState(ConnectionState::kClosed, CloseReason::kTimeout);
   const bool alive = control_.Retransmit(now_ns, [&](std::span<const uint8_t> bytes) {
-    if (send_(bytes)) {
+    if (SendOut(bytes)) {
       ++counters_.datagrams_sent;
       counters_.bytes_sent += bytes.size();
       last_sent_ns_ = now_ns;

@@ -21,6 +21,7 @@
 #include "protocol/codec.h"
 #include "protocol/control_channel.h"
 #include "protocol/messages.h"
+#include "protocol/sealing.h"
 
 namespace hapfem::client {
 
@@ -35,6 +36,9 @@ struct ConnectionSettings {
   bool fetch_mesh = false;
   int hello_interval_ms = 250;
   int hello_attempts = 20;
+  /// The server's pre-shared key (protocol::ReadKeyFile): the sealed mode, every datagram an
+  /// AEAD box (docs/PROTOCOL.md section 8). None: the plain protocol.
+  std::optional<protocol::Key> key;
 };
 
 enum class ConnectionState {
@@ -92,6 +96,7 @@ struct ConnectionCounters {
   uint64_t missing_chunk_requests = 0;
   uint64_t control_retransmissions = 0;
   uint64_t errors_received = 0;  // Error messages from the server
+  uint64_t unauthenticated = 0;  // sealed mode: datagrams that did not open (or were replayed)
 };
 
 /// Called on the thread that drives the connection.
@@ -178,10 +183,20 @@ class Connection {
   void OnFrameChunk(const protocol::VertexFrameChunk& chunk);
   void RequestMissingChunks(int64_t now_ns);
   int64_t RetransmitTimeoutNs() const;
+  // Every datagram leaves through here: sealed in the sealed mode (as a handshake until the
+  // Welcome gave the session's keys), as it is otherwise.
+  bool SendOut(std::span<const uint8_t> plain);
+  // The sealed mode: the plain datagram inside `bytes`, or empty (counted) if it did not open.
+  std::span<const uint8_t> Unseal(std::span<const uint8_t> bytes);
 
   ConnectionSettings settings_;
   ConnectionEvents events_;
   Send send_;
+  std::optional<protocol::HandshakeSealer> handshake_sealer_;
+  protocol::KeyPair key_pair_;      // this connection's, for the session's exchange
+  protocol::SessionSealer sealer_;  // ready once the Welcome came
+  alignas(8) std::array<uint8_t, protocol::kMaxSealedBytes> opened_{};
+  std::array<uint8_t, protocol::kMaxSealedBytes> sealed_{};
   protocol::Encoder encoder_;
   protocol::Datagram in_, out_;  // scratch, so that nothing is allocated per datagram
 

@@ -5,12 +5,24 @@
 
 namespace hapfem::protocol {
 
+namespace {
+
+// The peer's times are whatever it sent: a sample is taken only if they could be clocks, which
+// also keeps the arithmetic below from overflowing.
+constexpr int64_t kMaxTimeNs = int64_t{1} << 62;   // 146 years of nanoseconds
+constexpr int64_t kMaxEchoAgeNs = 60'000'000'000;  // our echoed time, and the peer's hold
+
+}  // namespace
+
 bool ClockSync::Add(const Envelope& e, int64_t t4) {
   if (e.echo_sequence == 0) return false;
-  const int64_t t1 = e.echo_send_time_ns, t3 = e.send_time_ns, t2 = t3 - e.echo_hold_ns;
-  const int64_t rtt = (t4 - t1) - (t3 - t2);
-  if (rtt < 0 || e.echo_hold_ns < 0) return false;
-  const int64_t offset = ((t2 - t1) + (t3 - t4)) / 2;
+  const int64_t t1 = e.echo_send_time_ns, t3 = e.send_time_ns, hold = e.echo_hold_ns;
+  if (t4 < 0 || t4 > kMaxTimeNs || t1 < 0 || t1 > t4 || t4 - t1 > kMaxEchoAgeNs) return false;
+  if (hold < 0 || hold > kMaxEchoAgeNs || t3 < -kMaxTimeNs || t3 > kMaxTimeNs) return false;
+  const int64_t t2 = t3 - hold;
+  const int64_t rtt = (t4 - t1) - hold;
+  if (rtt < 0) return false;
+  const int64_t offset = (t2 - t1) / 2 + (t3 - t4) / 2;
   window_[samples_ % kWindow] = {rtt, offset};
   if (samples_ == 0) {
     srtt_ns_ = rtt;

@@ -80,6 +80,11 @@ bool ReadString(const flatbuffers::String* s, BoundedString<N>* out) {
 bool ReadCookie(const flatbuffers::Vector<uint8_t>* v, BoundedVector<uint8_t, kCookieBytes>* out) {
   return v && v->size() == kCookieBytes && ReadVector(v, out);
 }
+// Absent (plain mode) or exactly a key.
+bool ReadPublicKey(const flatbuffers::Vector<uint8_t>* v,
+                   BoundedVector<uint8_t, kPublicKeyBytes>* out) {
+  return (!v || v->size() == kPublicKeyBytes) && ReadVector(v, out);
+}
 
 // Decoding of one table into its plain struct (freshly default-constructed): returns the bad
 // field, or null.
@@ -101,6 +106,7 @@ const char* Read(const w::Challenge& in, Challenge* out) {
 }
 const char* Read(const w::Connect& in, Connect* out) {
   if (!ReadCookie(in.cookie(), &out->cookie)) return "connect.cookie";
+  if (!ReadPublicKey(in.public_key(), &out->public_key)) return "connect.public_key";
   if (!in.hello()) return "connect.hello";
   return Read(*in.hello(), &out->hello);
 }
@@ -120,6 +126,7 @@ const char* Read(const w::Welcome& in, Welcome* out) {
   out->warn_after_ms = in.warn_after_ms();
   out->drop_after_ms = in.drop_after_ms();
   if (!ReadString(in.server_name(), &out->server_name)) return "welcome.server_name";
+  if (!ReadPublicKey(in.public_key(), &out->public_key)) return "welcome.public_key";
   return nullptr;
 }
 const char* Read(const w::Reject& in, Reject* out) {
@@ -240,9 +247,10 @@ const char* Read(const w::VertexFrameChunk& in, VertexFrameChunk* out) {
   return nullptr;
 }
 const char* Read(const w::Stats& in, Stats* out) {
-  *out = {in.sim_tick(),       in.step_ms_median(),   in.step_ms_p99(), in.step_ms_max(),
-          in.ticks_missed(),   in.resets(),           in.sessions(),    in.datagrams_received(),
-          in.datagrams_sent(), in.datagrams_dropped(), in.ticks_run()};
+  *out = {in.sim_tick(),          in.step_ms_median(),     in.step_ms_p99(),
+          in.step_ms_max(),       in.ticks_missed(),       in.resets(),
+          in.sessions(),          in.datagrams_received(), in.datagrams_sent(),
+          in.datagrams_dropped(), in.ticks_run()};
   return Finite(out->step_ms_median) && Finite(out->step_ms_p99) && Finite(out->step_ms_max)
              ? nullptr
              : "stats.step_ms";
@@ -340,7 +348,10 @@ flatbuffers::Offset<w::Challenge> Write(Builder& b, const Challenge& m) {
 }
 flatbuffers::Offset<w::Connect> Write(Builder& b, const Connect& m) {
   const auto cookie = Items(b, m.cookie);
-  return w::CreateConnect(b, cookie, Write(b, m.hello));
+  const auto hello = Write(b, m.hello);
+  // Absent when empty: a plain-mode Connect is byte for byte what it was before the key.
+  const auto key = m.public_key.empty() ? 0 : Items(b, m.public_key);
+  return w::CreateConnect(b, cookie, hello, key);
 }
 flatbuffers::Offset<w::Welcome> Write(Builder& b, const Welcome& m) {
   const auto granted = StructItems(b, m.granted);
@@ -348,8 +359,9 @@ flatbuffers::Offset<w::Welcome> Write(Builder& b, const Welcome& m) {
   const auto object = w::CreateObjectSummary(b, o.object_id, o.mesh_version, o.vertex_count,
                                              o.triangle_count, o.tet_count, &o.rest_bounds);
   const auto name = Text(b, m.server_name);
+  const auto key = m.public_key.empty() ? 0 : Items(b, m.public_key);
   return w::CreateWelcome(b, m.session_id, m.tick_rate_hz, granted, object, m.ping_interval_ms,
-                          m.warn_after_ms, m.drop_after_ms, name);
+                          m.warn_after_ms, m.drop_after_ms, name, key);
 }
 flatbuffers::Offset<w::Reject> Write(Builder& b, const Reject& m) {
   return w::CreateReject(b, m.reason, Text(b, m.detail), m.min_version, m.max_version);

@@ -4,7 +4,8 @@
 // covers it and retransmits the same bytes after max(2 x smoothed round trip, 20 ms), doubling
 // up to 1 s, at most 10 times; the receiver processes them in sequence order. Unreliable
 // Control datagrams (Challenge, Ping, Pong, Goodbye) take no sequence of their own: they repeat
-// the newest reliable one and are processed on arrival. One thread only (the network thread of either side).
+// the newest reliable one and are processed on arrival. One thread only (the network thread of
+// either side).
 
 #include <array>
 #include <cstdint>

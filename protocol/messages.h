@@ -102,9 +102,11 @@ struct Challenge {
   BoundedVector<uint8_t, kCookieBytes> cookie;
   uint32_t cookie_lifetime_ms = 0;
 };
+inline constexpr size_t kPublicKeyBytes = 32;
 struct Connect {
   BoundedVector<uint8_t, kCookieBytes> cookie;
   Hello hello;
+  BoundedVector<uint8_t, kPublicKeyBytes> public_key;  // sealed mode only
 };
 struct ObjectSummary {
   uint32_t object_id = 0, mesh_version = 0, vertex_count = 0, triangle_count = 0, tet_count = 0;
@@ -117,6 +119,7 @@ struct Welcome {
   ObjectSummary object;
   uint32_t ping_interval_ms = 0, warn_after_ms = 0, drop_after_ms = 0;
   BoundedString<kMaxNameBytes> server_name;
+  BoundedVector<uint8_t, kPublicKeyBytes> public_key;  // sealed mode only
 };
 struct Reject {
   wire::RejectReason reason = wire::RejectReason::BadRequest;

@@ -7,6 +7,7 @@ set -euo pipefail
 packages=(
   # toolchain
   g++ cmake ninja-build pkg-config clang-format
+  clang libclang-rt-14-dev                  # the libFuzzer targets (scripts/fuzz.sh)
   # libraries (headers come from the -dev packages)
   libeigen3-dev       # dense/sparse linear algebra
   libasio-dev         # standalone Asio (networking)

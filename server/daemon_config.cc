@@ -1,5 +1,7 @@
 #include "server/daemon_config.h"
 
+#include <asio/ip/address.hpp>
+
 #include <cmath>
 #include <sstream>
 
@@ -41,14 +43,32 @@ void ReadPath(ConfigSection& s, std::string_view key, const std::filesystem::pat
   if (std::optional<std::string> v = s.String(key)) *out = v->empty() ? "" : base_dir / *v;
 }
 
-// Sets the address if it is allowed: null, or what is allowed.
-const char* SetBindAddress(const std::string& address, NetworkSettings* network) {
-  if (address != "127.0.0.1" && address != "::1" && address != "localhost") {
-    return "loopback (127.0.0.1 or ::1): other addresses need the authenticated mode, which "
-           "this version does not have";
+// Sets the address if it is allowed: null, or what is allowed. Only loopback without a key:
+// anything else is reachable by others, who must not get in (docs/OPERATIONS.md).
+const char* SetBindAddress(const std::string& address, bool sealed, NetworkSettings* network) {
+  const bool loopback = address == "127.0.0.1" || address == "::1" || address == "localhost";
+  if (!loopback && !sealed) {
+    return "loopback (127.0.0.1 or ::1) unless security.key_file is set: other addresses need "
+           "the sealed mode";
   }
+  std::error_code error;
+  if (!loopback) asio::ip::make_address(address, error);
+  if (error) return "an IPv4 or IPv6 address";
   network->bind_address = address == "localhost" ? "127.0.0.1" : address;
   return nullptr;
+}
+
+void ReadSecurity(ConfigSection& root, DaemonConfig* c, const std::filesystem::path& base_dir) {
+  std::optional<ConfigSection> s = root.Section("security");
+  if (!s) return;
+  std::filesystem::path file;
+  ReadPath(*s, "key_file", base_dir, &file);
+  if (!file.empty()) {
+    std::string error;
+    c->key = protocol::ReadKeyFile(file, &error);
+    if (!c->key) s->Fail("key_file", error);
+  }
+  s->Finish();
 }
 const char* LogLevelProblem(const std::string& level) {
   for (const char* l : {"trace", "debug", "info", "warn", "error", "critical", "off"})
@@ -60,7 +80,7 @@ void ReadNetwork(ConfigSection& root, DaemonConfig* c) {
   std::optional<ConfigSection> s = root.Section("network");
   if (!s) return;
   if (auto address = s->String("bind_address")) {
-    if (const char* problem = SetBindAddress(*address, &c->network))
+    if (const char* problem = SetBindAddress(*address, c->key.has_value(), &c->network))
       s->FailValue("bind_address", "\"" + *address + "\"", problem);
   }
   ReadPort(*s, "port", &c->network.port);
@@ -195,6 +215,7 @@ DaemonConfig ParseDaemonConfig(std::string_view toml_text, const std::string& so
   c.text = std::string(toml_text);
   c.recording.directory = base_dir / c.recording.directory;
   c.scene_directory = base_dir;
+  ReadSecurity(root, &c, base_dir);  // first: the bind address depends on it
   ReadNetwork(root, &c);
   ReadSessions(root, &c);
   ReadLoopAndHaptics(root, &c);
@@ -232,7 +253,7 @@ void CheckSceneForDaemon(const io::SceneConfig& scene, double tick_rate_hz) {
 
 void ApplyOverrides(const DaemonOverrides& o, DaemonConfig* c) {
   if (o.bind_address) {
-    if (const char* problem = SetBindAddress(*o.bind_address, &c->network))
+    if (const char* problem = SetBindAddress(*o.bind_address, c->key.has_value(), &c->network))
       throw io::InputError("--bind " + *o.bind_address + ": must be " + problem);
   }
   if (o.port) c->network.port = *o.port;

@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 
+#include "protocol/sealing.h"
 #include "server/force_guard.h"
 #include "server/sim_types.h"
 #include "solver/io/scene.h"
@@ -88,6 +89,7 @@ struct DaemonConfig {
   RecordingSettings recording;
   std::filesystem::path scene_directory;  // LoadScene finds scene files here
   bool fault_injection = false;           // [testing]: InjectStall / InjectNaN commands accepted
+  std::optional<protocol::Key> key;       // [security] key_file: the sealed mode
   io::SceneConfig scene;                  // the scene it starts with
   std::string text;                       // the whole file, as read (recordings keep it)
 };

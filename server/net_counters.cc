@@ -39,7 +39,8 @@ const char* DropReasonName(DropReason reason) {
   static const char* const kAfterGate[] = {"bad_value",         "rate_limited", "hello_too_small",
                                            "handshake_limited", "no_session",   "wrong_source",
                                            "closing",           "not_allowed",  "stale",
-                                           "duplicate",         "out_of_order", "unexpected"};
+                                           "duplicate",         "out_of_order", "unexpected",
+                                           "unauthenticated",   "replayed"};
   const int i = static_cast<int>(reason) - static_cast<int>(DropReason::kBadValue);
   static_assert(sizeof kAfterGate / sizeof *kAfterGate ==
                 static_cast<size_t>(DropReason::kCount) -

@@ -33,6 +33,9 @@ enum class DropReason : uint8_t {
   kDuplicate,         // a Control sequence already processed
   kOutOfOrder,        // a Control sequence ahead of the next one (the sender repeats it)
   kUnexpected,        // a message a server never receives (Challenge, Welcome, ...)
+  // The sealed mode (security.key_file).
+  kUnauthenticated,  // not sealed, or it does not open with the key (a stranger, a corruption)
+  kReplayed,         // a session counter seen before, or older than the replay window
   kCount
 };
 

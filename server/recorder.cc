@@ -39,7 +39,11 @@ void WriteRecord(std::ofstream* out, flatbuffers::FlatBufferBuilder* b) {
 std::string BuildFingerprint() {
   // Optimisation level and sanitizers change how floating-point expressions are contracted
   // (FMA) and scheduled, so they are part of it.
+#ifdef __clang__
+  std::string fingerprint = "clang " __clang_version__ ", " HAPFEM_BUILD_TYPE;
+#else
   std::string fingerprint = "gcc " __VERSION__ ", " HAPFEM_BUILD_TYPE;
+#endif
 #if defined(__AVX2__) && defined(__FMA__)
   fingerprint += ", x86-64-v3";
 #else

@@ -13,6 +13,7 @@
 #include "protocol/clock_sync.h"
 #include "protocol/control_channel.h"
 #include "protocol/messages.h"
+#include "protocol/sealing.h"
 #include "server/cookie_jar.h"
 #include "server/force_guard.h"
 
@@ -57,6 +58,10 @@ struct Session {
 
   int64_t last_received_ns = 0, last_sent_ns = 0;
   bool warned_silent = false;
+
+  // The sealed mode: the session's keys and counters, and the server's public key for it.
+  protocol::SessionSealer sealer;
+  protocol::PublicKey public_key{};
   uint32_t newest_pose_sequence = 0;
 
   // Streams.

@@ -50,6 +50,7 @@ SessionManager::SessionManager(const DaemonConfig& config, Simulation* simulatio
       scene_(simulation->current_scene()),
       loader_(config.scene_directory, config.contact, config.tick_rate_hz) {
   next_mesh_version_ = scene_->summary().mesh_version + 1;
+  if (config.key) handshake_sealer_.emplace(*config.key);
 }
 
 SessionManager::~SessionManager() {
@@ -72,9 +73,37 @@ void SessionManager::OnDatagram(const asio::ip::udp::endpoint& from, std::span<c
                                 int64_t now_ns) {
   ++counters_.received;
   counters_.bytes_in += bytes.size();
+  const size_t received_size = bytes.size();  // what travelled (sealed, in the sealed mode)
   const auto known = session_of_peer_.find(from);
   if (known == session_of_peer_.end()) counters_.unvalidated_bytes_in += bytes.size();
   if (!source_limiter_.Allow(from.address(), now_ns)) return Drop(DropReason::kRateLimited);
+
+  // The sealed mode: nothing is read that does not open with the key; a stranger's datagram
+  // is dropped without a reply.
+  Session* sealed_in = nullptr;  // the session whose keys opened it
+  if (handshake_sealer_) {
+    const std::optional<protocol::SealedHeader> header = protocol::ReadSealedHeader(bytes);
+    if (!header) return Drop(DropReason::kUnauthenticated);
+    if (header->kind == protocol::kSealedSession) {
+      const auto it = sessions_.find(header->session_id);
+      if (it == sessions_.end()) return Drop(DropReason::kNoSession);
+      if (it->second.peer != from) return Drop(DropReason::kWrongSource);
+      std::span<const uint8_t> plain;
+      switch (it->second.sealer.Open(bytes, opened_, &plain)) {
+        case protocol::SessionSealer::Opened::kOk:
+          break;
+        case protocol::SessionSealer::Opened::kReplayed:
+          return Drop(DropReason::kReplayed);
+        default:
+          return Drop(DropReason::kUnauthenticated);
+      }
+      sealed_in = &it->second;
+      bytes = plain;
+    } else {
+      bytes = handshake_sealer_->Open(bytes, opened_);
+      if (bytes.empty()) return Drop(DropReason::kUnauthenticated);
+    }
+  }
 
   const protocol::DecodeResult decoded = protocol::Decode(bytes, &in_);
   if (!decoded.ok()) {
@@ -82,12 +111,17 @@ void SessionManager::OnDatagram(const asio::ip::udp::endpoint& from, std::span<c
       // Tell a client of another version which versions this server speaks (if that is no
       // larger than what it sent). The datagram is still counted as dropped.
       in_.envelope = {};
-      Reject(from, bytes.size(), wire::RejectReason::VersionUnsupported,
+      Reject(from, received_size, wire::RejectReason::VersionUnsupported,
              "this server speaks protocol version 1", now_ns);
     }
     return Drop(DropReasonOf(decoded.gate));
   }
-  if (in_.envelope.session_id == 0) return OnHandshake(from, bytes.size(), now_ns);
+  if (handshake_sealer_) {
+    // A session's datagrams in its own box, the handshake's in the handshake's.
+    const uint64_t id = sealed_in != nullptr ? sealed_in->id : 0;
+    if (in_.envelope.session_id != id) return Drop(DropReason::kUnauthenticated);
+  }
+  if (in_.envelope.session_id == 0) return OnHandshake(from, received_size, now_ns);
 
   const auto it = sessions_.find(in_.envelope.session_id);
   if (it == sessions_.end()) return Drop(DropReason::kNoSession);
@@ -95,7 +129,7 @@ void SessionManager::OnDatagram(const asio::ip::udp::endpoint& from, std::span<c
   if (s.peer != from) return Drop(DropReason::kWrongSource);
   if (s.closing()) return Drop(DropReason::kClosing);
   ++s.counters.received;
-  s.counters.bytes_in += bytes.size();
+  s.counters.bytes_in += received_size;
   OnSessionDatagram(&s, now_ns);
 }
 
@@ -158,13 +192,30 @@ void SessionManager::OnConnect(const asio::ip::udp::endpoint& from, size_t size,
     return Reject(from, size, wire::RejectReason::BadRequest,
                   "a haptic client must give its device limits (force and stiffness > 0)", now_ns);
   }
-  if (Open(from, cookie, hello, now_ns) == nullptr) {
+  // The sealed mode: the session's keys from the exchange (the client's public key rides in
+  // its Connect, the server's goes back in the Welcome).
+  std::optional<SessionSealing> sealing;
+  if (handshake_sealer_) {
+    protocol::PublicKey client{};
+    sealing.emplace();
+    const protocol::KeyPair pair = protocol::KeyPair::Generate();
+    sealing->public_key = pair.public_key;
+    if (connect.public_key.size() == client.size())
+      std::copy(connect.public_key.begin(), connect.public_key.end(), client.begin());
+    if (connect.public_key.size() != client.size() ||
+        !protocol::ServerSessionKeys(pair, client, *config_.key, &sealing->keys)) {
+      return Reject(from, size, wire::RejectReason::BadRequest,
+                    "the sealed mode needs the client's public key in its Connect", now_ns);
+    }
+  }
+  if (Open(from, cookie, hello, sealing, now_ns) == nullptr) {
     return Reject(from, size, wire::RejectReason::RoleUnavailable, "no free probe", now_ns);
   }
 }
 
 Session* SessionManager::Open(const asio::ip::udp::endpoint& from, const Cookie& cookie,
-                              const protocol::Hello& hello, int64_t now_ns) {
+                              const protocol::Hello& hello,
+                              const std::optional<SessionSealing>& sealing, int64_t now_ns) {
   const StreamGrants grants = Grant(hello.role, {hello.streams.data(), hello.streams.size()});
   // Sessions that send poses hold a probe slot: haptic ones, and load tests that want forces.
   int slot = -1;
@@ -199,6 +250,10 @@ Session* SessionManager::Open(const asio::ip::udp::endpoint& from, const Cookie&
   s.coupling.damping_n_s_per_m =
       std::min(config_.probe.coupling.damping_n_s_per_m,
                static_cast<double>(hello.device_limits.max_damping_n_s_per_m()));
+  if (sealing) {
+    s.sealer = protocol::SessionSealer(id, sealing->keys);
+    s.public_key = sealing->public_key;
+  }
   s.control_in = ControlReceiver(in_.envelope.sequence + 1);
   s.newest_received = in_.envelope;
   s.newest_received_ns = now_ns;
@@ -254,9 +309,11 @@ StreamGrants SessionManager::Grant(wire::Role role,
 
 void SessionManager::SendWelcome(Session* s, int64_t now_ns) {
   // The Welcome is Control 2; a repeated Connect gets the same datagram again.
-  if (s->control.SendAgain(2, [&](std::span<const uint8_t> b) { SendBytes(s, b, now_ns); })) {
-    return;
-  }
+  sending_welcome_ = true;
+  const bool again =
+      s->control.SendAgain(2, [&](std::span<const uint8_t> b) { SendBytes(s, b, now_ns); });
+  sending_welcome_ = false;
+  if (again) return;
   auto& w = Compose<protocol::Welcome>();
   w.session_id = s->id;
   w.tick_rate_hz = static_cast<float>(config_.tick_rate_hz);
@@ -272,7 +329,10 @@ void SessionManager::SendWelcome(Session* s, int64_t now_ns) {
   w.warn_after_ms = static_cast<uint32_t>(config_.sessions.warn_after_ms);
   w.drop_after_ms = static_cast<uint32_t>(config_.sessions.drop_after_ms);
   w.server_name.Assign(config_.sessions.server_name);
+  if (handshake_sealer_) w.public_key.Assign(s->public_key);
+  sending_welcome_ = true;
   TransmitReliable(s, now_ns);
+  sending_welcome_ = false;
 }
 
 void SessionManager::Reject(const asio::ip::udp::endpoint& to, size_t request_size,
@@ -295,7 +355,7 @@ bool SessionManager::ReplyUnvalidated(const asio::ip::udp::endpoint& to, size_t 
   e.echo_sequence = in_.envelope.sequence;
   e.echo_send_time_ns = in_.envelope.send_time_ns;
   e.control_ack = in_.envelope.sequence;
-  const std::span<const uint8_t> bytes = encoder_.Encode(out_);
+  const std::span<const uint8_t> bytes = Sealed(nullptr, encoder_.Encode(out_));
   // Anti-amplification: never more bytes than the request to an address not yet validated.
   if (bytes.empty() || bytes.size() > request_size) {
     ++counters_.replies_withheld;

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <deque>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <unordered_map>
@@ -94,8 +95,13 @@ class SessionManager {
   void Reject(const asio::ip::udp::endpoint& to, size_t request_size, wire::RejectReason reason,
               const std::string& detail, int64_t now_ns);
   StreamGrants Grant(wire::Role role, std::span<const wire::StreamRate> wanted) const;
+  struct SessionSealing {
+    protocol::SessionKeys keys;
+    protocol::PublicKey public_key{};  // the server's, for the Welcome
+  };
   Session* Open(const asio::ip::udp::endpoint& from, const Cookie& cookie,
-                const protocol::Hello& hello, int64_t now_ns);
+                const protocol::Hello& hello, const std::optional<SessionSealing>& sealing,
+                int64_t now_ns);
   void SendWelcome(Session* s, int64_t now_ns);
 
   // Output (session_streams.cc). Compose the message in the scratch datagram, then Transmit it.
@@ -134,6 +140,17 @@ class SessionManager {
   protocol::Encoder encoder_;
   protocol::Datagram in_;   // the datagram being handled
   protocol::Datagram out_;  // scratch for the one being sent
+
+  // The sealed mode (security.key_file): the handshake's key, and room to open and seal in.
+  // The opened datagram is decoded in place: aligned as a receive buffer is.
+  std::optional<protocol::HandshakeSealer> handshake_sealer_;
+  alignas(8) std::array<uint8_t, protocol::kMaxSealedBytes> opened_{};
+  std::array<uint8_t, protocol::kMaxSealedBytes> sealed_{};
+  bool sending_welcome_ = false;  // the Welcome is sealed as a handshake: the client has no
+                                  // session keys before it reads the server's public key in it
+  // Seals a plain datagram for the wire: as a handshake, or in `s`'s session. Empty if it
+  // cannot be sealed (then it is not sent).
+  std::span<const uint8_t> Sealed(Session* s, std::span<const uint8_t> plain);
   std::unordered_map<uint64_t, Session> sessions_;
   std::unordered_map<asio::ip::udp::endpoint, uint64_t> session_of_peer_;
   std::array<uint64_t, kMaxProbes> probe_owner_{};  // session holding each slot; 0: free

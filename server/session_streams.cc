@@ -24,8 +24,15 @@ void Reschedule(int64_t* next_ns, float hz, int64_t now_ns) {
 
 }  // namespace
 
-void SessionManager::SendBytes(Session* s, std::span<const uint8_t> bytes, int64_t now_ns) {
-  if (!sink_->Send(s->peer, bytes)) {
+std::span<const uint8_t> SessionManager::Sealed(Session* s, std::span<const uint8_t> plain) {
+  if (!handshake_sealer_ || plain.empty()) return plain;
+  if (s == nullptr || sending_welcome_) return handshake_sealer_->Seal(plain, sealed_);
+  return s->sealer.Seal(plain, sealed_);
+}
+
+void SessionManager::SendBytes(Session* s, std::span<const uint8_t> plain, int64_t now_ns) {
+  const std::span<const uint8_t> bytes = Sealed(s, plain);
+  if (bytes.empty() || !sink_->Send(s->peer, bytes)) {
     ++counters_.send_failures;
     return;
   }
@@ -272,7 +279,9 @@ void SessionManager::SendMeshChunks(Session* s, int64_t now_ns) {
 void SessionManager::Housekeep(int64_t now_ns) {
   const SessionSettings& cfg = config_.sessions;
   std::vector<uint64_t> finished;
-  for (auto& [id, s] : sessions_) {
+  for (auto& entry : sessions_) {
+    const uint64_t id = entry.first;
+    Session& s = entry.second;  // a name of its own: lambdas below capture it
     if (s.closing()) {
       if (now_ns >= s.next_goodbye_ns) {
         Compose<protocol::Goodbye>().reason = s.goodbye_reason;

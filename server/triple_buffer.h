@@ -15,7 +15,7 @@ namespace hapfem::server {
 template <typename T>
 class TripleBuffer {
  public:
-  explicit TripleBuffer(const T& initial = T()) : slots_{initial, initial, initial} {}
+  explicit TripleBuffer(const T& initial = T()) : slots_{{{initial}, {initial}, {initial}}} {}
   TripleBuffer(const TripleBuffer&) = delete;
   TripleBuffer& operator=(const TripleBuffer&) = delete;
 

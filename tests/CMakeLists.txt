@@ -7,6 +7,7 @@ add_subdirectory(protocol)
 add_subdirectory(server)
 add_subdirectory(clients)
 add_subdirectory(reliability)
+add_subdirectory(fuzz)
 
 if(HAPFEM_BUILD_BENCH)
 # hapfem-bench runs a small sweep and writes the JSON keys docs/PERFORMANCE.md describes (a

@@ -51,6 +51,9 @@ int main(int argc, char** argv) {
   app.add_option("--period", hand.period_s, "poke / circle period, s (3)");
   app.add_option("--replay", hand.replay_file, "pose file for --motion replay");
   app.add_flag("--zero-order-hold", zero_order_hold, "render the force alone, not F + K dx");
+  std::string key_file;
+  app.add_option("--key-file", key_file,
+                 "the server's pre-shared key (security.key_file): the sealed mode");
   bool no_reconnect = false;
   app.add_flag("--no-reconnect", no_reconnect,
                "end with the session instead of starting over (the default: a new handshake "
@@ -93,6 +96,10 @@ int main(int argc, char** argv) {
     cs.port = port;
     cs.connection.client_name = "hapfem-device (" + ds.info.name + ")";
     cs.reconnect.enabled = !no_reconnect;
+    if (std::string error; !UseKeyFile(key_file, &cs.connection, &error)) {
+      std::fprintf(stderr, "hapfem-device: --key-file %s\n", error.c_str());
+      return 2;
+    }
     cs.connection.device_limits = hapfem::wire::DeviceLimits(
         static_cast<float>(ds.info.max_force_n), static_cast<float>(ds.info.max_stiffness_n_per_m),
         static_cast<float>(ds.info.max_damping_n_s_per_m));

@@ -33,6 +33,7 @@ struct Entry {
 ConnectionSettings SettingsFor(wire::Role role, const LoadSettings& s, int index) {
   ConnectionSettings c;
   c.role = role;
+  c.key = s.key;
   c.client_name =
       std::string("hapfem-load-") + wire::EnumNameRole(role) + "-" + std::to_string(index);
   const float stats = static_cast<float>(s.stats_rate_hz);

@@ -21,8 +21,9 @@ struct LoadSettings {
   double pose_rate_hz = 1000.0, frame_rate_hz = 60.0, stats_rate_hz = 10.0;
   double duration_s = 5.0;
   MotionSettings motion;
-  double spacing_m = 0.05;  // haptic sessions' probes, side by side along x
-  double window_s = 0.1;    // the time series' resolution
+  std::optional<protocol::Key> key;  // the sealed mode (--key-file)
+  double spacing_m = 0.05;           // haptic sessions' probes, side by side along x
+  double window_s = 0.1;             // the time series' resolution
   double connect_timeout_s = 6.0;
 };
 

@@ -11,6 +11,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "clients/client.h"
 #include "clients/load/load_report.h"
 #include "clients/load/load_run.h"
 #include "clients/probe_motion.h"
@@ -24,6 +25,9 @@ int main(int argc, char** argv) {
   app.add_option("--host", s.host, "server (loopback only; default 127.0.0.1)");
   app.add_option("--port", s.port, "server UDP port (default 47600)");
   app.add_option("--http-port", s.http_port, "server metrics port, 0: do not read (default 47601)");
+  std::string key_file;
+  app.add_option("--key-file", key_file,
+                 "the server's pre-shared key (security.key_file): the sealed mode");
   app.add_option("--haptic", s.haptic, "haptic sessions (default 1)")->check(CLI::Range(0, 64));
   app.add_option("--viewers", s.viewers, "viewer sessions (default 0)")->check(CLI::Range(0, 64));
   app.add_option("--observers", s.observers, "observer sessions (default 0)")
@@ -56,6 +60,12 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
+  ConnectionSettings keyed;
+  if (std::string error; !UseKeyFile(key_file, &keyed, &error)) {
+    std::fprintf(stderr, "hapfem-load: --key-file %s\n", error.c_str());
+    return 2;
+  }
+  s.key = keyed.key;
   if (!centre.empty()) {
     const std::optional<Eigen::Vector3d> point = ParsePoint(centre);
     if (!point) {

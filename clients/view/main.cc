@@ -32,6 +32,7 @@ namespace protocol = hapfem::protocol;
 struct Options {
   std::string host = "127.0.0.1";
   uint16_t port = 47600;
+  std::string key_file;  // the sealed mode
   std::string screenshot;
   int frames = 30;
   int width = 960, height = 640;
@@ -71,6 +72,10 @@ int Run(const Options& o) {
   vs.port = o.port;
   vs.connection.role = wire::Role::Viewer;
   vs.connection.client_name = "hapfem-view";
+  if (std::string error; !UseKeyFile(o.key_file, &vs.connection, &error)) {
+    std::fprintf(stderr, "hapfem-view: --key-file %s\n", error.c_str());
+    return 2;
+  }
   vs.connection.fetch_mesh = true;
   vs.connection.streams = {
       wire::StreamRate(wire::Stream::VertexFrames, static_cast<float>(o.frame_rate_hz)),
@@ -275,6 +280,8 @@ int main(int argc, char** argv) {
   CLI::App app{"hapfem-view: the deformed surface live, with the probes (docs/CLIENTS.md)"};
   app.add_option("--host", o.host, "server (default 127.0.0.1)");
   app.add_option("--port", o.port, "server UDP port (default 47600)");
+  app.add_option("--key-file", o.key_file,
+                 "the server's pre-shared key (security.key_file): the sealed mode");
   app.add_option("--screenshot", o.screenshot, "render headless and write this PNG");
   app.add_option("--frames", o.frames, "frames rendered before the screenshot (30)")
       ->check(CLI::Range(1, 100000));

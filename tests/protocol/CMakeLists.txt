@@ -6,6 +6,7 @@ add_executable(hapfem_protocol_tests
   corpus_test.cc
   datagram_gate_test.cc
   schema_test.cc
+  sealing_test.cc
 )
 target_link_libraries(hapfem_protocol_tests PRIVATE hapfem_protocol GTest::gtest_main hapfem_warnings)
 target_compile_definitions(hapfem_protocol_tests PRIVATE

@@ -180,7 +180,7 @@ TEST(CodecTest, WorkedSessionDatagramsHaveTheDocumentedSizes) {
   model.contacts.PushBack(w::Contact());
   EXPECT_EQ(size(hello), 152u);
   EXPECT_EQ(size(challenge), 136u);
-  EXPECT_EQ(size(Connect{challenge.cookie, hello}), 208u);
+  EXPECT_EQ(size(Connect{challenge.cookie, hello, {}}), 208u);
   EXPECT_EQ(size(welcome), 224u);
   EXPECT_EQ(size(MeshRequest{1, w::MeshPart::RestPositions}), 96u);
   EXPECT_EQ(size(pose), 152u);

@@ -77,6 +77,13 @@ class RandomMessages {
     for (size_t i = 0; i < kCookieBytes; ++i) c.PushBack(static_cast<uint8_t>(rng_()));
     return c;
   }
+  // A sealed-mode key half of the time, none (plain mode) the other half.
+  BoundedVector<uint8_t, kPublicKeyBytes> PublicKeyValue() {
+    BoundedVector<uint8_t, kPublicKeyBytes> k;
+    if (rng_() % 2)
+      for (size_t i = 0; i < kPublicKeyBytes; ++i) k.PushBack(static_cast<uint8_t>(rng_()));
+    return k;
+  }
   Hello HelloValue() {
     Hello h;
     h.role = Pick<w::Role>();
@@ -94,7 +101,7 @@ class RandomMessages {
       case 1:
         return Challenge{Cookie(), static_cast<uint32_t>(rng_())};
       case 2:
-        return Connect{Cookie(), HelloValue()};
+        return Connect{Cookie(), HelloValue(), PublicKeyValue()};
       case 3: {
         Welcome m;
         m.session_id = rng_() | 1;
@@ -107,6 +114,7 @@ class RandomMessages {
         m.warn_after_ms = 3000;
         m.drop_after_ms = 10000;
         m.server_name = Text<kMaxNameBytes>(kMaxNameBytes);
+        m.public_key = PublicKeyValue();
         return m;
       }
       case 4:

@@ -11,10 +11,12 @@ add_executable(hapfem_reliability_tests
   hostile_values_test.cc
   lifetime_test.cc
   paced_poses.cc
+  sealed_mode_test.cc
   step_faults_test.cc
+  test_key.cc
 )
 target_link_libraries(hapfem_reliability_tests PRIVATE hapfem_fault_proxy hapfem_client
-                      hapfem_test_daemon hapfem_test_client GTest::gmock GTest::gtest_main hapfem_warnings)
+                      hapfem_test_daemon hapfem_test_client PkgConfig::SODIUM GTest::gmock GTest::gtest_main hapfem_warnings)
 target_compile_definitions(hapfem_reliability_tests PRIVATE
   HAPFEM_DEVICE="$<TARGET_FILE:hapfem-device>")
 add_dependencies(hapfem_reliability_tests hapfem-device)

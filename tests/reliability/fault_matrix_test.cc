@@ -21,6 +21,7 @@
 #include "daemon_process.h"
 #include "fault_proxy.h"
 #include "short_sessions.h"
+#include "test_key.h"
 
 namespace hapfem::reliability {
 namespace {
@@ -44,9 +45,10 @@ struct Cell {
   // checksum drops most corrupted datagrams; the proxy re-sends them with a good one), so a
   // corrupted datagram that still decodes is taken as it is — a sequence or a pose with
   // flipped bits. Such cells assert what holds regardless: the session survives, the forces
-  // stay inside the clamps, every datagram is accounted. The sealed mode (issue 9) is what
-  // will drop them.
+  // stay inside the clamps, every datagram is accounted. The sealed mode drops them: its
+  // cells assert everything.
   bool corrupted = false;
+  bool sealed = false;  // the daemon and both clients with a pre-shared key
 };
 
 Impairment Make(double loss, double reorder, double duplicate, double corrupt) {
@@ -75,14 +77,18 @@ std::vector<Cell> Cells() {
       {"5% truncated", truncated},
       {"20% loss, 10% reorder, 10% dup", Make(0.20, 0.10, 0.10, 0)},
       {"2% corrupt (plain mode)", Make(0, 0, 0, 0.02), 0, true, true},
+      {"2% corrupt (sealed mode)", Make(0, 0, 0, 0.02), 0, true, false, true},
+      {"20% loss, 10% reorder, 10% dup (sealed)", Make(0.20, 0.10, 0.10, 0), 0, true, false, true},
       {"300 ms blackout", {}, 300},
       {"1500 ms blackout (> 1 s timeout)", {}, 1500, false},
   };
 }
 
-ClientSettings Via(const FaultProxy& proxy, hapfem::wire::Role role) {
+ClientSettings Via(const FaultProxy& proxy, hapfem::wire::Role role,
+                   const std::optional<hapfem::protocol::Key>& key) {
   ClientSettings s;
   s.port = proxy.port();
+  s.connection.key = key;
   s.connection.role = role;
   s.connection.client_name = std::string("fault-matrix-") + hapfem::wire::EnumNameRole(role);
   if (role == hapfem::wire::Role::Viewer) {
@@ -96,7 +102,11 @@ class FaultMatrixTest : public ::testing::TestWithParam<Cell> {};
 
 TEST_P(FaultMatrixTest, NothingOutOfOrderOrTwiceForcesInsideTheClampsSessionAsExpected) {
   const Cell& cell = GetParam();
-  DaemonProcess daemon(DaemonConfigText(kShortSessions));
+  const TestKeyFile key_file;
+  const std::optional<hapfem::protocol::Key> key =
+      cell.sealed ? std::optional(key_file.key()) : std::nullopt;
+  DaemonProcess daemon(
+      DaemonConfigText(kShortSessions + (cell.sealed ? key_file.ConfigSection() : "")));
   ASSERT_TRUE(daemon.running());
   FaultProxy proxy(daemon.udp_port(), cell.impairment, cell.impairment, kSeed);
 
@@ -105,7 +115,7 @@ TEST_P(FaultMatrixTest, NothingOutOfOrderOrTwiceForcesInsideTheClampsSessionAsEx
   uint32_t newest_pose = 0, pose_went_back = 0;
   std::vector<int64_t> arrivals;
   arrivals.reserve(10000);
-  ClientSettings hs = Via(proxy, hapfem::wire::Role::Haptic);
+  ClientSettings hs = Via(proxy, hapfem::wire::Role::Haptic, key);
   hs.events.on_contact_model = [&](const client::ContactSample& m) {
     std::lock_guard lock(mutex);
     if (m.model.pose_sequence < newest_pose) ++pose_went_back;
@@ -113,7 +123,7 @@ TEST_P(FaultMatrixTest, NothingOutOfOrderOrTwiceForcesInsideTheClampsSessionAsEx
     if (arrivals.size() < arrivals.capacity()) arrivals.push_back(m.received_ns);
   };
   auto haptic = std::make_unique<Client>(hs);
-  Client viewer(Via(proxy, hapfem::wire::Role::Viewer));
+  Client viewer(Via(proxy, hapfem::wire::Role::Viewer, key));
   ASSERT_TRUE(haptic->Connect(8000)) << client::ToString(haptic->status().close_reason);
   ASSERT_TRUE(viewer.Connect(8000)) << client::ToString(viewer.status().close_reason);
   const uint64_t session = haptic->status().welcome->session_id;
@@ -145,7 +155,7 @@ TEST_P(FaultMatrixTest, NothingOutOfOrderOrTwiceForcesInsideTheClampsSessionAsEx
   }
   if (!survived) {
     const int64_t before = client::NowNs();
-    haptic = std::make_unique<Client>(Via(proxy, hapfem::wire::Role::Haptic));
+    haptic = std::make_unique<Client>(Via(proxy, hapfem::wire::Role::Haptic, key));
     ASSERT_TRUE(haptic->Connect(8000));
     hapfem::protocol::ProbePose pose;
     pose.pose =
@@ -173,18 +183,41 @@ TEST_P(FaultMatrixTest, NothingOutOfOrderOrTwiceForcesInsideTheClampsSessionAsEx
   const double refused =
       client::MetricValue(metrics, std::string("hapfem_session_poses_reordered_total") + label);
   const ProxyCounts up = proxy.to_server(), down = proxy.to_client();
+  const auto dropped = [&](const char* reason) {
+    return client::MetricValue(
+        metrics, std::string("hapfem_datagrams_dropped_total{reason=\"") + reason + "\"}");
+  };
+  const double unauthenticated = dropped("unauthenticated"), replayed = dropped("replayed");
+  double undecodable = 0;
+  for (const char* reason : {"too_short", "too_long", "size_mismatch", "not_hapfem", "malformed",
+                             "version", "unknown_message", "bad_value"})
+    undecodable += dropped(reason);
 
   std::printf(
       "fault matrix [seed %u] %-44s | models sent %5llu delivered %5llu | poses out of order %u, "
       "refused as old or repeated %.0f, duplicates applied %.0f | frames %llu of %llu | "
-      "survived %s, recovery %.0f ms | max F %.3f N, max dF %.3f N/tick | ledger %s\n",
+      "survived %s, recovery %.0f ms | max F %.3f N, max dF %.3f N/tick | ledger %s | sealed: "
+      "server dropped %.0f unauthenticated, %.0f replayed, %.0f undecodable; clients %llu\n",
       kSeed, cell.name, static_cast<unsigned long long>(contact.received + contact.lost),
       static_cast<unsigned long long>(contact.received), pose_went_back, survived ? refused : 0.0,
       survived ? std::max(0.0, applied + gaps - newest_pose) : 0.0,
       static_cast<unsigned long long>(vs.counters.frames_completed),
       static_cast<unsigned long long>(vs.frames_seen), survived ? "yes" : "no", recovery_ms,
       r.max_force_n, r.max_force_change_n,
-      up.balanced() && down.balanced() ? "balanced" : "NOT balanced");
+      up.balanced() && down.balanced() ? "balanced" : "NOT balanced", unauthenticated, replayed,
+      undecodable,
+      static_cast<unsigned long long>(hs_status.counters.unauthenticated +
+                                      vs.counters.unauthenticated));
+  if (cell.sealed) {
+    // Nothing changed or repeated gets past the box: no datagram reaches the decoder broken.
+    EXPECT_EQ(undecodable, 0.0);
+    if (cell.impairment.corrupt > 0) {
+      EXPECT_GT(unauthenticated, 0.0);
+    }
+    if (cell.impairment.duplicate > 0) {
+      EXPECT_GT(replayed, 0.0);
+    }
+  }
 
   if (!cell.corrupted) {
     EXPECT_EQ(pose_went_back, 0u);

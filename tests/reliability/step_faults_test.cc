@@ -76,11 +76,13 @@ TEST(StepFaultsTest, ANaNInTheBodyZeroesTheForceWhichComesBackThroughTheArmingRa
       Find(m, start, [](const ModelSeen& x) { return x.Has(wire::ContactFlags::ResetHappened); });
   ASSERT_LT(fault, m.size()) << "no model reports the reset";
   // The reset tick holds the last force (a missed tick); then the guard, disarmed by the reset,
-  // slews to zero: zero after at most 1 + ceil(F / max change) ticks.
+  // slews to zero: zero after at most 1 + ceil(F / max change) ticks run. Counted in models
+  // (one per tick run, fewer if the network thread skipped one): ticks the loop missed hold the
+  // force and do not count.
   const int64_t stated_ticks = 1 + static_cast<int64_t>(std::ceil(before / kMaxChangeNPerTick));
   const size_t zero = Find(m, fault, [](const ModelSeen& x) { return x.force_n.isZero(0.0); });
   ASSERT_LT(zero, m.size());
-  EXPECT_LE(m[zero].tick - m[fault].tick, stated_ticks);
+  EXPECT_LE(static_cast<int64_t>(zero - fault), stated_ticks);
   // And zero, arming, for as long as the probe stays in the body.
   for (size_t i = zero; i < m.size(); ++i) {
     EXPECT_TRUE(m[i].force_n.isZero(0.0)) << "tick " << m[i].tick;
@@ -91,10 +93,11 @@ TEST(StepFaultsTest, ANaNInTheBodyZeroesTheForceWhichComesBackThroughTheArmingRa
   const std::string metrics = client::HttpGet("127.0.0.1", s.daemon.http_port(), "/metrics");
   const double resets = client::MetricValue(metrics, "hapfem_solver_resets_total");
   std::printf(
-      "NaN injection: force %.3f N before; zero %lld ticks after the reset tick (stated: %lld); "
+      "NaN injection: force %.3f N before; zero %zu models (%lld ticks) after the reset tick "
+      "(stated: %lld ticks run); "
       "%zu models at zero while pressed; %.3f N after leaving and pressing again; solver resets "
       "%.0f; max change %.3f N/tick\n",
-      before, static_cast<long long>(m[zero].tick - m[fault].tick),
+      before, zero - fault, static_cast<long long>(m[zero].tick - m[fault].tick),
       static_cast<long long>(stated_ticks), zero_while_pressed, after, resets,
       MaxChangePerTick(s.poses.models()));
   EXPECT_EQ(resets, 1.0);

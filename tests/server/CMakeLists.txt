@@ -1,6 +1,7 @@
 add_executable(hapfem_server_tests
   ../solver/allocation_counter.cc
   cookie_jar_test.cc
+  daemon_config_test.cc
   force_guard_test.cc
   latency_histogram_test.cc
   replay_test.cc

@@ -1,0 +1,244 @@
+#include "protocol/sealing.h"
+
+#include <sodium.h>
+#include <sys/stat.h>
+
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <stdexcept>
+
+namespace hapfem::protocol {
+namespace {
+
+constexpr uint8_t kMagic[4] = {'H', 'F', 'S', 'L'};
+constexpr char kKdfContext[crypto_kdf_CONTEXTBYTES + 1] = "hapfemHS";  // 8 bytes
+constexpr char kSessionLabel[] = "hapfem session key";
+
+static_assert(crypto_aead_xchacha20poly1305_ietf_NPUBBYTES == kHandshakeNonceBytes);
+static_assert(crypto_aead_xchacha20poly1305_ietf_ABYTES == kTagBytes);
+static_assert(crypto_aead_chacha20poly1305_ietf_ABYTES == kTagBytes);
+static_assert(crypto_kx_PUBLICKEYBYTES == 32 && crypto_kx_SECRETKEYBYTES == 32);
+static_assert(crypto_kx_SESSIONKEYBYTES == 32);
+
+void InitSodium() {
+  if (sodium_init() < 0) throw std::runtime_error("libsodium could not be initialised");
+}
+
+void WriteHeader(uint8_t kind, uint64_t session_id, uint8_t* out) {
+  std::memcpy(out, kMagic, 4);
+  out[4] = kind;
+  for (int i = 0; i < 8; ++i) out[5 + i] = static_cast<uint8_t>(session_id >> (8 * i));
+}
+
+uint64_t ReadLittleEndian(const uint8_t* in) {
+  uint64_t v = 0;
+  for (int i = 0; i < 8; ++i) v |= static_cast<uint64_t>(in[i]) << (8 * i);
+  return v;
+}
+
+// A session key: the exchange's key for that direction, keyed with the pre-shared key.
+Key Mix(const uint8_t* exchanged, const Key& pre_shared_key) {
+  uint8_t message[sizeof kSessionLabel + crypto_kx_SESSIONKEYBYTES];
+  std::memcpy(message, kSessionLabel, sizeof kSessionLabel);
+  std::memcpy(message + sizeof kSessionLabel, exchanged, crypto_kx_SESSIONKEYBYTES);
+  Key key;
+  crypto_generichash(key.data(), key.size(), message, sizeof message, pre_shared_key.data(),
+                     pre_shared_key.size());
+  sodium_memzero(message, sizeof message);
+  return key;
+}
+
+int HexDigit(char c) {
+  if (c >= '0' && c <= '9') return c - '0';
+  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+  return -1;
+}
+
+}  // namespace
+
+std::optional<Key> ReadKeyFile(const std::filesystem::path& path, std::string* error) {
+  const std::string where = path.string() + ": ";
+  struct stat st {};
+  if (stat(path.c_str(), &st) != 0) {
+    *error = where + "cannot open key file";
+    return std::nullopt;
+  }
+  if (!S_ISREG(st.st_mode)) {
+    *error = where + "the key file is not a regular file";
+    return std::nullopt;
+  }
+  if ((st.st_mode & 077) != 0) {
+    *error = where + "the key file may be read by others than its owner (chmod 600 it)";
+    return std::nullopt;
+  }
+  std::ifstream in(path, std::ios::binary);
+  std::string text{std::istreambuf_iterator<char>(in), {}};
+  while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
+  Key key{};
+  bool ok = text.size() == 2 * key.size();
+  for (size_t i = 0; ok && i < key.size(); ++i) {
+    const int hi = HexDigit(text[2 * i]), lo = HexDigit(text[2 * i + 1]);
+    ok = hi >= 0 && lo >= 0;
+    key[i] = static_cast<uint8_t>(16 * hi + lo);
+  }
+  sodium_memzero(text.data(), text.size());
+  if (!ok) {
+    *error = where +
+             "a key file holds 64 hexadecimal digits (32 bytes), e.g. from "
+             "'openssl rand -hex 32'";
+    return std::nullopt;
+  }
+  return key;
+}
+
+std::optional<SealedHeader> ReadSealedHeader(std::span<const uint8_t> bytes) {
+  if (bytes.size() < kSealedHeaderBytes || std::memcmp(bytes.data(), kMagic, 4) != 0)
+    return std::nullopt;
+  return SealedHeader{bytes[4], ReadLittleEndian(bytes.data() + 5)};
+}
+
+// ------------------------------------------------------------------ handshake
+
+HandshakeSealer::HandshakeSealer(const Key& pre_shared_key) {
+  InitSodium();
+  crypto_kdf_derive_from_key(key_.data(), key_.size(), 1, kKdfContext, pre_shared_key.data());
+}
+
+std::span<const uint8_t> HandshakeSealer::Seal(std::span<const uint8_t> plain,
+                                               std::span<uint8_t> out) const {
+  if (out.size() < plain.size() + kHandshakeOverhead) return {};
+  WriteHeader(kSealedHandshake, 0, out.data());
+  uint8_t* nonce = out.data() + kSealedHeaderBytes;
+  randombytes_buf(nonce, kHandshakeNonceBytes);  // 192 random bits: never twice
+  const size_t ad = kSealedHeaderBytes + kHandshakeNonceBytes;
+  unsigned long long sealed = 0;
+  crypto_aead_xchacha20poly1305_ietf_encrypt(out.data() + ad, &sealed, plain.data(), plain.size(),
+                                             out.data(), ad, nullptr, nonce, key_.data());
+  return out.first(ad + sealed);
+}
+
+std::span<const uint8_t> HandshakeSealer::Open(std::span<const uint8_t> sealed,
+                                               std::span<uint8_t> out) const {
+  const std::optional<SealedHeader> h = ReadSealedHeader(sealed);
+  if (!h || h->kind != kSealedHandshake || sealed.size() < kHandshakeOverhead) return {};
+  const size_t ad = kSealedHeaderBytes + kHandshakeNonceBytes;
+  if (out.size() < sealed.size() - kHandshakeOverhead) return {};
+  unsigned long long opened = 0;
+  if (crypto_aead_xchacha20poly1305_ietf_decrypt(
+          out.data(), &opened, nullptr, sealed.data() + ad, sealed.size() - ad, sealed.data(), ad,
+          sealed.data() + kSealedHeaderBytes, key_.data()) != 0) {
+    return {};
+  }
+  return out.first(opened);
+}
+
+// ------------------------------------------------------------------ session keys
+
+KeyPair KeyPair::Generate() {
+  InitSodium();
+  KeyPair pair;
+  crypto_kx_keypair(pair.public_key.data(), pair.secret_key.data());
+  return pair;
+}
+
+namespace {
+
+// crypto_kx_client_session_keys or crypto_kx_server_session_keys: (rx, tx, own public, own
+// secret, peer public).
+using Exchange = int (*)(unsigned char*, unsigned char*, const unsigned char*, const unsigned char*,
+                         const unsigned char*);
+
+bool SessionKeysFrom(Exchange exchange, const KeyPair& own, const PublicKey& peer,
+                     const Key& pre_shared_key, SessionKeys* keys) {
+  uint8_t rx[crypto_kx_SESSIONKEYBYTES], tx[crypto_kx_SESSIONKEYBYTES];
+  const bool ok = exchange(rx, tx, own.public_key.data(), own.secret_key.data(), peer.data()) == 0;
+  if (ok) *keys = {Mix(tx, pre_shared_key), Mix(rx, pre_shared_key)};
+  sodium_memzero(rx, sizeof rx);
+  sodium_memzero(tx, sizeof tx);
+  return ok;
+}
+
+}  // namespace
+
+bool ClientSessionKeys(const KeyPair& client, const PublicKey& server, const Key& pre_shared_key,
+                       SessionKeys* keys) {
+  return SessionKeysFrom(crypto_kx_client_session_keys, client, server, pre_shared_key, keys);
+}
+
+bool ServerSessionKeys(const KeyPair& server, const PublicKey& client, const Key& pre_shared_key,
+                       SessionKeys* keys) {
+  return SessionKeysFrom(crypto_kx_server_session_keys, server, client, pre_shared_key, keys);
+}
+
+// ------------------------------------------------------------------ replay window
+
+bool ReplayWindow::Fresh(uint64_t counter) const {
+  if (counter == 0) return false;
+  if (counter > newest_) return true;
+  if (newest_ - counter >= kReplayWindow) return false;  // too old to tell: refused
+  const uint64_t bit = counter % kReplayWindow;
+  return (seen_[bit / 64] & (uint64_t{1} << (bit % 64))) == 0;
+}
+
+void ReplayWindow::Mark(uint64_t counter) {
+  if (counter > newest_) {
+    // Forget the counters that fall out of the window (at most the whole window).
+    const uint64_t advance = std::min<uint64_t>(counter - newest_, kReplayWindow);
+    for (uint64_t k = 1; k <= advance; ++k) {
+      const uint64_t bit = (newest_ + k) % kReplayWindow;
+      seen_[bit / 64] &= ~(uint64_t{1} << (bit % 64));
+    }
+    newest_ = counter;
+  }
+  const uint64_t bit = counter % kReplayWindow;
+  seen_[bit / 64] |= uint64_t{1} << (bit % 64);
+}
+
+// ------------------------------------------------------------------ session
+
+SessionSealer::SessionSealer(uint64_t session_id, const SessionKeys& keys)
+    : ready_(true), session_id_(session_id), keys_(keys) {}
+
+std::span<const uint8_t> SessionSealer::Seal(std::span<const uint8_t> plain,
+                                             std::span<uint8_t> out) {
+  if (!ready_ || out.size() < plain.size() + kSessionOverhead) return {};
+  WriteHeader(kSealedSession, session_id_, out.data());
+  const uint64_t counter = next_counter_++;
+  uint8_t* field = out.data() + kSealedHeaderBytes;
+  for (int i = 0; i < 8; ++i) field[i] = static_cast<uint8_t>(counter >> (8 * i));
+  uint8_t nonce[crypto_aead_chacha20poly1305_ietf_NPUBBYTES] = {};
+  std::memcpy(nonce, field, kSessionNonceBytes);
+  const size_t ad = kSealedHeaderBytes + kSessionNonceBytes;
+  unsigned long long sealed = 0;
+  crypto_aead_chacha20poly1305_ietf_encrypt(out.data() + ad, &sealed, plain.data(), plain.size(),
+                                            out.data(), ad, nullptr, nonce, keys_.send.data());
+  return out.first(ad + sealed);
+}
+
+SessionSealer::Opened SessionSealer::Open(std::span<const uint8_t> sealed, std::span<uint8_t> out,
+                                          std::span<const uint8_t>* plain) {
+  const std::optional<SealedHeader> h = ReadSealedHeader(sealed);
+  if (!ready_ || !h || h->kind != kSealedSession || h->session_id != session_id_ ||
+      sealed.size() < kSessionOverhead) {
+    return Opened::kNotSession;
+  }
+  const uint64_t counter = ReadLittleEndian(sealed.data() + kSealedHeaderBytes);
+  if (!window_.Fresh(counter)) return Opened::kReplayed;
+  if (out.size() < sealed.size() - kSessionOverhead) return Opened::kForged;
+  uint8_t nonce[crypto_aead_chacha20poly1305_ietf_NPUBBYTES] = {};
+  std::memcpy(nonce, sealed.data() + kSealedHeaderBytes, kSessionNonceBytes);
+  const size_t ad = kSealedHeaderBytes + kSessionNonceBytes;
+  unsigned long long opened = 0;
+  if (crypto_aead_chacha20poly1305_ietf_decrypt(out.data(), &opened, nullptr, sealed.data() + ad,
+                                                sealed.size() - ad, sealed.data(), ad, nonce,
+                                                keys_.receive.data()) != 0) {
+    return Opened::kForged;
+  }
+  window_.Mark(counter);
+  *plain = out.first(opened);
+  return Opened::kOk;
+}
+
+}  // namespace hapfem::protocol

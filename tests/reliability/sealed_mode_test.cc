@@ -1,0 +1,104 @@
+// Issue 9's sealed mode against the real hapfemd (docs/RELIABILITY.md, docs/PROTOCOL.md
+// section 8): with a pre-shared key, strangers — a plain Hello, a Hello sealed with another
+// key, bytes that only look sealed — get no reply at all, while the key's holder connects and
+// feels the force; the key file must be its owner's alone. 127.0.0.1 only; bounded.
+#include <sys/stat.h>
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdio>
+#include <thread>
+#include <vector>
+
+#include "clients/client.h"
+#include "clients/server_metrics.h"
+#include "daemon_process.h"
+#include "paced_poses.h"
+#include "test_key.h"
+#include "udp_test_client.h"
+
+namespace hapfem::reliability {
+namespace {
+
+using server::testing::DaemonConfigText;
+using server::testing::DaemonProcess;
+using server::testing::UdpTestClient;
+
+std::vector<uint8_t> EncodedHello(const UdpTestClient& c) {
+  protocol::Datagram d;
+  d.envelope.channel = wire::Channel::Control;
+  d.envelope.sequence = 1;
+  d.message = c.MakeHello(wire::Role::Haptic, {});
+  protocol::Encoder encoder;
+  const std::span<const uint8_t> bytes = encoder.Encode(d);
+  return {bytes.begin(), bytes.end()};
+}
+
+TEST(SealedModeTest, StrangersGetNoReplyAndTheKeyHolderFeelsTheForce) {
+  const TestKeyFile key;
+  DaemonProcess daemon(DaemonConfigText(key.ConfigSection()));
+  ASSERT_TRUE(daemon.running());
+
+  // Three strangers: a plain Hello, one sealed with another key, and "HFSL" and noise.
+  UdpTestClient stranger(daemon.udp_port());
+  const std::vector<uint8_t> hello = EncodedHello(stranger);
+  stranger.SendRaw(hello);
+  protocol::Key other = key.key();
+  other[0] ^= 1;
+  const protocol::HandshakeSealer wrong(other);
+  std::vector<uint8_t> box(hello.size() + protocol::kHandshakeOverhead);
+  stranger.SendRaw(wrong.Seal(hello, box));
+  std::vector<uint8_t> noise(300, 0x5a);
+  std::copy_n("HFSL\x01", 5, noise.begin());
+  stranger.SendRaw(noise);
+  EXPECT_FALSE(stranger.Receive(500)) << "a stranger got an answer";
+  EXPECT_EQ(stranger.bytes_received(), 0u);
+
+  // The key's holder.
+  client::ClientSettings settings;
+  settings.port = daemon.udp_port();
+  settings.connection.client_name = "key holder";
+  settings.connection.key = key.key();
+  client::Client holder(settings);
+  ASSERT_TRUE(holder.Connect(3000));
+  double force = 0;
+  const protocol::ProbePose away = Away(), press = Press();
+  for (int i = 0; i < 1000; ++i) {
+    holder.SendPose(i < 200 ? away : press);
+    if (const auto m = holder.contact_model())
+      force = std::hypot(m->model.force_n.x(), m->model.force_n.y(), m->model.force_n.z());
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  const client::ClientStatus status = holder.status();
+  const std::string m = client::HttpGet("127.0.0.1", daemon.http_port(), "/metrics");
+  const double unauthenticated =
+      client::MetricValue(m, "hapfem_datagrams_dropped_total{reason=\"unauthenticated\"}");
+  std::printf(
+      "sealed mode: strangers sent 3 datagrams (%llu bytes) and received %llu bytes; the server "
+      "counted %.0f unauthenticated and sent %.0f challenges; the key holder connected, pressed "
+      "with %.3f N, %llu datagrams received, %llu did not open\n",
+      static_cast<unsigned long long>(stranger.bytes_sent()),
+      static_cast<unsigned long long>(stranger.bytes_received()), unauthenticated,
+      client::MetricValue(m, "hapfem_challenges_total"), force,
+      static_cast<unsigned long long>(status.counters.datagrams_received),
+      static_cast<unsigned long long>(status.counters.unauthenticated));
+  EXPECT_EQ(unauthenticated, 3.0);
+  EXPECT_EQ(client::MetricValue(m, "hapfem_challenges_total"), 1.0);  // the holder's
+  EXPECT_GT(force, 1.0);
+  EXPECT_EQ(status.counters.unauthenticated, 0u);
+}
+
+TEST(SealedModeTest, AKeyFileOthersMayReadIsRefusedAtStart) {
+  const TestKeyFile key;
+  chmod(key.path().c_str(), 0644);
+  DaemonProcess daemon(DaemonConfigText(key.ConfigSection()), DaemonProcess::Start::kExpectFailure);
+  EXPECT_EQ(daemon.exit_status(), 2);
+  EXPECT_NE(daemon.ReadLog().find("security.key_file: " + key.path().string() +
+                                  ": the key file may be read by others than its owner"),
+            std::string::npos)
+      << daemon.ReadLog();
+}
+
+}  // namespace
+}  // namespace hapfem::reliability
