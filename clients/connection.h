@@ -37,7 +37,7 @@ struct ConnectionSettings {
   int hello_interval_ms = 250;
   int hello_attempts = 20;
   /// The server's pre-shared key (protocol::ReadKeyFile): the sealed mode, every datagram an
-  /// AEAD box (docs/PROTOCOL.md section 8). None: the plain protocol.
+  /// AEAD box (docs/PROTOCOL.md section 11). None: the plain protocol.
   std::optional<protocol::Key> key;
 };
 

@@ -1,5 +1,5 @@
 #pragma once
-// The sealed mode (docs/PROTOCOL.md section 8): with a pre-shared key, every datagram is an
+// The sealed mode (docs/PROTOCOL.md section 11): with a pre-shared key, every datagram is an
 // AEAD box (libsodium) around a plain one:
 //
 //   "HFSL" | kind (1 byte) | session id (8, little-endian) | nonce | ciphertext | tag (16)

@@ -23,6 +23,29 @@ std::string ReadWholeFile(const std::filesystem::path& path, const std::string& 
   return text.str();
 }
 
+namespace {
+
+void AppendEscaped(unsigned char c, std::string* out) {
+  char escaped[5];
+  std::snprintf(escaped, sizeof escaped, "\\x%02x", c);
+  *out += escaped;
+}
+
+}  // namespace
+
+std::string OneLine(std::string_view text) {
+  std::string out;
+  for (const char ch : text) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c < 0x20 || c == 0x7f) {
+      AppendEscaped(c, &out);
+    } else {
+      out += ch;
+    }
+  }
+  return out;
+}
+
 std::string Printable(std::string_view text) {
   constexpr size_t kMaxShown = 40;
   std::string out;
@@ -31,9 +54,7 @@ std::string Printable(std::string_view text) {
     if (c >= 0x20 && c < 0x7f) {
       out += static_cast<char>(c);
     } else {
-      char escaped[5];
-      std::snprintf(escaped, sizeof escaped, "\\x%02x", c);
-      out += escaped;
+      AppendEscaped(c, &out);
     }
   }
   if (text.size() > kMaxShown) out += "...";

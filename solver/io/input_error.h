@@ -25,5 +25,7 @@ std::string ReadWholeFile(const std::filesystem::path& path, const std::string& 
 /// Text from a file, fit to quote in a one-line error: at most 40 characters (then "..."),
 /// bytes outside printable ASCII as \xNN.
 std::string Printable(std::string_view text);
+/// A message kept to one line: control characters (a newline, a tab, ...) as \xNN.
+std::string OneLine(std::string_view text);
 
 }  // namespace hapfem::io

@@ -12,13 +12,21 @@ add_executable(hapfem_reliability_tests
   lifetime_test.cc
   paced_poses.cc
   sealed_mode_test.cc
+  soak_test.cc
+  spawned_device.cc
   step_faults_test.cc
   test_key.cc
 )
 target_link_libraries(hapfem_reliability_tests PRIVATE hapfem_fault_proxy hapfem_client
                       hapfem_test_daemon hapfem_test_client PkgConfig::SODIUM GTest::gmock GTest::gtest_main hapfem_warnings)
+# The soak: two minutes under the sanitizers (what it is for), 20 s in the release build.
+if(HAPFEM_SANITIZE)
+  set(HAPFEM_SOAK_SECONDS 120)
+else()
+  set(HAPFEM_SOAK_SECONDS 20)
+endif()
 target_compile_definitions(hapfem_reliability_tests PRIVATE
-  HAPFEM_DEVICE="$<TARGET_FILE:hapfem-device>")
+  HAPFEM_DEVICE="$<TARGET_FILE:hapfem-device>" HAPFEM_SOAK_SECONDS=${HAPFEM_SOAK_SECONDS})
 add_dependencies(hapfem_reliability_tests hapfem-device)
 gtest_discover_tests(hapfem_reliability_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
-                     PROPERTIES TIMEOUT 120)
+                     PROPERTIES TIMEOUT 300)

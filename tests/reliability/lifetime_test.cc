@@ -7,10 +7,7 @@
 // - a device client (hapfem-device) killed mid-stream: its probe slot is freed by the session
 //   timeout and another client gets it.
 // Every wait is bounded.
-#include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
 
 #include <gtest/gtest.h>
 
@@ -27,8 +24,7 @@
 #include "clients/simulated_device.h"
 #include "daemon_process.h"
 #include "short_sessions.h"
-
-extern char** environ;
+#include "spawned_device.h"
 
 namespace hapfem::reliability {
 namespace {
@@ -179,16 +175,8 @@ INSTANTIATE_TEST_SUITE_P(Signals, ServerRestartTest,
 TEST(ClientKilledTest, TheProbeSlotIsFreedByTheTimeoutAndAnotherClientGetsIt) {
   DaemonProcess daemon(DaemonConfigText(std::string(kShortSessions) + "max_haptic_sessions = 1\n"));
   ASSERT_TRUE(daemon.running());
-  const std::string port = std::to_string(daemon.udp_port());
-  const char* argv[] = {HAPFEM_DEVICE, "--port",   port.c_str(), "--duration",
-                        "30",          "--motion", "static",     nullptr};
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
-  pid_t pid = -1;
-  ASSERT_EQ(posix_spawn(&pid, HAPFEM_DEVICE, &actions, nullptr, const_cast<char**>(argv), environ),
-            0);
-  posix_spawn_file_actions_destroy(&actions);
+  SpawnedDevice device(daemon.udp_port(), {"--duration", "30", "--motion", "static"});
+  ASSERT_TRUE(device.running());
   // Wait until its poses flow (bounded: 10 s).
   double poses = 0;
   for (int i = 0; i < 100 && poses < 200; ++i) {
@@ -197,8 +185,7 @@ TEST(ClientKilledTest, TheProbeSlotIsFreedByTheTimeoutAndAnotherClientGetsIt) {
     poses = client::MetricValue(m, "hapfem_datagrams_applied_total");
   }
   ASSERT_GE(poses, 200.0);
-  kill(pid, SIGKILL);
-  waitpid(pid, nullptr, 0);
+  device.Kill();
   const int64_t kill_ns = NowNs();
 
   ClientSettings settings;

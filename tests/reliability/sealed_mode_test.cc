@@ -1,5 +1,5 @@
 // Issue 9's sealed mode against the real hapfemd (docs/RELIABILITY.md, docs/PROTOCOL.md
-// section 8): with a pre-shared key, strangers — a plain Hello, a Hello sealed with another
+// section 11): with a pre-shared key, strangers — a plain Hello, a Hello sealed with another
 // key, bytes that only look sealed — get no reply at all, while the key's holder connects and
 // feels the force; the key file must be its owner's alone. 127.0.0.1 only; bounded.
 #include <sys/stat.h>

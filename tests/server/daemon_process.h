@@ -23,6 +23,8 @@ class DaemonProcess {
   ~DaemonProcess();  // SIGKILL if still running
 
   bool running() const { return pid_ > 0; }
+  /// The process id while running (for /proc/<pid>: memory and descriptors).
+  pid_t pid() const { return pid_; }
   /// The exit status of a daemon that stopped (-1 while running).
   int exit_status() const { return exit_status_; }
   uint16_t udp_port() const { return udp_port_; }
