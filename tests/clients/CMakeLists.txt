@@ -25,7 +25,6 @@ target_compile_definitions(hapfem_examples_tests PRIVATE
   HAPFEM_LOAD="$<TARGET_FILE:hapfem-load>"
   HAPFEM_DEVICE="$<TARGET_FILE:hapfem-device>"
   HAPFEM_VIEW="$<TARGET_FILE:hapfem-view>"
-  HAPFEM_VIEWER_LEAKS="${CMAKE_CURRENT_SOURCE_DIR}/viewer_leaks.supp"
   HAPFEM_PYTHON_GENERATED="${HAPFEM_PROTOCOL_PYTHON_DIR}"
   HAPFEM_PYTHON_CLIENT="${PROJECT_SOURCE_DIR}/clients/python")
 find_package(PNG REQUIRED)

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <iostream>
 #include <iterator>
+#include <sstream>
 #include <vector>
 
 #include "daemon_process.h"
@@ -126,6 +127,35 @@ TEST(ExamplesTest, TheDeviceBridgeTouchesTheBeamAndFeelsAForce) {
   EXPECT_LE(std::abs(work_j), 1e-3) << text;
 }
 
+// LeakSanitizer's reports in a program's output, but those of the GL driver: Mesa's driver is
+// loaded with dlopen (and unloaded) and built without frame pointers, so its blocks show as
+// indirect leaks from calloc with one garbage frame (an address in whatever library happens to
+// be mapped there: libubsan or libasan, run to run). A leak of hapfem's is direct, or has a
+// frame of hapfem's. Returns the other reports.
+std::string UnexplainedLeaks(const std::string& output) {
+  std::string unexplained, block;
+  bool ours = false;
+  std::istringstream lines(output);
+  const auto close = [&] {
+    if (ours) unexplained += block;
+    block.clear();
+  };
+  for (std::string line; std::getline(lines, line);) {
+    if (line.find("leak of") != std::string::npos) {
+      close();
+      block = line + "\n";
+      ours = line.find("Direct leak") != std::string::npos;
+    } else if (!block.empty() && line.rfind("    #", 0) == 0) {
+      block += line + "\n";
+      ours |= line.find("hapfem") != std::string::npos;
+    } else if (!block.empty()) {
+      close();
+    }
+  }
+  close();
+  return unexplained;
+}
+
 // An RGB image read back from a PNG (libpng), rows top first.
 struct Image {
   int width = 0, height = 0;
@@ -158,18 +188,29 @@ TEST(ExamplesTest, TheViewersScreenshotShowsTheBodyAndChangesWhenAProbePressesIt
   ASSERT_TRUE(daemon.running());
   const std::string rest = (daemon.directory() / "rest.png").string();
   const std::string pressed = (daemon.directory() / "pressed.png").string();
-  // Under the sanitizers, the viewer's process takes the suppressions of viewer_leaks.supp.
-  const std::vector<std::string> common = {
-      "LSAN_OPTIONS=suppressions=" HAPFEM_VIEWER_LEAKS ":print_suppressions=0",
-      "/usr/bin/xvfb-run", "-a", "-s", "-screen 0 1024x768x24", HAPFEM_VIEW,
-      "--port", std::to_string(daemon.udp_port()), "--width", "640", "--height", "480",
-      "--frames", "20"};
+  // Under the sanitizers, LeakSanitizer reports without failing the viewer; the test then
+  // fails on every leak but the GL driver's (UnexplainedLeaks).
+  const std::vector<std::string> common = {"LSAN_OPTIONS=exitcode=0",
+                                           "/usr/bin/xvfb-run",
+                                           "-a",
+                                           "-s",
+                                           "-screen 0 1024x768x24",
+                                           HAPFEM_VIEW,
+                                           "--port",
+                                           std::to_string(daemon.udp_port()),
+                                           "--width",
+                                           "640",
+                                           "--height",
+                                           "480",
+                                           "--frames",
+                                           "20"};
   std::vector<std::string> at_rest = common, pressing = common;
   at_rest.insert(at_rest.end(), {"--screenshot", rest});
   pressing.insert(pressing.end(), {"--screenshot", pressed, "--probe-at", "0.35,0,0.05"});
   std::string output;
   ASSERT_EQ(RunProgram("/usr/bin/env", at_rest, 60000, &output), 0) << output;
   ASSERT_EQ(RunProgram("/usr/bin/env", pressing, 60000, &output), 0) << output;
+  EXPECT_EQ(UnexplainedLeaks(output), "") << output;
   EXPECT_NE(output.find("probe in contact"), std::string::npos) << output;
   const Image a = ReadPng(rest), b = ReadPng(pressed);
   ASSERT_EQ(a.width, 640);
@@ -205,12 +246,12 @@ TEST(ExamplesTest, TheLoadTesterReplaysThePosesTheDeviceBridgeRecorded) {
   for (std::string line; std::getline(in, line);) lines += !line.empty() && line[0] != '#';
   EXPECT_EQ(lines, 1000);  // one per servo tick
   output.clear();
-  EXPECT_EQ(RunProgram(HAPFEM_LOAD,
-                       {"--port", std::to_string(daemon.udp_port()), "--http-port", "0",
-                        "--duration", "1", "--motion", "replay", "--replay", poses, "--max-loss",
-                        "0.05"},
-                       30000, &output),
-            0)
+  EXPECT_EQ(
+      RunProgram(HAPFEM_LOAD,
+                 {"--port", std::to_string(daemon.udp_port()), "--http-port", "0", "--duration",
+                  "1", "--motion", "replay", "--replay", poses, "--max-loss", "0.05"},
+                 30000, &output),
+      0)
       << output;
   EXPECT_NE(output.find("1 haptic (replay"), std::string::npos) << output;
 }

@@ -125,14 +125,18 @@ TEST(SoakTest, ChurnAndFaultsLeaveMemoryDescriptorsAndTheLedgerFlat) {
       ++viewers;
       viewer_until = now + std::chrono::milliseconds(1000 + random() % 2000);
     }
+    // Drain the daemon's log: a full stderr pipe would block its network thread's logging.
+    if (tick % 100 == 0) daemon.ReadLog();
     ++tick;
     std::this_thread::sleep_until(start + std::chrono::milliseconds(tick));
   }
+  daemon.ReadLog();
   device.reset();
   churn.reset();
   viewer.reset();
   steady.Close();
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // abandoned sessions time out
+  daemon.ReadLog();
   const long rss_end_kb = ResidentKb(daemon.pid());
   const int fds_end = OpenDescriptors(daemon.pid());
   const std::string m = client::HttpGet("127.0.0.1", daemon.http_port(), "/metrics");
