@@ -231,11 +231,9 @@ void Connection::OnHandshake(const protocol::Datagram& d, int64_t now_ns) {
       return;
     if (handshake_sealer_) {
       // The session's keys, from the server's public key in the Welcome.
-      protocol::PublicKey server{};
       protocol::SessionKeys keys;
-      if (welcome->public_key.size() != server.size()) return;
-      std::copy(welcome->public_key.begin(), welcome->public_key.end(), server.begin());
-      if (!protocol::ClientSessionKeys(key_pair_, server, *settings_.key, &keys)) return;
+      if (!protocol::ClientSessionKeys(key_pair_, welcome->public_key, *settings_.key, &keys))
+        return;
       sealer_ = protocol::SessionSealer(welcome->session_id, keys);
     }
     control_in_.Advance();

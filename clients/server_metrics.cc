@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 
 namespace hapfem::client {
@@ -43,6 +44,13 @@ double MetricValue(const std::string& metrics, const std::string& name_and_label
   const size_t at = metrics.find("\n" + name_and_labels + " ");
   if (at == std::string::npos) return NAN;
   return std::strtod(metrics.c_str() + at + name_and_labels.size() + 2, nullptr);
+}
+
+std::string SessionMetric(const std::string& name, uint64_t session_id) {
+  char label[40];
+  std::snprintf(label, sizeof label, "{session=\"%016llx\"}",
+                static_cast<unsigned long long>(session_id));
+  return name + label;
 }
 
 }  // namespace hapfem::client

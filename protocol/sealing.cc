@@ -49,13 +49,6 @@ Key Mix(const uint8_t* exchanged, const Key& pre_shared_key) {
   return key;
 }
 
-int HexDigit(char c) {
-  if (c >= '0' && c <= '9') return c - '0';
-  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
-  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
-  return -1;
-}
-
 }  // namespace
 
 std::optional<Key> ReadKeyFile(const std::filesystem::path& path, std::string* error) {
@@ -77,12 +70,11 @@ std::optional<Key> ReadKeyFile(const std::filesystem::path& path, std::string* e
   std::string text{std::istreambuf_iterator<char>(in), {}};
   while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
   Key key{};
-  bool ok = text.size() == 2 * key.size();
-  for (size_t i = 0; ok && i < key.size(); ++i) {
-    const int hi = HexDigit(text[2 * i]), lo = HexDigit(text[2 * i + 1]);
-    ok = hi >= 0 && lo >= 0;
-    key[i] = static_cast<uint8_t>(16 * hi + lo);
-  }
+  size_t length = 0;
+  const char* end = nullptr;
+  const bool ok = sodium_hex2bin(key.data(), key.size(), text.data(), text.size(), nullptr, &length,
+                                 &end) == 0 &&
+                  length == key.size() && end == text.data() + text.size();
   sodium_memzero(text.data(), text.size());
   if (!ok) {
     *error = where +
@@ -150,8 +142,9 @@ namespace {
 using Exchange = int (*)(unsigned char*, unsigned char*, const unsigned char*, const unsigned char*,
                          const unsigned char*);
 
-bool SessionKeysFrom(Exchange exchange, const KeyPair& own, const PublicKey& peer,
+bool SessionKeysFrom(Exchange exchange, const KeyPair& own, std::span<const uint8_t> peer,
                      const Key& pre_shared_key, SessionKeys* keys) {
+  if (peer.size() != crypto_kx_PUBLICKEYBYTES) return false;
   uint8_t rx[crypto_kx_SESSIONKEYBYTES], tx[crypto_kx_SESSIONKEYBYTES];
   const bool ok = exchange(rx, tx, own.public_key.data(), own.secret_key.data(), peer.data()) == 0;
   if (ok) *keys = {Mix(tx, pre_shared_key), Mix(rx, pre_shared_key)};
@@ -162,13 +155,13 @@ bool SessionKeysFrom(Exchange exchange, const KeyPair& own, const PublicKey& pee
 
 }  // namespace
 
-bool ClientSessionKeys(const KeyPair& client, const PublicKey& server, const Key& pre_shared_key,
-                       SessionKeys* keys) {
+bool ClientSessionKeys(const KeyPair& client, std::span<const uint8_t> server,
+                       const Key& pre_shared_key, SessionKeys* keys) {
   return SessionKeysFrom(crypto_kx_client_session_keys, client, server, pre_shared_key, keys);
 }
 
-bool ServerSessionKeys(const KeyPair& server, const PublicKey& client, const Key& pre_shared_key,
-                       SessionKeys* keys) {
+bool ServerSessionKeys(const KeyPair& server, std::span<const uint8_t> client,
+                       const Key& pre_shared_key, SessionKeys* keys) {
   return SessionKeysFrom(crypto_kx_server_session_keys, server, client, pre_shared_key, keys);
 }
 

@@ -76,12 +76,13 @@ struct KeyPair {
 struct SessionKeys {
   Key send{}, receive{};
 };
-/// The client's keys from its pair and the server's public key, mixed with the pre-shared key.
-/// False if the server's key is unusable.
-bool ClientSessionKeys(const KeyPair& client, const PublicKey& server, const Key& pre_shared_key,
-                       SessionKeys* keys);
-bool ServerSessionKeys(const KeyPair& server, const PublicKey& client, const Key& pre_shared_key,
-                       SessionKeys* keys);
+/// The client's keys from its pair and the server's public key (as it came in the Welcome),
+/// mixed with the pre-shared key; the server's likewise from the client's (in the Connect).
+/// False if the peer's key is not 32 bytes or is unusable.
+bool ClientSessionKeys(const KeyPair& client, std::span<const uint8_t> server,
+                       const Key& pre_shared_key, SessionKeys* keys);
+bool ServerSessionKeys(const KeyPair& server, std::span<const uint8_t> client,
+                       const Key& pre_shared_key, SessionKeys* keys);
 
 /// Whether a counter is new: seen before or older than kReplayWindow behind the newest is not.
 class ReplayWindow {

@@ -11,9 +11,6 @@ build=build/fuzz
 scripts/install-deps.sh
 cmake --preset fuzz >/dev/null
 cmake --build --preset fuzz -j "$(nproc)"
-seeds_decode="tests/fuzz/corpus/decode tests/protocol/corpus"
-seeds_session="tests/fuzz/corpus/session"
-seeds_config="tests/fuzz/corpus/config configs"
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 status=0
@@ -22,11 +19,12 @@ for target in decode session config; do
   binary="$build/tests/fuzz/hapfem_fuzz_$target"
   work="build/fuzz-runs/$target"
   rm -rf "$work" && mkdir -p "$work/corpus"
-  seeds_var="seeds_$target"
+  # The seed folders, as ctest's replay has them (tests/fuzz/CMakeLists.txt writes the list).
+  read -r -a seeds < "$build/tests/fuzz/hapfem_fuzz_$target.seeds"
   # The first folder takes what the run finds; the seeds are only read.
   set +e
   "$binary" -max_total_time="$seconds" -print_final_stats=1 -seed=20261215 -rss_limit_mb=2048 \
-    -artifact_prefix="$work/" "$work/corpus" ${!seeds_var} > "$work/log.txt" 2>&1
+    -artifact_prefix="$work/" "$work/corpus" "${seeds[@]}" > "$work/log.txt" 2>&1
   rc=$?
   set -e
   executions=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$work/log.txt" | grep -o '[0-9]*$' || echo 0)

@@ -196,14 +196,9 @@ void SessionManager::OnConnect(const asio::ip::udp::endpoint& from, size_t size,
   // its Connect, the server's goes back in the Welcome).
   std::optional<SessionSealing> sealing;
   if (handshake_sealer_) {
-    protocol::PublicKey client{};
-    sealing.emplace();
     const protocol::KeyPair pair = protocol::KeyPair::Generate();
-    sealing->public_key = pair.public_key;
-    if (connect.public_key.size() == client.size())
-      std::copy(connect.public_key.begin(), connect.public_key.end(), client.begin());
-    if (connect.public_key.size() != client.size() ||
-        !protocol::ServerSessionKeys(pair, client, *config_.key, &sealing->keys)) {
+    sealing.emplace().public_key = pair.public_key;
+    if (!protocol::ServerSessionKeys(pair, connect.public_key, *config_.key, &sealing->keys)) {
       return Reject(from, size, wire::RejectReason::BadRequest,
                     "the sealed mode needs the client's public key in its Connect", now_ns);
     }

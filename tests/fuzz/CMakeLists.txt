@@ -20,6 +20,9 @@ foreach(target IN LISTS HAPFEM_FUZZ_TARGETS)
            COMMAND hapfem_fuzz_${target}_replay ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target}
                    ${HAPFEM_FUZZ_SEEDS_${target}})
   if(HAPFEM_FUZZ)
+    # The corpus folders for scripts/fuzz.sh, from the same list.
+    string(REPLACE ";" " " seeds "${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target};${HAPFEM_FUZZ_SEEDS_${target}}")
+    file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/hapfem_fuzz_${target}.seeds "${seeds}\n")
     add_executable(hapfem_fuzz_${target} fuzz_${target}.cc)
     target_link_libraries(hapfem_fuzz_${target} PRIVATE ${HAPFEM_FUZZ_LIBS_${target}}
                           hapfem_warnings)

@@ -173,15 +173,12 @@ TEST_P(FaultMatrixTest, NothingOutOfOrderOrTwiceForcesInsideTheClampsSessionAsEx
   const auto& contact =
       hs_status.counters.channels[static_cast<size_t>(hapfem::wire::Channel::Contact)];
   const std::string metrics = client::HttpGet("127.0.0.1", daemon.http_port(), "/metrics");
-  char label[64];
-  std::snprintf(label, sizeof label, "{session=\"%016llx\"}",
-                static_cast<unsigned long long>(session));
-  const double applied =
-      client::MetricValue(metrics, std::string("hapfem_session_poses_total") + label);
-  const double gaps =
-      client::MetricValue(metrics, std::string("hapfem_session_poses_lost_total") + label);
-  const double refused =
-      client::MetricValue(metrics, std::string("hapfem_session_poses_reordered_total") + label);
+  const auto of_session = [&](const char* name) {
+    return client::MetricValue(metrics, client::SessionMetric(name, session));
+  };
+  const double applied = of_session("hapfem_session_poses_total");
+  const double gaps = of_session("hapfem_session_poses_lost_total");
+  const double refused = of_session("hapfem_session_poses_reordered_total");
   const ProxyCounts up = proxy.to_server(), down = proxy.to_client();
   const auto dropped = [&](const char* reason) {
     return client::MetricValue(

@@ -30,12 +30,6 @@ using server::testing::DaemonProcess;
 using server::testing::Received;
 using server::testing::UdpTestClient;
 
-std::string SessionLabel(uint64_t id) {
-  char label[40];
-  std::snprintf(label, sizeof label, "{session=\"%016" PRIx64 "\"}", id);
-  return label;
-}
-
 TEST(FloodTest, AHandshakeFloodFromManySourcesLeavesARealClientItsWayIn) {
   DaemonProcess daemon(DaemonConfigText(""));
   ASSERT_TRUE(daemon.running());
@@ -161,10 +155,12 @@ TEST(FloodTest, AFloodingSessionIsHeldToItsQuotaAndTheNormalOneLosesNothing) {
 
   const std::string m = client::HttpGet("127.0.0.1", daemon.http_port(), "/metrics");
   const auto value = [&](const std::string& name) { return client::MetricValue(m, name); };
-  const std::string n = SessionLabel(normal.session_id()), f = SessionLabel(flooder.session_id());
-  const double normal_applied = value("hapfem_session_poses_total" + n);
-  const double normal_lost = value("hapfem_session_poses_lost_total" + n);
-  const double flood_applied = value("hapfem_session_poses_total" + f);
+  const double normal_applied =
+      value(client::SessionMetric("hapfem_session_poses_total", normal.session_id()));
+  const double normal_lost =
+      value(client::SessionMetric("hapfem_session_poses_lost_total", normal.session_id()));
+  const double flood_applied =
+      value(client::SessionMetric("hapfem_session_poses_total", flooder.session_id()));
   const double rate_limited = value("hapfem_datagrams_dropped_total{reason=\"rate_limited\"}");
   // The flooder's quota over the flood: rate x time + the burst, plus its handshake's share.
   const double quota = 2000.0 * flood_s + 500.0;
