@@ -67,6 +67,7 @@ struct Session {
   // Streams.
   int64_t next_proxy_ns = 0, next_frame_ns = 0, next_stats_ns = 0;
   uint32_t frame_id = 0;
+  uint64_t body_resets_reported = 0;  // TickOutput::body_resets as of the last contact model
   // Mesh parts still to send, per part (RestPositions, Triangles): one flag per chunk.
   uint32_t mesh_version = 0;
   std::array<std::vector<uint8_t>, 2> chunks_pending;

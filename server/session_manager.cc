@@ -254,6 +254,7 @@ Session* SessionManager::Open(const asio::ip::udp::endpoint& from, const Cookie&
   s.newest_received_ns = now_ns;
   s.last_received_ns = s.last_sent_ns = now_ns;
   s.next_proxy_ns = s.next_frame_ns = s.next_stats_ns = now_ns;
+  s.body_resets_reported = tick_.body_resets;
   session_of_peer_[from] = id;
   if (slot >= 0) {
     probe_owner_[slot] = id;

@@ -193,6 +193,11 @@ void SessionManager::SendContactModel(Session* s, const ProbeOutput& p, int64_t 
   m.validity_radius_m = static_cast<float>(config_.contact.margin_m);
   m.valid_for_ns = static_cast<uint32_t>(config_.probe.model_valid_for_ms * 1'000'000);
   m.flags = p.flags;
+  // A reset in a tick whose output this thread skipped is still reported, on the next model.
+  if (tick_.body_resets != s->body_resets_reported) {
+    m.flags |= static_cast<uint32_t>(wire::ContactFlags::ResetHappened);
+    s->body_resets_reported = tick_.body_resets;
+  }
   m.sim_tick = static_cast<uint64_t>(tick_.tick);
   Transmit(s, wire::Channel::Contact, now_ns);
 }

@@ -98,6 +98,10 @@ struct TickOutput {
   bool shut_down = false;  // every force has ramped to zero after kShutDown
   // The loop's accounting as of this tick: ticks_run + ticks_missed = tick + 1.
   int64_t ticks_run = 0, ticks_missed = 0;
+  // Body resets so far (commands, scene swaps, recordings' starts, the solver's own). A
+  // reset's ResetHappened flag is on its tick's outputs only; the network thread, which may
+  // skip outputs, flags the next contact model it sends after this count moved.
+  uint64_t body_resets = 0;
   ProbeOutput probes[kMaxProbes];
 };
 

@@ -150,8 +150,11 @@ void Simulation::RunTick(const TickSchedule::Tick& tick, int64_t start_ns) noexc
   out.ticks_missed = ticks_missed_;
   // A body reset under a probe (command, scene swap, or the solver's own) can put it inside
   // the body: its force arms again.
-  if (reset_happened || solver_reset)
+  if (reset_happened || solver_reset) {
+    ++body_resets_;
     for (ForceGuard& g : guards_) g.Disarm();
+  }
+  out.body_resets = body_resets_;
   GuardForces(tick, start_ns, solver_reset, reset_happened, &out);
   if (recorder_) Record(tick, start_ns, out);
   outputs_.Publish();

@@ -76,6 +76,7 @@ class Simulation final : public TickBody {
   ForceGuard guards_[kMaxProbes];
   uint64_t commands_applied_ = 0;
   int64_t ticks_run_ = 0, ticks_missed_ = 0;  // the loop's accounting, as the ticks arrive
+  uint64_t body_resets_ = 0;                   // TickOutput::body_resets
   bool paused_ = false;
   bool shutting_down_ = false;
   bool finished_ = false;

@@ -165,6 +165,28 @@ TEST(SimulationTest, PauseStopsTheBodyButKeepsTheContactForce) {
   EXPECT_DOUBLE_EQ(h.forces.back(), force_at_pause);  // nothing moves, the force is constant
 }
 
+TEST(SimulationTest, EveryBodyResetIsCountedAndFlaggedOnItsTickOnly) {
+  FakeClock clock;
+  Harness h(&clock);
+  RunTicks(&clock, &h, 100);
+  EXPECT_EQ(h.last.body_resets, 0u);
+  const auto reset = static_cast<uint32_t>(wire::ContactFlags::ResetHappened);
+  // A commanded reset, then a numerical fault the solver resets from: two resets, each
+  // flagged on its own tick, and counted for the network thread, which may skip that tick's
+  // output and flags the next contact model it sends instead.
+  ASSERT_TRUE(h.sim().commands().TryPush({.kind = SimCommand::Kind::kReset, .serial = 1}));
+  RunTicks(&clock, &h, 10);
+  EXPECT_EQ(h.last.body_resets, 1u);
+  ASSERT_TRUE(h.sim().commands().TryPush({.kind = SimCommand::Kind::kInjectNaN, .serial = 2}));
+  RunTicks(&clock, &h, 10);
+  EXPECT_EQ(h.last.body_resets, 2u);
+  EXPECT_EQ(h.metrics.resets.load(), 1);  // the solver's own
+  std::vector<size_t> flagged;
+  for (size_t t = 0; t < h.flags.size(); ++t)
+    if (h.flags[t] & reset) flagged.push_back(t);
+  EXPECT_EQ(flagged, (std::vector<size_t>{100, 110}));
+}
+
 TEST(SimulationTest, TicksAllocateNothing) {
   FakeClock clock;
   Harness h(&clock);
