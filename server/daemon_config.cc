@@ -181,6 +181,7 @@ void ReadOperations(ConfigSection& root, const std::filesystem::path& base_dir, 
     ReadPath(*s, "file", base_dir, &c->logging.file);
     ReadInt(*s, "max_file_bytes", 4096, 1 << 30, &c->logging.max_file_bytes);
     ReadInt(*s, "max_files", 1, 100, &c->logging.max_files);
+    ReadInt(*s, "queue_lines", 16, 1 << 20, &c->logging.queue_lines);
     s->Finish();
   }
   if (std::optional<ConfigSection> s = root.Section("realtime")) {

@@ -60,6 +60,7 @@ struct LoggingSettings {
   std::filesystem::path file;  // rotating log file; empty: console only
   int max_file_bytes = 10 << 20;
   int max_files = 3;
+  int queue_lines = 8192;  // lines waiting for the logging thread; beyond, the oldest are dropped
 };
 
 struct RealtimeSettings {

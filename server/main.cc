@@ -197,9 +197,9 @@ int Run(const Flags& flags) {
   stop.store(true);
   sim_thread.join();
   WriteLog(&sessions);
-  spdlog::info("stopped after {} ticks ({} missed)", metrics.ticks_run.load(),
-               metrics.ticks_missed.load());
-  spdlog::default_logger()->flush();
+  spdlog::info("stopped after {} ticks ({} missed); {} log lines dropped", metrics.ticks_run.load(),
+               metrics.ticks_missed.load(), LogLinesDropped());
+  StopLogging();
   return 0;
 }
 

@@ -4,6 +4,8 @@
 
 #include <iterator>
 
+#include "server/logging.h"
+
 namespace hapfem::server {
 namespace {
 
@@ -57,6 +59,10 @@ std::string PrometheusText(const LoopMetrics& loop, const SessionManager& sessio
         load(loop.ticks_late));
   Value(&out, "hapfem_solver_resets_total", "counter", "Solver resets (NaN or runaway).",
         load(loop.resets));
+  Value(&out, "hapfem_log_lines_dropped_total", "counter",
+        "Log lines dropped because the logging queue was full (stderr or the file not keeping "
+        "up).",
+        LogLinesDropped());
   Value(&out, "hapfem_solver_iterations", "gauge", "Bind iterations of the last tick.",
         load(loop.solver_iterations));
   Value(&out, "hapfem_solver_iterations_max", "gauge", "Most bind iterations in one tick.",

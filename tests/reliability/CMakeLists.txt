@@ -16,6 +16,7 @@ add_executable(hapfem_reliability_tests
   spawned_device.cc
   step_faults_test.cc
   test_key.cc
+  unread_log_test.cc
 )
 target_link_libraries(hapfem_reliability_tests PRIVATE hapfem_fault_proxy hapfem_client
                       hapfem_test_daemon hapfem_test_client PkgConfig::SODIUM GTest::gmock GTest::gtest_main hapfem_warnings)

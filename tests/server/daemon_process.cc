@@ -5,6 +5,7 @@
 #include <netinet/in.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/ioctl.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -96,6 +97,16 @@ const std::string& DaemonProcess::ReadLog() {
   return log_;
 }
 
+size_t DaemonProcess::UnreadLogBytes() const {
+  int bytes = 0;
+  return log_fd_ >= 0 && ioctl(log_fd_, FIONREAD, &bytes) == 0 ? static_cast<size_t>(bytes) : 0;
+}
+
+size_t DaemonProcess::LogPipeCapacity() const {
+  const int bytes = log_fd_ >= 0 ? fcntl(log_fd_, F_GETPIPE_SZ) : -1;
+  return bytes > 0 ? static_cast<size_t>(bytes) : 0;
+}
+
 void DaemonProcess::Signal(int signal) {
   if (pid_ > 0) kill(pid_, signal);
 }
@@ -103,6 +114,7 @@ void DaemonProcess::Signal(int signal) {
 int DaemonProcess::WaitForExit(int timeout_ms) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
   while (pid_ > 0 && std::chrono::steady_clock::now() < deadline) {
+    ReadLog();  // a daemon stopping writes its last lines: a full pipe would hold it up
     int status;
     if (waitpid(pid_, &status, WNOHANG) == pid_) {
       pid_ = -1;

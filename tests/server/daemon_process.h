@@ -33,10 +33,14 @@ class DaemonProcess {
 
   /// Sends a signal; then WaitForExit.
   void Signal(int signal);
-  /// Waits up to timeout_ms for the process to exit. @returns its exit status, or -1 on timeout.
+  /// Waits up to timeout_ms for the process to exit, reading its log meanwhile. @returns its exit
+  /// status, or -1 on timeout.
   int WaitForExit(int timeout_ms);
   /// Everything the daemon wrote to stderr so far (reads what is pending).
   const std::string& ReadLog();
+  /// Bytes of the log waiting in the pipe, not read yet; and what the pipe holds at most.
+  size_t UnreadLogBytes() const;
+  size_t LogPipeCapacity() const;
 
  private:
   std::filesystem::path directory_;
