@@ -3,8 +3,8 @@
 // Only the main and network threads log; the simulation thread never does. Asynchronous: a
 // line is queued and written by a logging thread of its own, so that no thread that logs ever
 // waits on stderr or the disk (a pipe nobody reads, a slow file system). When the queue is
-// full (logging.queue_lines) the oldest line is dropped and counted. SIGHUP reopens the file (after
-// logrotate moved it).
+// full (logging.queue_lines) the oldest line is dropped and counted. SIGHUP reopens the file
+// (after logrotate moved it).
 
 #include <cstdint>
 
