@@ -21,10 +21,18 @@ for target in decode session config; do
   rm -rf "$work" && mkdir -p "$work/corpus"
   # The seed folders, as ctest's replay has them (tests/fuzz/CMakeLists.txt writes the list).
   read -r -a seeds < "$build/tests/fuzz/hapfem_fuzz_$target.seeds"
+  # libFuzzer reads folders as corpus arguments and single files through -seed_inputs.
+  folders=() files=()
+  for seed in "${seeds[@]}"; do
+    if [ -d "$seed" ]; then folders+=("$seed"); else files+=("$seed"); fi
+  done
+  seed_inputs=()
+  if [ "${#files[@]}" -gt 0 ]; then seed_inputs=("-seed_inputs=$(IFS=,; echo "${files[*]}")"); fi
   # The first folder takes what the run finds; the seeds are only read.
   set +e
   "$binary" -max_total_time="$seconds" -print_final_stats=1 -seed=20261215 -rss_limit_mb=2048 \
-    -artifact_prefix="$work/" "$work/corpus" "${seeds[@]}" > "$work/log.txt" 2>&1
+    -artifact_prefix="$work/" "${seed_inputs[@]}" "$work/corpus" "${folders[@]}" \
+    > "$work/log.txt" 2>&1
   rc=$?
   set -e
   executions=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$work/log.txt" | grep -o '[0-9]*$' || echo 0)
