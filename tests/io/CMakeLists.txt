@@ -1,11 +1,15 @@
+# A test's temporary folder, removed with it (every test executable may link it).
+add_library(hapfem_test_files STATIC temp_file.cc)
+target_include_directories(hapfem_test_files PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hapfem_test_files PRIVATE hapfem_warnings)
+
 add_executable(hapfem_io_tests
   gmsh_reader_test.cc
   scene_test.cc
-  temp_file.cc
   tetgen_reader_test.cc
   vtu_writer_test.cc
 )
-target_link_libraries(hapfem_io_tests PRIVATE hapfem_io GTest::gmock GTest::gtest_main hapfem_warnings)
+target_link_libraries(hapfem_io_tests PRIVATE hapfem_io hapfem_test_files GTest::gmock GTest::gtest_main hapfem_warnings)
 target_compile_definitions(hapfem_io_tests PRIVATE
   HAPFEM_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
   HAPFEM_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")

@@ -19,7 +19,7 @@ add_executable(hapfem_reliability_tests
   unread_log_test.cc
 )
 target_link_libraries(hapfem_reliability_tests PRIVATE hapfem_fault_proxy hapfem_client
-                      hapfem_test_daemon hapfem_test_client PkgConfig::SODIUM GTest::gmock GTest::gtest_main hapfem_warnings)
+                      hapfem_test_daemon hapfem_test_client hapfem_test_files PkgConfig::SODIUM GTest::gmock GTest::gtest_main hapfem_warnings)
 # The soak: two minutes under the sanitizers (what it is for), 20 s in the release build.
 if(HAPFEM_SANITIZE)
   set(HAPFEM_SOAK_SECONDS 120)

@@ -4,17 +4,16 @@
 // and exit status 2, before any socket opens. A crash, a hang (30 s) or a second line fails.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <stdlib.h>
 
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <random>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "daemon_process.h"
+#include "temp_file.h"
 
 namespace hapfem::reliability {
 namespace {
@@ -161,12 +160,12 @@ TEST(BadInputTableTest, EveryCaseIsOneClearLineAndExitStatus2) {
   std::printf("| case | hapfemd's message (exit status 2) |\n|---|---|\n");
   for (const BadInput& c : Cases()) {
     SCOPED_TRACE(c.name);
-    char pattern[] = "/tmp/hapfem-bad-input-XXXXXX";
-    const std::filesystem::path dir = mkdtemp(pattern);
-    if (!c.config.empty()) std::ofstream(dir / "hapfemd.toml") << c.config;
+    const testing::TempDir folder;
+    const std::filesystem::path& dir = folder.path();
+    if (!c.config.empty()) folder.Write("hapfemd.toml", c.config);
     for (const auto& [name, text] : c.files) {
       std::filesystem::create_directories((dir / name).parent_path());
-      if (!name.ends_with("/x")) std::ofstream(dir / name, std::ios::binary) << text;
+      if (!name.ends_with("/x")) folder.Write(name, text);
     }
     std::string output;
     const int status =
@@ -179,7 +178,6 @@ TEST(BadInputTableTest, EveryCaseIsOneClearLineAndExitStatus2) {
     std::string shown = output.substr(0, output.size() - 1);
     shown.replace(shown.find(dir.string() + "/"), dir.string().size() + 1, "");
     std::printf("| %s | `%s` |\n", c.name, shown.c_str());
-    std::filesystem::remove_all(dir);
   }
 }
 

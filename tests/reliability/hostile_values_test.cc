@@ -105,9 +105,8 @@ TEST(HostileValuesTest, TheForceStaysInsideItsEnvelopeWhateverThePosesSay) {
   DaemonProcess daemon(DaemonConfigText("[probe]\ncoupling_damping_n_s_per_m = 2.0\n"));
   ASSERT_TRUE(daemon.running());
   UdpTestClient client(daemon.udp_port());
-  const std::optional<server::testing::Received> welcome =
-      client.Handshake(client.MakeHello(wire::Role::Haptic, {}));
-  ASSERT_TRUE(welcome && std::holds_alternative<protocol::Welcome>(welcome->datagram.message));
+  ASSERT_TRUE(
+      server::testing::Welcomed(client.Handshake(client.MakeHello(wire::Role::Haptic, {}))));
 
   PacedPoses poses(&client);
   int64_t refused_sent = 0;

@@ -49,9 +49,8 @@ struct Session {
   PacedPoses poses{&client};
 
   bool Connect() {
-    const std::optional<Received> welcome = client.Handshake(
-        client.MakeHello(wire::Role::Haptic, {wire::StreamRate(wire::Stream::Stats, 10)}));
-    return welcome && std::holds_alternative<protocol::Welcome>(welcome->datagram.message);
+    return server::testing::Welcomed(client.Handshake(
+        client.MakeHello(wire::Role::Haptic, {wire::StreamRate(wire::Stream::Stats, 10)})));
   }
   // Arms the guard out of the body, then presses until the force settles. @returns it.
   double PressAndSettle() {

@@ -1,20 +1,18 @@
 #pragma once
 // A pre-shared key for the sealed-mode tests: random, written as 64 hex digits to a file only
-// its owner may read (as the daemon requires), removed with the object.
+// its owner may read (as the daemon requires), in a temporary folder removed with the object.
 
 #include <filesystem>
 #include <string>
 
 #include "protocol/sealing.h"
+#include "temp_file.h"
 
 namespace hapfem::reliability {
 
 class TestKeyFile {
  public:
   TestKeyFile();
-  ~TestKeyFile();
-  TestKeyFile(const TestKeyFile&) = delete;
-  TestKeyFile& operator=(const TestKeyFile&) = delete;
 
   const protocol::Key& key() const { return key_; }
   const std::filesystem::path& path() const { return path_; }
@@ -25,7 +23,8 @@ class TestKeyFile {
 
  private:
   protocol::Key key_{};
-  std::filesystem::path directory_, path_;
+  testing::TempDir directory_;
+  std::filesystem::path path_;
 };
 
 }  // namespace hapfem::reliability

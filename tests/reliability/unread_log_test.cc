@@ -20,16 +20,12 @@ namespace {
 
 using server::testing::DaemonConfigText;
 using server::testing::DaemonProcess;
-using server::testing::Received;
 using server::testing::UdpTestClient;
+using server::testing::Welcomed;
 
 constexpr int kMaxSessions = 10000;  // a 64 kB pipe fills in some 1,600 (measured)
 constexpr auto kMaxTime = std::chrono::seconds(60);
 constexpr size_t kPageBytes = 4096;  // a pipe fills page by page: full with less than one free
-
-bool Welcomed(const std::optional<Received>& reply) {
-  return reply && std::holds_alternative<protocol::Welcome>(reply->datagram.message);
-}
 
 double Dropped(const DaemonProcess& daemon) {
   return client::MetricValue(client::HttpGet("127.0.0.1", daemon.http_port(), "/metrics"),

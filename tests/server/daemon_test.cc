@@ -20,14 +20,6 @@ namespace hapfem::server::testing {
 namespace {
 
 using protocol::Datagram;
-template <typename M>
-bool Is(const Received& r) {
-  return std::holds_alternative<M>(r.datagram.message);
-}
-template <typename M>
-const M& As(const Received& r) {
-  return std::get<M>(r.datagram.message);
-}
 
 // The small beam's top face is at z = 0.05 m; its free end at x = 0.4 m. The probe (2 cm
 // sphere) touches the top face above x = 0.35 m when its centre is at z = 0.07 m.

@@ -10,10 +10,7 @@ namespace hapfem::server::testing {
 PokeResult Poke(uint16_t port, const PokeSettings& s) {
   UdpTestClient client(port);
   PokeResult result;
-  const std::optional<Received> welcome =
-      client.Handshake(client.MakeHello(wire::Role::Haptic, {}));
-  if (!welcome || !std::holds_alternative<protocol::Welcome>(welcome->datagram.message))
-    return result;
+  if (!Welcomed(client.Handshake(client.MakeHello(wire::Role::Haptic, {})))) return result;
   const int total_ms = s.settle_ms + 2 * s.ramp_ms + s.hold_ms;
   // Send time of each pose by its Probe-channel sequence (sequences start at 1 here).
   std::vector<int64_t> sent_ns(total_ms + 2, 0);

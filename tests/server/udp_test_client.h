@@ -19,6 +19,20 @@ struct Received {
   int64_t received_ns = 0;  // steady clock when recv returned it
 };
 
+/// Whether a received datagram holds message M; the message.
+template <typename M>
+bool Is(const Received& r) {
+  return std::holds_alternative<M>(r.datagram.message);
+}
+template <typename M>
+const M& As(const Received& r) {
+  return std::get<M>(r.datagram.message);
+}
+/// Whether a handshake ended in a Welcome.
+inline bool Welcomed(const std::optional<Received>& reply) {
+  return reply && Is<protocol::Welcome>(*reply);
+}
+
 class UdpTestClient {
  public:
   /// @param loopback_host binds to 127.0.0.<loopback_host> (a source address of its own).
