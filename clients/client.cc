@@ -18,10 +18,10 @@ int64_t NowNs() {
       .count();
 }
 
-bool UseKeyFile(const std::string& path, ConnectionSettings* settings, std::string* error) {
+bool UseKeyFile(const std::string& path, std::optional<protocol::Key>* key, std::string* error) {
   if (path.empty()) return true;
-  settings->key = protocol::ReadKeyFile(path, error);
-  return settings->key.has_value();
+  *key = protocol::ReadKeyFile(path, error);
+  return key->has_value();
 }
 
 Client::Client(ClientSettings settings)

@@ -60,9 +60,10 @@ struct ClientStatus {
 /// The monotonic clock every time of the library is in (ns): poses, expiries, latencies.
 int64_t NowNs();
 
-/// The tools' --key-file: the server's pre-shared key into `settings` (the sealed mode);
-/// nothing for an empty path. @returns false with *error naming the file and the problem.
-bool UseKeyFile(const std::string& path, ConnectionSettings* settings, std::string* error);
+/// The tools' --key-file: the server's pre-shared key into *key (ConnectionSettings::key, the
+/// sealed mode); nothing for an empty path. @returns false with *error naming the file and
+/// the problem.
+bool UseKeyFile(const std::string& path, std::optional<protocol::Key>* key, std::string* error);
 
 class Client {
  public:

@@ -136,9 +136,8 @@ std::span<const uint8_t> Connection::Unseal(std::span<const uint8_t> bytes) {
   std::span<const uint8_t> plain;
   if (header && header->kind == protocol::kSealedHandshake) {
     plain = handshake_sealer_->Open(bytes, opened_);
-  } else if (header && sealer_.ready() &&
-             sealer_.Open(bytes, opened_, &plain) != protocol::SessionSealer::Opened::kOk) {
-    plain = {};
+  } else if (sealer_.Open(bytes, opened_, &plain) != protocol::SessionSealer::Opened::kOk) {
+    plain = {};  // not sealed, not this session's, not ready yet, forged or replayed
   }
   if (plain.empty()) ++counters_.unauthenticated;
   return plain;

@@ -96,7 +96,7 @@ int main(int argc, char** argv) {
     cs.port = port;
     cs.connection.client_name = "hapfem-device (" + ds.info.name + ")";
     cs.reconnect.enabled = !no_reconnect;
-    if (std::string error; !UseKeyFile(key_file, &cs.connection, &error)) {
+    if (std::string error; !UseKeyFile(key_file, &cs.connection.key, &error)) {
       std::fprintf(stderr, "hapfem-device: --key-file %s\n", error.c_str());
       return 2;
     }

@@ -60,12 +60,10 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
-  ConnectionSettings keyed;
-  if (std::string error; !UseKeyFile(key_file, &keyed, &error)) {
+  if (std::string error; !UseKeyFile(key_file, &s.key, &error)) {
     std::fprintf(stderr, "hapfem-load: --key-file %s\n", error.c_str());
     return 2;
   }
-  s.key = keyed.key;
   if (!centre.empty()) {
     const std::optional<Eigen::Vector3d> point = ParsePoint(centre);
     if (!point) {

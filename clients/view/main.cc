@@ -72,7 +72,7 @@ int Run(const Options& o) {
   vs.port = o.port;
   vs.connection.role = wire::Role::Viewer;
   vs.connection.client_name = "hapfem-view";
-  if (std::string error; !UseKeyFile(o.key_file, &vs.connection, &error)) {
+  if (std::string error; !UseKeyFile(o.key_file, &vs.connection.key, &error)) {
     std::fprintf(stderr, "hapfem-view: --key-file %s\n", error.c_str());
     return 2;
   }
