@@ -25,16 +25,20 @@ void InitSodium() {
   if (sodium_init() < 0) throw std::runtime_error("libsodium could not be initialised");
 }
 
-void WriteHeader(uint8_t kind, uint64_t session_id, uint8_t* out) {
-  std::memcpy(out, kMagic, 4);
-  out[4] = kind;
-  for (int i = 0; i < 8; ++i) out[5 + i] = static_cast<uint8_t>(session_id >> (8 * i));
+void WriteLittleEndian(uint64_t v, uint8_t* out) {
+  for (int i = 0; i < 8; ++i) out[i] = static_cast<uint8_t>(v >> (8 * i));
 }
 
 uint64_t ReadLittleEndian(const uint8_t* in) {
   uint64_t v = 0;
   for (int i = 0; i < 8; ++i) v |= static_cast<uint64_t>(in[i]) << (8 * i);
   return v;
+}
+
+void WriteHeader(uint8_t kind, uint64_t session_id, uint8_t* out) {
+  std::memcpy(out, kMagic, 4);
+  out[4] = kind;
+  WriteLittleEndian(session_id, out + 5);
 }
 
 // A session key: the exchange's key for that direction, keyed with the pre-shared key.
@@ -200,7 +204,7 @@ std::span<const uint8_t> SessionSealer::Seal(std::span<const uint8_t> plain,
   WriteHeader(kSealedSession, session_id_, out.data());
   const uint64_t counter = next_counter_++;
   uint8_t* field = out.data() + kSealedHeaderBytes;
-  for (int i = 0; i < 8; ++i) field[i] = static_cast<uint8_t>(counter >> (8 * i));
+  WriteLittleEndian(counter, field);
   uint8_t nonce[crypto_aead_chacha20poly1305_ietf_NPUBBYTES] = {};
   std::memcpy(nonce, field, kSessionNonceBytes);
   const size_t ad = kSealedHeaderBytes + kSessionNonceBytes;

@@ -23,6 +23,8 @@
 #include <span>
 #include <string>
 
+#include "protocol/wire.h"
+
 namespace hapfem::protocol {
 
 using Key = std::array<uint8_t, 32>;
@@ -37,7 +39,7 @@ inline constexpr size_t kSessionOverhead = kSealedHeaderBytes + kSessionNonceByt
 /// Counters a receiver remembers: more than a second of datagrams at 1 kHz.
 inline constexpr uint64_t kReplayWindow = 2048;
 /// The largest sealed datagram (a plain one of kMaxDatagramBytes, sealed as a handshake).
-inline constexpr size_t kMaxSealedBytes = 1200 + kHandshakeOverhead;
+inline constexpr size_t kMaxSealedBytes = wire::kMaxDatagramBytes + kHandshakeOverhead;
 
 /// Reads a key file: 64 hexadecimal digits (a trailing newline allowed), the file readable by
 /// its owner only. @returns the key, or nullopt with *error naming the file and the problem.

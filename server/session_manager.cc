@@ -80,29 +80,10 @@ void SessionManager::OnDatagram(const asio::ip::udp::endpoint& from, std::span<c
 
   // The sealed mode: nothing is read that does not open with the key; a stranger's datagram
   // is dropped without a reply.
-  Session* sealed_in = nullptr;  // the session whose keys opened it
+  uint64_t sealed_for = 0;  // the session whose keys opened it; 0: the handshake's
   if (handshake_sealer_) {
-    const std::optional<protocol::SealedHeader> header = protocol::ReadSealedHeader(bytes);
-    if (!header) return Drop(DropReason::kUnauthenticated);
-    if (header->kind == protocol::kSealedSession) {
-      const auto it = sessions_.find(header->session_id);
-      if (it == sessions_.end()) return Drop(DropReason::kNoSession);
-      if (it->second.peer != from) return Drop(DropReason::kWrongSource);
-      std::span<const uint8_t> plain;
-      switch (it->second.sealer.Open(bytes, opened_, &plain)) {
-        case protocol::SessionSealer::Opened::kOk:
-          break;
-        case protocol::SessionSealer::Opened::kReplayed:
-          return Drop(DropReason::kReplayed);
-        default:
-          return Drop(DropReason::kUnauthenticated);
-      }
-      sealed_in = &it->second;
-      bytes = plain;
-    } else {
-      bytes = handshake_sealer_->Open(bytes, opened_);
-      if (bytes.empty()) return Drop(DropReason::kUnauthenticated);
-    }
+    if (const std::optional<DropReason> refused = OpenSealed(from, &bytes, &sealed_for))
+      return Drop(*refused);
   }
 
   const protocol::DecodeResult decoded = protocol::Decode(bytes, &in_);
@@ -116,11 +97,9 @@ void SessionManager::OnDatagram(const asio::ip::udp::endpoint& from, std::span<c
     }
     return Drop(DropReasonOf(decoded.gate));
   }
-  if (handshake_sealer_) {
-    // A session's datagrams in its own box, the handshake's in the handshake's.
-    const uint64_t id = sealed_in != nullptr ? sealed_in->id : 0;
-    if (in_.envelope.session_id != id) return Drop(DropReason::kUnauthenticated);
-  }
+  // A session's datagrams in its own box, the handshake's in the handshake's.
+  if (handshake_sealer_ && in_.envelope.session_id != sealed_for)
+    return Drop(DropReason::kUnauthenticated);
   if (in_.envelope.session_id == 0) return OnHandshake(from, received_size, now_ns);
 
   const auto it = sessions_.find(in_.envelope.session_id);
@@ -158,6 +137,29 @@ void SessionManager::OnHello(const asio::ip::udp::endpoint& from, size_t size, i
   challenge.cookie_lifetime_ms = static_cast<uint32_t>(cookies_.lifetime_ms());
   if (ReplyUnvalidated(from, size, now_ns)) ++counters_.challenges;
   Applied();
+}
+
+std::optional<DropReason> SessionManager::OpenSealed(const asio::ip::udp::endpoint& from,
+                                                     std::span<const uint8_t>* bytes,
+                                                     uint64_t* session_id) {
+  const std::optional<protocol::SealedHeader> header = protocol::ReadSealedHeader(*bytes);
+  if (!header) return DropReason::kUnauthenticated;
+  if (header->kind != protocol::kSealedSession) {
+    *bytes = handshake_sealer_->Open(*bytes, opened_);
+    return bytes->empty() ? std::optional(DropReason::kUnauthenticated) : std::nullopt;
+  }
+  const auto it = sessions_.find(header->session_id);
+  if (it == sessions_.end()) return DropReason::kNoSession;
+  if (it->second.peer != from) return DropReason::kWrongSource;
+  switch (it->second.sealer.Open(*bytes, opened_, bytes)) {
+    case protocol::SessionSealer::Opened::kOk:
+      *session_id = it->first;
+      return std::nullopt;
+    case protocol::SessionSealer::Opened::kReplayed:
+      return DropReason::kReplayed;
+    default:
+      return DropReason::kUnauthenticated;
+  }
 }
 
 void SessionManager::OnConnect(const asio::ip::udp::endpoint& from, size_t size, int64_t now_ns) {
@@ -304,12 +306,15 @@ StreamGrants SessionManager::Grant(wire::Role role,
 }
 
 void SessionManager::SendWelcome(Session* s, int64_t now_ns) {
-  // The Welcome is Control 2; a repeated Connect gets the same datagram again.
+  // The Welcome is Control 2; a repeated Connect gets the same datagram again. Either way it
+  // is sealed as a handshake (sending_welcome_).
   sending_welcome_ = true;
-  const bool again =
-      s->control.SendAgain(2, [&](std::span<const uint8_t> b) { SendBytes(s, b, now_ns); });
+  if (!s->control.SendAgain(2, [&](std::span<const uint8_t> b) { SendBytes(s, b, now_ns); }))
+    ComposeAndSendWelcome(s, now_ns);
   sending_welcome_ = false;
-  if (again) return;
+}
+
+void SessionManager::ComposeAndSendWelcome(Session* s, int64_t now_ns) {
   auto& w = Compose<protocol::Welcome>();
   w.session_id = s->id;
   w.tick_rate_hz = static_cast<float>(config_.tick_rate_hz);
@@ -326,9 +331,7 @@ void SessionManager::SendWelcome(Session* s, int64_t now_ns) {
   w.drop_after_ms = static_cast<uint32_t>(config_.sessions.drop_after_ms);
   w.server_name.Assign(config_.sessions.server_name);
   if (handshake_sealer_) w.public_key.Assign(s->public_key);
-  sending_welcome_ = true;
   TransmitReliable(s, now_ns);
-  sending_welcome_ = false;
 }
 
 void SessionManager::Reject(const asio::ip::udp::endpoint& to, size_t request_size,

@@ -103,6 +103,7 @@ class SessionManager {
                 const protocol::Hello& hello, const std::optional<SessionSealing>& sealing,
                 int64_t now_ns);
   void SendWelcome(Session* s, int64_t now_ns);
+  void ComposeAndSendWelcome(Session* s, int64_t now_ns);
 
   // Output (session_streams.cc). Compose the message in the scratch datagram, then Transmit it.
   template <typename M>
@@ -148,6 +149,11 @@ class SessionManager {
   std::array<uint8_t, protocol::kMaxSealedBytes> sealed_{};
   bool sending_welcome_ = false;  // the Welcome is sealed as a handshake: the client has no
                                   // session keys before it reads the server's public key in it
+  // Opens a sealed datagram in place (*bytes: then the plain one, in opened_) with the
+  // handshake's key or its session's (*session_id; left 0 for a handshake). @returns why it is
+  // dropped, or nothing if it opened.
+  std::optional<DropReason> OpenSealed(const asio::ip::udp::endpoint& from,
+                                       std::span<const uint8_t>* bytes, uint64_t* session_id);
   // Seals a plain datagram for the wire: as a handshake, or in `s`'s session. Empty if it
   // cannot be sealed (then it is not sent).
   std::span<const uint8_t> Sealed(Session* s, std::span<const uint8_t> plain);
