@@ -63,7 +63,13 @@ TEST(ClientDaemonTest, HapticClientFeelsTheBeamAndMeasuresItsLatency) {
     if (const std::optional<ContactSample> m = client.contact_model()) {
       const wire::Vec3& f = m->model.force_n;
       largest_force = std::max<double>(largest_force, std::hypot(f.x(), f.y(), f.z()));
-      EXPECT_GE(m->expires_ns, m->received_ns - 1'000'000);
+      // The expiry is the send time on our clock + valid_for_ns, never later than that after
+      // receipt. A model may arrive already expired when a thread here or in the daemon was held
+      // up (that is what the expiry is for), so the lower bound only catches a broken clock
+      // mapping: one second is far beyond any scheduling delay on this machine.
+      EXPECT_EQ(m->model.valid_for_ns, 5'000'000u);  // model_valid_for_ms's default
+      EXPECT_LE(m->expires_ns, m->received_ns + m->model.valid_for_ns);
+      EXPECT_GT(m->expires_ns, m->received_ns - 1'000'000'000);
     }
     next += std::chrono::milliseconds(1);
     std::this_thread::sleep_until(next);

@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cstdio>
 #include <string>
+#include <thread>
 
 #include "clients/server_metrics.h"
 #include "daemon_process.h"
@@ -26,6 +27,9 @@ using server::testing::Welcomed;
 constexpr int kMaxSessions = 10000;  // a 64 kB pipe fills in some 1,600 (measured)
 constexpr auto kMaxTime = std::chrono::seconds(60);
 constexpr size_t kPageBytes = 4096;  // a pipe fills page by page: full with less than one free
+// The sessions' pace, under the config's source_handshakes_per_s (1,000, its largest): the
+// source's bucket (2,000) would run dry after a few thousand handshakes at full speed.
+constexpr auto kSessionInterval = std::chrono::microseconds(1250);
 
 double Dropped(const DaemonProcess& daemon) {
   return client::MetricValue(client::HttpGet("127.0.0.1", daemon.http_port(), "/metrics"),
@@ -33,10 +37,13 @@ double Dropped(const DaemonProcess& daemon) {
 }
 
 // Observers, one after the other, each from a port of its own: it connects and says goodbye,
-// two log lines. (All from 127.0.0.1: the test's config lifts the source's quotas.) @returns how
-// many were welcomed (of `count`; stops at the first that is not).
+// two log lines. (All from 127.0.0.1: the test's config lifts the source's quotas, and the
+// sessions are paced under them.) @returns how many were welcomed (of `count`; stops at the
+// first that is not).
 int OpenAndCloseSessions(const DaemonProcess& daemon, int count) {
-  for (int i = 0; i < count; ++i) {
+  auto next = std::chrono::steady_clock::now();
+  for (int i = 0; i < count; ++i, next += kSessionInterval) {
+    std::this_thread::sleep_until(next);
     UdpTestClient observer(daemon.udp_port());
     if (!Welcomed(observer.Handshake(observer.MakeHello(wire::Role::Observer, {}), 1000))) return i;
     observer.Send(wire::Channel::Control, protocol::Goodbye{});
