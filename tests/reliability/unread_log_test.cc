@@ -24,7 +24,7 @@ using server::testing::DaemonProcess;
 using server::testing::UdpTestClient;
 using server::testing::Welcomed;
 
-constexpr int kMaxSessions = 10000;  // a 64 kB pipe fills in some 1,600 (measured)
+constexpr int kMaxSessions = 10000;  // a 64 kB pipe fills in some 350 at this pace (measured)
 constexpr auto kMaxTime = std::chrono::seconds(60);
 constexpr size_t kPageBytes = 4096;  // a pipe fills page by page: full with less than one free
 // The sessions' pace, under the config's source_handshakes_per_s (1,000, its largest): the
