@@ -407,7 +407,7 @@ void Connection::Poll(int64_t now_ns) {
   const protocol::Welcome& w = *welcome_;
   if (now_ns - last_received_ns_ >= w.drop_after_ms * kMs)
     return SetState(ConnectionState::kClosed, CloseReason::kTimeout);
-  const bool alive = control_.Retransmit(now_ns, [&](std::span<const uint8_t> bytes) {
+  const bool alive = control_.Retransmit(now_ns, [&](uint32_t, std::span<const uint8_t> bytes) {
     if (SendOut(bytes)) {
       ++counters_.datagrams_sent;
       counters_.bytes_sent += bytes.size();

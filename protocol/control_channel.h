@@ -40,7 +40,8 @@ class ControlSender {
   /// The peer has every sequence up to `ack`.
   void Acknowledge(uint32_t ack);
 
-  /// Calls send(bytes) for every kept datagram whose timer ran out, and doubles its timeout.
+  /// Calls send(sequence, bytes) for every kept datagram whose timer ran out, and doubles its
+  /// timeout.
   /// @returns false if a datagram ran out of transmissions: the session is lost.
   template <typename Send>
   bool Retransmit(int64_t now_ns, Send send);
@@ -91,7 +92,7 @@ bool ControlSender::Retransmit(int64_t now_ns, Send send) {
   for (Kept& k : kept_) {
     if (!k.used || now_ns < k.due_ns) continue;
     if (k.transmissions >= kMaxTransmissions) return false;
-    send(std::span<const uint8_t>(k.bytes.data(), k.size));
+    send(k.sequence, std::span<const uint8_t>(k.bytes.data(), k.size));
     ++k.transmissions;
     ++retransmissions_;
     k.timeout_ns = std::min(2 * k.timeout_ns, kMaxTimeoutNs);

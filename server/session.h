@@ -23,6 +23,11 @@ using protocol::ControlReceiver;
 using protocol::ControlSender;
 using protocol::SequenceNewer;
 
+/// The Welcome's Control sequence (the stateless Challenge was 1). In the sealed mode it is
+/// sealed as a handshake, also when it is repeated: the client has no session keys before it
+/// reads the server's public key in it.
+inline constexpr uint32_t kWelcomeSequence = 2;
+
 /// Granted stream rates, Hz (0: not sent).
 struct StreamGrants {
   float contact_models_hz = 0, proxy_states_hz = 0, vertex_frames_hz = 0, stats_hz = 0;
@@ -53,7 +58,7 @@ struct Session {
   protocol::Envelope newest_received;       // for the echo fields
   int64_t newest_received_ns = 0;
   protocol::ClockSync clock;
-  ControlSender control{2};  // Challenge was Control 1 (stateless); the Welcome is 2
+  ControlSender control{kWelcomeSequence};
   ControlReceiver control_in;
 
   int64_t last_received_ns = 0, last_sent_ns = 0;

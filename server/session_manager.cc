@@ -306,15 +306,12 @@ StreamGrants SessionManager::Grant(wire::Role role,
 }
 
 void SessionManager::SendWelcome(Session* s, int64_t now_ns) {
-  // The Welcome is Control 2; a repeated Connect gets the same datagram again. Either way it
-  // is sealed as a handshake (sending_welcome_).
-  sending_welcome_ = true;
-  if (!s->control.SendAgain(2, [&](std::span<const uint8_t> b) { SendBytes(s, b, now_ns); }))
-    ComposeAndSendWelcome(s, now_ns);
-  sending_welcome_ = false;
-}
-
-void SessionManager::ComposeAndSendWelcome(Session* s, int64_t now_ns) {
+  // A repeated Connect gets the same datagram again.
+  if (s->control.SendAgain(kWelcomeSequence, [&](std::span<const uint8_t> b) {
+        SendBytes(s, b, now_ns, SealWith::kHandshakeKey);
+      })) {
+    return;
+  }
   auto& w = Compose<protocol::Welcome>();
   w.session_id = s->id;
   w.tick_rate_hz = static_cast<float>(config_.tick_rate_hz);
@@ -354,7 +351,8 @@ bool SessionManager::ReplyUnvalidated(const asio::ip::udp::endpoint& to, size_t 
   e.echo_sequence = in_.envelope.sequence;
   e.echo_send_time_ns = in_.envelope.send_time_ns;
   e.control_ack = in_.envelope.sequence;
-  const std::span<const uint8_t> bytes = Sealed(nullptr, encoder_.Encode(out_));
+  const std::span<const uint8_t> bytes =
+      Sealed(nullptr, encoder_.Encode(out_), SealWith::kHandshakeKey);
   // Anti-amplification: never more bytes than the request to an address not yet validated.
   if (bytes.empty() || bytes.size() > request_size) {
     ++counters_.replies_withheld;

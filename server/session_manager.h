@@ -103,7 +103,6 @@ class SessionManager {
                 const protocol::Hello& hello, const std::optional<SessionSealing>& sealing,
                 int64_t now_ns);
   void SendWelcome(Session* s, int64_t now_ns);
-  void ComposeAndSendWelcome(Session* s, int64_t now_ns);
 
   // Output (session_streams.cc). Compose the message in the scratch datagram, then Transmit it.
   template <typename M>
@@ -113,7 +112,13 @@ class SessionManager {
   void FillEnvelope(Session* s, wire::Channel channel, uint32_t sequence, int64_t now_ns);
   void Transmit(Session* s, wire::Channel channel, int64_t now_ns);
   bool TransmitReliable(Session* s, int64_t now_ns);
-  void SendBytes(Session* s, std::span<const uint8_t> bytes, int64_t now_ns);
+  // Which key seals a datagram in the sealed mode.
+  enum class SealWith { kSessionKeys, kHandshakeKey };
+  static SealWith SealingOfControl(uint32_t sequence) {
+    return sequence == kWelcomeSequence ? SealWith::kHandshakeKey : SealWith::kSessionKeys;
+  }
+  void SendBytes(Session* s, std::span<const uint8_t> bytes, int64_t now_ns,
+                 SealWith seal = SealWith::kSessionKeys);
   void SendError(Session* s, wire::ErrorCode code, const std::string& detail, wire::Channel channel,
                  uint32_t sequence, int64_t now_ns);
   void SendResult(uint64_t session_id, uint32_t command_id, wire::ErrorCode error,
@@ -147,8 +152,6 @@ class SessionManager {
   std::optional<protocol::HandshakeSealer> handshake_sealer_;
   alignas(8) std::array<uint8_t, protocol::kMaxSealedBytes> opened_{};
   std::array<uint8_t, protocol::kMaxSealedBytes> sealed_{};
-  bool sending_welcome_ = false;  // the Welcome is sealed as a handshake: the client has no
-                                  // session keys before it reads the server's public key in it
   // Opens a sealed datagram in place (*bytes: then the plain one, in opened_) with the
   // handshake's key or its session's (*session_id; left 0 for a handshake). @returns why it is
   // dropped, or nothing if it opened.
@@ -156,7 +159,7 @@ class SessionManager {
                                        std::span<const uint8_t>* bytes, uint64_t* session_id);
   // Seals a plain datagram for the wire: as a handshake, or in `s`'s session. Empty if it
   // cannot be sealed (then it is not sent).
-  std::span<const uint8_t> Sealed(Session* s, std::span<const uint8_t> plain);
+  std::span<const uint8_t> Sealed(Session* s, std::span<const uint8_t> plain, SealWith seal);
   std::unordered_map<uint64_t, Session> sessions_;
   std::unordered_map<asio::ip::udp::endpoint, uint64_t> session_of_peer_;
   std::array<uint64_t, kMaxProbes> probe_owner_{};  // session holding each slot; 0: free

@@ -24,14 +24,16 @@ void Reschedule(int64_t* next_ns, float hz, int64_t now_ns) {
 
 }  // namespace
 
-std::span<const uint8_t> SessionManager::Sealed(Session* s, std::span<const uint8_t> plain) {
+std::span<const uint8_t> SessionManager::Sealed(Session* s, std::span<const uint8_t> plain,
+                                                SealWith seal) {
   if (!handshake_sealer_ || plain.empty()) return plain;
-  if (s == nullptr || sending_welcome_) return handshake_sealer_->Seal(plain, sealed_);
+  if (seal == SealWith::kHandshakeKey) return handshake_sealer_->Seal(plain, sealed_);
   return s->sealer.Seal(plain, sealed_);
 }
 
-void SessionManager::SendBytes(Session* s, std::span<const uint8_t> plain, int64_t now_ns) {
-  const std::span<const uint8_t> bytes = Sealed(s, plain);
+void SessionManager::SendBytes(Session* s, std::span<const uint8_t> plain, int64_t now_ns,
+                               SealWith seal) {
+  const std::span<const uint8_t> bytes = Sealed(s, plain, seal);
   if (bytes.empty() || !sink_->Send(s->peer, bytes)) {
     ++counters_.send_failures;
     return;
@@ -75,12 +77,13 @@ bool SessionManager::TransmitReliable(Session* s, int64_t now_ns) {
                                  ": control window full, a reliable message was not sent");
     return false;
   }
-  FillEnvelope(s, wire::Channel::Control, s->control.next_sequence(), now_ns);
+  const uint32_t sequence = s->control.next_sequence();
+  FillEnvelope(s, wire::Channel::Control, sequence, now_ns);
   const std::span<const uint8_t> bytes = encoder_.Encode(out_);
   if (bytes.empty()) return false;
   const int64_t timeout_ns = s->clock.valid() ? 2 * s->clock.smoothed_rtt_ns() : 0;
   s->control.Keep(bytes, now_ns, timeout_ns);
-  SendBytes(s, bytes, now_ns);
+  SendBytes(s, bytes, now_ns, SealingOfControl(sequence));
   return true;
 }
 
@@ -310,8 +313,9 @@ void SessionManager::Housekeep(int64_t now_ns) {
                                    std::to_string(silent_ns / 1'000'000) + " ms");
     }
     const int64_t before = s.control.retransmissions();
-    if (!s.control.Retransmit(now_ns,
-                              [&](std::span<const uint8_t> b) { SendBytes(&s, b, now_ns); })) {
+    if (!s.control.Retransmit(now_ns, [&](uint32_t sequence, std::span<const uint8_t> b) {
+          SendBytes(&s, b, now_ns, SealingOfControl(sequence));
+        })) {
       Log(spdlog::level::warn,
           "session " + std::to_string(id) + ": a control message was never acknowledged: dropped");
       StartClosing(&s, wire::GoodbyeReason::Timeout, now_ns);

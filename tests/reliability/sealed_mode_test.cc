@@ -1,7 +1,8 @@
 // Issue 9's sealed mode against the real hapfemd (docs/RELIABILITY.md, docs/PROTOCOL.md
 // section 11): with a pre-shared key, strangers — a plain Hello, a Hello sealed with another
 // key, bytes that only look sealed — get no reply at all, while the key's holder connects and
-// feels the force; the key file must be its owner's alone. 127.0.0.1 only; bounded.
+// feels the force; a Welcome the server repeats opens with the handshake key; the key file must
+// be its owner's alone. 127.0.0.1 only; bounded.
 #include <sys/stat.h>
 
 #include <gtest/gtest.h>
@@ -21,9 +22,13 @@
 namespace hapfem::reliability {
 namespace {
 
+using server::testing::As;
 using server::testing::DaemonConfigText;
 using server::testing::DaemonProcess;
+using server::testing::Is;
+using server::testing::Received;
 using server::testing::UdpTestClient;
+using server::testing::Welcomed;
 
 std::vector<uint8_t> EncodedHello(const UdpTestClient& c) {
   protocol::Datagram d;
@@ -87,6 +92,32 @@ TEST(SealedModeTest, StrangersGetNoReplyAndTheKeyHolderFeelsTheForce) {
   EXPECT_EQ(client::MetricValue(m, "hapfem_challenges_total"), 1.0);  // the holder's
   EXPECT_GT(force, 1.0);
   EXPECT_EQ(status.counters.unauthenticated, 0u);
+}
+
+// The Welcome is the one reliable datagram sealed as a handshake: a client whose Welcome was
+// lost has no session keys yet. A client that does not acknowledge it gets it again from the
+// retransmission timer (after 20, 40 and 80 ms), each time under the handshake key.
+TEST(SealedModeTest, AWelcomeTheTimerRepeatsOpensWithTheHandshakeKey) {
+  const TestKeyFile key;
+  DaemonProcess daemon(DaemonConfigText(key.ConfigSection()));
+  ASSERT_TRUE(daemon.running());
+  UdpTestClient client(daemon.udp_port());
+  client.SealHandshakes(key.key());
+  ASSERT_TRUE(Welcomed(client.Handshake(client.MakeHello(wire::Role::Observer, {}))));
+  const uint64_t session = client.session_id();
+  int repeated = 0;
+  for (; repeated < 3; ++repeated) {
+    const std::optional<Received> again = client.ReceiveUntil(Is<protocol::Welcome>, 1000);
+    if (!again) break;
+    EXPECT_EQ(As<protocol::Welcome>(*again).session_id, session);
+  }
+  std::printf(
+      "sealed mode: the Welcome came again %d times under the handshake key; %llu "
+      "datagrams did not open, %llu session datagrams\n",
+      repeated, static_cast<unsigned long long>(client.unopened()),
+      static_cast<unsigned long long>(client.session_sealed()));
+  EXPECT_EQ(repeated, 3);
+  EXPECT_EQ(client.unopened(), 0u);
 }
 
 TEST(SealedModeTest, AKeyFileOthersMayReadIsRefusedAtStart) {

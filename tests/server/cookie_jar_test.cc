@@ -73,7 +73,10 @@ TEST(ControlChannelTest, KeptDatagramsAreRetransmittedWithBackoffUntilAcknowledg
   ASSERT_TRUE(sender.Keep(bytes, 0, 0));  // sequence 2, timeout 20 ms (the minimum)
   EXPECT_EQ(sender.newest_sequence(), 2u);
   int sent = 0;
-  const auto count = [&](std::span<const uint8_t>) { ++sent; };
+  const auto count = [&](uint32_t sequence, std::span<const uint8_t>) {
+    EXPECT_EQ(sequence, 2u);
+    ++sent;
+  };
   EXPECT_TRUE(sender.Retransmit(19'000'000, count));
   EXPECT_EQ(sent, 0);
   EXPECT_TRUE(sender.Retransmit(20'000'000, count));
@@ -94,7 +97,7 @@ TEST(ControlChannelTest, UnacknowledgedDatagramLosesTheSessionAfterTenRetransmis
   int sent = 0;
   bool alive = true;
   for (int64_t t = 0; t < 100'000'000'000 && alive; t += 10'000'000)
-    alive = sender.Retransmit(t, [&](std::span<const uint8_t>) { ++sent; });
+    alive = sender.Retransmit(t, [&](uint32_t, std::span<const uint8_t>) { ++sent; });
   EXPECT_FALSE(alive);
   EXPECT_EQ(sent, ControlSender::kMaxTransmissions - 1);
 }

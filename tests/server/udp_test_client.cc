@@ -36,6 +36,12 @@ UdpTestClient::UdpTestClient(uint16_t server_port, uint8_t loopback_host)
 
 UdpTestClient::~UdpTestClient() { close(fd_); }
 
+void UdpTestClient::SealHandshakes(const protocol::Key& pre_shared_key) {
+  sealer_.emplace(pre_shared_key);
+  key_pair_ = protocol::KeyPair::Generate();
+  sealed_.resize(protocol::kMaxSealedBytes);
+}
+
 void UdpTestClient::SendRaw(std::span<const uint8_t> bytes) {
   if (send(fd_, bytes.data(), bytes.size(), 0) == static_cast<ssize_t>(bytes.size()))
     bytes_sent_ += bytes.size();
@@ -57,15 +63,17 @@ size_t UdpTestClient::Send(wire::Channel channel, const protocol::Message& messa
   d.envelope.echo_send_time_ns = newest_.send_time_ns;
   d.envelope.control_ack = control_ack_;
   d.message = message;
-  const std::span<const uint8_t> bytes = encoder_.Encode(d);
+  std::span<const uint8_t> bytes = encoder_.Encode(d);
   EXPECT_FALSE(bytes.empty());
+  if (sealer_) bytes = sealer_->Seal(bytes, sealed_);
   SendRaw(bytes);
   return bytes.size();
 }
 
 std::optional<Received> UdpTestClient::Receive(int timeout_ms) {
   const int64_t deadline = SteadyNowNs() + timeout_ms * 1'000'000LL;
-  uint8_t buffer[2048];
+  alignas(8) uint8_t buffer[protocol::kMaxSealedBytes];
+  alignas(8) uint8_t opened[protocol::kMaxSealedBytes];
   for (;;) {
     const int64_t left_ms = (deadline - SteadyNowNs()) / 1'000'000;
     pollfd p{fd_, POLLIN, 0};
@@ -76,7 +84,20 @@ std::optional<Received> UdpTestClient::Receive(int timeout_ms) {
     Received r;
     r.size = static_cast<size_t>(n);
     r.received_ns = SteadyNowNs();
-    if (!protocol::Decode({buffer, r.size}, &r.datagram).ok()) {
+    std::span<const uint8_t> plain(buffer, r.size);
+    if (sealer_) {
+      const std::optional<protocol::SealedHeader> header = protocol::ReadSealedHeader(plain);
+      if (header && header->kind == protocol::kSealedSession) {
+        ++session_sealed_;
+        continue;
+      }
+      plain = sealer_->Open(plain, opened);
+      if (plain.empty()) {
+        ++unopened_;
+        continue;
+      }
+    }
+    if (!protocol::Decode(plain, &r.datagram).ok()) {
       ++undecodable_;
       continue;
     }
@@ -139,6 +160,7 @@ std::optional<Received> UdpTestClient::Handshake(const protocol::Hello& hello, i
   connect.cookie = std::get<protocol::Challenge>(challenge->datagram.message).cookie;
   connect.hello = hello;
   connect.hello.padding_bytes = 0;
+  if (sealer_) connect.public_key.Assign(key_pair_.public_key);
   Send(wire::Channel::Control, connect);
   return ReceiveUntil(
       [](const Received& r) {

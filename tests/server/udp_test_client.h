@@ -1,7 +1,8 @@
 #pragma once
 // A minimal protocol client for the integration tests: one UDP socket on 127.0.0.1, the
 // envelope bookkeeping (sequences, echo, control ack) and the handshake. It counts every byte
-// both ways, for the anti-amplification test. Every receive is bounded by a timeout.
+// both ways, for the anti-amplification test. Every receive is bounded by a timeout. In the
+// sealed mode it speaks the handshake only (it holds no session keys).
 
 #include <cstdint>
 #include <functional>
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "protocol/codec.h"
+#include "protocol/sealing.h"
 
 namespace hapfem::server::testing {
 
@@ -39,6 +41,11 @@ class UdpTestClient {
   explicit UdpTestClient(uint16_t server_port, uint8_t loopback_host = 1);
   ~UdpTestClient();
 
+  /// The sealed mode's handshake (docs/PROTOCOL.md section 11): what Send sends is sealed with
+  /// the handshake key, what comes sealed so is opened, and the Connect carries a public key.
+  /// Session datagrams are counted (session_sealed()), not read.
+  void SealHandshakes(const protocol::Key& pre_shared_key);
+
   /// Sends bytes as they are.
   void SendRaw(std::span<const uint8_t> bytes);
   /// Sends a message on a channel with a full envelope; Control messages take the next control
@@ -63,6 +70,10 @@ class UdpTestClient {
   uint64_t bytes_sent() const { return bytes_sent_; }
   uint64_t bytes_received() const { return bytes_received_; }
   uint64_t undecodable() const { return undecodable_; }
+  /// The sealed mode: datagrams received that did not open with the handshake key, and session
+  /// datagrams received.
+  uint64_t unopened() const { return unopened_; }
+  uint64_t session_sealed() const { return session_sealed_; }
 
  private:
   bool SequenceNewerThanAck(uint32_t sequence) const {
@@ -77,7 +88,11 @@ class UdpTestClient {
   protocol::Envelope newest_;
   uint32_t control_ack_ = 0;
   uint64_t bytes_sent_ = 0, bytes_received_ = 0, undecodable_ = 0;
+  uint64_t unopened_ = 0, session_sealed_ = 0;
   protocol::Encoder encoder_;
+  std::optional<protocol::HandshakeSealer> sealer_;
+  protocol::KeyPair key_pair_;
+  std::vector<uint8_t> sealed_;
 };
 
 int64_t SteadyNowNs();
