@@ -10,6 +10,28 @@ namespace {
 constexpr size_t kResultsKept = 64;
 constexpr int kDrainPerWake = 256;  // datagrams handled per wake-up before the timers
 
+// Whether a later handshake can get past what closed a connection: a lost session or a
+// passing refusal, not a goodbye of our own, a bad request or another version.
+bool Mendable(CloseReason reason, const std::optional<protocol::Reject>& reject) {
+  switch (reason) {
+    case CloseReason::kRejected: {
+      const wire::RejectReason r = reject->reason;
+      return r == wire::RejectReason::ShuttingDown || r == wire::RejectReason::ServerFull ||
+             r == wire::RejectReason::RoleUnavailable || r == wire::RejectReason::CookieExpired ||
+             r == wire::RejectReason::CookieInvalid;
+    }
+    case CloseReason::kNone:
+    case CloseReason::kClientGoodbye:
+      return false;
+    case CloseReason::kNoAnswer:
+    case CloseReason::kTimeout:
+    case CloseReason::kControlLost:
+    case CloseReason::kServerGoodbye:
+      return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 int64_t NowNs() {
@@ -50,41 +72,27 @@ std::unique_ptr<Connection> Client::MakeConnection() {
 void Client::MaybeReconnect(int64_t now_ns) {
   if (!settings_.reconnect.enabled || closing_) return;
   const Connection& c = *connection_;
-  bool start_over = false;
   if (c.state() != ConnectionState::kClosed) closed_seen_ns_ = 0;
+  bool start_over = false;
   if (c.state() == ConnectionState::kConnected) {
     start_over = now_ns - c.last_received_ns() > settings_.reconnect.silence_ms * 1'000'000LL;
   } else if (c.state() == ConnectionState::kClosed) {
-    switch (c.close_reason()) {
-      case CloseReason::kRejected: {
-        // What a later handshake can get past; not a bad request or another version.
-        const wire::RejectReason r = c.reject()->reason;
-        start_over = r == wire::RejectReason::ShuttingDown || r == wire::RejectReason::ServerFull ||
-                     r == wire::RejectReason::RoleUnavailable ||
-                     r == wire::RejectReason::CookieExpired ||
-                     r == wire::RejectReason::CookieInvalid;
-        break;
-      }
-      case CloseReason::kNone:
-      case CloseReason::kClientGoodbye:
-        break;
-      case CloseReason::kNoAnswer:
-      case CloseReason::kTimeout:
-      case CloseReason::kControlLost:
-      case CloseReason::kServerGoodbye:
-        start_over = true;
-    }
-    // A refused or unanswered handshake waits before the next (no flood of our own); a lost
-    // session starts over at once.
     if (closed_seen_ns_ == 0) closed_seen_ns_ = now_ns;
-    const bool wait =
-        c.close_reason() == CloseReason::kRejected || c.close_reason() == CloseReason::kNoAnswer;
-    if (wait && now_ns - closed_seen_ns_ < settings_.reconnect.retry_ms * 1'000'000LL) return;
+    start_over = Mendable(c.close_reason(), c.reject()) &&
+                 now_ns - closed_seen_ns_ >= RetryDelayNs(c.close_reason());
   }
   if (!start_over) return;
+  closed_seen_ns_ = 0;
   connection_ = MakeConnection();
   connection_->Start(now_ns);
   ++reconnects_;
+}
+
+int64_t Client::RetryDelayNs(CloseReason reason) const {
+  // A refused or unanswered handshake waits before the next (no flood of our own); a lost
+  // session starts over at once.
+  const bool wait = reason == CloseReason::kRejected || reason == CloseReason::kNoAnswer;
+  return wait ? settings_.reconnect.retry_ms * 1'000'000LL : 0;
 }
 
 Client::~Client() { Close(); }

@@ -106,6 +106,7 @@ class Client {
   // With reconnecting on: a new Connection, started, when the session ended for a reason a
   // new handshake can mend, or the server fell silent.
   void MaybeReconnect(int64_t now_ns);
+  int64_t RetryDelayNs(CloseReason reason) const;  // before a closed connection starts over
 
   ClientSettings settings_;
   ConnectionEvents events_;  // the caller's, wrapped

@@ -11,6 +11,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <memory>
 #include <thread>
 
 #include "clients/server_metrics.h"
@@ -185,6 +186,45 @@ TEST(ClientDaemonTest, AFullServerRejectsWithItsReason) {
   EXPECT_EQ(s.close_reason, CloseReason::kRejected);
   ASSERT_TRUE(s.reject);
   EXPECT_EQ(s.reject->reason, wire::RejectReason::ServerFull);
+}
+
+// With reconnecting on, a refusal that a later handshake can get past (the server is full) is
+// retried every retry_ms, and the client gets in once a session is free; one it cannot get past
+// (a haptic client without device limits: a bad request) is not retried.
+TEST(ClientDaemonTest, AReconnectingClientRetriesAFullServerAndGetsInButNotABadRequest) {
+  DaemonProcess daemon(DaemonConfigText("[sessions]\nmax_sessions = 1\n"));
+  ASSERT_TRUE(daemon.running());
+  auto first = std::make_unique<Client>(SettingsFor(daemon, wire::Role::Viewer));
+  ASSERT_TRUE(first->Connect());
+  ClientSettings settings = SettingsFor(daemon, wire::Role::Viewer);
+  settings.reconnect.enabled = true;
+  settings.reconnect.retry_ms = 50;
+  Client second(settings);
+  EXPECT_FALSE(second.Connect());  // the first refusal
+  ASSERT_TRUE(second.status().reject);
+  EXPECT_EQ(second.status().reject->reason, wire::RejectReason::ServerFull);
+  for (int i = 0; i < 200 && second.status().reconnects < 3; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  EXPECT_GE(second.status().reconnects, 3u);
+  EXPECT_NE(second.status().state, ConnectionState::kConnected);
+
+  first->Close();
+  first.reset();
+  for (int i = 0; i < 300 && second.status().state != ConnectionState::kConnected; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  EXPECT_EQ(second.status().state, ConnectionState::kConnected);
+  second.Close();
+
+  ClientSettings bad = SettingsFor(daemon, wire::Role::Haptic);
+  bad.connection.device_limits = wire::DeviceLimits(0.0f, 0.0f, 0.0f);
+  bad.reconnect = settings.reconnect;
+  Client refused(bad);
+  EXPECT_FALSE(refused.Connect());
+  ASSERT_TRUE(refused.status().reject);
+  EXPECT_EQ(refused.status().reject->reason, wire::RejectReason::BadRequest);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // four retry intervals
+  EXPECT_EQ(refused.status().reconnects, 0u);
+  EXPECT_EQ(refused.status().state, ConnectionState::kClosed);
 }
 
 }  // namespace
