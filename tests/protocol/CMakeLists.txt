@@ -8,7 +8,7 @@ add_executable(hapfem_protocol_tests
   schema_test.cc
   sealing_test.cc
 )
-target_link_libraries(hapfem_protocol_tests PRIVATE hapfem_protocol GTest::gtest_main hapfem_warnings)
+target_link_libraries(hapfem_protocol_tests PRIVATE hapfem_protocol hapfem_test_files GTest::gtest_main hapfem_warnings)
 target_compile_definitions(hapfem_protocol_tests PRIVATE
   HAPFEM_CORPUS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/corpus")
 gtest_discover_tests(hapfem_protocol_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)

@@ -4,12 +4,12 @@
 
 #include <gtest/gtest.h>
 #include <sys/stat.h>
-#include <unistd.h>
 
 #include <array>
-#include <fstream>
 #include <set>
 #include <vector>
+
+#include "temp_file.h"
 
 namespace hapfem::protocol {
 namespace {
@@ -20,17 +20,13 @@ Key TestKey(uint8_t fill) {
   return k;
 }
 
+// A key file holding `text`, with permissions `mode`, in a folder of its own.
 struct TempFile {
+  hapfem::testing::TempDir dir;
   std::filesystem::path path;
-  TempFile(const std::string& text, mode_t mode) {
-    char pattern[] = "/tmp/hapfem-key-XXXXXX";
-    const int fd = mkstemp(pattern);
-    close(fd);
-    path = pattern;
-    std::ofstream(path) << text;
+  TempFile(const std::string& text, mode_t mode) : path(dir.Write("key", text)) {
     chmod(path.c_str(), mode);
   }
-  ~TempFile() { std::filesystem::remove(path); }
 };
 
 TEST(SealingTest, KeyFilesMustBeOwnerOnlyAndHold64HexDigits) {
@@ -137,10 +133,10 @@ TEST(SealingTest, TheReplayWindowForgetsOnlyWhatFallsOutOfIt) {
     w.Mark(c);
   }
   EXPECT_FALSE(w.Fresh(4999));
-  EXPECT_TRUE(w.Fresh(4998));  // never seen, within the window
+  EXPECT_TRUE(w.Fresh(4998));                      // never seen, within the window
   EXPECT_FALSE(w.Fresh(4999 - kReplayWindow));     // the newest is 4999: too old
   EXPECT_TRUE(w.Fresh(4999 - kReplayWindow + 1));  // the oldest it remembers, never seen
-  w.Mark(5000 + 10 * kReplayWindow);  // a jump: everything before is too old
+  w.Mark(5000 + 10 * kReplayWindow);               // a jump: everything before is too old
   EXPECT_FALSE(w.Fresh(5000));
   EXPECT_TRUE(w.Fresh(5000 + 10 * kReplayWindow - 1));
 }

@@ -10,7 +10,7 @@ add_executable(hapfem_server_tests
   triple_buffer_test.cc
 )
 target_compile_definitions(hapfem_server_tests PRIVATE HAPFEM_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
-target_link_libraries(hapfem_server_tests PRIVATE hapfem_server GTest::gtest_main hapfem_warnings)
+target_link_libraries(hapfem_server_tests PRIVATE hapfem_server hapfem_test_files GTest::gtest_main hapfem_warnings)
 gtest_discover_tests(hapfem_server_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
 
 # Integration tests: the real daemon over 127.0.0.1.

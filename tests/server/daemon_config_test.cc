@@ -4,11 +4,9 @@
 
 #include <gtest/gtest.h>
 #include <sys/stat.h>
-#include <unistd.h>
-
-#include <fstream>
 
 #include "solver/io/input_error.h"
+#include "temp_file.h"
 #include "test_scene_text.h"
 
 namespace hapfem::server {
@@ -24,12 +22,10 @@ std::string Error(const std::string& text) {
 }
 
 TEST(DaemonConfigTest, AnAddressOthersCanReachNeedsAKey) {
-  char pattern[] = "/tmp/hapfem-config-key-XXXXXX";
-  const int fd = mkstemp(pattern);
-  close(fd);
-  std::ofstream(pattern) << std::string(64, '0') << "\n";
-  chmod(pattern, 0600);
-  const std::string key = std::string("[security]\nkey_file = \"") + pattern + "\"\n";
+  const hapfem::testing::TempDir dir;
+  const std::string path = dir.Write("key", std::string(64, '0') + "\n").string();
+  chmod(path.c_str(), 0600);
+  const std::string key = "[security]\nkey_file = \"" + path + "\"\n";
   EXPECT_EQ(Error("[network]\nbind_address = \"0.0.0.0\"\n"),
             "d.toml:2: network.bind_address = \"0.0.0.0\": must be loopback (127.0.0.1 or ::1) "
             "unless security.key_file is set: other addresses need the sealed mode");
@@ -41,10 +37,9 @@ TEST(DaemonConfigTest, AnAddressOthersCanReachNeedsAKey) {
   const DaemonConfig c = ParseDaemonConfig(key + testing::kSmallBeamScene, "d.toml", "/tmp");
   ASSERT_TRUE(c.key);
   EXPECT_EQ((*c.key)[0], 0);
-  chmod(pattern, 0604);
-  EXPECT_EQ(Error(key), std::string("d.toml:2: security.key_file: ") + pattern +
+  chmod(path.c_str(), 0604);
+  EXPECT_EQ(Error(key), "d.toml:2: security.key_file: " + path +
                             ": the key file may be read by others than its owner (chmod 600 it)");
-  unlink(pattern);
 }
 
 }  // namespace
