@@ -24,6 +24,11 @@ bool UnitQuaternion(const w::Quat& q) {
   return std::isfinite(n2) && std::abs(std::sqrt(n2) - 1.0f) <= kUnitQuaternionTolerance;
 }
 bool Valid(const w::Pose& p) { return Finite(p.position_m()) && UnitQuaternion(p.orientation()); }
+// Finite, and every component within +-limit.
+bool Within(const w::Vec3& v, float limit) {
+  return Finite(v) && std::abs(v.x()) <= limit && std::abs(v.y()) <= limit &&
+         std::abs(v.z()) <= limit;
+}
 bool Valid(const w::Bounds& b) {
   return Finite(b.min_m()) && Finite(b.max_m()) && b.min_m().x() <= b.max_m().x() &&
          b.min_m().y() <= b.max_m().y() && b.min_m().z() <= b.max_m().z();
@@ -180,12 +185,15 @@ const char* Read(const w::MissingChunks& in, MissingChunks* out) {
 }
 const char* Read(const w::ProbePose& in, ProbePose* out) {
   out->probe_id = in.probe_id();
-  if (!in.pose() || !Valid(*in.pose())) return "probe_pose.pose";
+  if (!in.pose() || !Valid(*in.pose()) || !Within(in.pose()->position_m(), kMaxProbePositionM))
+    return "probe_pose.pose";
   out->pose = *in.pose();
   out->linear_velocity_m_per_s = Or(in.linear_velocity_m_per_s());
-  if (!Finite(out->linear_velocity_m_per_s)) return "probe_pose.linear_velocity_m_per_s";
+  if (!Within(out->linear_velocity_m_per_s, kMaxProbeSpeedMPerS))
+    return "probe_pose.linear_velocity_m_per_s";
   out->angular_velocity_rad_per_s = Or(in.angular_velocity_rad_per_s());
-  if (!Finite(out->angular_velocity_rad_per_s)) return "probe_pose.angular_velocity_rad_per_s";
+  if (!Within(out->angular_velocity_rad_per_s, kMaxProbeAngularSpeedRadPerS))
+    return "probe_pose.angular_velocity_rad_per_s";
   out->buttons = static_cast<uint32_t>(in.buttons());
   return nullptr;
 }

@@ -26,6 +26,12 @@ DecodeResult Decode(std::span<const uint8_t> bytes, Datagram* out);
 
 /// |q| may differ from 1 by this much (float round-off of poses composed on the client).
 inline constexpr float kUnitQuaternionTolerance = 1e-3f;
+/// A ProbePose's bounds, per component (docs/PROTOCOL.md section 2): far beyond any device's
+/// workspace and any hand's speed, far inside float range. A pose past them is no device's; it
+/// would throw the probe's proxy as far (and take it as many steps to come back).
+inline constexpr float kMaxProbePositionM = 1e4f;
+inline constexpr float kMaxProbeSpeedMPerS = 1e3f;
+inline constexpr float kMaxProbeAngularSpeedRadPerS = 1e4f;
 
 class Encoder {
  public:

@@ -65,6 +65,27 @@ std::string ProbePoseError(Edit edit) {
   return r.ok() ? "ok" : (r.bad_field ? r.bad_field : r.reason());
 }
 
+TEST(CodecTest, AProbePosePastItsBoundsIsRejectedAndOneAtThemTaken) {
+  const float x = kMaxProbePositionM, v = kMaxProbeSpeedMPerS, spin = kMaxProbeAngularSpeedRadPerS;
+  const w::Quat unit(1, 0, 0, 0);
+  EXPECT_EQ(ProbePoseError([&](ProbePose* p) {
+              p->pose = w::Pose(w::Vec3(x, -x, x), unit);
+              p->linear_velocity_m_per_s = w::Vec3(-v, v, -v);
+              p->angular_velocity_rad_per_s = w::Vec3(spin, -spin, spin);
+            }),
+            "ok");
+  const float over = 1.001f;
+  EXPECT_EQ(
+      ProbePoseError([&](ProbePose* p) { p->pose = w::Pose(w::Vec3(0, 0, -x * over), unit); }),
+      "probe_pose.pose");
+  EXPECT_EQ(
+      ProbePoseError([&](ProbePose* p) { p->linear_velocity_m_per_s = w::Vec3(v * over, 0, 0); }),
+      "probe_pose.linear_velocity_m_per_s");
+  EXPECT_EQ(ProbePoseError(
+                [&](ProbePose* p) { p->angular_velocity_rad_per_s = w::Vec3(0, -spin * over, 0); }),
+            "probe_pose.angular_velocity_rad_per_s");
+}
+
 TEST(CodecTest, NonFiniteNumbersAndBadQuaternionsAreRejectedByField) {
   const float nan = std::numeric_limits<float>::quiet_NaN();
   const float inf = std::numeric_limits<float>::infinity();

@@ -1,11 +1,12 @@
 // Issue 9's hostile values (docs/RELIABILITY.md): a haptic session on the real hapfemd sends,
 // one pose per millisecond, honest presses into the beam interleaved with NaN and infinite
 // positions, zero and non-unit quaternions, positions at 1e30 m and at the float limit, a
-// velocity of 1e30 m/s and poses that teleport between the middle of the body and far above
-// it. Every contact model that comes back must stay inside the force envelope the Hello asked
-// for (|F| <= 3.3 N, at most 1 N change per tick, |K| <= 400 N/m, all finite); the values
-// the decoder must refuse are counted exactly as bad values; the session survives and an
-// honest press afterwards feels what it felt before. 127.0.0.1 only; bounded.
+// velocity of 1e30 m/s (all refused by the decoder), positions and velocities at the largest
+// the decoder takes (10 km, 1,000 m/s) and poses that teleport between the middle of the body
+// and far above it. Every contact model that comes back must stay inside the force envelope
+// the Hello asked for (|F| <= 3.3 N, at most 1 N change per tick, |K| <= 400 N/m, all finite);
+// the values the decoder must refuse are counted exactly as bad values; the session survives
+// and an honest press afterwards feels what it felt before. 127.0.0.1 only; bounded.
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
@@ -45,7 +46,10 @@ enum class Kind {
   kFast,
   kTeleportIn,
   kTeleportOut,
+  kFarthestAllowed,  // at the bounds (protocol/codec.h): taken, and the proxy thrown 10 km
+  kFastestAllowed,
 };
+constexpr int kHostileKinds = 11;
 
 // The press (paced_poses.h) with one hostile value.
 protocol::ProbePose Hostile(Kind kind) {
@@ -80,6 +84,14 @@ protocol::ProbePose Hostile(Kind kind) {
     case Kind::kTeleportOut:
       p = Away().pose.position_m();
       break;
+    case Kind::kFarthestAllowed:
+      p = wire::Vec3(protocol::kMaxProbePositionM, -protocol::kMaxProbePositionM,
+                     protocol::kMaxProbePositionM);
+      break;
+    case Kind::kFastestAllowed:
+      v = wire::Vec3(-protocol::kMaxProbeSpeedMPerS, protocol::kMaxProbeSpeedMPerS,
+                     -protocol::kMaxProbeSpeedMPerS);
+      break;
     default:
       break;
   }
@@ -91,7 +103,7 @@ protocol::ProbePose Hostile(Kind kind) {
 
 bool RefusedByTheDecoder(Kind k) {
   return k == Kind::kNaN || k == Kind::kInfinite || k == Kind::kZeroQuaternion ||
-         k == Kind::kLongQuaternion;
+         k == Kind::kLongQuaternion || k == Kind::kFar || k == Kind::kFloatMax || k == Kind::kFast;
 }
 
 double SpectralNorm(const Eigen::Matrix3d& k) {
@@ -101,7 +113,7 @@ double SpectralNorm(const Eigen::Matrix3d& k) {
 }
 
 TEST(HostileValuesTest, TheForceStaysInsideItsEnvelopeWhateverThePosesSay) {
-  // A coupling with damping, so that the 1e30 m/s velocity reaches the force computation.
+  // A coupling with damping, so that the velocities reach the force computation.
   DaemonProcess daemon(DaemonConfigText("[probe]\ncoupling_damping_n_s_per_m = 2.0\n"));
   ASSERT_TRUE(daemon.running());
   UdpTestClient client(daemon.udp_port());
@@ -111,19 +123,20 @@ TEST(HostileValuesTest, TheForceStaysInsideItsEnvelopeWhateverThePosesSay) {
   PacedPoses poses(&client);
   int64_t refused_sent = 0;
   // Out of the body first (the guard arms on a small force), then the press, held to settle.
-  poses.Hold(200, Away());
-  poses.Hold(800, Press());
+  poses.HoldForModels(200, Away());
+  poses.HoldForModels(800, Press());
   const Eigen::Vector3d before = poses.models().back().force_n;
   // Two seconds of every hostile kind in turn, between honest presses.
   constexpr int kHostile = 2000;
   poses.Send(kHostile, [&](int i) {
-    const Kind kind = i % 2 ? Kind::kHonest : static_cast<Kind>(1 + (i / 2) % 9);
+    const Kind kind = i % 2 ? Kind::kHonest : static_cast<Kind>(1 + (i / 2) % kHostileKinds);
     refused_sent += RefusedByTheDecoder(kind);
     return Hostile(kind);
   });
   // Recovery: out of the body (to arm again, should anything have disarmed it), then the press.
-  poses.Hold(200, Away());
-  poses.Hold(800, Press());
+  const size_t models_before_recovery = poses.models().size();
+  poses.HoldForModels(200, Away());
+  poses.HoldForModels(800, Press());
   const Eigen::Vector3d after = poses.models().back().force_n;
 
   double max_force_n = 0, max_stiffness_n_per_m = 0;
@@ -151,7 +164,10 @@ TEST(HostileValuesTest, TheForceStaysInsideItsEnvelopeWhateverThePosesSay) {
       static_cast<long long>(non_finite), static_cast<long long>(refused_sent), bad_values, resets,
       before.norm(), after.norm());
 
-  EXPECT_GT(models, (200 + 800 + kHostile + 200 + 800) / 2);  // the session survived
+  // The session survived: it was answered after the hostile poses, and never timed out.
+  EXPECT_GT(poses.models().size(), models_before_recovery);
+  EXPECT_EQ(client::MetricValue(metrics, "hapfem_sessions"), 1.0);
+  EXPECT_EQ(client::MetricValue(metrics, "hapfem_sessions_timed_out_total"), 0.0);
   EXPECT_EQ(non_finite, 0);
   EXPECT_LE(max_force_n, kDeviceMaxForceN + kTolerance);
   EXPECT_LE(max_change_n_per_tick, kMaxChangeNPerTick + kTolerance);

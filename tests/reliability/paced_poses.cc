@@ -12,9 +12,10 @@ protocol::ProbePose PoseAt(float x, float y, float z) {
   return p;
 }
 
-void PacedPoses::Send(int count, const std::function<protocol::ProbePose(int)>& pose) {
+void PacedPoses::Send(int count, const std::function<protocol::ProbePose(int)>& pose,
+                      const std::function<bool()>& done) {
   auto next = std::chrono::steady_clock::now();
-  for (int i = 0; i < count; ++i) {
+  for (int i = 0; i < count && !(done && done()); ++i) {
     client_->Send(wire::Channel::Probe, pose(i));
     next += std::chrono::milliseconds(1);
     while (std::optional<server::testing::Received> r = client_->Receive(0)) {
@@ -35,6 +36,12 @@ void PacedPoses::Send(int count, const std::function<protocol::ProbePose(int)>& 
     }
     std::this_thread::sleep_until(next);
   }
+}
+
+void PacedPoses::HoldForModels(size_t models, const protocol::ProbePose& pose, int max_poses) {
+  const size_t until = models_.size() + models;
+  Send(
+      max_poses, [&](int) { return pose; }, [&] { return models_.size() >= until; });
 }
 
 double MaxChangePerTick(const std::vector<ModelSeen>& models) {

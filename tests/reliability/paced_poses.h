@@ -32,12 +32,19 @@ class PacedPoses {
  public:
   explicit PacedPoses(server::testing::UdpTestClient* client) : client_(client) {}
 
-  /// Sends pose(i) for i in [0, count), one per millisecond, taking what arrives meanwhile.
-  void Send(int count, const std::function<protocol::ProbePose(int)>& pose);
+  /// Sends pose(i) for i in [0, count), one per millisecond, taking what arrives meanwhile;
+  /// stops early once `done` (if given) holds.
+  void Send(int count, const std::function<protocol::ProbePose(int)>& pose,
+            const std::function<bool()>& done = nullptr);
   /// Sends `count` copies of one pose.
   void Hold(int count, const protocol::ProbePose& pose) {
     Send(count, [&](int) { return pose; });
   }
+  /// Holds one pose until `models` more contact models came, at most max_poses poses. The
+  /// server sends one per tick it runs (fewer if its network thread skipped one), so what
+  /// settles is counted in steps the body took: a server the machine holds up (ticks missed)
+  /// gets the steps it needs, bounded in time.
+  void HoldForModels(size_t models, const protocol::ProbePose& pose, int max_poses = 5000);
 
   const std::vector<ModelSeen>& models() const { return models_; }
   const std::vector<protocol::Stats>& stats() const { return stats_; }

@@ -54,8 +54,8 @@ struct Session {
   }
   // Arms the guard out of the body, then presses until the force settles. @returns it.
   double PressAndSettle() {
-    poses.Hold(100, Away());
-    poses.Hold(600, Press());
+    poses.HoldForModels(100, Away());
+    poses.HoldForModels(600, Press());
     return poses.models().back().force_n.norm();
   }
 };
@@ -122,10 +122,12 @@ TEST(StepFaultsTest, AStallIsCountedTickForTickAndTheForceResumesFromZero) {
   ASSERT_EQ(s.poses.results().size(), 1u);
   EXPECT_EQ(s.poses.results()[0].error, wire::ErrorCode::None);
   s.poses.Hold(300, Press());
-  // The stall: the widest gap between the ticks of consecutive models.
+  // The stall: the widest gap between the ticks of consecutive models, from the last one
+  // before the command on (the stall may begin before another model came).
   const std::vector<ModelSeen>& m = s.poses.models();
-  size_t resumed = start + 1;
-  for (size_t i = start + 1; i < m.size(); ++i) {
+  ASSERT_GT(start, 0u);
+  size_t resumed = start;
+  for (size_t i = start; i < m.size(); ++i) {
     if (m[i].tick - m[i - 1].tick > m[resumed].tick - m[resumed - 1].tick) resumed = i;
   }
   ASSERT_LT(resumed, m.size());
