@@ -47,6 +47,11 @@ Eigen::Vector3d ForceGuard::Missed() {
   return Limit(scale * last_safe_);
 }
 
+void ForceGuard::Skipped(int64_t ticks) {
+  const int64_t counted = std::min<int64_t>(ticks, s_.hold_ticks + s_.ramp_ticks + 1);
+  for (int64_t k = 0; k < counted; ++k) Missed();
+}
+
 void ForceGuard::Disarm() {
   if (s_.arm_ticks == 0) return;
   armed_ = false;

@@ -33,6 +33,9 @@ class ForceGuard {
   Eigen::Vector3d Fresh(const Eigen::Vector3d& force);
   /// A tick was missed (or its result is unusable). @returns the force to send.
   Eigen::Vector3d Missed();
+  /// Ticks the loop skipped, each a missed tick, so that the hold and the ramps last as long in
+  /// time whatever the load. Bounded work: past the hold and the ramp the force is zero anyway.
+  void Skipped(int64_t ticks);
   /// Shutting down or leaving: no hold, the ramp to zero from where it is now. @returns the
   /// force to send.
   Eigen::Vector3d RampDown();

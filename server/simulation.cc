@@ -203,22 +203,17 @@ void Simulation::GuardForces(const TickSchedule::Tick& tick, int64_t start_ns, b
     ForceGuard& guard = guards_[i];
     const bool stale =
         in.pose_sequence == 0 || start_ns - in.received_ns > settings_.pose_timeout_ns;
-    // Ticks the loop skipped count for the guard as the ticks of time they were, so that its
-    // hold and ramps last as long whatever the load, and a long stall resumes from a
-    // ramped-down force (and slews back up) instead of a jump. Bounded work.
-    const int64_t missed = std::min<int64_t>(
-        tick.missed, guard.settings().hold_ticks + guard.settings().ramp_ticks + 1);
+    // The ticks the loop skipped first: a long stall resumes from a ramped-down force (and
+    // slews back up) instead of a jump, and a ramp lasts as long whatever the load.
+    guard.Skipped(tick.missed);
     if (shutting_down_) {
-      for (int64_t k = 0; k < missed; ++k) guard.RampDown();
       p.force_n = guard.RampDown();
       p.flags |= Bit(wire::ContactFlags::RampingDown);
     } else if (stale || solver_reset) {
       // No fresh force: hold the last safe one briefly, then ramp it to zero.
-      for (int64_t k = 0; k < missed; ++k) guard.Missed();
       p.force_n = guard.Missed();
       p.flags |= Bit(wire::ContactFlags::RampingDown);
     } else {
-      for (int64_t k = 0; k < missed; ++k) guard.Missed();
       // No proxy while the tool is in the body: zero, and no arming until it is out.
       if (contact.waiting_for_clearance) guard.Disarm();
       p.force_n = guard.Fresh(contact.force_n);

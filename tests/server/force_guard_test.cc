@@ -25,6 +25,18 @@ TEST(ForceGuardTest, MissedTicksHoldThenRampToZero) {
   EXPECT_EQ(g.stale_ticks(), 0);
 }
 
+TEST(ForceGuardTest, SkippedTicksCountAsMissedOnes) {
+  ForceGuard skipped(kSettings), missed(kSettings);
+  skipped.Fresh(Eigen::Vector3d(0, 0, 2));
+  missed.Fresh(Eigen::Vector3d(0, 0, 2));
+  skipped.Skipped(4);
+  for (int i = 0; i < 4; ++i) missed.Missed();
+  EXPECT_EQ(skipped.stale_ticks(), 4);
+  EXPECT_EQ(skipped.Missed(), missed.Missed());  // the same point of the hold and ramp
+  skipped.Skipped(1'000'000'000);                // bounded: zero past the hold and the ramp
+  EXPECT_EQ(skipped.Missed(), Eigen::Vector3d::Zero());
+}
+
 TEST(ForceGuardTest, NonFiniteForceIsZeroAtOnce) {
   ForceGuard g(kSettings);
   g.Fresh(Eigen::Vector3d(0, 0, 4));
