@@ -49,7 +49,7 @@ enum class Kind {
   kFarthestAllowed,  // at the bounds (protocol/codec.h): taken, and the proxy thrown 10 km
   kFastestAllowed,
 };
-constexpr int kHostileKinds = 11;
+constexpr int kHostileKinds = static_cast<int>(Kind::kFastestAllowed);  // every kind but kHonest
 
 // The press (paced_poses.h) with one hostile value.
 protocol::ProbePose Hostile(Kind kind) {

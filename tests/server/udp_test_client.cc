@@ -38,8 +38,7 @@ UdpTestClient::~UdpTestClient() { close(fd_); }
 
 void UdpTestClient::SealHandshakes(const protocol::Key& pre_shared_key) {
   sealer_.emplace(pre_shared_key);
-  key_pair_ = protocol::KeyPair::Generate();
-  sealed_.resize(protocol::kMaxSealedBytes);
+  public_key_ = protocol::KeyPair::Generate().public_key;
 }
 
 void UdpTestClient::SendRaw(std::span<const uint8_t> bytes) {
@@ -160,7 +159,7 @@ std::optional<Received> UdpTestClient::Handshake(const protocol::Hello& hello, i
   connect.cookie = std::get<protocol::Challenge>(challenge->datagram.message).cookie;
   connect.hello = hello;
   connect.hello.padding_bytes = 0;
-  if (sealer_) connect.public_key.Assign(key_pair_.public_key);
+  if (sealer_) connect.public_key.Assign(public_key_);
   Send(wire::Channel::Control, connect);
   return ReceiveUntil(
       [](const Received& r) {

@@ -4,6 +4,7 @@
 // both ways, for the anti-amplification test. Every receive is bounded by a timeout. In the
 // sealed mode it speaks the handshake only (it holds no session keys).
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -91,8 +92,8 @@ class UdpTestClient {
   uint64_t unopened_ = 0, session_sealed_ = 0;
   protocol::Encoder encoder_;
   std::optional<protocol::HandshakeSealer> sealer_;
-  protocol::KeyPair key_pair_;
-  std::vector<uint8_t> sealed_;
+  protocol::PublicKey public_key_{};  // for the Connect (no session keys are derived)
+  std::array<uint8_t, protocol::kMaxSealedBytes> sealed_{};
 };
 
 int64_t SteadyNowNs();
