@@ -81,6 +81,17 @@ int Run(const Flags& flags) {
     return 2;
   }
 
+  // --check-config: everything but the sockets, so that a config can be checked beside the
+  // daemon that runs it (its ports are taken).
+  if (flags.check_config) {
+    std::cout << "hapfemd: " << config.source << ": ok; " << scene->description()
+              << "; ports not bound (udp " << config.network.bind_address << ":"
+              << config.network.port;
+    if (config.metrics.http) std::cout << ", metrics http 127.0.0.1:" << config.metrics.http_port;
+    std::cout << ")\n";
+    return 0;
+  }
+
   const NotifyFd notify;
   LoopMetrics metrics;
   Simulation simulation(SimulationSettingsFrom(config, notify.fd), std::move(scene), &metrics);
@@ -110,11 +121,6 @@ int Run(const Flags& flags) {
   } catch (const std::exception& e) {
     std::cerr << "hapfemd: " << e.what() << "\n";
     return 2;
-  }
-  if (flags.check_config) {
-    std::cout << "hapfemd: " << config.source << ": ok; "
-              << simulation.current_scene()->description() << "\n";
-    return 0;
   }
   if (!config.recording.record_at_start.empty()) {
     const auto [code, error] =
@@ -217,7 +223,7 @@ int main(int argc, char** argv) {
   app.add_option("--log-level", flags.overrides.log_level,
                  "trace, debug, info, warn, error, critical, off");
   app.add_flag("--check-config", flags.check_config,
-               "check the config, the scene and the ports, then exit");
+               "check the config and build the scene, then exit (binds no port)");
   app.set_version_flag("--version", std::string("hapfemd ") + HAPFEM_VERSION);
   app.add_option("--replay", flags.replay.recording,
                  "replay a recording without a network, compare its forces, and exit");

@@ -279,6 +279,22 @@ TEST(DaemonTest, PortInUseIsAClearErrorAndExitCode2) {
       << output;
 }
 
+TEST(DaemonTest, CheckConfigPassesBesideTheDaemonThatHoldsItsPorts) {
+  DaemonProcess running(DaemonConfigText(""));
+  ASSERT_TRUE(running.running());
+  std::ofstream(running.directory() / "edited.toml") << DaemonConfigText("");
+  const std::string port = std::to_string(running.udp_port());
+  std::string output;
+  EXPECT_EQ(RunHapfemd({"--config", (running.directory() / "edited.toml").string(), "--port", port,
+                        "--check-config"},
+                       30000, &output),
+            0)
+      << output;
+  EXPECT_NE(output.find(": ok; "), std::string::npos) << output;
+  EXPECT_NE(output.find("ports not bound (udp 127.0.0.1:" + port), std::string::npos) << output;
+  EXPECT_TRUE(running.running());
+}
+
 TEST(DaemonTest, SilentSessionTimesOutAndFreesItsProbe) {
   DaemonProcess daemon(DaemonConfigText(
       "[sessions]\nmax_haptic_sessions = 1\nwarn_after_ms = 100\ndrop_after_ms = 300\n"));
