@@ -53,6 +53,15 @@ message(STATUS "hapfem: x86-64-v3 (AVX2, FMA) code: ${HAPFEM_USE_V3}")
 if(HAPFEM_USE_V3)
   add_compile_options(-march=x86-64-v3)
 endif()
+# What other programs link or load (the C API's shared library, the exported client and
+# protocol libraries) runs on any x86-64: those targets add these after the flags above, and the
+# last -march wins. tests/packaging checks the shared library for AVX instructions.
+set(HAPFEM_PORTABLE_FLAGS -march=x86-64 -mtune=generic)
+
+include(GNUInstallDirs)
+# The client library's C++ headers install as include/hapfem/{clients,protocol}/*.h; they
+# include each other as "clients/..." and "protocol/...".
+set(HAPFEM_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/hapfem)
 
 if(HAPFEM_SANITIZE)
   add_compile_options(-fsanitize=${HAPFEM_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
@@ -93,6 +102,10 @@ add_subdirectory(solver/demo)
 if(HAPFEM_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+include(cmake/install.cmake)
+include(cmake/packaging.cmake)
+include(CPack)
 
 if(HAPFEM_BUILD_TESTS)
   enable_testing()

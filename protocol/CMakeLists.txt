@@ -23,18 +23,31 @@ add_custom_target(hapfem_protocol_generated DEPENDS ${HAPFEM_GENERATED}/protocol
                                                    ${HAPFEM_PYTHON_OUT}/hapfem/wire/Datagram.py)
 set(HAPFEM_PROTOCOL_PYTHON_DIR ${HAPFEM_PYTHON_OUT} CACHE INTERNAL "generated Python package")
 
-add_library(hapfem_protocol STATIC
-  chunking.cc
-  control_channel.cc
-  clock_sync.cc
-  codec.cc
-  datagram_gate.cc
-  sealing.cc
-)
-add_dependencies(hapfem_protocol hapfem_protocol_generated)
-# Position-independent: the client library's C API is a shared library.
-set_target_properties(hapfem_protocol PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_include_directories(hapfem_protocol PUBLIC ${PROJECT_SOURCE_DIR})
-target_include_directories(hapfem_protocol SYSTEM PUBLIC ${HAPFEM_GENERATED})
-target_link_libraries(hapfem_protocol PUBLIC flatbuffers::flatbuffers PkgConfig::SODIUM
-                      PRIVATE hapfem_warnings)
+# Built twice from the same sources: hapfem_protocol for the daemon and the in-tree programs
+# (tuned like them), hapfem_protocol_portable for what other programs link (baseline x86-64,
+# exported as hapfem::protocol; see HAPFEM_PORTABLE_FLAGS in the top-level CMakeLists.txt).
+function(hapfem_add_protocol_library name)
+  add_library(${name} STATIC
+    chunking.cc
+    control_channel.cc
+    clock_sync.cc
+    codec.cc
+    datagram_gate.cc
+    sealing.cc
+  )
+  add_dependencies(${name} hapfem_protocol_generated)
+  # Position-independent: the client library's C API is a shared library.
+  set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                             $<INSTALL_INTERFACE:${HAPFEM_INSTALL_INCLUDEDIR}>)
+  target_include_directories(${name} SYSTEM PUBLIC $<BUILD_INTERFACE:${HAPFEM_GENERATED}>)
+  target_link_libraries(${name} PUBLIC flatbuffers::flatbuffers PkgConfig::SODIUM
+                        PRIVATE $<BUILD_INTERFACE:hapfem_warnings>)
+endfunction()
+hapfem_add_protocol_library(hapfem_protocol)
+if(NOT HAPFEM_FUZZ)
+  hapfem_add_protocol_library(hapfem_protocol_portable)
+  target_compile_options(hapfem_protocol_portable PRIVATE ${HAPFEM_PORTABLE_FLAGS})
+  set_target_properties(hapfem_protocol_portable PROPERTIES EXPORT_NAME protocol
+                        OUTPUT_NAME hapfem_protocol ARCHIVE_OUTPUT_DIRECTORY portable)
+endif()

@@ -25,6 +25,7 @@ packages=(
   xvfb xauth libgl1-mesa-dri libglx-mesa0   # hapfem-view headless (tests): X server, Mesa's GL
   python3-matplotlib                        # plots of the benchmark figures (/usr/bin/python3)
   python3-flatbuffers                       # runtime of the generated Python protocol code
+  lintian dpkg-dev file                     # the Debian packages: checked, their Depends found
 )
 
 missing=()

@@ -1,13 +1,17 @@
-# The C API (hapfem_client.h) as a shared library, libhapfem_client.so, for engines that link
-# C (Unity through P/Invoke, Unreal, others). Only the hapfem_* functions are exported; the
-# C++ inside (the client library, the protocol, FlatBuffers) stays hidden.
+# The C API (include/hapfem/hapfem_client.h) as a shared library, libhapfem_client.so, for
+# engines that link C (Unity through P/Invoke, Unreal, others). Only the hapfem_* functions are
+# exported; the C++ inside (the client library, the protocol, FlatBuffers) stays hidden. Built on
+# the portable client library: other programs load it, on any x86-64 (docs/CLIENTS.md).
 add_library(hapfem_c SHARED hapfem_client.cc)
 set_target_properties(hapfem_c PROPERTIES
-  OUTPUT_NAME hapfem_client
+  OUTPUT_NAME hapfem_client EXPORT_NAME c_api
   C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
-target_include_directories(hapfem_c PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(hapfem_c PRIVATE hapfem_client hapfem_warnings)
+target_include_directories(hapfem_c PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_options(hapfem_c PRIVATE ${HAPFEM_PORTABLE_FLAGS})
+target_compile_definitions(hapfem_c PRIVATE HAPFEM_VERSION="${PROJECT_VERSION}")
+target_link_libraries(hapfem_c PRIVATE hapfem_client_portable $<BUILD_INTERFACE:hapfem_warnings>)
 target_link_options(hapfem_c PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined)
 
 # The example uses the header alone, in C.

@@ -4,14 +4,14 @@
  *   hapfem-c-example [host] [port]        (default 127.0.0.1 47600, hapfemd's default scene)
  *
  * Exit status 0 when a force of at least 0.3 N was felt, 1 if none was, 2 if the session
- * could not be opened. Uses only hapfem_client.h. */
+ * could not be opened. Uses only <hapfem/hapfem_client.h>. */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <time.h>
 
-#include "hapfem_client.h"
+#include <hapfem/hapfem_client.h>
 
 static void sleep_until_ns(int64_t t) {
   for (;;) {

@@ -1,6 +1,6 @@
 // The C API over hapfem::client::Client (hapfem_client.h). Every entry point catches every
 // exception: nothing crosses the C boundary but status codes and the thread's error text.
-#include "clients/c_api/hapfem_client.h"
+#include "hapfem/hapfem_client.h"
 
 #include <algorithm>
 #include <chrono>
@@ -267,7 +267,11 @@ int64_t hapfem_now_ns(void) { return hapfem::client::NowNs(); }
 
 const char* hapfem_last_error(void) { return last_error.c_str(); }
 
-const char* hapfem_version(void) { return "0.1.0 (protocol 1)"; }
+const char* hapfem_version(void) {
+  static const std::string version = std::string(HAPFEM_VERSION) + " (protocol " +
+                                     std::to_string(hapfem::wire::kProtocolVersion) + ")";
+  return version.c_str();
+}
 
 hapfem_renderer* hapfem_renderer_create(double max_force_n, double max_stiffness_n_per_m) {
   try {

@@ -1,6 +1,6 @@
-// The C API (clients/c_api/hapfem_client.h): bad arguments, a silent server and the real
-// daemon (127.0.0.1 only), through the shared library.
-#include "hapfem_client.h"
+// The C API (clients/c_api/include/hapfem/hapfem_client.h): bad arguments, a silent server and
+// the real daemon (127.0.0.1 only), through the shared library.
+#include <hapfem/hapfem_client.h>
 
 #include <arpa/inet.h>
 #include <netinet/in.h>

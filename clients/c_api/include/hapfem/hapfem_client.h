@@ -10,17 +10,25 @@
  * hapfem_now_ns() reads. Positions and forces are in the server's world frame; quaternions
  * are (w, x, y, z), rotating body to world; 3x3 matrices are row-major.
  *
- * Link: -lhapfem_client (libhapfem_client.so). Minimal use:
+ * Link: `pkg-config --cflags --libs hapfem_client`, or hapfem::c_api from CMake's
+ * find_package(hapfem) (docs/CLIENTS.md). Minimal use:
  *
  *   hapfem_config config;
  *   hapfem_config_default(&config);              // 127.0.0.1:47600, haptic, 3.3 N, 400 N/m
  *   hapfem_session* session = NULL;
- *   if (hapfem_open(&config, 6000, &session) != HAPFEM_OK) puts(hapfem_last_error());
+ *   if (hapfem_open(&config, 6000, &session) != HAPFEM_OK) {
+ *     puts(hapfem_last_error());
+ *     return 1;
+ *   }
  *   double p[3] = {0.35, 0.0, 0.07}, q[4] = {1, 0, 0, 0};
- *   hapfem_send_pose(session, p, q, NULL);       // every servo tick
+ *   uint32_t sequence = 0;
+ *   hapfem_send_pose(session, p, q, NULL, &sequence);  // every servo tick
  *   hapfem_contact_model model;
- *   if (hapfem_get_contact_model(session, &model) == HAPFEM_OK) { ... model.force_n ... }
+ *   if (hapfem_get_contact_model(session, &model) == HAPFEM_OK)
+ *     printf("%.3f N up, for pose %u\n", model.force_n[2], (unsigned)model.pose_sequence);
  *   hapfem_close(session);
+ *
+ * tests/packaging compiles this use as it stands here.
  */
 #ifndef HAPFEM_CLIENT_H_
 #define HAPFEM_CLIENT_H_
@@ -158,7 +166,7 @@ HAPFEM_API int64_t hapfem_now_ns(void);
 /* What the last failing call on this thread said ("" if none). */
 HAPFEM_API const char* hapfem_last_error(void);
 
-/* "0.1.0 (protocol 1)". */
+/* The library's version and the protocol it speaks: "0.1.0 (protocol 1)". */
 HAPFEM_API const char* hapfem_version(void);
 
 /* The device-side renderer (docs/HAPTICS.md): F = F0 + K (x - x0) within the validity radius,

@@ -1,0 +1,72 @@
+# Install rules, the exported CMake package, the pkg-config file and the Debian packages (CPack).
+# Components, one Debian package each (docs/OPERATIONS.md "Packages"):
+#   server   hapfem               the daemon, the tools, the systemd units, the configs, the docs
+#   runtime  libhapfem-client0    libhapfem_client.so.0 (the C API)
+#   dev      libhapfem-client-dev  headers, the static C++ client library, CMake package, .pc
+#   python   python3-hapfem       the Python client with its generated protocol code
+include(CMakePackageConfigHelpers)
+
+set(HAPFEM_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/hapfem)
+set(HAPFEM_DATA_DIR ${CMAKE_INSTALL_DATADIR}/hapfem)
+set(HAPFEM_DOC_DIR ${CMAKE_INSTALL_DATADIR}/doc/hapfem)
+# Debian keeps system units in /lib/systemd/system; under any other prefix they go beside it.
+if(CMAKE_INSTALL_PREFIX STREQUAL "/usr")
+  set(HAPFEM_SYSTEMD_UNIT_DIR /lib/systemd/system)
+else()
+  set(HAPFEM_SYSTEMD_UNIT_DIR lib/systemd/system)
+endif()
+
+# ---- server: the daemon and the tools
+install(TARGETS hapfemd hapfem-load hapfem-device hapfem-view hapfem-sim
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT server)
+install(FILES configs/default.toml DESTINATION ${CMAKE_INSTALL_FULL_SYSCONFDIR}/hapfem
+        RENAME hapfemd.toml COMPONENT server)
+install(FILES configs/beam.toml configs/beam_fine.toml configs/cube.toml
+        DESTINATION ${HAPFEM_DATA_DIR}/scenes COMPONENT server)
+install(FILES clients/load/plot_load.py DESTINATION ${HAPFEM_DATA_DIR} COMPONENT server)
+# The two units share their [Service] settings (the hardening) from one file.
+file(READ configs/hapfemd-service-common.in HAPFEM_UNIT_COMMON)
+foreach(unit hapfemd.service hapfemd@.service)
+  configure_file(configs/${unit}.in ${PROJECT_BINARY_DIR}/packaging/${unit} @ONLY)
+  install(FILES ${PROJECT_BINARY_DIR}/packaging/${unit}
+          DESTINATION ${HAPFEM_SYSTEMD_UNIT_DIR} COMPONENT server)
+endforeach()
+install(FILES README.md docs/OPERATIONS.md docs/CONFIG.md docs/PROTOCOL.md docs/CLIENTS.md
+              docs/HAPTICS.md docs/SOLVER.md docs/PERFORMANCE.md docs/ACCURACY.md
+              docs/RELIABILITY.md
+        DESTINATION ${HAPFEM_DOC_DIR} COMPONENT server)
+
+# ---- runtime and dev: the C API, the C++ client library, headers, CMake package, pkg-config
+install(TARGETS hapfem_c EXPORT hapfemCApiTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT runtime NAMELINK_COMPONENT dev
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES clients/c_api/include/hapfem/hapfem_client.h
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hapfem COMPONENT dev)
+install(TARGETS hapfem_client_portable hapfem_protocol_portable EXPORT hapfemClientTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev)
+install(FILES clients/client.h clients/connection.h clients/contact_renderer.h
+              clients/device_bridge.h clients/haptic_device.h clients/probe_motion.h
+              clients/server_metrics.h clients/simulated_device.h clients/statistics.h
+              clients/udp_socket.h
+        DESTINATION ${HAPFEM_INSTALL_INCLUDEDIR}/clients COMPONENT dev)
+install(FILES protocol/chunking.h protocol/clock_sync.h protocol/codec.h
+              protocol/control_channel.h protocol/datagram_gate.h protocol/messages.h
+              protocol/sealing.h protocol/wire.h
+              ${PROJECT_BINARY_DIR}/protocol/generated/protocol/hapfem_generated.h
+        DESTINATION ${HAPFEM_INSTALL_INCLUDEDIR}/protocol COMPONENT dev)
+install(EXPORT hapfemCApiTargets NAMESPACE hapfem:: DESTINATION ${HAPFEM_CMAKE_DIR}
+        COMPONENT dev)
+install(EXPORT hapfemClientTargets NAMESPACE hapfem:: DESTINATION ${HAPFEM_CMAKE_DIR}
+        COMPONENT dev)
+configure_package_config_file(cmake/hapfemConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/packaging/hapfemConfig.cmake INSTALL_DESTINATION ${HAPFEM_CMAKE_DIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/packaging/hapfemConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/packaging/hapfemConfig.cmake
+              ${PROJECT_BINARY_DIR}/packaging/hapfemConfigVersion.cmake
+        DESTINATION ${HAPFEM_CMAKE_DIR} COMPONENT dev)
+# The .pc file finds the prefix from where it lies, so that the tree installs under any prefix.
+file(RELATIVE_PATH HAPFEM_PC_TO_PREFIX /prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig /prefix)
+configure_file(cmake/hapfem_client.pc.in ${PROJECT_BINARY_DIR}/packaging/hapfem_client.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/packaging/hapfem_client.pc
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig COMPONENT dev)

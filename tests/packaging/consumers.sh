@@ -1,0 +1,73 @@
+#!/usr/bin/env bash
+# What a user gets from `cmake --install`: the build tree installed into a scratch root
+# (DESTDIR), the installed hapfemd started on its installed config (on free ports, 127.0.0.1),
+# and outside programs built against the installed tree that must each feel a force:
+#   - a CMake project with find_package(hapfem): a C++ program (hapfem::client) and the C
+#     example (hapfem::c_api);
+#   - the C example built with `cc ... $(pkg-config --cflags --libs hapfem_client)`;
+#   - the documented use in <hapfem/hapfem_client.h>, compiled as C.
+# Usage: consumers.sh BUILD_DIR WORK_DIR SOURCE_DIR
+set -euo pipefail
+build=$1 work=$2 source=$3
+rm -rf "$work" && mkdir -p "$work"
+root=$work/root
+step() { printf 'consumers: %s\n' "$*"; }
+cache() { sed -n "s|^$1:[A-Z]*=||p" "$build/CMakeCache.txt"; }
+
+step "DESTDIR=$root cmake --install $build"
+DESTDIR=$root cmake --install "$build" >"$work/install.log"
+prefix=$root$(cache CMAKE_INSTALL_PREFIX)
+libdir=$prefix/$(cache CMAKE_INSTALL_LIBDIR)
+config=$(find "$root" -path '*/hapfem/hapfemd.toml' | head -1)
+[ -n "$config" ] || { echo "consumers: no hapfem/hapfemd.toml installed" >&2; exit 1; }
+
+# The installed daemon on its installed config, on free ports.
+sed -e 's/^http_port = .*/http_port = 0/' "$config" >"$work/hapfemd.toml"
+"$prefix/bin/hapfemd" --config "$work/hapfemd.toml" --port 0 >"$work/hapfemd.log" 2>&1 &
+daemon=$!
+trap 'kill "$daemon" 2>/dev/null; wait "$daemon" 2>/dev/null || true' EXIT
+port=""
+for _ in $(seq 300); do
+  port=$(sed -n 's/.*listening on udp 127\.0\.0\.1:\([0-9]*\).*/\1/p' "$work/hapfemd.log")
+  [ -n "$port" ] && break
+  kill -0 "$daemon" 2>/dev/null || break
+  sleep 0.1
+done
+[ -n "$port" ] || { echo "consumers: the installed hapfemd did not start:" >&2; cat "$work/hapfemd.log" >&2; exit 1; }
+step "installed hapfemd on udp 127.0.0.1:$port"
+
+run() {  # a client, bounded in time, with the installed library on the loader's path
+  step "run $*"
+  LD_LIBRARY_PATH=$libdir timeout 60 "$@"
+}
+
+# 1. A CMake project with find_package(hapfem).
+step "configure and build tests/packaging/consumer against $prefix"
+cmake -S "$source/tests/packaging/consumer" -B "$work/consumer" -G Ninja \
+  -DCMAKE_PREFIX_PATH="$prefix" -DHAPFEM_C_EXAMPLE="$source/clients/c_api/example.c" \
+  >"$work/consumer-configure.log"
+cmake --build "$work/consumer" >"$work/consumer-build.log"
+run "$work/consumer/press_cxx" "$port"
+run "$work/consumer/press_c" 127.0.0.1 "$port"
+
+# 2. A C program with pkg-config.
+export PKG_CONFIG_PATH=$libdir/pkgconfig
+step "cc example.c \$(pkg-config --cflags --libs hapfem_client): $(pkg-config --cflags --libs hapfem_client)"
+# shellcheck disable=SC2046
+cc -std=c11 -Wall -Wextra -Werror -o "$work/press_pkgconfig" "$source/clients/c_api/example.c" \
+  $(pkg-config --cflags --libs hapfem_client) -lm
+run "$work/press_pkgconfig" 127.0.0.1 "$port"
+
+# 3. The header's documented use (from "Minimal use:" to "tests/packaging compiles"), as C.
+header=$(pkg-config --variable=includedir hapfem_client)/hapfem/hapfem_client.h
+{
+  echo '#include <stdio.h>'
+  echo '#include <hapfem/hapfem_client.h>'
+  echo 'int main(void) {'
+  sed -n '/Minimal use:/,/tests\/packaging compiles/p' "$header" | sed -e '1d;$d' -e 's/^ \*//'
+  echo 'return 0; }'
+} >"$work/header_example.c"
+step "compile the header's documented use"
+cc -std=c11 -Wall -Wextra -Werror -o "$work/header_example" "$work/header_example.c" \
+  $(pkg-config --cflags --libs hapfem_client)
+step "all consumers felt a force"

@@ -1,0 +1,64 @@
+#!/usr/bin/env bash
+# The Debian packages (cmake/packaging.cmake): cpack builds them from the build tree; each must
+# pass lintian with no error, hold what it is for, and declare what it needs: every library
+# libhapfem_client.so.0 loads comes from a package its Depends names. Prints each package's
+# control fields and contents.
+# Usage: debian_packages.sh BUILD_DIR WORK_DIR
+set -euo pipefail
+build=$1 work=$2
+rm -rf "$work" && mkdir -p "$work"
+step() { printf 'debian_packages: %s\n' "$*"; }
+fail() { printf 'debian_packages: FAILED: %s\n' "$*" >&2; exit 1; }
+
+step "cpack -G DEB"
+(cd "$work" && cpack -G DEB --config "$build/CPackConfig.cmake" >cpack.log 2>&1) ||
+  { cat "$work/cpack.log"; fail "cpack"; }
+
+deb() { ls "$work"/"$1"_*.deb 2>/dev/null | head -1; }
+has() {  # has PACKAGE PATH...: the package holds each path
+  local package=$1 listing
+  shift
+  listing=$(dpkg-deb -c "$(deb "$package")" | awk '{print $6}' | sed 's|^\.||')
+  for path in "$@"; do
+    grep -qxE "$path" <<<"$listing" || fail "$package holds no $path"
+  done
+}
+
+for package in hapfem libhapfem-client0 libhapfem-client-dev; do
+  file=$(deb "$package")
+  [ -n "$file" ] || fail "no $package package was built"
+  step "$(basename "$file"): $(dpkg-deb -f "$file" Depends)"
+  dpkg-deb -c "$file" | awk '{print "  " $6}' | grep -v '/$'
+  lintian --tag-display-limit 0 "$file" >"$work/lintian-$package.txt" 2>&1 || true
+  sed 's/^/  lintian: /' "$work/lintian-$package.txt"
+  if grep -q '^E: ' "$work/lintian-$package.txt"; then fail "lintian reports errors on $package"; fi
+done
+
+has hapfem /usr/bin/hapfemd /usr/bin/hapfem-load /usr/bin/hapfem-device /usr/bin/hapfem-view \
+  /etc/hapfem/hapfemd.toml /lib/systemd/system/hapfemd.service \
+  '/lib/systemd/system/hapfemd@.service' /usr/share/hapfem/scenes/beam.toml \
+  /usr/share/doc/hapfem/copyright /usr/share/doc/hapfem/OPERATIONS.md
+has libhapfem-client0 '/usr/lib/[^/]+/libhapfem_client.so.0.*' /usr/share/doc/libhapfem-client0/copyright
+has libhapfem-client-dev /usr/include/hapfem/hapfem_client.h /usr/include/hapfem/clients/client.h \
+  /usr/include/hapfem/protocol/hapfem_generated.h '/usr/lib/[^/]+/cmake/hapfem/hapfemConfig.cmake' \
+  '/usr/lib/[^/]+/pkgconfig/hapfem_client.pc' '/usr/lib/[^/]+/libhapfem_client.so'
+[ "$(dpkg-deb -f "$(deb hapfem)" Conffiles 2>/dev/null; dpkg-deb -I "$(deb hapfem)" conffiles)" != "" ] ||
+  fail "hapfem marks no conffile"
+
+# Every library the runtime package's shared object needs comes from a package it depends on.
+mkdir -p "$work/runtime"
+dpkg-deb -x "$(deb libhapfem-client0)" "$work/runtime"
+library=$(find "$work/runtime" -name 'libhapfem_client.so.0.*' -type f)
+depends=$(dpkg-deb -f "$(deb libhapfem-client0)" Depends)
+depended=$(sed -e 's/ ([^)]*)//g' -e 's/, /\n/g' <<<"$depends")  # the names, one a line
+for needed in $(objdump -p "$library" | awk '$1 == "NEEDED" {print $2}'); do
+  # The file the loader takes for it, and the package that installed that file.
+  path=$(ldd "$library" | awk -v n="$needed" '$1 == n {print $3} $1 ~ ("/" n "$") {print $1}')
+  [ -n "$path" ] || fail "the loader finds no $needed (NEEDED by libhapfem_client)"
+  owner=$( (dpkg -S "$path" 2>/dev/null || dpkg -S "$(realpath "$path")" 2>/dev/null) |
+    head -1 | cut -d: -f1)
+  [ -n "$owner" ] || fail "$needed (NEEDED by libhapfem_client) belongs to no installed package"
+  grep -qxF "$owner" <<<"$depended" || fail "$needed is $owner's, not in Depends: $depends"
+  step "libhapfem_client needs $needed: from $owner, which Depends names"
+done
+step "all packages built, lintian-clean, complete"
