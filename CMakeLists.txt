@@ -78,6 +78,11 @@ endif()
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(tomlplusplus 3 REQUIRED)
 find_package(CLI11 2 REQUIRED)
+# Standalone Asio (header-only): the daemon's network thread and the client library's socket.
+find_path(ASIO_INCLUDE_DIR asio.hpp REQUIRED)
+add_library(hapfem_asio INTERFACE)
+target_include_directories(hapfem_asio SYSTEM INTERFACE ${ASIO_INCLUDE_DIR})
+target_compile_definitions(hapfem_asio INTERFACE ASIO_STANDALONE ASIO_NO_DEPRECATED)
 
 add_subdirectory(protocol)
 if(HAPFEM_FUZZ)

@@ -20,7 +20,7 @@ function(hapfem_add_client_library name protocol)
   target_include_directories(${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
                              $<INSTALL_INTERFACE:${HAPFEM_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${name} PUBLIC ${protocol} Eigen3::Eigen Threads::Threads
-                        PRIVATE $<BUILD_INTERFACE:hapfem_warnings>)
+                        PRIVATE $<BUILD_INTERFACE:hapfem_warnings> $<BUILD_INTERFACE:hapfem_asio>)
 endfunction()
 hapfem_add_client_library(hapfem_client hapfem_protocol)
 hapfem_add_client_library(hapfem_client_portable hapfem_protocol_portable)

@@ -1,10 +1,13 @@
 #pragma once
-// A connected UDP socket to the server (POSIX; the one file a port to another OS replaces).
-// Send may be called from any thread while another thread waits in Receive: both are plain
-// system calls on the descriptor.
+// A connected UDP socket to the server, on standalone Asio (no system calls of its own, so the
+// client library builds wherever Asio does). Send may be called from any thread while the
+// network thread waits in Receive (see udp_socket.cc for why that is safe); each of the two
+// from one thread at a time. Asio stays out of this header: programs that include the client
+// headers need no Asio.
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
 
@@ -19,16 +22,19 @@ class UdpSocket {
   UdpSocket(const UdpSocket&) = delete;
   UdpSocket& operator=(const UdpSocket&) = delete;
 
-  /// One datagram; false if the system refused it (e.g. nobody listens: ECONNREFUSED).
+  /// One datagram, without waiting; false if the system refused it (e.g. nobody listens, or
+  /// the send buffer is full).
   bool Send(std::span<const uint8_t> bytes);
   /// Waits up to timeout_ms (0: do not wait) for one datagram. @returns its size, 0 if none
   /// came.
   size_t Receive(std::span<uint8_t> buffer, int timeout_ms);
-  /// The descriptor, to wait on several sockets at once (poll).
-  int fd() const { return fd_; }
+  /// The system's handle of the socket (a descriptor on POSIX, a SOCKET on Windows), for a
+  /// tool that waits on many sockets at once (hapfem-load).
+  std::intptr_t native_handle() const;
 
  private:
-  int fd_ = -1;
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 }  // namespace hapfem::client

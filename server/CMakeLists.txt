@@ -40,12 +40,9 @@ target_include_directories(hapfem_server PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(hapfem_server SYSTEM PUBLIC ${HAPFEM_RECORDING_GENERATED})
 find_package(spdlog REQUIRED)
 find_package(PkgConfig REQUIRED)
-find_path(ASIO_INCLUDE_DIR asio.hpp REQUIRED)
-target_include_directories(hapfem_server SYSTEM PUBLIC ${ASIO_INCLUDE_DIR})
-target_compile_definitions(hapfem_server PUBLIC ASIO_STANDALONE ASIO_NO_DEPRECATED)
 target_compile_definitions(hapfem_server PRIVATE HAPFEM_VERSION="${PROJECT_VERSION}"
                            HAPFEM_BUILD_TYPE="${CMAKE_BUILD_TYPE}" HAPFEM_SANITIZE="${HAPFEM_SANITIZE}")
-target_link_libraries(hapfem_server PUBLIC hapfem_solver hapfem_io hapfem_protocol Eigen3::Eigen
+target_link_libraries(hapfem_server PUBLIC hapfem_solver hapfem_io hapfem_protocol hapfem_asio Eigen3::Eigen
                       spdlog::spdlog PkgConfig::SODIUM PRIVATE hapfem_warnings)
 
 find_package(CLI11 REQUIRED)

@@ -139,7 +139,8 @@ LoadResult RunLoad(const LoadSettings& s) {
   for (int i = 0; i < s.observers; ++i) add(wire::Role::Observer, i);
 
   std::vector<pollfd> fds(entries.size());
-  for (size_t i = 0; i < entries.size(); ++i) fds[i] = {entries[i]->socket->fd(), POLLIN, 0};
+  for (size_t i = 0; i < entries.size(); ++i)
+    fds[i] = {static_cast<int>(entries[i]->socket->native_handle()), POLLIN, 0};
   std::array<uint8_t, 2048> buffer;
   // One pass: wait up to wait_ns for datagrams, handle them, then every session's timers.
   const auto pump = [&](int64_t wait_ns) {
