@@ -97,12 +97,16 @@ int64_t Client::RetryDelayNs(CloseReason reason) const {
 
 Client::~Client() { Close(); }
 
+void Client::Start() {
+  std::lock_guard lock(mutex_);
+  if (connection_->state() != ConnectionState::kIdle) return;
+  connection_->Start(NowNs());
+  thread_ = std::thread([this] { Run(); });
+}
+
 bool Client::Connect(int timeout_ms) {
+  Start();
   std::unique_lock lock(mutex_);
-  if (connection_->state() == ConnectionState::kIdle) {
-    connection_->Start(NowNs());
-    thread_ = std::thread([this] { Run(); });
-  }
   changed_.wait_for(lock, std::chrono::milliseconds(timeout_ms), [&] {
     const ConnectionState s = connection_->state();
     return s == ConnectionState::kConnected || s == ConnectionState::kClosed;
@@ -197,6 +201,15 @@ std::optional<protocol::CommandResult> Client::command_result(uint32_t command_i
   for (const protocol::CommandResult& r : results_)
     if (r.command_id == command_id) return r;
   return std::nullopt;
+}
+
+std::optional<uint32_t> Client::CopyFrame(std::span<float> positions_m, size_t* floats) const {
+  std::lock_guard lock(mutex_);
+  if (connection_->counters().frames_completed == 0) return std::nullopt;
+  const std::span<const float> p = connection_->frame_positions();
+  *floats = p.size();
+  if (p.size() <= positions_m.size()) std::copy(p.begin(), p.end(), positions_m.begin());
+  return connection_->newest_frame();
 }
 
 std::optional<uint32_t> Client::CopyFrame(std::vector<float>* positions_m) const {

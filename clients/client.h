@@ -19,6 +19,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <span>
 #include <string>
 #include <thread>
 #include <vector>
@@ -73,7 +74,10 @@ class Client {
   Client(const Client&) = delete;
   Client& operator=(const Client&) = delete;
 
-  /// Starts the network thread and the handshake; waits up to timeout_ms for the Welcome.
+  /// Starts the network thread and the handshake, and returns at once (status() follows it).
+  /// Idempotent.
+  void Start();
+  /// Start(), then waits up to timeout_ms for the Welcome.
   /// @returns true once connected; false if rejected, unanswered or still waiting (status()).
   bool Connect(int timeout_ms = 6000);
   /// Says Goodbye (when connected), stops the network thread (and any reconnecting).
@@ -98,6 +102,9 @@ class Client {
   /// Copies every surface vertex's newest position (3 floats each); returns the newest frame
   /// id, or nullopt before any complete frame.
   std::optional<uint32_t> CopyFrame(std::vector<float>* positions_m) const;
+  /// The same into the caller's buffer, allocating nothing: sets *floats to the frame's size
+  /// (3 per vertex) and copies only if it fits in positions_m.
+  std::optional<uint32_t> CopyFrame(std::span<float> positions_m, size_t* floats) const;
   ClientStatus status() const;
 
  private:

@@ -2,7 +2,8 @@
 #   cpack -G DEB --config build/release/CPackConfig.cmake
 # tests/packaging builds them and runs lintian on each. Every package carries the copyright
 # file and a Debian changelog in /usr/share/doc/<package>, as Debian policy asks.
-set(HAPFEM_DEB_PACKAGES server:hapfem runtime:libhapfem-client0 dev:libhapfem-client-dev)
+set(HAPFEM_RUNTIME_PACKAGE libhapfem-client${HAPFEM_ABI_VERSION})  # named for its SONAME
+set(HAPFEM_DEB_PACKAGES server:hapfem runtime:${HAPFEM_RUNTIME_PACKAGE} dev:libhapfem-client-dev)
 set(HAPFEM_MAINTAINER "hapfem developers <developers@hapfem.invalid>" CACHE STRING
     "The Maintainer of the Debian packages")
 
@@ -57,7 +58,7 @@ models, the surface mesh and vertex frames. Built for any x86-64.")
 
 set(CPACK_DEBIAN_DEV_PACKAGE_SECTION libdevel)
 set(CPACK_DEBIAN_DEV_PACKAGE_DEPENDS
-    "libhapfem-client0 (= ${PROJECT_VERSION}), libeigen3-dev, libflatbuffers-dev, libsodium-dev, pkg-config")
+    "${HAPFEM_RUNTIME_PACKAGE} (= ${PROJECT_VERSION}), libeigen3-dev, libflatbuffers-dev, libsodium-dev, pkg-config")
 set(CPACK_COMPONENT_DEV_DESCRIPTION
 "hapfem client library: development files
 Headers of the C API (<hapfem/hapfem_client.h>) and of the C++ client

@@ -10,10 +10,19 @@
 #include <string>
 #include <thread>
 
+#include "clients/c_api/event_queue.h"
 #include "clients/client.h"
 #include "clients/contact_renderer.h"
 
 struct hapfem_session {
+  explicit hapfem_session(uint32_t mask) : event_mask(mask) {}
+  // Declared before the client, so it outlives it: the client's callbacks fill it until the
+  // client's destructor has stopped the network thread.
+  hapfem::c_api::EventQueue events;
+  const uint32_t event_mask;  // hapfem_config.event_mask
+  // The HAPFEM_STATE_* the last STATE event said (a session starts connecting); written by the
+  // client's callbacks only, under its lock.
+  int reported_state = HAPFEM_STATE_CONNECTING;
   std::unique_ptr<hapfem::client::Client> client;
 };
 
@@ -26,6 +35,7 @@ namespace {
 
 using hapfem::client::ClientSettings;
 using hapfem::client::CloseReason;
+using hapfem::client::ConnectionEvents;
 using hapfem::client::ConnectionState;
 namespace wire = hapfem::wire;
 
@@ -49,6 +59,19 @@ int Guard(F f) {
   }
 }
 
+// The status code of a closed session.
+int CloseCode(CloseReason reason) {
+  switch (reason) {
+    case CloseReason::kRejected:
+      return HAPFEM_E_REJECTED;
+    case CloseReason::kNoAnswer:
+      return HAPFEM_E_NO_ANSWER;
+    default:
+      return HAPFEM_E_CLOSED;
+  }
+}
+
+// A closed session's code, with its reason as the thread's error text.
 int ClosedStatus(const hapfem::client::ClientStatus& s) {
   switch (s.close_reason) {
     case CloseReason::kRejected:
@@ -58,18 +81,167 @@ int ClosedStatus(const hapfem::client::ClientStatus& s) {
     case CloseReason::kNoAnswer:
       return Fail(HAPFEM_E_NO_ANSWER, "no answer from the server");
     default:
-      return Fail(HAPFEM_E_CLOSED,
+      return Fail(CloseCode(s.close_reason),
                   std::string("the session ended: ") + hapfem::client::ToString(s.close_reason));
   }
+}
+
+int StateOf(ConnectionState s) {
+  switch (s) {
+    case ConnectionState::kConnected:
+      return HAPFEM_STATE_CONNECTED;
+    case ConnectionState::kClosed:
+      return HAPFEM_STATE_CLOSED;
+    default:
+      return HAPFEM_STATE_CONNECTING;
+  }
+}
+
+void FillContactModel(const hapfem::client::ContactSample& sample, hapfem_contact_model* model) {
+  const hapfem::protocol::ContactModel& m = sample.model;
+  *model = hapfem_contact_model{};
+  const auto copy3 = [](const wire::Vec3& v, double* out) {
+    out[0] = v.x();
+    out[1] = v.y();
+    out[2] = v.z();
+  };
+  copy3(m.force_n, model->force_n);
+  copy3(m.torque_n_m, model->torque_n_m);
+  for (int i = 0; i < 9; ++i) model->stiffness_n_per_m[i] = m.stiffness_n_per_m.m()->Get(i);
+  copy3(m.pose.position_m(), model->pose_position_m);
+  const wire::Quat& q = m.pose.orientation();
+  model->pose_orientation[0] = q.w();
+  model->pose_orientation[1] = q.x();
+  model->pose_orientation[2] = q.y();
+  model->pose_orientation[3] = q.z();
+  model->validity_radius_m = m.validity_radius_m;
+  model->received_ns = sample.received_ns;
+  model->expires_ns = sample.expires_ns;
+  model->pose_sequence = m.pose_sequence;
+  model->flags = m.flags;
+  model->sim_tick = m.sim_tick;
+  model->contact_count = static_cast<int>(m.contacts.size());
+}
+
+void FillStats(const hapfem::protocol::Stats& in, hapfem_stats* out) {
+  *out = hapfem_stats{};
+  out->sim_tick = in.sim_tick;
+  out->step_ms_median = in.step_ms_median;
+  out->step_ms_p99 = in.step_ms_p99;
+  out->step_ms_max = in.step_ms_max;
+  out->ticks_run = in.ticks_run;
+  out->ticks_missed = in.ticks_missed;
+  out->resets = in.resets;
+  out->sessions = in.sessions;
+  out->datagrams_received = in.datagrams_received;
+  out->datagrams_sent = in.datagrams_sent;
+  out->datagrams_dropped = in.datagrams_dropped;
+}
+
+// The events the session's queue takes: the client's callbacks, run on whichever thread holds
+// the client's lock (EventQueue), each queuing one event if the mask wants its kind.
+ConnectionEvents QueueingEvents(hapfem_session* session) {
+  const auto queue = [session](int kind, auto&& fill) {
+    if (!(session->event_mask & (1u << kind))) return;
+    hapfem_event event{};
+    event.kind = kind;
+    event.time_ns = hapfem::client::NowNs();
+    fill(&event);
+    session->events.Push(event);
+  };
+  ConnectionEvents events;
+  events.on_state = [session, queue](ConnectionState state) {
+    if (StateOf(state) == session->reported_state) return;  // e.g. Hello sent -> Connect sent
+    session->reported_state = StateOf(state);
+    queue(HAPFEM_EVENT_STATE, [&](hapfem_event* e) {
+      e->state = StateOf(state);
+      if (state == ConnectionState::kClosed)
+        e->status = CloseCode(session->client->status().close_reason);
+    });
+  };
+  events.on_contact_model = [queue](const hapfem::client::ContactSample& sample) {
+    queue(HAPFEM_EVENT_CONTACT_MODEL, [&](hapfem_event* e) {
+      FillContactModel(sample, &e->contact_model);
+      e->sim_tick = sample.model.sim_tick;
+    });
+  };
+  events.on_frame = [queue](uint32_t frame_id, uint64_t sim_tick, std::span<const float>) {
+    queue(HAPFEM_EVENT_FRAME, [&](hapfem_event* e) {
+      e->frame_id = frame_id;
+      e->sim_tick = sim_tick;
+    });
+  };
+  events.on_stats = [queue](const hapfem::protocol::Stats& stats) {
+    queue(HAPFEM_EVENT_STATS, [&](hapfem_event* e) {
+      FillStats(stats, &e->stats);
+      e->sim_tick = stats.sim_tick;
+    });
+  };
+  events.on_mesh = [queue](const hapfem::client::SurfaceMesh&) {
+    queue(HAPFEM_EVENT_MESH, [](hapfem_event*) {});
+  };
+  events.on_command_result = [queue](const hapfem::protocol::CommandResult& result) {
+    queue(HAPFEM_EVENT_COMMAND_RESULT, [&](hapfem_event* e) {
+      e->command_id = result.command_id;
+      e->status = result.error == wire::ErrorCode::None ? HAPFEM_OK : HAPFEM_E_REJECTED;
+    });
+  };
+  return events;
+}
+
+// A session for *config, its client made but not started. Fails with HAPFEM_E_ARGUMENT for a
+// bad config, HAPFEM_E_RESOLVE for a host that cannot be resolved.
+int MakeSession(const hapfem_config* config, const char* caller,
+                std::unique_ptr<hapfem_session>* out) {
+  if (config == nullptr || config->host == nullptr)
+    return Fail(HAPFEM_E_ARGUMENT, std::string(caller) + ": null config or host");
+  if (config->struct_size < sizeof(hapfem_config))
+    return Fail(HAPFEM_E_ARGUMENT, std::string(caller) + ": config.struct_size is " +
+                                       std::to_string(config->struct_size) + ", this library's " +
+                                       "hapfem_config has " +
+                                       std::to_string(sizeof(hapfem_config)) +
+                                       " bytes (fill it with hapfem_config_default)");
+  if (config->role < HAPFEM_ROLE_HAPTIC || config->role > HAPFEM_ROLE_LOAD_TEST)
+    return Fail(HAPFEM_E_ARGUMENT, std::string(caller) + ": config.role " +
+                                       std::to_string(config->role) + " is none of HAPFEM_ROLE_*");
+  ClientSettings s;
+  s.host = config->host;
+  s.port = config->port;
+  s.connection.role = static_cast<wire::Role>(config->role);
+  if (config->client_name != nullptr) s.connection.client_name = config->client_name;
+  s.connection.device_limits = wire::DeviceLimits(
+      static_cast<float>(config->max_force_n), static_cast<float>(config->max_stiffness_n_per_m),
+      static_cast<float>(config->max_damping_n_s_per_m));
+  const auto want = [&](wire::Stream stream, double hz) {
+    if (hz > 0) s.connection.streams.emplace_back(stream, static_cast<float>(hz));
+  };
+  if (config->role == HAPFEM_ROLE_HAPTIC || config->role == HAPFEM_ROLE_LOAD_TEST)
+    want(wire::Stream::ContactModels, 1000.0);
+  want(wire::Stream::ProxyStates, config->proxy_states_hz);
+  want(wire::Stream::VertexFrames, config->vertex_frames_hz);
+  want(wire::Stream::Stats, config->stats_hz);
+  s.connection.fetch_mesh = config->fetch_mesh != 0;
+  auto session = std::make_unique<hapfem_session>(config->event_mask);
+  s.events = QueueingEvents(session.get());
+  try {
+    session->client = std::make_unique<hapfem::client::Client>(std::move(s));
+  } catch (const std::exception& e) {
+    return Fail(HAPFEM_E_RESOLVE, e.what());
+  }
+  *out = std::move(session);
+  return HAPFEM_OK;
 }
 
 }  // namespace
 
 extern "C" {
 
+uint32_t hapfem_abi_version(void) { return HAPFEM_ABI_VERSION; }
+
 void hapfem_config_default(hapfem_config* config) {
   if (config == nullptr) return;
   *config = hapfem_config{};
+  config->struct_size = sizeof(hapfem_config);
   config->host = "127.0.0.1";
   config->port = 47600;
   config->role = HAPFEM_ROLE_HAPTIC;
@@ -77,50 +249,55 @@ void hapfem_config_default(hapfem_config* config) {
   config->max_force_n = 3.3;
   config->max_stiffness_n_per_m = 400.0;
   config->max_damping_n_s_per_m = 2.0;
+  config->event_mask = HAPFEM_EVENTS_ALL;
 }
 
 int hapfem_open(const hapfem_config* config, int timeout_ms, hapfem_session** session) {
   if (session != nullptr) *session = nullptr;
-  if (config == nullptr || session == nullptr || config->host == nullptr || timeout_ms < 0 ||
-      config->role < HAPFEM_ROLE_HAPTIC || config->role > HAPFEM_ROLE_LOAD_TEST)
-    return Fail(HAPFEM_E_ARGUMENT, "hapfem_open: null config/session/host, or a bad role");
+  if (session == nullptr || timeout_ms < 0)
+    return Fail(HAPFEM_E_ARGUMENT, "hapfem_open: null session, or a negative timeout");
   return Guard([&] {
-    ClientSettings s;
-    s.host = config->host;
-    s.port = config->port;
-    s.connection.role = static_cast<wire::Role>(config->role);
-    if (config->client_name != nullptr) s.connection.client_name = config->client_name;
-    s.connection.device_limits = wire::DeviceLimits(
-        static_cast<float>(config->max_force_n), static_cast<float>(config->max_stiffness_n_per_m),
-        static_cast<float>(config->max_damping_n_s_per_m));
-    const auto want = [&](wire::Stream stream, double hz) {
-      if (hz > 0) s.connection.streams.emplace_back(stream, static_cast<float>(hz));
-    };
-    if (config->role == HAPFEM_ROLE_HAPTIC || config->role == HAPFEM_ROLE_LOAD_TEST)
-      want(wire::Stream::ContactModels, 1000.0);
-    want(wire::Stream::ProxyStates, config->proxy_states_hz);
-    want(wire::Stream::VertexFrames, config->vertex_frames_hz);
-    want(wire::Stream::Stats, config->stats_hz);
-    s.connection.fetch_mesh = config->fetch_mesh != 0;
-    std::unique_ptr<hapfem::client::Client> client;
-    try {
-      client = std::make_unique<hapfem::client::Client>(std::move(s));
-    } catch (const std::exception& e) {
-      return Fail(HAPFEM_E_RESOLVE, e.what());
-    }
-    if (!client->Connect(timeout_ms)) {
-      const hapfem::client::ClientStatus status = client->status();
+    std::unique_ptr<hapfem_session> made;
+    if (const int code = MakeSession(config, "hapfem_open", &made); code != HAPFEM_OK) return code;
+    if (!made->client->Connect(timeout_ms)) {
+      const hapfem::client::ClientStatus status = made->client->status();
       if (status.state != ConnectionState::kClosed)
         return Fail(HAPFEM_E_NO_ANSWER, "no welcome from the server within the timeout");
       return ClosedStatus(status);
     }
-    *session = new hapfem_session{std::move(client)};
+    *session = made.release();
     return HAPFEM_OK;
+  });
+}
+
+int hapfem_connect(const hapfem_config* config, hapfem_session** session) {
+  if (session != nullptr) *session = nullptr;
+  if (session == nullptr) return Fail(HAPFEM_E_ARGUMENT, "hapfem_connect: null session");
+  return Guard([&] {
+    std::unique_ptr<hapfem_session> made;
+    if (const int code = MakeSession(config, "hapfem_connect", &made); code != HAPFEM_OK)
+      return code;
+    made->client->Start();
+    *session = made.release();
+    return HAPFEM_OK;
+  });
+}
+
+int hapfem_get_state(hapfem_session* session, int* state) {
+  if (session == nullptr || state == nullptr)
+    return Fail(HAPFEM_E_ARGUMENT, "hapfem_get_state: null session or state");
+  return Guard([&] {
+    const hapfem::client::ClientStatus status = session->client->status();
+    *state = StateOf(status.state);
+    return status.state == ConnectionState::kClosed ? ClosedStatus(status) : HAPFEM_OK;
   });
 }
 
 void hapfem_close(hapfem_session* session) {
   Guard([&] {
+    // Closed before it is freed: the last events (the state change) are queued while the
+    // session is whole.
+    if (session != nullptr) session->client->Close();
     delete session;
     return HAPFEM_OK;
   });
@@ -154,29 +331,7 @@ int hapfem_get_contact_model(hapfem_session* session, hapfem_contact_model* mode
   return Guard([&] {
     const std::optional<hapfem::client::ContactSample> sample = session->client->contact_model();
     if (!sample) return Fail(HAPFEM_E_NONE_YET, "no contact model yet");
-    const hapfem::protocol::ContactModel& m = sample->model;
-    *model = hapfem_contact_model{};
-    const auto copy3 = [](const wire::Vec3& v, double* out) {
-      out[0] = v.x();
-      out[1] = v.y();
-      out[2] = v.z();
-    };
-    copy3(m.force_n, model->force_n);
-    copy3(m.torque_n_m, model->torque_n_m);
-    for (int i = 0; i < 9; ++i) model->stiffness_n_per_m[i] = m.stiffness_n_per_m.m()->Get(i);
-    copy3(m.pose.position_m(), model->pose_position_m);
-    const wire::Quat& q = m.pose.orientation();
-    model->pose_orientation[0] = q.w();
-    model->pose_orientation[1] = q.x();
-    model->pose_orientation[2] = q.y();
-    model->pose_orientation[3] = q.z();
-    model->validity_radius_m = m.validity_radius_m;
-    model->received_ns = sample->received_ns;
-    model->expires_ns = sample->expires_ns;
-    model->pose_sequence = m.pose_sequence;
-    model->flags = m.flags;
-    model->sim_tick = m.sim_tick;
-    model->contact_count = static_cast<int>(m.contacts.size());
+    FillContactModel(*sample, model);
     return HAPFEM_OK;
   });
 }
@@ -201,6 +356,18 @@ int hapfem_get_status(hapfem_session* session, hapfem_status* status) {
     status->contact_models = contact.received;
     status->contact_models_lost = contact.lost;
     status->frames_completed = s.counters.frames_completed;
+    status->events_dropped = session->events.dropped();
+    return HAPFEM_OK;
+  });
+}
+
+int hapfem_get_stats(hapfem_session* session, hapfem_stats* stats) {
+  if (session == nullptr || stats == nullptr)
+    return Fail(HAPFEM_E_ARGUMENT, "hapfem_get_stats: null session or stats");
+  return Guard([&] {
+    const std::optional<hapfem::protocol::Stats> newest = session->client->stats();
+    if (!newest) return Fail(HAPFEM_E_NONE_YET, "no stats yet (was stats_hz set?)");
+    FillStats(*newest, stats);
     return HAPFEM_OK;
   });
 }
@@ -230,13 +397,34 @@ int hapfem_get_frame(hapfem_session* session, float* positions_m, size_t max_ver
   if (session == nullptr || frame_id == nullptr)
     return Fail(HAPFEM_E_ARGUMENT, "hapfem_get_frame: null session or frame id");
   return Guard([&] {
-    std::vector<float> positions;
-    const std::optional<uint32_t> id = session->client->CopyFrame(&positions);
+    size_t floats = 0;
+    const std::span<float> buffer(positions_m, positions_m != nullptr ? 3 * max_vertices : 0);
+    const std::optional<uint32_t> id = session->client->CopyFrame(buffer, &floats);
     if (!id) return Fail(HAPFEM_E_NONE_YET, "no complete vertex frame yet");
-    if (max_vertices < positions.size() / 3 || positions_m == nullptr)
+    if (floats > buffer.size())
       return Fail(HAPFEM_E_TOO_SMALL, "hapfem_get_frame: the buffer is smaller than the frame");
-    std::copy(positions.begin(), positions.end(), positions_m);
     *frame_id = *id;
+    return HAPFEM_OK;
+  });
+}
+
+int hapfem_next_event(hapfem_session* session, hapfem_event* event) {
+  if (session == nullptr || event == nullptr)
+    return Fail(HAPFEM_E_ARGUMENT, "hapfem_next_event: null session or event");
+  return session->events.Pop(event) ? HAPFEM_OK : HAPFEM_E_NONE_YET;
+}
+
+int hapfem_send_command(hapfem_session* session, int kind, const char* argument,
+                        uint32_t* command_id) {
+  if (session == nullptr || command_id == nullptr || kind < HAPFEM_COMMAND_RESET ||
+      kind > HAPFEM_COMMAND_LOAD_SCENE)
+    return Fail(HAPFEM_E_ARGUMENT,
+                "hapfem_send_command: null session or command id, or an unknown command");
+  return Guard([&] {
+    const uint32_t id = session->client->SendCommand(static_cast<wire::CommandKind>(kind),
+                                                     argument != nullptr ? argument : "");
+    if (id == 0) return ClosedStatus(session->client->status());
+    *command_id = id;
     return HAPFEM_OK;
   });
 }
@@ -311,6 +499,77 @@ int hapfem_renderer_render(hapfem_renderer* renderer, const double x_m[3], int64
       renderer->renderer.Render(Eigen::Vector3d(x_m[0], x_m[1], x_m[2]), now_ns);
   for (int i = 0; i < 3; ++i) force_n[i] = f[i];
   return HAPFEM_OK;
+}
+
+// Engine conventions (hapfem_client.h). Each is a relabelling of axes by a reflection M
+// (det -1: left-handed to right-handed): v_hapfem = M v_engine, and a rotation by angle t about
+// axis a becomes one by -t about M a, so q_hapfem = (w, -M v) for q_engine = (w, v).
+void hapfem_vector_from_unity(const double unity[3], double hapfem[3]) {
+  const double x = unity[0], y = unity[1], z = unity[2];
+  hapfem[0] = x;
+  hapfem[1] = z;
+  hapfem[2] = y;
+}
+
+void hapfem_vector_to_unity(const double hapfem[3], double unity[3]) {
+  hapfem_vector_from_unity(hapfem, unity);  // the swap of y and z is its own inverse
+}
+
+void hapfem_rotation_from_unity(const double unity_xyzw[4], double hapfem_wxyz[4]) {
+  const double x = unity_xyzw[0], y = unity_xyzw[1], z = unity_xyzw[2], w = unity_xyzw[3];
+  hapfem_wxyz[0] = w;
+  hapfem_wxyz[1] = -x;
+  hapfem_wxyz[2] = -z;
+  hapfem_wxyz[3] = -y;
+}
+
+void hapfem_rotation_to_unity(const double hapfem_wxyz[4], double unity_xyzw[4]) {
+  const double w = hapfem_wxyz[0], x = hapfem_wxyz[1], y = hapfem_wxyz[2], z = hapfem_wxyz[3];
+  unity_xyzw[0] = -x;
+  unity_xyzw[1] = -z;
+  unity_xyzw[2] = -y;
+  unity_xyzw[3] = w;
+}
+
+namespace {
+constexpr double kMetresPerCentimetre = 0.01;
+}  // namespace
+
+void hapfem_direction_from_unreal(const double unreal[3], double hapfem[3]) {
+  const double x = unreal[0], y = unreal[1], z = unreal[2];
+  hapfem[0] = x;
+  hapfem[1] = -y;
+  hapfem[2] = z;
+}
+
+void hapfem_direction_to_unreal(const double hapfem[3], double unreal[3]) {
+  hapfem_direction_from_unreal(hapfem, unreal);  // the flip of y is its own inverse
+}
+
+void hapfem_position_from_unreal(const double unreal_cm[3], double hapfem_m[3]) {
+  hapfem_direction_from_unreal(unreal_cm, hapfem_m);
+  for (int i = 0; i < 3; ++i) hapfem_m[i] *= kMetresPerCentimetre;
+}
+
+void hapfem_position_to_unreal(const double hapfem_m[3], double unreal_cm[3]) {
+  hapfem_direction_to_unreal(hapfem_m, unreal_cm);
+  for (int i = 0; i < 3; ++i) unreal_cm[i] /= kMetresPerCentimetre;
+}
+
+void hapfem_rotation_from_unreal(const double unreal_xyzw[4], double hapfem_wxyz[4]) {
+  const double x = unreal_xyzw[0], y = unreal_xyzw[1], z = unreal_xyzw[2], w = unreal_xyzw[3];
+  hapfem_wxyz[0] = w;
+  hapfem_wxyz[1] = -x;
+  hapfem_wxyz[2] = y;
+  hapfem_wxyz[3] = -z;
+}
+
+void hapfem_rotation_to_unreal(const double hapfem_wxyz[4], double unreal_xyzw[4]) {
+  const double w = hapfem_wxyz[0], x = hapfem_wxyz[1], y = hapfem_wxyz[2], z = hapfem_wxyz[3];
+  unreal_xyzw[0] = -x;
+  unreal_xyzw[1] = y;
+  unreal_xyzw[2] = -z;
+  unreal_xyzw[3] = w;
 }
 
 }  // extern "C"

@@ -6,6 +6,12 @@ add_executable(hapfem_client_tests
 target_link_libraries(hapfem_client_tests PRIVATE hapfem_client GTest::gtest_main hapfem_warnings)
 gtest_discover_tests(hapfem_client_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
 
+# The C API's engine conventions, through the shared library (no daemon).
+add_executable(hapfem_c_api_tests engine_conventions_test.cc)
+target_link_libraries(hapfem_c_api_tests PRIVATE hapfem_c Eigen3::Eigen GTest::gtest_main
+                      hapfem_warnings)
+gtest_discover_tests(hapfem_c_api_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
+
 # The client library against the real daemon (127.0.0.1 only).
 add_executable(hapfem_client_daemon_tests
   c_api_test.cc

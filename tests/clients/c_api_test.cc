@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <string>
 #include <thread>
@@ -37,6 +38,26 @@ TEST(CApiTest, BadArgumentsAreRefusedWithAnError) {
   EXPECT_EQ(hapfem_renderer_render(nullptr, nullptr, 0, nullptr), HAPFEM_E_ARGUMENT);
   hapfem_close(nullptr);  // allowed
   EXPECT_NE(std::string(hapfem_version()).find("protocol 1"), std::string::npos);
+  hapfem_event event;
+  EXPECT_EQ(hapfem_next_event(nullptr, &event), HAPFEM_E_ARGUMENT);
+  uint32_t id = 0;
+  EXPECT_EQ(hapfem_send_command(nullptr, HAPFEM_COMMAND_RESET, nullptr, &id), HAPFEM_E_ARGUMENT);
+  int state = -1;
+  EXPECT_EQ(hapfem_get_state(nullptr, &state), HAPFEM_E_ARGUMENT);
+}
+
+TEST(CApiTest, TheLibrarysAbiIsTheHeadersAndAShortConfigIsRefused) {
+  EXPECT_EQ(hapfem_abi_version(), static_cast<uint32_t>(HAPFEM_ABI_VERSION));
+  hapfem_config config;
+  hapfem_config_default(&config);
+  EXPECT_EQ(config.struct_size, sizeof(hapfem_config));
+  EXPECT_EQ(config.event_mask, HAPFEM_EVENTS_ALL);
+  config.struct_size = sizeof(hapfem_config) - 8;  // a caller built against an older header
+  hapfem_session* session = nullptr;
+  EXPECT_EQ(hapfem_connect(&config, &session), HAPFEM_E_ARGUMENT);
+  EXPECT_EQ(session, nullptr);
+  EXPECT_NE(std::string(hapfem_last_error()).find("struct_size"), std::string::npos)
+      << hapfem_last_error();
 }
 
 TEST(CApiTest, ASilentServerIsNoAnswerWithinTheTimeout) {
@@ -50,6 +71,151 @@ TEST(CApiTest, ASilentServerIsNoAnswerWithinTheTimeout) {
   EXPECT_EQ(hapfem_open(&config, 300, &session), HAPFEM_E_NO_ANSWER);
   EXPECT_EQ(session, nullptr);
   close(silent);
+}
+
+TEST(CApiTest, AConnectReturnsAtOnceAndAnUnansweredOneClosesThroughAnEvent) {
+  uint16_t silent_port = 0;
+  const int silent = server::testing::BindLoopbackUdp(&silent_port);
+  ASSERT_GE(silent, 0);
+  hapfem_config config;
+  hapfem_config_default(&config);
+  config.port = silent_port;
+  hapfem_session* session = nullptr;
+  ASSERT_EQ(hapfem_connect(&config, &session), HAPFEM_OK) << hapfem_last_error();
+  int state = -1;
+  EXPECT_EQ(hapfem_get_state(session, &state), HAPFEM_OK);
+  EXPECT_EQ(state, HAPFEM_STATE_CONNECTING);  // the server never answers
+  // The Hellos run out (20 of them, 250 ms apart): a STATE event says closed, no answer.
+  hapfem_event event{};
+  bool closed = false;
+  for (int i = 0; i < 1000 && !closed; ++i) {
+    while (!closed && hapfem_next_event(session, &event) == HAPFEM_OK)
+      closed = event.kind == HAPFEM_EVENT_STATE && event.state == HAPFEM_STATE_CLOSED;
+    if (!closed) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_TRUE(closed);
+  EXPECT_EQ(event.status, HAPFEM_E_NO_ANSWER);
+  EXPECT_EQ(hapfem_get_state(session, &state), HAPFEM_E_NO_ANSWER);
+  EXPECT_EQ(state, HAPFEM_STATE_CLOSED);
+  hapfem_close(session);
+  close(silent);
+}
+
+// Drains the session's events for up to timeout_ms, into *events; stops early once `done`
+// says so of the events so far.
+template <typename Done>
+void DrainEvents(hapfem_session* session, int timeout_ms, std::vector<hapfem_event>* events,
+                 Done done) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+  while (std::chrono::steady_clock::now() < until && !done(*events)) {
+    hapfem_event event;
+    while (hapfem_next_event(session, &event) == HAPFEM_OK) events->push_back(event);
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+}
+
+size_t CountKind(const std::vector<hapfem_event>& events, int kind) {
+  return static_cast<size_t>(std::count_if(
+      events.begin(), events.end(), [kind](const hapfem_event& e) { return e.kind == kind; }));
+}
+
+TEST(CApiTest, AGameLoopDrainsStateModelsStatsMeshAndCommandResultsWithoutWaiting) {
+  DaemonProcess daemon(DaemonConfigText(""));
+  ASSERT_TRUE(daemon.running());
+  hapfem_config config;
+  hapfem_config_default(&config);
+  config.port = daemon.udp_port();
+  config.stats_hz = 20;
+  config.fetch_mesh = 1;
+  hapfem_session* session = nullptr;
+  ASSERT_EQ(hapfem_connect(&config, &session), HAPFEM_OK) << hapfem_last_error();
+  std::vector<hapfem_event> events;
+  DrainEvents(session, 5000, &events, [](const std::vector<hapfem_event>& e) {
+    return CountKind(e, HAPFEM_EVENT_STATE) > 0;
+  });
+  ASSERT_FALSE(events.empty());
+  EXPECT_EQ(events.front().kind, HAPFEM_EVENT_STATE);
+  EXPECT_EQ(events.front().state, HAPFEM_STATE_CONNECTED);
+
+  // Poses (as a servo thread would send them) while the game loop drains, and a command.
+  const double p[3] = {0.2, 0.0, 0.2};  // above the beam: no contact
+  for (int i = 0; i < 50; ++i) {
+    ASSERT_EQ(hapfem_send_pose(session, p, nullptr, nullptr, nullptr), HAPFEM_OK);
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  uint32_t command_id = 0;
+  ASSERT_EQ(hapfem_send_command(session, HAPFEM_COMMAND_RESET, nullptr, &command_id), HAPFEM_OK);
+  DrainEvents(session, 5000, &events, [](const std::vector<hapfem_event>& e) {
+    return CountKind(e, HAPFEM_EVENT_COMMAND_RESULT) > 0 && CountKind(e, HAPFEM_EVENT_STATS) > 1 &&
+           CountKind(e, HAPFEM_EVENT_MESH) > 0;
+  });
+  EXPECT_EQ(CountKind(events, HAPFEM_EVENT_MESH), 1u);
+  EXPECT_GE(CountKind(events, HAPFEM_EVENT_STATS), 2u);
+  ASSERT_EQ(CountKind(events, HAPFEM_EVENT_COMMAND_RESULT), 1u);
+  uint64_t last_tick = 0;
+  int64_t last_time_ns = 0;
+  for (const hapfem_event& e : events) {
+    EXPECT_GE(e.time_ns, last_time_ns);  // queued in order
+    last_time_ns = e.time_ns;
+    if (e.kind == HAPFEM_EVENT_COMMAND_RESULT) {
+      EXPECT_EQ(e.command_id, command_id);
+      EXPECT_EQ(e.status, HAPFEM_OK);
+    }
+    if (e.kind == HAPFEM_EVENT_CONTACT_MODEL) {
+      EXPECT_GT(e.sim_tick, last_tick);  // newest-wins stream: ticks only go up
+      EXPECT_EQ(e.contact_model.sim_tick, e.sim_tick);
+      EXPECT_EQ(e.contact_model.force_n[2], 0.0);  // above the beam
+      last_tick = e.sim_tick;
+    }
+    if (e.kind == HAPFEM_EVENT_STATS) {
+      EXPECT_GT(e.stats.ticks_run, 0u);
+    }
+  }
+  EXPECT_GT(CountKind(events, HAPFEM_EVENT_CONTACT_MODEL), 10u);
+  hapfem_stats stats;
+  EXPECT_EQ(hapfem_get_stats(session, &stats), HAPFEM_OK);
+  hapfem_status status;
+  ASSERT_EQ(hapfem_get_status(session, &status), HAPFEM_OK);
+  EXPECT_EQ(status.events_dropped, 0u);
+  hapfem_close(session);
+}
+
+TEST(CApiTest, TheEventMaskChoosesWhatIsQueuedAndAFullQueueCountsWhatItDrops) {
+  DaemonProcess daemon(DaemonConfigText(""));
+  ASSERT_TRUE(daemon.running());
+  hapfem_config config;
+  hapfem_config_default(&config);
+  config.port = daemon.udp_port();
+  config.event_mask = 1u << HAPFEM_EVENT_STATE;  // no contact models
+  hapfem_session* quiet = nullptr;
+  ASSERT_EQ(hapfem_open(&config, 6000, &quiet), HAPFEM_OK) << hapfem_last_error();
+  config.event_mask = HAPFEM_EVENTS_ALL;
+  hapfem_session* flooded = nullptr;
+  ASSERT_EQ(hapfem_open(&config, 6000, &flooded), HAPFEM_OK) << hapfem_last_error();
+  // Both probes send poses, nobody drains: a model a tick fills the second queue.
+  const double p[3] = {0.1, 0.0, 0.2};
+  hapfem_status status{};
+  for (int i = 0; i < 5000 && status.events_dropped == 0; ++i) {
+    hapfem_send_pose(quiet, p, nullptr, nullptr, nullptr);
+    hapfem_send_pose(flooded, p, nullptr, nullptr, nullptr);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    ASSERT_EQ(hapfem_get_status(flooded, &status), HAPFEM_OK);
+  }
+  EXPECT_GT(status.events_dropped, 0u);
+  size_t drained = 0;
+  hapfem_event event;
+  while (hapfem_next_event(flooded, &event) == HAPFEM_OK && drained <= 2000) ++drained;
+  EXPECT_GE(drained, 1024u);       // the queue's capacity, full when it dropped ...
+  EXPECT_LT(drained, 1024u + 64);  // ... plus what came while it was drained
+  std::vector<hapfem_event> quiet_events;
+  while (hapfem_next_event(quiet, &event) == HAPFEM_OK) quiet_events.push_back(event);
+  EXPECT_EQ(CountKind(quiet_events, HAPFEM_EVENT_CONTACT_MODEL), 0u);
+  EXPECT_EQ(CountKind(quiet_events, HAPFEM_EVENT_STATE), quiet_events.size());
+  ASSERT_EQ(hapfem_get_status(quiet, &status), HAPFEM_OK);
+  EXPECT_GT(status.contact_models, 100u);  // they came, and were not queued
+  EXPECT_EQ(status.events_dropped, 0u);
+  hapfem_close(quiet);
+  hapfem_close(flooded);
 }
 
 TEST(CApiTest, AViewerGetsTheMeshAFrameAndCommandResults) {

@@ -194,7 +194,7 @@ TEST(ConnectionTest, SilenceEndsTheSessionAfterDropAfterAndPingsGoOutWhenIdle) {
   Connection c({}, {}, server.Sink());
   Handshake(&c, &server);
   for (int64_t t = 3 * kMs; t <= 10'002 * kMs; t += kMs) c.Poll(t);  // heard last at 2 ms
-  EXPECT_GE(server.Count<protocol::Ping>(), 9);  // one per idle second
+  EXPECT_GE(server.Count<protocol::Ping>(), 9);                      // one per idle second
   EXPECT_EQ(c.state(), ConnectionState::kClosed);
   EXPECT_EQ(c.close_reason(), CloseReason::kTimeout);
 }

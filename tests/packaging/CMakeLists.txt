@@ -15,7 +15,7 @@ add_test(NAME hapfem_installed_tree_serves_outside_projects
                  ${CMAKE_CURRENT_BINARY_DIR}/consumers ${PROJECT_SOURCE_DIR})
 add_test(NAME hapfem_debian_packages_pass_lintian
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/debian_packages.sh ${PROJECT_BINARY_DIR}
-                 ${CMAKE_CURRENT_BINARY_DIR}/debs)
+                 ${CMAKE_CURRENT_BINARY_DIR}/debs ${HAPFEM_ABI_VERSION})
 # Both install the whole tree (cpack does too); one at a time.
 set_tests_properties(hapfem_installed_tree_serves_outside_projects
                      hapfem_debian_packages_pass_lintian

@@ -58,13 +58,15 @@ cc -std=c11 -Wall -Wextra -Werror -o "$work/press_pkgconfig" "$source/clients/c_
   $(pkg-config --cflags --libs hapfem_client) -lm
 run "$work/press_pkgconfig" 127.0.0.1 "$port"
 
-# 3. The header's documented use (from "Minimal use:" to "tests/packaging compiles"), as C.
+# 3. The header's documented uses (from "Minimal use:" to "tests/packaging compiles"), as C.
 header=$(pkg-config --variable=includedir hapfem_client)/hapfem/hapfem_client.h
 {
   echo '#include <stdio.h>'
   echo '#include <hapfem/hapfem_client.h>'
   echo 'int main(void) {'
-  sed -n '/Minimal use:/,/tests\/packaging compiles/p' "$header" | sed -e '1d;$d' -e 's/^ \*//'
+  # Its code lines are indented by three spaces after the comment's " *"; prose is not.
+  sed -n '/Minimal use:/,/tests\/packaging compiles/p' "$header" | grep -E '^ \*(   |$)' |
+    sed -e 's/^ \*//'
   echo 'return 0; }'
 } >"$work/header_example.c"
 step "compile the header's documented use"

@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # The Debian packages (cmake/packaging.cmake): cpack builds them from the build tree; each must
 # pass lintian with no error, hold what it is for, and declare what it needs: every library
-# libhapfem_client.so.0 loads comes from a package its Depends names. Prints each package's
-# control fields and contents.
-# Usage: debian_packages.sh BUILD_DIR WORK_DIR
+# the C API's shared library loads comes from a package its Depends names. Prints each
+# package's control fields and contents.
+# Usage: debian_packages.sh BUILD_DIR WORK_DIR ABI_VERSION (the SONAME's number)
 set -euo pipefail
-build=$1 work=$2
+build=$1 work=$2 abi=$3
+runtime=libhapfem-client$abi
 rm -rf "$work" && mkdir -p "$work"
 step() { printf 'debian_packages: %s\n' "$*"; }
 fail() { printf 'debian_packages: FAILED: %s\n' "$*" >&2; exit 1; }
@@ -24,7 +25,7 @@ has() {  # has PACKAGE PATH...: the package holds each path
   done
 }
 
-for package in hapfem libhapfem-client0 libhapfem-client-dev; do
+for package in hapfem "$runtime" libhapfem-client-dev; do
   file=$(deb "$package")
   [ -n "$file" ] || fail "no $package package was built"
   step "$(basename "$file"): $(dpkg-deb -f "$file" Depends)"
@@ -38,7 +39,7 @@ has hapfem /usr/bin/hapfemd /usr/bin/hapfem-load /usr/bin/hapfem-device /usr/bin
   /etc/hapfem/hapfemd.toml /lib/systemd/system/hapfemd.service \
   '/lib/systemd/system/hapfemd@.service' /usr/share/hapfem/scenes/beam.toml \
   /usr/share/doc/hapfem/copyright /usr/share/doc/hapfem/OPERATIONS.md
-has libhapfem-client0 '/usr/lib/[^/]+/libhapfem_client.so.0.*' /usr/share/doc/libhapfem-client0/copyright
+has "$runtime" "/usr/lib/[^/]+/libhapfem_client.so.$abi\..*" "/usr/share/doc/$runtime/copyright"
 has libhapfem-client-dev /usr/include/hapfem/hapfem_client.h /usr/include/hapfem/clients/client.h \
   /usr/include/hapfem/protocol/hapfem_generated.h '/usr/lib/[^/]+/cmake/hapfem/hapfemConfig.cmake' \
   '/usr/lib/[^/]+/pkgconfig/hapfem_client.pc' '/usr/lib/[^/]+/libhapfem_client.so'
@@ -47,9 +48,9 @@ has libhapfem-client-dev /usr/include/hapfem/hapfem_client.h /usr/include/hapfem
 
 # Every library the runtime package's shared object needs comes from a package it depends on.
 mkdir -p "$work/runtime"
-dpkg-deb -x "$(deb libhapfem-client0)" "$work/runtime"
-library=$(find "$work/runtime" -name 'libhapfem_client.so.0.*' -type f)
-depends=$(dpkg-deb -f "$(deb libhapfem-client0)" Depends)
+dpkg-deb -x "$(deb "$runtime")" "$work/runtime"
+library=$(find "$work/runtime" -name "libhapfem_client.so.$abi.*" -type f)
+depends=$(dpkg-deb -f "$(deb "$runtime")" Depends)
 depended=$(sed -e 's/ ([^)]*)//g' -e 's/, /\n/g' <<<"$depends")  # the names, one a line
 for needed in $(objdump -p "$library" | awk '$1 == "NEEDED" {print $2}'); do
   # The file the loader takes for it, and the package that installed that file.
