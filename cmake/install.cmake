@@ -65,6 +65,18 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/packaging/hapfemConfigVer
 install(FILES ${PROJECT_BINARY_DIR}/packaging/hapfemConfig.cmake
               ${PROJECT_BINARY_DIR}/packaging/hapfemConfigVersion.cmake
         DESTINATION ${HAPFEM_CMAKE_DIR} COMPONENT dev)
+# The Unity package (clients/unity): the C# binding and samples, with the Linux x86-64 library
+# where Unity looks for a package's native plugins. Under the library folder, since it holds
+# a binary for one architecture.
+set(HAPFEM_UNITY_DIR ${CMAKE_INSTALL_LIBDIR}/hapfem/unity)
+install(DIRECTORY clients/unity/com.hapfem.client DESTINATION ${HAPFEM_UNITY_DIR} COMPONENT dev)
+set(HAPFEM_UNITY_PLUGIN_DIR ${HAPFEM_UNITY_DIR}/com.hapfem.client/Runtime/Plugins/x86_64)
+install(FILES $<TARGET_FILE:hapfem_c> RENAME libhapfem_client.so
+        DESTINATION ${HAPFEM_UNITY_PLUGIN_DIR} COMPONENT dev)
+# A copied file is not stripped as an installed target is (CPACK_STRIP_FILES): strip it here.
+install(CODE "execute_process(COMMAND ${CMAKE_STRIP} --strip-unneeded
+  \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${HAPFEM_UNITY_PLUGIN_DIR}/libhapfem_client.so\"
+  COMMAND_ERROR_IS_FATAL ANY)" COMPONENT dev)
 # The .pc file finds the prefix from where it lies, so that the tree installs under any prefix.
 file(RELATIVE_PATH HAPFEM_PC_TO_PREFIX /prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig /prefix)
 configure_file(cmake/hapfem_client.pc.in ${PROJECT_BINARY_DIR}/packaging/hapfem_client.pc @ONLY)

@@ -26,6 +26,7 @@ packages=(
   python3-matplotlib                        # plots of the benchmark figures (/usr/bin/python3)
   python3-flatbuffers                       # runtime of the generated Python protocol code
   lintian dpkg-dev file                     # the Debian packages: checked, their Depends found
+  mono-mcs mono-runtime libnunit-cil-dev nunit-console   # the C# binding's build and tests
 )
 
 missing=()

@@ -42,7 +42,10 @@ has hapfem /usr/bin/hapfemd /usr/bin/hapfem-load /usr/bin/hapfem-device /usr/bin
 has "$runtime" "/usr/lib/[^/]+/libhapfem_client.so.$abi\..*" "/usr/share/doc/$runtime/copyright"
 has libhapfem-client-dev /usr/include/hapfem/hapfem_client.h /usr/include/hapfem/clients/client.h \
   /usr/include/hapfem/protocol/hapfem_generated.h '/usr/lib/[^/]+/cmake/hapfem/hapfemConfig.cmake' \
-  '/usr/lib/[^/]+/pkgconfig/hapfem_client.pc' '/usr/lib/[^/]+/libhapfem_client.so'
+  '/usr/lib/[^/]+/pkgconfig/hapfem_client.pc' '/usr/lib/[^/]+/libhapfem_client.so' \
+  '/usr/lib/[^/]+/hapfem/unity/com.hapfem.client/package.json' \
+  '/usr/lib/[^/]+/hapfem/unity/com.hapfem.client/Runtime/Session.cs' \
+  '/usr/lib/[^/]+/hapfem/unity/com.hapfem.client/Runtime/Plugins/x86_64/libhapfem_client.so'
 [ "$(dpkg-deb -f "$(deb hapfem)" Conffiles 2>/dev/null; dpkg-deb -I "$(deb hapfem)" conffiles)" != "" ] ||
   fail "hapfem marks no conffile"
 
