@@ -3,7 +3,8 @@
 #   server   hapfem               the daemon, the tools, the systemd units, the configs, the docs
 #   runtime  libhapfem-client0    libhapfem_client.so.0 (the C API)
 #   dev      libhapfem-client-dev  headers, the static C++ client library, CMake package, .pc
-#   python   python3-hapfem       the Python client with its generated protocol code
+#   python   python3-hapfem       the Python client with its generated protocol code (its pip
+#                                 package is clients/python/pyproject.toml)
 include(CMakePackageConfigHelpers)
 
 set(HAPFEM_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/hapfem)
@@ -77,6 +78,11 @@ install(FILES $<TARGET_FILE:hapfem_c> RENAME libhapfem_client.so
 install(CODE "execute_process(COMMAND ${CMAKE_STRIP} --strip-unneeded
   \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${HAPFEM_UNITY_PLUGIN_DIR}/libhapfem_client.so\"
   COMMAND_ERROR_IS_FATAL ANY)" COMPONENT dev)
+# ---- python: the Python client and its generated protocol code, where Debian's python3 looks
+install(DIRECTORY clients/python/hapfem_client clients/python/hapfem
+        DESTINATION lib/python3/dist-packages COMPONENT python
+        PATTERN __pycache__ EXCLUDE)
+
 # The .pc file finds the prefix from where it lies, so that the tree installs under any prefix.
 file(RELATIVE_PATH HAPFEM_PC_TO_PREFIX /prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig /prefix)
 configure_file(cmake/hapfem_client.pc.in ${PROJECT_BINARY_DIR}/packaging/hapfem_client.pc @ONLY)

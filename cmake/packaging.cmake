@@ -3,7 +3,8 @@
 # tests/packaging builds them and runs lintian on each. Every package carries the copyright
 # file and a Debian changelog in /usr/share/doc/<package>, as Debian policy asks.
 set(HAPFEM_RUNTIME_PACKAGE libhapfem-client${HAPFEM_ABI_VERSION})  # named for its SONAME
-set(HAPFEM_DEB_PACKAGES server:hapfem runtime:${HAPFEM_RUNTIME_PACKAGE} dev:libhapfem-client-dev)
+set(HAPFEM_DEB_PACKAGES server:hapfem runtime:${HAPFEM_RUNTIME_PACKAGE} dev:libhapfem-client-dev
+    python:python3-hapfem)
 set(HAPFEM_MAINTAINER "hapfem developers <developers@hapfem.invalid>" CACHE STRING
     "The Maintainer of the Debian packages")
 
@@ -29,7 +30,7 @@ set(CPACK_PACKAGE_CONTACT ${HAPFEM_MAINTAINER})
 set(CPACK_PACKAGING_INSTALL_PREFIX ${CMAKE_INSTALL_PREFIX})
 set(CPACK_STRIP_FILES ON)
 set(CPACK_DEB_COMPONENT_INSTALL ON)
-set(CPACK_COMPONENTS_ALL server runtime dev)
+set(CPACK_COMPONENTS_ALL server runtime dev python)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
@@ -64,3 +65,13 @@ set(CPACK_COMPONENT_DEV_DESCRIPTION
 Headers of the C API (<hapfem/hapfem_client.h>) and of the C++ client
 library, the static C++ client library, the CMake package (find_package
 hapfem: hapfem::c_api, hapfem::client) and hapfem_client.pc.")
+
+set(CPACK_DEBIAN_PYTHON_PACKAGE_SECTION python)
+set(CPACK_DEBIAN_PYTHON_PACKAGE_ARCHITECTURE all)
+set(CPACK_DEBIAN_PYTHON_PACKAGE_DEPENDS "python3 (>= 3.9), python3-flatbuffers, python3-numpy")
+set(CPACK_COMPONENT_PYTHON_DESCRIPTION
+"hapfem client for Python 3
+A single-threaded client of hapfemd, the real-time soft-body simulation
+server: the handshake, haptic probe poses, the newest contact model, the
+surface mesh and vertex frames as numpy arrays, commands (hapfem_client),
+with the protocol's generated code (hapfem.wire).")

@@ -2,8 +2,8 @@
 """hapfem Python client example: a haptic session lowers a probe onto the body until it feels
 0.5 N, and a viewer session downloads the surface mesh and one vertex frame.
 
-    PYTHONPATH=build/release/protocol/python:clients/python \\
-        /usr/bin/python3 clients/python/example.py [--host 127.0.0.1] [--port 47600]
+    PYTHONPATH=clients/python /usr/bin/python3 clients/python/example.py [--port 47600]
+    (or, with the package installed: python3 example.py [--host 127.0.0.1] [--port 47600])
 
 Exit status 0 when both worked (a force of at least 0.3 N felt; the mesh and a frame of the
 surface's size received), 1 otherwise.
@@ -39,20 +39,19 @@ def feel(host, port):
 
 
 def view(host, port):
-    s = Session(host, port, role=wire.ROLE_VIEWER, name="hapfem-python-viewer",
-                streams=[(wire.STREAM_VERTEX_FRAMES, 30.0)], fetch_mesh=True)
-    w = s.connect()
-    deadline = time.monotonic() + 5.0
-    while (s.mesh is None or s.frame is None) and time.monotonic() < deadline:
-        s.poll(0.01)
-    s.close()
+    with Session(host, port, role=wire.ROLE_VIEWER, name="hapfem-python-viewer",
+                 streams=[(wire.STREAM_VERTEX_FRAMES, 30.0)], fetch_mesh=True) as s:
+        deadline = time.monotonic() + 5.0
+        while (s.mesh is None or s.frame is None) and time.monotonic() < deadline:
+            s.poll(0.01)
     if s.mesh is None or s.frame is None:
         print("viewer: no mesh or frame within 5 s")
         return False
-    rest, triangles = s.mesh
-    print(f"viewer: mesh of {len(rest) // 3} vertices and {len(triangles) // 3} triangles, "
-          f"frame {s.frame_id} of {len(s.frame) // 3} vertices")
-    return len(rest) == 3 * w["vertex_count"] and len(s.frame) == len(rest)
+    rest, triangles = s.mesh  # numpy: float32 (N, 3) and uint32 (M, 3)
+    sag = float(abs(s.frame - rest).max())
+    print(f"viewer: mesh of {rest.shape[0]} vertices and {triangles.shape[0]} triangles, "
+          f"frame {s.frame_id} of {s.frame.shape[0]} vertices, {sag * 1e3:.1f} mm from rest")
+    return rest.shape == (s.welcome["vertex_count"], 3) and s.frame.shape == rest.shape
 
 
 def main():

@@ -31,12 +31,17 @@ target_compile_definitions(hapfem_examples_tests PRIVATE
   HAPFEM_LOAD="$<TARGET_FILE:hapfem-load>"
   HAPFEM_DEVICE="$<TARGET_FILE:hapfem-device>"
   HAPFEM_VIEW="$<TARGET_FILE:hapfem-view>"
-  HAPFEM_PYTHON_GENERATED="${HAPFEM_PROTOCOL_PYTHON_DIR}"
   HAPFEM_PYTHON_CLIENT="${PROJECT_SOURCE_DIR}/clients/python")
 find_package(PNG REQUIRED)
 target_link_libraries(hapfem_examples_tests PRIVATE hapfem_test_daemon PNG::PNG GTest::gtest_main
                       hapfem_warnings)
-add_dependencies(hapfem_examples_tests hapfem-c-example hapfem-load hapfem-device hapfem-view
-                 hapfem_protocol_generated)
+add_dependencies(hapfem_examples_tests hapfem-c-example hapfem-load hapfem-device hapfem-view)
 gtest_discover_tests(hapfem_examples_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
                      PROPERTIES TIMEOUT 120)
+
+# The Python package installed with pip into a venv, offline (Debian's setuptools, wheel,
+# flatbuffers and numpy), against the real daemon.
+add_test(NAME hapfem_python_package
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python_package.sh ${PROJECT_SOURCE_DIR}
+                 $<TARGET_FILE:hapfemd> ${CMAKE_CURRENT_BINARY_DIR}/python_package)
+set_tests_properties(hapfem_python_package PROPERTIES TIMEOUT 300)

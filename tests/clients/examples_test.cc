@@ -36,7 +36,7 @@ TEST(ExamplesTest, ThePythonExampleFeelsAForceAndGetsTheMeshAndAFrame) {
   std::string output;
   const int status = RunProgram(
       "/usr/bin/env",
-      {"PYTHONPATH=" HAPFEM_PYTHON_GENERATED ":" HAPFEM_PYTHON_CLIENT, "/usr/bin/python3",
+      {"PYTHONPATH=" HAPFEM_PYTHON_CLIENT, "/usr/bin/python3",
        HAPFEM_PYTHON_CLIENT "/example.py", "--port", std::to_string(daemon.udp_port())},
       60000, &output);
   EXPECT_EQ(status, 0) << output;

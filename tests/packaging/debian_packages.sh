@@ -25,7 +25,7 @@ has() {  # has PACKAGE PATH...: the package holds each path
   done
 }
 
-for package in hapfem "$runtime" libhapfem-client-dev; do
+for package in hapfem "$runtime" libhapfem-client-dev python3-hapfem; do
   file=$(deb "$package")
   [ -n "$file" ] || fail "no $package package was built"
   step "$(basename "$file"): $(dpkg-deb -f "$file" Depends)"
@@ -46,6 +46,8 @@ has libhapfem-client-dev /usr/include/hapfem/hapfem_client.h /usr/include/hapfem
   '/usr/lib/[^/]+/hapfem/unity/com.hapfem.client/package.json' \
   '/usr/lib/[^/]+/hapfem/unity/com.hapfem.client/Runtime/Session.cs' \
   '/usr/lib/[^/]+/hapfem/unity/com.hapfem.client/Runtime/Plugins/x86_64/libhapfem_client.so'
+has python3-hapfem /usr/lib/python3/dist-packages/hapfem_client/session.py \
+  /usr/lib/python3/dist-packages/hapfem/wire/Datagram.py /usr/share/doc/python3-hapfem/copyright
 [ "$(dpkg-deb -f "$(deb hapfem)" Conffiles 2>/dev/null; dpkg-deb -I "$(deb hapfem)" conffiles)" != "" ] ||
   fail "hapfem marks no conffile"
 
@@ -65,4 +67,10 @@ for needed in $(objdump -p "$library" | awk '$1 == "NEEDED" {print $2}'); do
   grep -qxF "$owner" <<<"$depended" || fail "$needed is $owner's, not in Depends: $depends"
   step "libhapfem_client needs $needed: from $owner, which Depends names"
 done
+# The Python package imports on Debian's python3 from where it installs.
+mkdir -p "$work/python"
+dpkg-deb -x "$(deb python3-hapfem)" "$work/python"
+/usr/bin/python3 -c "import sys; sys.path.insert(0, sys.argv[1]); import hapfem_client, hapfem.wire
+print('debian_packages: python3-hapfem imports', hapfem_client.__name__, hapfem.wire.__name__)" \
+  "$work/python/usr/lib/python3/dist-packages"
 step "all packages built, lintian-clean, complete"

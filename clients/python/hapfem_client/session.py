@@ -6,6 +6,8 @@ call poll() often (it handles what arrived and the timers); send_pose() sends at
 import socket
 import time
 
+import numpy as np
+
 from . import wire
 
 MS = 1_000_000
@@ -17,6 +19,13 @@ def now_ns():
 
 class SessionError(RuntimeError):
     pass
+
+
+def _array(vector, dtype):
+    """A FlatBuffers vector read as numpy (the generated AsNumpy gives 0 for an absent one)."""
+    if isinstance(vector, int):
+        return np.zeros(0, dtype=dtype)
+    return vector.astype(dtype)
 
 
 def _newer(a, b):
@@ -57,10 +66,10 @@ class Session:
         self.stats = None
         self.command_results = {}
         self._next_command = 1
-        self.mesh = None            # (rest positions [x, y, z, ...], triangles [a, b, c, ...])
+        self.mesh = None            # (rest positions, m: float32 (N, 3); triangles: uint32 (M, 3))
         self._parts = {}
         self._last_chunk_ns = 0
-        self.frame = None           # the newest complete frame: positions [x, y, z, ...]
+        self.frame = None           # the newest complete frame: positions, m, float32 (N, 3)
         self.frame_id = None
         self.frames_completed = 0
         self._frame_positions = None
@@ -165,8 +174,8 @@ class Session:
         self.connected = True
         self._ack_owed = True
         n = o.VertexCount()
-        self._frame_positions = [0.0] * (3 * n)
-        self._frame_of_vertex = [None] * n
+        self._frame_positions = np.zeros((n, 3), dtype=np.float32)
+        self._frame_of_vertex = np.full(n, -1, dtype=np.int64)  # -1: no frame yet
         now = now_ns()
         if self.fetch_mesh:
             for part in (wire.PART_REST_POSITIONS, wire.PART_TRIANGLES):
@@ -174,6 +183,16 @@ class Session:
             self._last_chunk_ns = now
         self.poll(0)
         return self.welcome
+
+    def __enter__(self):
+        """`with Session(...) as s:` connects (if not yet) and closes at the end."""
+        if not self.connected:
+            self.connect()
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+        return False
 
     def close(self):
         """Goodbye, three times, 10 ms apart."""
@@ -266,13 +285,13 @@ class Session:
             return
         self._last_chunk_ns = now
         if c.Part() == wire.PART_REST_POSITIONS:
-            data = [c.PositionsM(i) for i in range(c.PositionsMLength())]
+            data = _array(c.PositionsMAsNumpy(), np.float32)
         else:
-            data = [c.Indices(i) for i in range(c.IndicesLength())]
+            data = _array(c.IndicesAsNumpy(), np.uint32)
         part["chunks"][c.ChunkIndex()] = data
         done = [p for p in self._parts.values() if len(p["chunks"]) == p["count"]]
         if len(done) == 2:
-            whole = {k: [x for i in range(p["count"]) for x in p["chunks"][i]]
+            whole = {k: np.concatenate([p["chunks"][i] for i in range(p["count"])]).reshape(-1, 3)
                      for k, p in self._parts.items()}
             self.mesh = (whole[wire.PART_REST_POSITIONS], whole[wire.PART_TRIANGLES])
 
@@ -283,22 +302,29 @@ class Session:
         if first + count > len(self._frame_of_vertex):
             return
         if c.Encoding() == wire.ENCODING_FLOAT32:
-            values = [c.PositionsM(i) for i in range(3 * count)]
+            values = _array(c.PositionsMAsNumpy(), np.float32)
         else:
             b = c.Bounds()
             lo, hi = b.MinM(wire.Vec3.Vec3()), b.MaxM(wire.Vec3.Vec3())
-            lo, hi = (lo.X(), lo.Y(), lo.Z()), (hi.X(), hi.Y(), hi.Z())
-            values = [lo[i % 3] + c.Quantized(i) / 65535.0 * (hi[i % 3] - lo[i % 3])
-                      for i in range(3 * count)]
-        for v in range(count):
-            held = self._frame_of_vertex[first + v]
-            if held is not None and not _newer(frame, held):
-                continue
-            self._frame_of_vertex[first + v] = frame
-            self._frame_positions[3 * (first + v):3 * (first + v) + 3] = values[3 * v:3 * v + 3]
-        if all(f == frame for f in self._frame_of_vertex) and frame != self.frame_id:
+            lo = np.array((lo.X(), lo.Y(), lo.Z()), dtype=np.float64)
+            hi = np.array((hi.X(), hi.Y(), hi.Z()), dtype=np.float64)
+            q = _array(c.QuantizedAsNumpy(), np.float64)
+            if q.size < 3 * count:
+                return
+            values = (lo + q[:3 * count].reshape(-1, 3) / 65535.0 * (hi - lo)).ravel()
+        if values.size < 3 * count:
+            return
+        values = values[:3 * count].reshape(-1, 3).astype(np.float32)
+        # Each vertex takes the chunk's frame if it is newer than the one it holds (serial order
+        # of 32-bit ids, as _newer).
+        held = self._frame_of_vertex[first:first + count]
+        ahead = (frame - held) & 0xFFFFFFFF
+        take = (held < 0) | ((ahead > 0) & (ahead < 0x80000000))
+        self._frame_of_vertex[first:first + count][take] = frame
+        self._frame_positions[first:first + count][take] = values[take]
+        if frame != self.frame_id and np.all(self._frame_of_vertex == frame):
             self.frame_id = frame
-            self.frame = list(self._frame_positions)
+            self.frame = self._frame_positions.copy()
             self.frames_completed += 1
 
     def _timers(self, now):

@@ -1,26 +1,16 @@
 """Datagrams of the hapfem protocol (docs/PROTOCOL.md) to and from bytes, with the Python code
-flatc generates from protocol/hapfem.fbs (package hapfem.wire) on Debian's python3-flatbuffers.
+flatc generates from protocol/hapfem.fbs (the package hapfem.wire, shipped beside this one and
+kept current by scripts/generate-python-protocol.sh) on Debian's python3-flatbuffers.
 """
-import os
-import sys
 from dataclasses import dataclass, field
 
-_generated = os.environ.get("HAPFEM_PYTHON_GENERATED")
-if _generated and _generated not in sys.path:
-    sys.path.insert(0, _generated)
-try:
-    import flatbuffers
-    from hapfem.wire import (Challenge, Command, CommandResult, Connect, ContactModel,
-                             Datagram, DeviceLimits, Envelope, Goodbye, Hello, MeshChunk,
-                             MeshRequest, MissingChunks, Ping, Pong, ProbePose, ProxyState,
-                             Reject, Stats, StreamRate, Vec3, VertexFrameChunk, Welcome)
-    from hapfem.wire.Message import Message
-    from hapfem.wire import Pose as PoseStruct
-except ImportError as e:  # pragma: no cover - a set-up error, said plainly
-    raise ImportError(
-        "hapfem_client needs python3-flatbuffers and the flatc output of protocol/hapfem.fbs: "
-        "put build/release/protocol/python on PYTHONPATH or in HAPFEM_PYTHON_GENERATED "
-        f"({e})") from e
+import flatbuffers
+from hapfem.wire import (Challenge, Command, CommandResult, Connect, ContactModel,
+                         Datagram, DeviceLimits, Envelope, Goodbye, Hello, MeshChunk,
+                         MeshRequest, MissingChunks, Ping, Pong, ProbePose, ProxyState,
+                         Reject, Stats, StreamRate, Vec3, VertexFrameChunk, Welcome)
+from hapfem.wire.Message import Message
+from hapfem.wire import Pose as PoseStruct
 
 PROTOCOL_VERSION = 1
 MAX_DATAGRAM_BYTES = 1200
