@@ -6,7 +6,6 @@
 #include <unistd.h>
 
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 
 namespace hapfem::client {
@@ -46,11 +45,8 @@ double MetricValue(const std::string& metrics, const std::string& name_and_label
   return std::strtod(metrics.c_str() + at + name_and_labels.size() + 2, nullptr);
 }
 
-std::string SessionMetric(const std::string& name, uint64_t session_id) {
-  char label[40];
-  std::snprintf(label, sizeof label, "{session=\"%016llx\"}",
-                static_cast<unsigned long long>(session_id));
-  return name + label;
+std::string ProbeMetric(const std::string& name, int probe_slot) {
+  return name + "{probe=\"" + std::to_string(probe_slot) + "\"}";
 }
 
 }  // namespace hapfem::client

@@ -14,7 +14,7 @@ std::string HttpGet(const std::string& host, uint16_t port, const std::string& p
 
 /// The value of "name{labels} value" or "name value" in a /metrics text; NaN if absent.
 double MetricValue(const std::string& metrics, const std::string& name_and_labels);
-/// `name{session="<16 hex digits>"}`: one session's series, as hapfemd labels them.
-std::string SessionMetric(const std::string& name, uint64_t session_id);
+/// `name{probe="<slot>"}`: the series of the session holding that probe, as hapfemd labels them.
+std::string ProbeMetric(const std::string& name, int probe_slot);
 
 }  // namespace hapfem::client

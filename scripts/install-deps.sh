@@ -27,6 +27,7 @@ packages=(
   python3-flatbuffers python3-numpy         # the Python client's runtime
   python3-venv python3-setuptools python3-wheel python3-pip   # its offline install (pip, venv)
   lintian dpkg-dev file                     # the Debian packages: checked, their Depends found
+  prometheus                                # promtool: /metrics and the alert rules checked
   mono-mcs mono-runtime libnunit-cil-dev nunit-console   # the C# binding's build and tests
 )
 

@@ -22,6 +22,7 @@ add_library(hapfem_server STATIC
   latency_histogram.cc
   logging.cc
   metrics_page.cc
+  process_metrics.cc
   net_counters.cc
   network.cc
   rate_limiter.cc

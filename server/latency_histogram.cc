@@ -46,6 +46,15 @@ int64_t LatencyHistogram::QuantileNs(double q) const {
   return Quantile(count_of, count(), q, max_ns());
 }
 
+int64_t LatencyHistogram::CountAtOrBelowNs(int64_t bound_ns) const {
+  if (bound_ns >= kBuckets * kBucketNs) return count();
+  int64_t total = 0;
+  // Bucket b holds [b, b + 1) us: those below bound_ns are the first bound / kBucketNs.
+  for (int64_t b = 0; b < bound_ns / kBucketNs; ++b)
+    total += counts_[static_cast<size_t>(b)].load(std::memory_order_relaxed);
+  return total;
+}
+
 void LatencyHistogram::CopyTo(HistogramSnapshot* out) const {
   int64_t total = 0;
   for (size_t b = 0; b < counts_.size(); ++b) {

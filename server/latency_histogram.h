@@ -3,7 +3,8 @@
 // up to 20 ms and one overflow bucket, so p50/p99/p99.9 are exact to 1 us in the range that
 // matters for a 1 ms tick, and the maximum is kept exactly.
 //
-// One writer thread (the simulation thread) records; other threads read at any time: the
+// One writer thread (the simulation thread, or the network thread for its own) records; other
+// threads read at any time: the
 // buckets are relaxed atomics, so a reader sees every sample recorded before its read started
 // and possibly some recorded during it. Record() is allocation-free, lock-free and constant-time.
 
@@ -32,6 +33,10 @@ class LatencyHistogram {
   /// Smallest bucket upper bound with at least q of the samples at or below it, ns (q in
   /// [0, 1]); max_ns() for samples in the overflow bucket; 0 when empty. Any thread.
   int64_t QuantileNs(double q) const;
+  /// Samples below bound_ns (a multiple of kBucketNs; from 20 ms on, every sample): a
+  /// Prometheus histogram bucket's cumulative count (its `le`, to the 1 us the buckets
+  /// resolve). Any thread; reads up to 20,001 buckets.
+  int64_t CountAtOrBelowNs(int64_t bound_ns) const;
   /// Copies the counts (any thread; not realtime-safe: it reads 20,001 buckets).
   void CopyTo(HistogramSnapshot* out) const;
 

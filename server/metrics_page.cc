@@ -3,8 +3,12 @@
 #include <spdlog/fmt/fmt.h>
 
 #include <iterator>
+#include <optional>
+#include <span>
 
 #include "server/logging.h"
+#include "server/process_metrics.h"
+#include "server/recorder.h"
 
 namespace hapfem::server {
 namespace {
@@ -13,15 +17,38 @@ void Metric(std::string* out, const char* name, const char* type, const char* he
   fmt::format_to(std::back_inserter(*out), "# HELP {} {}\n# TYPE {} {}\n", name, help, name, type);
 }
 
-void Summary(std::string* out, const char* name, const char* help, const LatencyHistogram& h) {
+// A LatencyHistogram as a Prometheus histogram (cumulative buckets at bounds_us, +Inf, the
+// sum and the count), and its largest sample as a gauge of its own, `max_name`.
+void Histogram(std::string* out, const char* name, const char* help, const LatencyHistogram& h,
+               std::span<const int> bounds_us, const char* max_name, const char* max_help) {
+  Metric(out, name, "histogram", help);
+  for (const int bound_us : bounds_us)
+    fmt::format_to(std::back_inserter(*out), "{}_bucket{{le=\"{}\"}} {}\n", name, 1e-6 * bound_us,
+                   h.CountAtOrBelowNs(1'000LL * bound_us));
+  fmt::format_to(std::back_inserter(*out), "{}_bucket{{le=\"+Inf\"}} {}\n", name, h.count());
+  fmt::format_to(std::back_inserter(*out), "{}_sum {:.9f}\n{}_count {}\n", name, h.sum_seconds(),
+                 name, h.count());
+  Metric(out, max_name, "gauge", max_help);
+  fmt::format_to(std::back_inserter(*out), "{} {:.9f}\n", max_name, 1e-9 * h.max_ns());
+}
+
+// Exact quantiles (1 us) since the start, for the tools that report them (hapfem-load,
+// bench/loop); dashboards and alerts use the histograms, which can be windowed and summed.
+void Quantiles(std::string* out, const char* name, const char* help, const LatencyHistogram& h) {
   Metric(out, name, "summary", help);
   for (double q : {0.5, 0.99, 0.999})
     fmt::format_to(std::back_inserter(*out), "{}{{quantile=\"{}\"}} {:.9f}\n", name, q,
                    1e-9 * h.QuantileNs(q));
   fmt::format_to(std::back_inserter(*out), "{}_sum {:.9f}\n{}_count {}\n", name, h.sum_seconds(),
                  name, h.count());
-  fmt::format_to(std::back_inserter(*out), "{}_max {:.9f}\n", name, 1e-9 * h.max_ns());
 }
+
+// Bucket bounds, us: around the 1 ms tick for the step, from tens of microseconds for the
+// period error, to tens of milliseconds for the pose -> force latency (a tick or two of waiting).
+constexpr int kStepBoundsUs[] = {50,  100, 200,  300,  400,  500,  600,   700,
+                                 800, 900, 1000, 1500, 2000, 5000, 10000, 20000};
+constexpr int kPeriodErrorBoundsUs[] = {10, 25, 50, 100, 250, 500, 1000, 2000, 5000, 20000};
+constexpr int kLatencyBoundsUs[] = {250, 500, 750, 1000, 1500, 2000, 3000, 5000, 10000, 20000};
 
 template <typename T>
 void Value(std::string* out, const char* name, const char* type, const char* help, T value) {
@@ -29,14 +56,17 @@ void Value(std::string* out, const char* name, const char* type, const char* hel
   fmt::format_to(std::back_inserter(*out), "{} {}\n", name, value);
 }
 
-// One line per session: name{session="id"} value.
+// One line per probe in use: name{probe="slot"} value. The probe slot bounds the series (at
+// most kMaxProbes); a new session in a slot starts its counters again, which Prometheus' rate()
+// takes as a counter reset.
 template <typename ValueOf>
-void PerSession(std::string* out, const SessionManager& sessions, const char* name,
-                const char* type, const char* help, ValueOf value_of) {
+void PerProbe(std::string* out, const SessionManager& sessions, const char* name, const char* type,
+              const char* help, ValueOf value_of) {
   Metric(out, name, type, help);
   for (const auto& [id, s] : sessions.sessions())
-    fmt::format_to(std::back_inserter(*out), "{}{{session=\"{:016x}\"}} {}\n", name, id,
-                   value_of(s));
+    if (s.probe_slot >= 0)
+      fmt::format_to(std::back_inserter(*out), "{}{{probe=\"{}\"}} {}\n", name, s.probe_slot,
+                     value_of(s));
 }
 
 }  // namespace
@@ -44,12 +74,40 @@ void PerSession(std::string* out, const SessionManager& sessions, const char* na
 std::string PrometheusText(const LoopMetrics& loop, const SessionManager& sessions) {
   std::string out;
   const auto load = [](const std::atomic<int64_t>& a) { return a.load(std::memory_order_relaxed); };
-  Summary(&out, "hapfem_tick_period_error_seconds",
-          "Start of each tick minus the earliest deadline not yet run (more than a period when "
-          "ticks were skipped).",
-          loop.period_error);
-  Summary(&out, "hapfem_tick_step_seconds", "Time each tick took (contact, step, publish).",
-          loop.step_time);
+  Metric(&out, "hapfem_build_info", "gauge",
+         "The build: version, protocol, compiler and flags (the replay's fingerprint). Always 1.");
+  fmt::format_to(std::back_inserter(out),
+                 "hapfem_build_info{{version=\"{}\",protocol=\"{}\",build=\"{}\"}} 1\n",
+                 HAPFEM_VERSION, wire::kProtocolVersion, BuildFingerprint());
+  if (const std::optional<ProcessMetrics> p = ReadProcessMetrics()) {
+    Value(&out, "process_cpu_seconds_total", "counter", "User and system CPU time, seconds.",
+          p->cpu_seconds);
+    Value(&out, "process_resident_memory_bytes", "gauge", "Resident memory size, bytes.",
+          p->resident_bytes);
+    Value(&out, "process_virtual_memory_bytes", "gauge", "Virtual memory size, bytes.",
+          p->virtual_bytes);
+    Value(&out, "process_open_fds", "gauge", "Open file descriptors.", p->open_fds);
+    Value(&out, "process_max_fds", "gauge", "The limit of open file descriptors.", p->max_fds);
+    Value(&out, "process_start_time_seconds", "gauge",
+          "Start time of the process, seconds since the Unix epoch.",
+          fmt::format("{:.2f}", p->start_time_s));
+  }
+  Histogram(&out, "hapfem_tick_period_error_seconds",
+            "Start of each tick minus the earliest deadline not yet run (more than a period when "
+            "ticks were skipped).",
+            loop.period_error, kPeriodErrorBoundsUs, "hapfem_tick_period_error_max_seconds",
+            "Largest tick period error since the start.");
+  Histogram(&out, "hapfem_tick_step_seconds", "Time each tick took (contact, step, publish).",
+            loop.step_time, kStepBoundsUs, "hapfem_tick_step_max_seconds",
+            "Longest tick since the start.");
+  Quantiles(&out, "hapfem_tick_period_error_quantile_seconds",
+            "Tick period error since the start, exact quantiles (1 us).", loop.period_error);
+  Quantiles(&out, "hapfem_tick_step_quantile_seconds",
+            "Tick step time since the start, exact quantiles (1 us).", loop.step_time);
+  Histogram(&out, "hapfem_pose_to_force_seconds",
+            "From a probe pose's datagram taken to the first contact model computed at it sent.",
+            sessions.pose_to_force(), kLatencyBoundsUs, "hapfem_pose_to_force_max_seconds",
+            "Longest pose -> force time since the start.");
   Value(&out, "hapfem_ticks_run_total", "counter", "Ticks run.", load(loop.ticks_run));
   Value(&out, "hapfem_ticks_missed_total", "counter",
         "Ticks skipped because the loop was late (run + missed = ticks due).",
@@ -108,26 +166,31 @@ std::string PrometheusText(const LoopMetrics& loop, const SessionManager& sessio
         "Reliable control datagrams sent again.", c.retransmissions);
   Value(&out, "hapfem_sessions", "gauge", "Sessions open.", sessions.sessions().size());
 
-  Metric(&out, "hapfem_session_datagrams_total", "counter", "Datagrams per session and direction.");
-  for (const auto& [id, s] : sessions.sessions()) {
-    fmt::format_to(
-        std::back_inserter(out),
-        "hapfem_session_datagrams_total{{session=\"{:016x}\",role=\"{}\",direction=\"in\"}} {}\n"
-        "hapfem_session_datagrams_total{{session=\"{:016x}\",role=\"{}\",direction=\"out\"}} {}\n",
-        id, wire::EnumNameRole(s.role), s.counters.received, id, wire::EnumNameRole(s.role),
-        s.counters.sent);
+  Metric(&out, "hapfem_role_sessions", "gauge", "Sessions open, by role.");
+  for (const wire::Role role :
+       {wire::Role::Haptic, wire::Role::Viewer, wire::Role::Observer, wire::Role::LoadTest}) {
+    size_t n = 0;
+    for (const auto& [id, s] : sessions.sessions()) n += s.role == role;
+    fmt::format_to(std::back_inserter(out), "hapfem_role_sessions{{role=\"{}\"}} {}\n",
+                   wire::EnumNameRole(role), n);
   }
-  PerSession(&out, sessions, "hapfem_session_poses_total", "counter",
-             "Probe poses applied per session.", [](const Session& s) { return s.counters.poses; });
-  PerSession(&out, sessions, "hapfem_session_poses_lost_total", "counter",
-             "Probe poses missing from a session's sequence (loss).",
-             [](const Session& s) { return s.counters.poses_lost; });
-  PerSession(&out, sessions, "hapfem_session_poses_reordered_total", "counter",
-             "Probe poses older than the newest applied (reordering), dropped.",
-             [](const Session& s) { return s.counters.poses_reordered; });
-  PerSession(&out, sessions, "hapfem_session_rtt_seconds", "gauge",
-             "Smoothed round-trip time per session (0 before the first echo).",
-             [](const Session& s) { return 1e-9 * s.clock.smoothed_rtt_ns(); });
+  PerProbe(&out, sessions, "hapfem_probe_datagrams_received_total", "counter",
+           "Datagrams received from the session holding each probe.",
+           [](const Session& s) { return s.counters.received; });
+  PerProbe(&out, sessions, "hapfem_probe_datagrams_sent_total", "counter",
+           "Datagrams sent to the session holding each probe.",
+           [](const Session& s) { return s.counters.sent; });
+  PerProbe(&out, sessions, "hapfem_probe_poses_total", "counter", "Probe poses applied, per probe.",
+           [](const Session& s) { return s.counters.poses; });
+  PerProbe(&out, sessions, "hapfem_probe_poses_lost_total", "counter",
+           "Probe poses missing from the sequence (loss), per probe.",
+           [](const Session& s) { return s.counters.poses_lost; });
+  PerProbe(&out, sessions, "hapfem_probe_poses_reordered_total", "counter",
+           "Probe poses older than the newest applied (reordering), dropped, per probe.",
+           [](const Session& s) { return s.counters.poses_reordered; });
+  PerProbe(&out, sessions, "hapfem_probe_rtt_seconds", "gauge",
+           "Smoothed round-trip time of the session holding each probe (0 before the first echo).",
+           [](const Session& s) { return 1e-9 * s.clock.smoothed_rtt_ns(); });
   return out;
 }
 

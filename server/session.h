@@ -68,6 +68,7 @@ struct Session {
   protocol::SessionSealer sealer;
   protocol::PublicKey public_key{};
   uint32_t newest_pose_sequence = 0;
+  uint32_t newest_answered_pose = 0;  // the newest pose a contact model was sent for
 
   // Streams.
   int64_t next_proxy_ns = 0, next_frame_ns = 0, next_stats_ns = 0;

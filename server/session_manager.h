@@ -22,6 +22,7 @@
 #include "protocol/codec.h"
 #include "server/cookie_jar.h"
 #include "server/daemon_config.h"
+#include "server/latency_histogram.h"
 #include "server/net_counters.h"
 #include "server/rate_limiter.h"
 #include "server/recorder.h"
@@ -70,6 +71,9 @@ class SessionManager {
   bool shutdown_complete() const;
 
   const NetCounters& counters() const { return counters_; }
+  /// From a pose's datagram taken to the first contact model computed at it sent: the server's
+  /// part of the device's pose -> force latency. Written and read on the network thread.
+  const LatencyHistogram& pose_to_force() const { return pose_to_force_; }
   const std::unordered_map<uint64_t, Session>& sessions() const { return sessions_; }
   int64_t newest_tick() const { return tick_.tick; }
   const SceneRuntime* current_scene() const { return scene_; }
@@ -164,6 +168,7 @@ class SessionManager {
   std::unordered_map<asio::ip::udp::endpoint, uint64_t> session_of_peer_;
   std::array<uint64_t, kMaxProbes> probe_owner_{};  // session holding each slot; 0: free
   NetCounters counters_;
+  LatencyHistogram pose_to_force_;
 
   TickOutput tick_;                     // the newest tick output taken
   SceneRuntime* scene_;                 // the scene of the newest tick

@@ -180,6 +180,11 @@ void SessionManager::SendTickStreams(int64_t now_ns) {
 }
 
 void SessionManager::SendContactModel(Session* s, const ProbeOutput& p, int64_t now_ns) {
+  // The first model computed at a pose: how long that pose waited for its answer.
+  if (s->newest_answered_pose == 0 || SequenceNewer(p.pose_sequence, s->newest_answered_pose)) {
+    pose_to_force_.Record(now_ns - p.pose_received_ns);
+    s->newest_answered_pose = p.pose_sequence;
+  }
   auto& m = Compose<protocol::ContactModel>();
   m.probe_id = static_cast<uint8_t>(s->probe_slot);
   m.pose_sequence = p.pose_sequence;

@@ -78,6 +78,7 @@ struct TickRecord {
 struct ProbeOutput {
   uint64_t session_id = 0;  // the session whose pose it was computed from; 0: free slot
   uint32_t pose_sequence = 0;
+  int64_t pose_received_ns = 0;    // when the network thread took that pose (its clock)
   Vec3 position_m = Vec3::Zero();  // the device pose it was computed at
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
   // What the device is sent, after the force guard (scaled with the force, zero when the

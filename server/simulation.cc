@@ -191,6 +191,7 @@ void Simulation::GuardForces(const TickSchedule::Tick& tick, int64_t start_ns, b
     ProbeOutput& p = out->probes[i];
     p.session_id = in.session_id;
     p.pose_sequence = in.pose_sequence;
+    p.pose_received_ns = in.received_ns;
     p.position_m = in.position_m;
     p.orientation = in.orientation;
     const ProbeResult& contact = results_[i];

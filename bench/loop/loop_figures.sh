@@ -31,17 +31,17 @@ value() { awk -v k="$1" '$1 == k { print $2 }' <<< "$metrics"; }
 us() { awk -v s="$1" 'BEGIN { printf "%.0f", s * 1e6 }'; }
 run=$(value hapfem_ticks_run_total); missed=$(value hapfem_ticks_missed_total)
 late=$(value hapfem_ticks_late_total)
-step99=$(value 'hapfem_tick_step_seconds{quantile="0.99"}')
+step99=$(value 'hapfem_tick_step_quantile_seconds{quantile="0.99"}')
 echo "hapfemd loop, configs/default.toml ($(grep -o '[0-9]* tets' "$work/log" | head -1)), one haptic client at 1 kHz"
 grep 'realtime:' "$work/log" | sed 's/^[^ ]* //' || echo "realtime: SCHED_OTHER"
 printf 'step time:          p50 %s us  p99 %s us  p99.9 %s us  max %s us\n' \
-  "$(us "$(value 'hapfem_tick_step_seconds{quantile="0.5"}')")" "$(us "$step99")" \
-  "$(us "$(value 'hapfem_tick_step_seconds{quantile="0.999"}')")" "$(us "$(value hapfem_tick_step_seconds_max)")"
+  "$(us "$(value 'hapfem_tick_step_quantile_seconds{quantile="0.5"}')")" "$(us "$step99")" \
+  "$(us "$(value 'hapfem_tick_step_quantile_seconds{quantile="0.999"}')")" "$(us "$(value hapfem_tick_step_max_seconds)")"
 printf 'tick period error:  p50 %s us  p99 %s us  p99.9 %s us  max %s us\n' \
-  "$(us "$(value 'hapfem_tick_period_error_seconds{quantile="0.5"}')")" \
-  "$(us "$(value 'hapfem_tick_period_error_seconds{quantile="0.99"}')")" \
-  "$(us "$(value 'hapfem_tick_period_error_seconds{quantile="0.999"}')")" \
-  "$(us "$(value hapfem_tick_period_error_seconds_max)")"
+  "$(us "$(value 'hapfem_tick_period_error_quantile_seconds{quantile="0.5"}')")" \
+  "$(us "$(value 'hapfem_tick_period_error_quantile_seconds{quantile="0.99"}')")" \
+  "$(us "$(value 'hapfem_tick_period_error_quantile_seconds{quantile="0.999"}')")" \
+  "$(us "$(value hapfem_tick_period_error_max_seconds)")"
 echo "ticks: $run run, $missed missed, $late late (> 250 us after the deadline)"
 echo "datagrams: $(value hapfem_datagrams_received_total) received, $(value hapfem_datagrams_sent_total) sent, $(value hapfem_send_failures_total) refused by the socket"
 awk -v s="$step99" -v r="$run" -v m="$missed" 'BEGIN {

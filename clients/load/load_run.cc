@@ -69,13 +69,13 @@ ServerCounters ReadServerCounters(const std::string& host, uint16_t http_port) {
   c.ticks_run = v("hapfem_ticks_run_total");
   c.ticks_missed = v("hapfem_ticks_missed_total");
   c.ticks_late = v("hapfem_ticks_late_total");
-  c.period_error_p50_s = v("hapfem_tick_period_error_seconds{quantile=\"0.5\"}");
-  c.period_error_p99_s = v("hapfem_tick_period_error_seconds{quantile=\"0.99\"}");
-  c.period_error_p999_s = v("hapfem_tick_period_error_seconds{quantile=\"0.999\"}");
-  c.period_error_max_s = v("hapfem_tick_period_error_seconds_max");
-  c.step_p50_s = v("hapfem_tick_step_seconds{quantile=\"0.5\"}");
-  c.step_p99_s = v("hapfem_tick_step_seconds{quantile=\"0.99\"}");
-  c.step_max_s = v("hapfem_tick_step_seconds_max");
+  c.period_error_p50_s = v("hapfem_tick_period_error_quantile_seconds{quantile=\"0.5\"}");
+  c.period_error_p99_s = v("hapfem_tick_period_error_quantile_seconds{quantile=\"0.99\"}");
+  c.period_error_p999_s = v("hapfem_tick_period_error_quantile_seconds{quantile=\"0.999\"}");
+  c.period_error_max_s = v("hapfem_tick_period_error_max_seconds");
+  c.step_p50_s = v("hapfem_tick_step_quantile_seconds{quantile=\"0.5\"}");
+  c.step_p99_s = v("hapfem_tick_step_quantile_seconds{quantile=\"0.99\"}");
+  c.step_max_s = v("hapfem_tick_step_max_seconds");
   double dropped = 0;
   for (size_t at = m.find("\nhapfem_datagrams_dropped_total{"); at != std::string::npos;
        at = m.find("\nhapfem_datagrams_dropped_total{", at + 1)) {

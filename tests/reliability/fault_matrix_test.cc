@@ -126,7 +126,6 @@ TEST_P(FaultMatrixTest, NothingOutOfOrderOrTwiceForcesInsideTheClampsSessionAsEx
   Client viewer(Via(proxy, hapfem::wire::Role::Viewer, key));
   ASSERT_TRUE(haptic->Connect(8000)) << client::ToString(haptic->status().close_reason);
   ASSERT_TRUE(viewer.Connect(8000)) << client::ToString(viewer.status().close_reason);
-  const uint64_t session = haptic->status().welcome->session_id;
 
   client::MotionSettings hand;  // a poke 2 cm into the test beam's top, once per run
   hand.centre_m = {0.35, 0.0, 0.08};
@@ -173,12 +172,15 @@ TEST_P(FaultMatrixTest, NothingOutOfOrderOrTwiceForcesInsideTheClampsSessionAsEx
   const auto& contact =
       hs_status.counters.channels[static_cast<size_t>(hapfem::wire::Channel::Contact)];
   const std::string metrics = client::HttpGet("127.0.0.1", daemon.http_port(), "/metrics");
-  const auto of_session = [&](const char* name) {
-    return client::MetricValue(metrics, client::SessionMetric(name, session));
+  // The probe of the haptic session now (a new one after a reconnect may hold another slot).
+  const std::optional<client::ContactSample> newest = haptic->contact_model();
+  const int probe = newest ? newest->model.probe_id : 0;
+  const auto of_probe = [&](const char* name) {
+    return client::MetricValue(metrics, client::ProbeMetric(name, probe));
   };
-  const double applied = of_session("hapfem_session_poses_total");
-  const double gaps = of_session("hapfem_session_poses_lost_total");
-  const double refused = of_session("hapfem_session_poses_reordered_total");
+  const double applied = of_probe("hapfem_probe_poses_total");
+  const double gaps = of_probe("hapfem_probe_poses_lost_total");
+  const double refused = of_probe("hapfem_probe_poses_reordered_total");
   const ProxyCounts up = proxy.to_server(), down = proxy.to_client();
   const auto dropped = [&](const char* reason) {
     return client::MetricValue(

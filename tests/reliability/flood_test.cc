@@ -126,6 +126,8 @@ TEST(FloodTest, AFloodingSessionIsHeldToItsQuotaAndTheNormalOneLosesNothing) {
   DaemonProcess daemon(DaemonConfigText("[sessions]\nsource_packets_per_s = 2000.0\n"));
   ASSERT_TRUE(daemon.running());
   UdpTestClient normal(daemon.udp_port(), 1), flooder(daemon.udp_port(), 2);
+  // Each haptic session takes the lowest free probe slot: the first to connect 0, the next 1.
+  constexpr int kNormalProbe = 0, kFlooderProbe = 1;
   ASSERT_TRUE(normal.Handshake(normal.MakeHello(wire::Role::Haptic, {})));
   ASSERT_TRUE(flooder.Handshake(flooder.MakeHello(wire::Role::Haptic, {})));
 
@@ -156,11 +158,11 @@ TEST(FloodTest, AFloodingSessionIsHeldToItsQuotaAndTheNormalOneLosesNothing) {
   const std::string m = client::HttpGet("127.0.0.1", daemon.http_port(), "/metrics");
   const auto value = [&](const std::string& name) { return client::MetricValue(m, name); };
   const double normal_applied =
-      value(client::SessionMetric("hapfem_session_poses_total", normal.session_id()));
+      value(client::ProbeMetric("hapfem_probe_poses_total", kNormalProbe));
   const double normal_lost =
-      value(client::SessionMetric("hapfem_session_poses_lost_total", normal.session_id()));
+      value(client::ProbeMetric("hapfem_probe_poses_lost_total", kNormalProbe));
   const double flood_applied =
-      value(client::SessionMetric("hapfem_session_poses_total", flooder.session_id()));
+      value(client::ProbeMetric("hapfem_probe_poses_total", kFlooderProbe));
   const double rate_limited = value("hapfem_datagrams_dropped_total{reason=\"rate_limited\"}");
   // The flooder's quota over the flood: rate x time + the burst, plus its handshake's share.
   const double quota = 2000.0 * flood_s + 500.0;

@@ -31,5 +31,6 @@ add_executable(hapfem_daemon_tests
 )
 target_link_libraries(hapfem_daemon_tests PRIVATE hapfem_test_client hapfem_test_daemon
                       GTest::gtest_main hapfem_warnings)
+target_compile_definitions(hapfem_daemon_tests PRIVATE HAPFEM_VERSION="${PROJECT_VERSION}")
 gtest_discover_tests(hapfem_daemon_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
                      PROPERTIES TIMEOUT 120)

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <thread>
@@ -413,7 +414,8 @@ TEST(DaemonTest, MetricsAndHealthAnswerOverHttp) {
   const std::string metrics = HttpGet(daemon.http_port(), "/metrics");
   EXPECT_EQ(metrics.rfind("HTTP/1.0 200 OK", 0), 0u) << metrics;
   EXPECT_GT(MetricValue(metrics, "hapfem_ticks_run_total"), 0.0);
-  EXPECT_FALSE(std::isnan(MetricValue(metrics, "hapfem_tick_step_seconds{quantile=\"0.99\"}")));
+  EXPECT_FALSE(
+      std::isnan(MetricValue(metrics, "hapfem_tick_step_quantile_seconds{quantile=\"0.99\"}")));
   const std::string health = HttpGet(daemon.http_port(), "/healthz");
   EXPECT_EQ(health.rfind("HTTP/1.0 200 OK", 0), 0u) << health;
   EXPECT_EQ(HttpGet(daemon.http_port(), "/nope").rfind("HTTP/1.0 404", 0), 0u);
@@ -455,6 +457,57 @@ void Press(UdpTestClient* haptic, int ticks) {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
+}
+
+// The values of a histogram's buckets in the order /metrics lists them (le ascending, +Inf last).
+std::vector<double> BucketCounts(const std::string& metrics, const std::string& histogram) {
+  std::vector<double> counts;
+  const std::string prefix = "\n" + histogram + "_bucket{le=\"";
+  for (size_t at = metrics.find(prefix); at != std::string::npos;
+       at = metrics.find(prefix, at + 1)) {
+    const size_t value = metrics.find("} ", at);
+    counts.push_back(std::strtod(metrics.c_str() + value + 2, nullptr));
+  }
+  return counts;
+}
+
+TEST(DaemonTest, MetricsPassPromtoolWithHistogramsBuildInfoAndPerProbeSeries) {
+  DaemonProcess daemon(DaemonConfigText(""));
+  ASSERT_TRUE(daemon.running());
+  UdpTestClient haptic(daemon.udp_port());
+  ASSERT_TRUE(haptic.Handshake(haptic.MakeHello(wire::Role::Haptic, {})));
+  UdpTestClient viewer(daemon.udp_port(), 2);
+  ASSERT_TRUE(viewer.Handshake(viewer.MakeHello(wire::Role::Viewer, {})));
+  Press(&haptic, 300);
+  const std::string page = HttpGet(daemon.http_port(), "/metrics");
+  const std::string metrics = page.substr(page.find("\r\n\r\n") + 4);
+
+  // The exposition format and its conventions, by Prometheus' own checker.
+  const std::filesystem::path file = daemon.directory() / "metrics.txt";
+  std::ofstream(file) << metrics;
+  std::string output;
+  EXPECT_EQ(
+      RunProgram("/bin/sh", {"-c", "promtool check metrics < " + file.string()}, 30000, &output), 0)
+      << output;
+
+  for (const char* histogram : {"hapfem_tick_step_seconds", "hapfem_tick_period_error_seconds",
+                                "hapfem_pose_to_force_seconds"}) {
+    const std::vector<double> buckets = BucketCounts(metrics, histogram);
+    ASSERT_GE(buckets.size(), 2u) << histogram;
+    EXPECT_TRUE(std::is_sorted(buckets.begin(), buckets.end())) << histogram;  // cumulative
+    EXPECT_EQ(buckets.back(), MetricValue(metrics, std::string(histogram) + "_count"));
+    EXPECT_GT(buckets.back(), 0.0) << histogram;  // every tick, and every pose answered
+  }
+  // Poses are answered within a few ticks on an idle machine; this bounds only a broken clock.
+  EXPECT_LE(MetricValue(metrics, "hapfem_pose_to_force_max_seconds"), 10.0);
+  EXPECT_NE(metrics.find("hapfem_build_info{version=\"" HAPFEM_VERSION "\",protocol=\"1\""),
+            std::string::npos);
+  EXPECT_GT(MetricValue(metrics, "process_resident_memory_bytes"), 1e6);
+  EXPECT_GT(MetricValue(metrics, "process_open_fds"), 3.0);
+  // Series per probe (bounded by the probe slots), none per random session id.
+  EXPECT_GE(MetricValue(metrics, "hapfem_probe_poses_total{probe=\"0\"}"), 250.0);
+  EXPECT_EQ(MetricValue(metrics, "hapfem_role_sessions{role=\"Viewer\"}"), 1.0);
+  EXPECT_EQ(metrics.find("session=\""), std::string::npos);
 }
 
 TEST(DaemonTest, RecordingAcrossASceneLoadReplaysToTheSameForces) {
