@@ -25,6 +25,9 @@ install(FILES configs/default.toml DESTINATION ${CMAKE_INSTALL_FULL_SYSCONFDIR}/
 install(FILES configs/beam.toml configs/beam_fine.toml configs/cube.toml
         DESTINATION ${HAPFEM_DATA_DIR}/scenes COMPONENT server)
 install(FILES clients/load/plot_load.py DESTINATION ${HAPFEM_DATA_DIR} COMPONENT server)
+install(FILES configs/monitoring/hapfem-dashboard.json configs/monitoring/hapfem-alerts.yml
+              configs/monitoring/hapfem-alerts-test.yml configs/monitoring/prometheus-scrape.yml
+        DESTINATION ${HAPFEM_DATA_DIR}/monitoring COMPONENT server)
 # The two units share their [Service] settings (the hardening) from one file.
 file(READ configs/hapfemd-service-common.in HAPFEM_UNIT_COMMON)
 foreach(unit hapfemd.service hapfemd@.service)

@@ -10,6 +10,7 @@ add_subdirectory(reliability)
 add_subdirectory(fuzz)
 add_subdirectory(packaging)
 add_subdirectory(csharp)
+add_subdirectory(monitoring)
 
 if(HAPFEM_BUILD_BENCH)
 # hapfem-bench runs a small sweep and writes the JSON keys docs/PERFORMANCE.md describes (a

@@ -38,7 +38,8 @@ done
 has hapfem /usr/bin/hapfemd /usr/bin/hapfem-load /usr/bin/hapfem-device /usr/bin/hapfem-view \
   /etc/hapfem/hapfemd.toml /lib/systemd/system/hapfemd.service \
   '/lib/systemd/system/hapfemd@.service' /usr/share/hapfem/scenes/beam.toml \
-  /usr/share/doc/hapfem/copyright /usr/share/doc/hapfem/OPERATIONS.md
+  /usr/share/doc/hapfem/copyright /usr/share/doc/hapfem/OPERATIONS.md \
+  /usr/share/hapfem/monitoring/hapfem-dashboard.json /usr/share/hapfem/monitoring/hapfem-alerts.yml
 has "$runtime" "/usr/lib/[^/]+/libhapfem_client.so.$abi\..*" "/usr/share/doc/$runtime/copyright"
 has libhapfem-client-dev /usr/include/hapfem/hapfem_client.h /usr/include/hapfem/clients/client.h \
   /usr/include/hapfem/protocol/hapfem_generated.h '/usr/lib/[^/]+/cmake/hapfem/hapfemConfig.cmake' \
