@@ -17,6 +17,7 @@ packages=(
   libbenchmark-dev                          # micro-benchmarks
   libtomlplusplus-dev                       # scene and daemon config
   libcli11-dev                              # command-line flags
+  nlohmann-json3-dev                        # the tools' JSON output
   libmetis-dev                              # graph partitioning
   libsuitesparse-dev                        # CHOLMOD sparse Cholesky
   libsodium-dev                             # keyed MACs of the handshake cookies

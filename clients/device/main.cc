@@ -14,6 +14,7 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include "clients/device_bridge.h"
 #include "clients/probe_motion.h"
@@ -149,16 +150,17 @@ int main(int argc, char** argv) {
                 device.energy_j());
     std::printf("pose -> model latency: p50 %.3f ms, p99 %.3f ms; round trip %.3f ms\n", p50, p99,
                 status.smoothed_rtt_ns * 1e-6);
-    if (!json_path.empty())
-      std::ofstream(json_path) << "{\"device\": \"" << ds.info.name
-                               << "\", \"servo_ticks\": " << r.servo_ticks
-                               << ", \"late_ticks\": " << r.late_ticks
-                               << ", \"poses_sent\": " << r.poses_sent
-                               << ", \"models_used\": " << r.models_used
-                               << ", \"max_force_n\": " << r.max_force_n
-                               << ", \"work_j\": " << device.energy_j()
-                               << ", \"latency_p50_ms\": " << p50 << ", \"latency_p99_ms\": " << p99
-                               << "}\n";
+    if (!json_path.empty()) {
+      const nlohmann::json figures = {
+          {"device", ds.info.name},       {"servo_ticks", r.servo_ticks},
+          {"late_ticks", r.late_ticks},   {"poses_sent", r.poses_sent},
+          {"models_used", r.models_used}, {"max_force_n", r.max_force_n},
+          {"work_j", device.energy_j()},  {"latency_p50_ms", p50},
+          {"latency_p99_ms", p99}};
+      std::ofstream(json_path) << figures.dump(2, ' ', false,
+                                               nlohmann::json::error_handler_t::replace)
+                               << "\n";
+    }
     if (!record_path.empty()) {
       std::ofstream out(record_path);
       out << "# hapfem-device " << ds.info.name << ": t_s x_m y_m z_m, one line per servo tick\n";

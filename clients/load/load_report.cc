@@ -2,7 +2,8 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <sstream>
+
+#include <nlohmann/json.hpp>
 
 namespace hapfem::client {
 namespace {
@@ -138,68 +139,83 @@ std::string SummaryText(const LoadResult& r, const LoadFigures& f) {
 
 std::string Json(const LoadResult& r, const LoadFigures& f,
                  const std::vector<std::string>& violations) {
-  std::ostringstream o;
+  using nlohmann::json;
   const LoadSettings& c = r.settings;
-  o << "{\n  \"settings\": {\"host\": \"" << c.host << "\", \"port\": " << c.port
-    << ", \"haptic\": " << c.haptic << ", \"viewers\": " << c.viewers
-    << ", \"observers\": " << c.observers << ", \"pose_rate_hz\": " << c.pose_rate_hz
-    << ", \"frame_rate_hz\": " << c.frame_rate_hz << ", \"motion\": \"" << c.motion.kind
-    << "\", \"duration_s\": " << c.duration_s << "},\n";
-  o << "  \"duration_s\": " << r.duration_s << ",\n";
-  o << "  \"totals\": {\"sessions\": " << f.sessions << ", \"connected\": " << f.connected
-    << ", \"datagrams_sent\": " << f.datagrams_sent
-    << ", \"datagrams_received\": " << f.datagrams_received << ", \"poses_sent\": " << f.poses_sent
-    << ", \"poses_answered\": " << f.poses_answered << ", \"poses_late\": " << f.poses_late
-    << ", \"contact_models_received\": " << f.models_received
-    << ", \"contact_models_lost\": " << f.models_lost
-    << ", \"contact_models_reordered\": " << f.models_reordered
-    << ", \"contact_model_loss\": " << f.model_loss
-    << ", \"frame_chunks_received\": " << f.frame_chunks_received
-    << ", \"frame_chunks_lost\": " << f.frame_chunks_lost
-    << ", \"frame_chunk_loss\": " << f.frame_chunk_loss
-    << ",\n    \"latency_ms\": {\"p50\": " << f.latency_p50_ms << ", \"p99\": " << f.latency_p99_ms
-    << ", \"p999\": " << f.latency_p999_ms << ", \"max\": " << f.latency_max_ms
-    << "}, \"rtt_ms_max\": " << f.rtt_ms_max << ", \"frames_completed\": " << f.frames_completed
-    << ", \"frames_seen\": " << f.frames_seen
-    << ", \"frame_completeness\": " << f.frame_completeness
-    << ", \"frame_rate_hz\": " << f.frame_rate_hz << "},\n";
-  o << "  \"server\": {\"read\": " << (f.server_ok ? "true" : "false")
-    << ", \"ticks_run\": " << f.ticks_run << ", \"ticks_missed\": " << f.ticks_missed
-    << ", \"ticks_late\": " << f.ticks_late << ", \"missed_fraction\": " << f.missed_fraction
-    << ", \"step_p99_ms\": " << f.step_p99_ms
-    << ", \"period_error_p99_ms\": " << f.period_error_p99_ms
-    << ", \"datagrams_dropped\": " << f.datagrams_dropped << "},\n";
-  o << "  \"sessions\": [";
-  for (size_t i = 0; i < r.sessions.size(); ++i) {
-    const SessionResult& s = r.sessions[i];
+  json out;
+  out["settings"] = {{"host", c.host},
+                     {"port", c.port},
+                     {"haptic", c.haptic},
+                     {"viewers", c.viewers},
+                     {"observers", c.observers},
+                     {"pose_rate_hz", c.pose_rate_hz},
+                     {"frame_rate_hz", c.frame_rate_hz},
+                     {"motion", c.motion.kind},
+                     {"duration_s", c.duration_s}};
+  out["duration_s"] = r.duration_s;
+  out["totals"] = {{"sessions", f.sessions},
+                   {"connected", f.connected},
+                   {"datagrams_sent", f.datagrams_sent},
+                   {"datagrams_received", f.datagrams_received},
+                   {"poses_sent", f.poses_sent},
+                   {"poses_answered", f.poses_answered},
+                   {"poses_late", f.poses_late},
+                   {"contact_models_received", f.models_received},
+                   {"contact_models_lost", f.models_lost},
+                   {"contact_models_reordered", f.models_reordered},
+                   {"contact_model_loss", f.model_loss},
+                   {"frame_chunks_received", f.frame_chunks_received},
+                   {"frame_chunks_lost", f.frame_chunks_lost},
+                   {"frame_chunk_loss", f.frame_chunk_loss},
+                   {"latency_ms",
+                    {{"p50", f.latency_p50_ms},
+                     {"p99", f.latency_p99_ms},
+                     {"p999", f.latency_p999_ms},
+                     {"max", f.latency_max_ms}}},
+                   {"rtt_ms_max", f.rtt_ms_max},
+                   {"frames_completed", f.frames_completed},
+                   {"frames_seen", f.frames_seen},
+                   {"frame_completeness", f.frame_completeness},
+                   {"frame_rate_hz", f.frame_rate_hz}};
+  out["server"] = {{"read", f.server_ok},
+                   {"ticks_run", f.ticks_run},
+                   {"ticks_missed", f.ticks_missed},
+                   {"ticks_late", f.ticks_late},
+                   {"missed_fraction", f.missed_fraction},
+                   {"step_p99_ms", f.step_p99_ms},
+                   {"period_error_p99_ms", f.period_error_p99_ms},
+                   {"datagrams_dropped", f.datagrams_dropped}};
+  json& sessions = out["sessions"] = json::array();
+  for (const SessionResult& s : r.sessions) {
     const ChannelCounts& contact = s.counters.channels[static_cast<size_t>(wire::Channel::Contact)];
-    o << (i ? ",\n" : "\n") << "    {\"name\": \"" << s.name
-      << "\", \"connected\": " << (s.connected ? "true" : "false") << ", \"closed\": \""
-      << ToString(s.close_reason) << "\", \"datagrams_sent\": " << s.counters.datagrams_sent
-      << ", \"datagrams_received\": " << s.counters.datagrams_received
-      << ", \"poses_sent\": " << s.counters.poses_sent
-      << ", \"contact_models\": " << contact.received
-      << ", \"contact_models_lost\": " << contact.lost
-      << ", \"frames_completed\": " << s.counters.frames_completed
-      << ", \"frames_seen\": " << s.frames_seen << ", \"rtt_ms\": " << s.smoothed_rtt_ns * 1e-6
-      << ", \"min_rtt_ms\": " << s.min_rtt_ns * 1e-6 << ", \"reject\": \"" << s.reject << "\"}";
+    sessions.push_back({{"name", s.name},
+                        {"connected", s.connected},
+                        {"closed", ToString(s.close_reason)},
+                        {"datagrams_sent", s.counters.datagrams_sent},
+                        {"datagrams_received", s.counters.datagrams_received},
+                        {"poses_sent", s.counters.poses_sent},
+                        {"contact_models", contact.received},
+                        {"contact_models_lost", contact.lost},
+                        {"frames_completed", s.counters.frames_completed},
+                        {"frames_seen", s.frames_seen},
+                        {"rtt_ms", s.smoothed_rtt_ns * 1e-6},
+                        {"min_rtt_ms", s.min_rtt_ns * 1e-6},
+                        {"reject", s.reject}});
   }
-  o << "\n  ],\n  \"windows\": [";
-  for (size_t i = 0; i < r.windows.size(); ++i) {
-    const LoadWindow& w = r.windows[i];
-    o << (i ? ",\n" : "\n") << "    {\"t_s\": " << w.t_s
-      << ", \"poses_answered\": " << w.poses_answered
-      << ", \"latency_p50_ms\": " << w.latency_p50_ms
-      << ", \"latency_p99_ms\": " << w.latency_p99_ms
-      << ", \"model_gap_p99_ms\": " << w.model_gap_p99_ms
-      << ", \"frames_completed\": " << w.frames_completed
-      << ", \"server_step_p99_ms\": " << w.server_step_p99_ms << "}";
+  json& windows = out["windows"] = json::array();
+  for (const LoadWindow& w : r.windows) {
+    windows.push_back({{"t_s", w.t_s},
+                       {"poses_answered", w.poses_answered},
+                       {"latency_p50_ms", w.latency_p50_ms},
+                       {"latency_p99_ms", w.latency_p99_ms},
+                       {"model_gap_p99_ms", w.model_gap_p99_ms},
+                       {"frames_completed", w.frames_completed},
+                       {"server_step_p99_ms", w.server_step_p99_ms}});
   }
-  o << "\n  ],\n  \"violations\": [";
-  for (size_t i = 0; i < violations.size(); ++i)
-    o << (i ? ", " : "") << "\"" << violations[i] << "\"";
-  o << "],\n  \"passed\": " << (violations.empty() ? "true" : "false") << "\n}\n";
-  return o.str();
+  out["violations"] = violations;
+  out["passed"] = violations.empty();
+  // NaN (a figure with no samples) is written as null; strings are escaped; bytes that are not
+  // UTF-8 (a server's reject detail) are replaced rather than thrown on.
+  return out.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
 }
 
 }  // namespace hapfem::client

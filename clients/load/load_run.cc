@@ -15,6 +15,8 @@
 namespace hapfem::client {
 namespace {
 
+constexpr int64_t kProgressIntervalNs = 1'000'000'000;  // LoadSettings::on_progress
+
 constexpr int64_t kMs = 1'000'000;
 
 // One session of the run and what is measured on it.
@@ -179,6 +181,7 @@ LoadResult RunLoad(const LoadSettings& s) {
   const int64_t window_ns = std::max<int64_t>(kMs, static_cast<int64_t>(s.window_s * 1e9));
   int64_t window_start = start;
   for (auto& e : entries) e->next_pose_ns = start;
+  int64_t next_progress_ns = start + kProgressIntervalNs;
   const auto close_window = [&](int64_t window_end) {
     LoadWindow w;
     w.t_s = (window_start - start) * 1e-9;
@@ -221,6 +224,20 @@ LoadResult RunLoad(const LoadSettings& s) {
     }
     pump(next_event - NowNs());
     if (NowNs() >= window_start + window_ns) close_window(window_start + window_ns);
+    if (s.on_progress && NowNs() >= next_progress_ns && next_progress_ns < end) {
+      LoadProgress p;
+      p.elapsed_s = (NowNs() - start) * 1e-9;
+      p.duration_s = s.duration_s;
+      p.sessions = static_cast<int>(entries.size());
+      for (const auto& e : entries) {
+        p.connected += e->connection->state() == ConnectionState::kConnected;
+        p.poses_answered += e->result.latencies_ns.size();
+        p.frames_completed += e->connection->counters().frames_completed;
+      }
+      if (!out.windows.empty()) p.latency_p99_ms = out.windows.back().latency_p99_ms;
+      s.on_progress(p);
+      next_progress_ns += kProgressIntervalNs;
+    }
   }
   if (window_start < end) close_window(end);
   out.duration_s = (NowNs() - start) * 1e-9;

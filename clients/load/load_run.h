@@ -5,6 +5,7 @@
 // own counters (/metrics) before and after.
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,15 @@
 #include "clients/statistics.h"
 
 namespace hapfem::client {
+
+/// Where a run stands, once a second (LoadSettings::on_progress).
+struct LoadProgress {
+  double elapsed_s = 0, duration_s = 0;
+  int connected = 0, sessions = 0;  // sessions up now, of those started
+  uint64_t poses_answered = 0;      // so far, all haptic sessions
+  uint64_t frames_completed = 0;    // so far, all viewers
+  double latency_p99_ms = 0;        // pose -> contact model over the last window
+};
 
 struct LoadSettings {
   std::string host = "127.0.0.1";
@@ -25,6 +35,9 @@ struct LoadSettings {
   double spacing_m = 0.05;           // haptic sessions' probes, side by side along x
   double window_s = 0.1;             // the time series' resolution
   double connect_timeout_s = 6.0;
+  /// Called on the run's thread once a second while the load runs (hapfem-load's progress
+  /// line); none: quiet.
+  std::function<void(const LoadProgress&)> on_progress;
 };
 
 struct SessionResult {

@@ -4,8 +4,11 @@
 //               --json load.json --plot load.png --max-latency-p99-ms 5 --max-loss 0.01
 // Exit status: 0 the run met every threshold given, 3 it did not, 2 bad flags or set-up.
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <string>
 
@@ -15,6 +18,34 @@
 #include "clients/load/load_report.h"
 #include "clients/load/load_run.h"
 #include "clients/probe_motion.h"
+
+namespace {
+
+// plot_load.py, found from where this program is: beside it in the build tree (CMake copies it
+// there), in the data folder when installed (HAPFEM_LOAD_DATA_FROM_BIN: the data folder
+// relative to the program's). Empty if neither holds it.
+std::filesystem::path PlotScript() {
+  std::error_code error;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", error);
+  if (error) return {};
+  for (const std::filesystem::path& candidate :
+       {self.parent_path() / HAPFEM_LOAD_DATA_FROM_BIN / "plot_load.py",
+        self.parent_path() / "plot_load.py"}) {
+    if (std::filesystem::is_regular_file(candidate, error)) return candidate;
+  }
+  return {};
+}
+
+void PrintProgress(const hapfem::client::LoadProgress& p) {
+  std::fprintf(stderr,
+               "hapfem-load: %.0f/%.0f s, %d/%d sessions up, %llu poses answered (p99 %.2f ms in "
+               "the last window), %llu frames\n",
+               p.elapsed_s, p.duration_s, p.connected, p.sessions,
+               static_cast<unsigned long long>(p.poses_answered), p.latency_p99_ms,
+               static_cast<unsigned long long>(p.frames_completed));
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace hapfem::client;
@@ -47,6 +78,10 @@ int main(int argc, char** argv) {
   app.add_option("--window", s.window_s, "time-series resolution, s (0.1)");
   app.add_option("--json", json_path, "write the figures as JSON here");
   app.add_option("--plot", plot_path, "write a PNG of latency and jitter over time here");
+  std::string progress = "auto";
+  app.add_option("--progress", progress,
+                 "a line a second on stderr: auto (when stderr is a terminal), on or off")
+      ->check(CLI::IsMember({"auto", "on", "off"}));
   app.add_option("--max-loss", t.max_loss, "fail above this loss of contact models or chunks");
   app.add_option("--max-latency-p99-ms", t.max_latency_p99_ms, "fail above this p99, ms");
   app.add_option("--max-latency-p999-ms", t.max_latency_p999_ms, "fail above this p99.9, ms");
@@ -72,6 +107,8 @@ int main(int argc, char** argv) {
     }
     s.motion.centre_m = *point;
   }
+  if (progress == "on" || (progress == "auto" && isatty(STDERR_FILENO)))
+    s.on_progress = PrintProgress;
   LoadResult result;
   try {
     result = RunLoad(s);
@@ -92,10 +129,14 @@ int main(int argc, char** argv) {
       data = plot_path + ".json";
       std::ofstream(data) << json;
     }
-    const std::string command = std::string("/usr/bin/python3 '") + HAPFEM_LOAD_PLOT_SCRIPT +
-                                "' '" + data + "' '" + plot_path + "'";
-    if (std::system(command.c_str()) != 0)
+    const std::filesystem::path script = PlotScript();
+    const std::string command =
+        "/usr/bin/python3 '" + script.string() + "' '" + data + "' '" + plot_path + "'";
+    if (script.empty()) {
+      std::fprintf(stderr, "hapfem-load: no plot: plot_load.py is not installed beside me\n");
+    } else if (std::system(command.c_str()) != 0) {
       std::fprintf(stderr, "hapfem-load: the plot failed (%s)\n", command.c_str());
+    }
   }
   return violations.empty() ? 0 : 3;
 }

@@ -33,8 +33,9 @@ target_compile_definitions(hapfem_examples_tests PRIVATE
   HAPFEM_VIEW="$<TARGET_FILE:hapfem-view>"
   HAPFEM_PYTHON_CLIENT="${PROJECT_SOURCE_DIR}/clients/python")
 find_package(PNG REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(hapfem_examples_tests PRIVATE hapfem_test_daemon PNG::PNG GTest::gtest_main
-                      hapfem_warnings)
+                      nlohmann_json::nlohmann_json hapfem_warnings)
 add_dependencies(hapfem_examples_tests hapfem-c-example hapfem-load hapfem-device hapfem-view)
 gtest_discover_tests(hapfem_examples_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
                      PROPERTIES TIMEOUT 120)

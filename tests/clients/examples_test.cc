@@ -1,7 +1,9 @@
 // The client examples (C, Python) and tools against the real hapfemd on 127.0.0.1: each runs
 // as its own process, bounded in time, and must exit 0 having felt a force or got its data.
 #include <gtest/gtest.h>
+
 #include <png.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <fstream>
@@ -34,11 +36,11 @@ TEST(ExamplesTest, ThePythonExampleFeelsAForceAndGetsTheMeshAndAFrame) {
   DaemonProcess daemon(DaemonConfigText(""));
   ASSERT_TRUE(daemon.running());
   std::string output;
-  const int status = RunProgram(
-      "/usr/bin/env",
-      {"PYTHONPATH=" HAPFEM_PYTHON_CLIENT, "/usr/bin/python3",
-       HAPFEM_PYTHON_CLIENT "/example.py", "--port", std::to_string(daemon.udp_port())},
-      60000, &output);
+  const int status =
+      RunProgram("/usr/bin/env",
+                 {"PYTHONPATH=" HAPFEM_PYTHON_CLIENT, "/usr/bin/python3",
+                  HAPFEM_PYTHON_CLIENT "/example.py", "--port", std::to_string(daemon.udp_port())},
+                 60000, &output);
   EXPECT_EQ(status, 0) << output;
   EXPECT_NE(output.find("haptic: connected, 1000 Hz"), std::string::npos) << output;
   EXPECT_NE(output.find("viewer: mesh of"), std::string::npos) << output;
@@ -86,10 +88,33 @@ TEST(ExamplesTest, TheLoadTestersShortRunPassesItsThresholds) {
                                 30000, &output);
   EXPECT_EQ(status, 0) << output;
   EXPECT_NE(output.find("4 connected"), std::string::npos) << output;
+  // Its output is a pipe, not a terminal: no progress lines.
+  EXPECT_EQ(output.find(" sessions up, "), std::string::npos) << output;
   std::ifstream in(json);
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  EXPECT_NE(text.find("\"passed\": true"), std::string::npos) << text;
-  EXPECT_NE(text.find("\"windows\": ["), std::string::npos);
+  const nlohmann::json figures = nlohmann::json::parse(in);  // throws if it is not JSON
+  EXPECT_EQ(figures["passed"], true) << figures.dump(2);
+  EXPECT_EQ(figures["sessions"].size(), 4u);
+  EXPECT_GE(figures["windows"].size(), 19u);  // 2 s in windows of 0.1 s
+  EXPECT_TRUE(figures["totals"]["latency_ms"]["p99"].is_number());
+}
+
+TEST(ExamplesTest, TheLoadTesterShowsItsProgressOnceASecond) {
+  DaemonProcess daemon(DaemonConfigText(""));
+  ASSERT_TRUE(daemon.running());
+  std::string output;
+  const int status = RunProgram(HAPFEM_LOAD,
+                                {"--port", std::to_string(daemon.udp_port()), "--http-port", "0",
+                                 "--duration", "3", "--progress", "on"},
+                                30000, &output);
+  EXPECT_EQ(status, 0) << output;
+  // At 1 s and 2 s into the 3 s run; the summary follows at the end.
+  EXPECT_NE(output.find("hapfem-load: 1/3 s, 1/1 sessions up, "), std::string::npos) << output;
+  EXPECT_NE(output.find("hapfem-load: 2/3 s, 1/1 sessions up, "), std::string::npos) << output;
+  size_t lines = 0;
+  for (size_t at = output.find(" sessions up, "); at != std::string::npos;
+       at = output.find(" sessions up, ", at + 1))
+    ++lines;
+  EXPECT_EQ(lines, 2u) << output;
 }
 
 TEST(ExamplesTest, TheLoadTesterExitsThreeWhenAThresholdIsMissed) {
@@ -121,12 +146,11 @@ TEST(ExamplesTest, TheDeviceBridgeTouchesTheBeamAndFeelsAForce) {
                                 30000, &output);
   EXPECT_EQ(status, 0) << output;
   std::ifstream in(json);
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const size_t at = text.find("\"work_j\": ");
-  ASSERT_NE(at, std::string::npos) << text;
-  const double work_j = std::stod(text.substr(at + 10));
+  const nlohmann::json figures = nlohmann::json::parse(in);
+  ASSERT_TRUE(figures["work_j"].is_number()) << figures.dump(2);
+  const double work_j = figures["work_j"];
   std::cout << "work of the rendered force on the device: " << work_j << " J\n";
-  EXPECT_LE(std::abs(work_j), 1e-3) << text;
+  EXPECT_LE(std::abs(work_j), 1e-3) << figures.dump(2);
 }
 
 // LeakSanitizer's reports in a program's output, but those of the GL driver: Mesa's driver is

@@ -5,6 +5,7 @@
 # free ports) and runs the tests with nunit-console.
 # Usage: run_csharp_tests.sh SOURCE_DIR HAPFEMD LIBRARY_DIR WORK_DIR
 set -euo pipefail
+. "$(dirname "$0")/../daemon.sh"
 source=$1 hapfemd=$2 library_dir=$3 work=$4
 package=$source/clients/unity/com.hapfem.client
 rm -rf "$work" && mkdir -p "$work"
@@ -19,22 +20,11 @@ mcs -nologo -warnaserror -target:library -out:"$work/HapfemSamples.dll" -r:"$wor
   "$source/tests/csharp/UnityEngineStub.cs" "$package"/Samples~/*/*.cs
 echo "run_csharp_tests: Hapfem.dll, its tests and the samples compiled"
 
-sed -e 's/^http_port = .*/http_port = 0/' "$source/configs/default.toml" >"$work/hapfemd.toml"
-"$hapfemd" --config "$work/hapfemd.toml" --port 0 >"$work/hapfemd.log" 2>&1 &
-daemon=$!
-trap 'kill "$daemon" 2>/dev/null; wait "$daemon" 2>/dev/null || true' EXIT
-port=""
-for _ in $(seq 300); do
-  port=$(sed -n 's/.*listening on udp 127\.0\.0\.1:\([0-9]*\).*/\1/p' "$work/hapfemd.log")
-  [ -n "$port" ] && break
-  kill -0 "$daemon" 2>/dev/null || break
-  sleep 0.1
-done
-[ -n "$port" ] || { echo "run_csharp_tests: hapfemd did not start" >&2; cat "$work/hapfemd.log" >&2; exit 1; }
+start_daemon "$hapfemd" "$source/configs/default.toml" "$work"
 
 cd "$work"
 # The library from the build tree, found by the name the dllmap gives (libhapfem_client.so.1).
-HAPFEM_PORT=$port LD_LIBRARY_PATH=$library_dir timeout 300 \
+HAPFEM_PORT=$daemon_port LD_LIBRARY_PATH=$library_dir timeout 300 \
   nunit-console -nologo -labels "$work/HapfemTests.dll" | tee "$work/nunit.log"
 # nunit-console 2.6 says "Tests run: N, Errors: E, Failures: F, ..." and exits non-zero on a
 # failure; the plain line below is for readers of CI's output.

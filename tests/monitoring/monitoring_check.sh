@@ -5,6 +5,7 @@
 # rules and the dashboard name is one a real hapfemd's /metrics lists (127.0.0.1, free ports).
 # Usage: monitoring_check.sh SOURCE_DIR HAPFEMD WORK_DIR
 set -euo pipefail
+. "$(dirname "$0")/../daemon.sh"
 source=$1 hapfemd=$2 work=$3
 monitoring=$source/configs/monitoring
 rm -rf "$work" && mkdir -p "$work"
@@ -26,20 +27,9 @@ PY
 promtool check rules "$work/dashboard-rules.yml"
 
 # The metrics a daemon serves, and those the files name.
-sed -e 's/^http_port = .*/http_port = 0/' "$source/configs/default.toml" >"$work/hapfemd.toml"
-"$hapfemd" --config "$work/hapfemd.toml" --port 0 >"$work/hapfemd.log" 2>&1 &
-daemon=$!
-trap 'kill "$daemon" 2>/dev/null; wait "$daemon" 2>/dev/null || true' EXIT
-http=""
-for _ in $(seq 300); do
-  http=$(sed -n 's/.*metrics http 127\.0\.0\.1:\([0-9]*\).*/\1/p' "$work/hapfemd.log")
-  [ -n "$http" ] && break
-  kill -0 "$daemon" 2>/dev/null || break
-  sleep 0.1
-done
-[ -n "$http" ] || { echo "monitoring_check: hapfemd did not start" >&2; cat "$work/hapfemd.log" >&2; exit 1; }
+start_daemon "$hapfemd" "$source/configs/default.toml" "$work"
 /usr/bin/python3 -c "import sys, urllib.request
-sys.stdout.write(urllib.request.urlopen('http://127.0.0.1:$http/metrics', timeout=10).read().decode())" \
+sys.stdout.write(urllib.request.urlopen('http://127.0.0.1:$daemon_http_port/metrics', timeout=10).read().decode())" \
   >"$work/metrics.txt"
 served=$(sed -n 's/^# TYPE \([a-z_0-9]*\) .*/\1/p' "$work/metrics.txt" | sort -u)
 named=$(cat "$monitoring/hapfem-alerts.yml" "$monitoring/hapfem-dashboard.json" |

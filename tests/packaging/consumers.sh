@@ -5,9 +5,11 @@
 #   - a CMake project with find_package(hapfem): a C++ program (hapfem::client) and the C
 #     example (hapfem::c_api);
 #   - the C example built with `cc ... $(pkg-config --cflags --libs hapfem_client)`;
-#   - the documented use in <hapfem/hapfem_client.h>, compiled as C.
+#   - the documented use in <hapfem/hapfem_client.h>, compiled as C;
+# and the installed hapfem-load draws its plot with the script installed beside it.
 # Usage: consumers.sh BUILD_DIR WORK_DIR SOURCE_DIR
 set -euo pipefail
+. "$(dirname "$0")/../daemon.sh"
 build=$1 work=$2 source=$3
 rm -rf "$work" && mkdir -p "$work"
 root=$work/root
@@ -22,19 +24,8 @@ config=$(find "$root" -path '*/hapfem/hapfemd.toml' | head -1)
 [ -n "$config" ] || { echo "consumers: no hapfem/hapfemd.toml installed" >&2; exit 1; }
 
 # The installed daemon on its installed config, on free ports.
-sed -e 's/^http_port = .*/http_port = 0/' "$config" >"$work/hapfemd.toml"
-"$prefix/bin/hapfemd" --config "$work/hapfemd.toml" --port 0 >"$work/hapfemd.log" 2>&1 &
-daemon=$!
-trap 'kill "$daemon" 2>/dev/null; wait "$daemon" 2>/dev/null || true' EXIT
-port=""
-for _ in $(seq 300); do
-  port=$(sed -n 's/.*listening on udp 127\.0\.0\.1:\([0-9]*\).*/\1/p' "$work/hapfemd.log")
-  [ -n "$port" ] && break
-  kill -0 "$daemon" 2>/dev/null || break
-  sleep 0.1
-done
-[ -n "$port" ] || { echo "consumers: the installed hapfemd did not start:" >&2; cat "$work/hapfemd.log" >&2; exit 1; }
-step "installed hapfemd on udp 127.0.0.1:$port"
+start_daemon "$prefix/bin/hapfemd" "$config" "$work"
+step "installed hapfemd on udp 127.0.0.1:$daemon_port"
 
 run() {  # a client, bounded in time, with the installed library on the loader's path
   step "run $*"
@@ -47,8 +38,8 @@ cmake -S "$source/tests/packaging/consumer" -B "$work/consumer" -G Ninja \
   -DCMAKE_PREFIX_PATH="$prefix" -DHAPFEM_C_EXAMPLE="$source/clients/c_api/example.c" \
   >"$work/consumer-configure.log"
 cmake --build "$work/consumer" >"$work/consumer-build.log"
-run "$work/consumer/press_cxx" "$port"
-run "$work/consumer/press_c" 127.0.0.1 "$port"
+run "$work/consumer/press_cxx" "$daemon_port"
+run "$work/consumer/press_c" 127.0.0.1 "$daemon_port"
 
 # 2. A C program with pkg-config.
 export PKG_CONFIG_PATH=$libdir/pkgconfig
@@ -56,7 +47,7 @@ step "cc example.c \$(pkg-config --cflags --libs hapfem_client): $(pkg-config --
 # shellcheck disable=SC2046
 cc -std=c11 -Wall -Wextra -Werror -o "$work/press_pkgconfig" "$source/clients/c_api/example.c" \
   $(pkg-config --cflags --libs hapfem_client) -lm
-run "$work/press_pkgconfig" 127.0.0.1 "$port"
+run "$work/press_pkgconfig" 127.0.0.1 "$daemon_port"
 
 # 3. The header's documented uses (from "Minimal use:" to "tests/packaging compiles"), as C.
 header=$(pkg-config --variable=includedir hapfem_client)/hapfem/hapfem_client.h
@@ -72,4 +63,11 @@ header=$(pkg-config --variable=includedir hapfem_client)/hapfem/hapfem_client.h
 step "compile the header's documented use"
 cc -std=c11 -Wall -Wextra -Werror -o "$work/header_example" "$work/header_example.c" \
   $(pkg-config --cflags --libs hapfem_client)
-step "all consumers felt a force"
+# 4. An installed tool finds its own data: hapfem-load's plot script, relative to itself.
+if grep -qF "$source/" "$prefix/bin/hapfem-load"; then
+  echo "consumers: the installed hapfem-load names a path of the source tree" >&2
+  exit 1
+fi
+run "$prefix/bin/hapfem-load" --port "$daemon_port" --http-port 0 --duration 1 --plot "$work/load.png"
+[ -s "$work/load.png" ] || { echo "consumers: the installed hapfem-load drew no plot" >&2; exit 1; }
+step "all consumers felt a force; the installed hapfem-load drew its plot"
