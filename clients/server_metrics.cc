@@ -1,10 +1,11 @@
 #include "clients/server_metrics.h"
 
-#include <netdb.h>
-#include <sys/socket.h>
-#include <sys/time.h>
-#include <unistd.h>
-
+#include <asio/connect.hpp>
+#include <asio/io_context.hpp>
+#include <asio/ip/tcp.hpp>
+#include <asio/read.hpp>
+#include <asio/write.hpp>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 
@@ -12,31 +13,29 @@ namespace hapfem::client {
 
 std::string HttpGet(const std::string& host, uint16_t port, const std::string& path,
                     int timeout_ms) {
-  addrinfo hints{};
-  hints.ai_family = AF_UNSPEC;
-  hints.ai_socktype = SOCK_STREAM;
-  addrinfo* found = nullptr;
-  if (getaddrinfo(host.c_str(), std::to_string(port).c_str(), &hints, &found) != 0) return "";
+  // Resolve, connect, send, read to the end, each step asynchronous on an io_context of its
+  // own, all bounded by one deadline.
+  asio::io_context io;
+  asio::ip::tcp::resolver resolver(io);
+  asio::ip::tcp::socket socket(io);
+  const std::string request = "GET " + path + " HTTP/1.0\r\nHost: " + host + "\r\n\r\n";
   std::string response;
-  for (addrinfo* a = found; a != nullptr && response.empty(); a = a->ai_next) {
-    const int fd = socket(a->ai_family, a->ai_socktype | SOCK_CLOEXEC, a->ai_protocol);
-    if (fd < 0) continue;
-    timeval timeout{timeout_ms / 1000, (timeout_ms % 1000) * 1000};
-    setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
-    setsockopt(fd, SOL_SOCKET, SO_SNDTIMEO, &timeout, sizeof timeout);
-    if (connect(fd, a->ai_addr, a->ai_addrlen) == 0) {
-      const std::string request = "GET " + path + " HTTP/1.0\r\nHost: " + host + "\r\n\r\n";
-      if (send(fd, request.data(), request.size(), MSG_NOSIGNAL) ==
-          static_cast<ssize_t>(request.size())) {
-        char buffer[4096];
-        ssize_t n;
-        while ((n = recv(fd, buffer, sizeof buffer, 0)) > 0) response.append(buffer, n);
-      }
-    }
-    close(fd);
-  }
-  freeaddrinfo(found);
-  return response;
+  bool complete = false;
+  resolver.async_resolve(host, std::to_string(port), [&](const std::error_code& e, auto found) {
+    if (e) return;
+    asio::async_connect(socket, found, [&](const std::error_code& connected, const auto&) {
+      if (connected) return;
+      asio::async_write(socket, asio::buffer(request), [&](const std::error_code& sent, size_t) {
+        if (sent) return;
+        asio::async_read(socket, asio::dynamic_buffer(response),
+                         [&](const std::error_code& read, size_t) {
+                           complete = read == asio::error::eof;  // HTTP/1.0: the server closes
+                         });
+      });
+    });
+  });
+  io.run_for(std::chrono::milliseconds(timeout_ms));
+  return complete ? response : "";
 }
 
 double MetricValue(const std::string& metrics, const std::string& name_and_labels) {

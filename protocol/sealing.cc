@@ -1,12 +1,13 @@
 #include "protocol/sealing.h"
 
 #include <sodium.h>
-#include <sys/stat.h>
 
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <stdexcept>
+#include <system_error>
 
 namespace hapfem::protocol {
 namespace {
@@ -57,16 +58,19 @@ Key Mix(const uint8_t* exchanged, const Key& pre_shared_key) {
 
 std::optional<Key> ReadKeyFile(const std::filesystem::path& path, std::string* error) {
   const std::string where = path.string() + ": ";
-  struct stat st {};
-  if (stat(path.c_str(), &st) != 0) {
+  std::error_code status_error;
+  const std::filesystem::file_status status = std::filesystem::status(path, status_error);
+  if (status_error || !std::filesystem::exists(status)) {
     *error = where + "cannot open key file";
     return std::nullopt;
   }
-  if (!S_ISREG(st.st_mode)) {
+  if (!std::filesystem::is_regular_file(status)) {
     *error = where + "the key file is not a regular file";
     return std::nullopt;
   }
-  if ((st.st_mode & 077) != 0) {
+  using std::filesystem::perms;
+  const perms others = perms::group_all | perms::others_all;
+  if ((status.permissions() & others) != perms::none) {
     *error = where + "the key file may be read by others than its owner (chmod 600 it)";
     return std::nullopt;
   }

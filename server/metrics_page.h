@@ -2,6 +2,10 @@
 // The daemon's metrics as Prometheus text (exposition format 0.0.4), served at /metrics, and
 // the one-line summary logged every few seconds. Names and meanings: docs/OPERATIONS.md
 // "Metrics". Network thread.
+//
+// Our own rather than Debian's prometheus-cpp: its Histogram::Observe takes a std::mutex (the
+// 1.x source), and the simulation thread records every tick's step and period error, where no
+// lock is allowed; LatencyHistogram records with relaxed atomics, and this page reads them.
 
 #include <string>
 
