@@ -69,6 +69,7 @@ hapfem: hapfem::c_api, hapfem::client) and hapfem_client.pc.")
 set(CPACK_DEBIAN_PYTHON_PACKAGE_SECTION python)
 set(CPACK_DEBIAN_PYTHON_PACKAGE_ARCHITECTURE all)
 set(CPACK_DEBIAN_PYTHON_PACKAGE_DEPENDS "python3 (>= 3.9), python3-flatbuffers, python3-numpy")
+set(CPACK_DEBIAN_PYTHON_PACKAGE_RECOMMENDS "python3-nacl")  # the sealed mode
 set(CPACK_COMPONENT_PYTHON_DESCRIPTION
 "hapfem client for Python 3
 A single-threaded client of hapfemd, the real-time soft-body simulation

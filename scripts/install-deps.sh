@@ -25,7 +25,7 @@ packages=(
   libglfw3-dev libpng-dev                   # hapfem-view: window + OpenGL, PNG screenshots
   xvfb xauth libgl1-mesa-dri libglx-mesa0   # hapfem-view headless (tests): X server, Mesa's GL
   python3-matplotlib                        # plots of the benchmark figures (/usr/bin/python3)
-  python3-flatbuffers python3-numpy         # the Python client's runtime
+  python3-flatbuffers python3-numpy python3-nacl   # the Python client's runtime (nacl: sealed)
   python3-venv python3-setuptools python3-wheel python3-pip   # its offline install (pip, venv)
   lintian dpkg-dev file                     # the Debian packages: checked, their Depends found
   prometheus                                # promtool: /metrics and the alert rules checked

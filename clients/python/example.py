@@ -3,7 +3,8 @@
 0.5 N, and a viewer session downloads the surface mesh and one vertex frame.
 
     PYTHONPATH=clients/python /usr/bin/python3 clients/python/example.py [--port 47600]
-    (or, with the package installed: python3 example.py [--host 127.0.0.1] [--port 47600])
+    (or, with the package installed: python3 example.py [--host 127.0.0.1] [--port 47600]
+     [--key-file hapfemd.key], the last for a daemon in the sealed mode)
 
 Exit status 0 when both worked (a force of at least 0.3 N felt; the mesh and a frame of the
 surface's size received), 1 otherwise.
@@ -13,11 +14,11 @@ import math
 import sys
 import time
 
-from hapfem_client import Session, SessionError, wire
+from hapfem_client import SealingError, Session, SessionError, read_key_file, wire
 
 
-def feel(host, port):
-    s = Session(host, port, name="hapfem-python-example")
+def feel(host, port, key):
+    s = Session(host, port, name="hapfem-python-example", key=key)
     w = s.connect()
     print(f"haptic: connected, {w['tick_rate_hz']:.0f} Hz, {w['vertex_count']} surface vertices")
     z, felt = 0.11, 0.0
@@ -38,9 +39,9 @@ def feel(host, port):
     return felt >= 0.3
 
 
-def view(host, port):
+def view(host, port, key):
     with Session(host, port, role=wire.ROLE_VIEWER, name="hapfem-python-viewer",
-                 streams=[(wire.STREAM_VERTEX_FRAMES, 30.0)], fetch_mesh=True) as s:
+                 streams=[(wire.STREAM_VERTEX_FRAMES, 30.0)], fetch_mesh=True, key=key) as s:
         deadline = time.monotonic() + 5.0
         while (s.mesh is None or s.frame is None) and time.monotonic() < deadline:
             s.poll(0.01)
@@ -58,10 +59,12 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--host", default="127.0.0.1")
     parser.add_argument("--port", type=int, default=47600)
+    parser.add_argument("--key-file", help="the server's pre-shared key: the sealed mode")
     a = parser.parse_args()
     try:
-        ok = feel(a.host, a.port) and view(a.host, a.port)
-    except SessionError as e:
+        key = read_key_file(a.key_file) if a.key_file else None
+        ok = feel(a.host, a.port, key) and view(a.host, a.port, key)
+    except (SessionError, SealingError) as e:
         print(f"example.py: {e}", file=sys.stderr)
         return 1
     return 0 if ok else 1

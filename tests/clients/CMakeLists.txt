@@ -46,3 +46,9 @@ add_test(NAME hapfem_python_package
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python_package.sh ${PROJECT_SOURCE_DIR}
                  $<TARGET_FILE:hapfemd> ${CMAKE_CURRENT_BINARY_DIR}/python_package)
 set_tests_properties(hapfem_python_package PROPERTIES TIMEOUT 300)
+
+# The Python client in the sealed mode against a sealed daemon (python3-nacl).
+add_test(NAME hapfem_python_sealed_mode
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python_sealed.sh ${PROJECT_SOURCE_DIR}
+                 $<TARGET_FILE:hapfemd> ${CMAKE_CURRENT_BINARY_DIR}/python_sealed)
+set_tests_properties(hapfem_python_sealed_mode PROPERTIES TIMEOUT 300)

@@ -9,7 +9,8 @@
 Needs flatbuffers and numpy (Debian's python3-flatbuffers, python3-numpy). The protocol's
 generated code is the package hapfem.wire, installed beside this one.
 """
-from . import wire
+from . import sealing, wire
+from .sealing import SealingError, read_key_file
 from .session import Session, SessionError, now_ns
 
-__all__ = ["Session", "SessionError", "now_ns", "wire"]
+__all__ = ["Session", "SessionError", "SealingError", "now_ns", "read_key_file", "sealing", "wire"]

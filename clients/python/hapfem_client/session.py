@@ -8,7 +8,7 @@ import time
 
 import numpy as np
 
-from . import wire
+from . import sealing, wire
 
 MS = 1_000_000
 
@@ -37,7 +37,10 @@ def _newer(a, b):
 class Session:
     def __init__(self, host="127.0.0.1", port=47600, role=wire.ROLE_HAPTIC,
                  name="hapfem-python", limits=(3.3, 400.0, 2.0), streams=(),
-                 fetch_mesh=False):
+                 fetch_mesh=False, key=None):
+        """key: the server's pre-shared key (32 bytes, e.g. sealing.read_key_file(path)): the
+        sealed mode, every datagram an AEAD box (docs/PROTOCOL.md section 11; python3-nacl).
+        None: the plain protocol."""
         self.role, self.name, self.limits = role, name, limits
         self.streams = list(streams)
         if role == wire.ROLE_HAPTIC:
@@ -74,6 +77,12 @@ class Session:
         self.frames_completed = 0
         self._frame_positions = None
         self._frame_of_vertex = None
+        # The sealed mode: the handshake's sealer, this session's key pair, and (after the
+        # Welcome) the session's sealer.
+        self._key = key
+        self._handshake = sealing.HandshakeSealer(key) if key is not None else None
+        self._key_pair = sealing.key_pair() if key is not None else None
+        self._session_sealer = None
 
     # ------------------------------------------------------------------ sending
     def _envelope(self, channel, sequence, now):
@@ -84,6 +93,8 @@ class Session:
             self._control_expected - 1 if self.connected else 0)
 
     def _send(self, data, now):
+        if self._handshake is not None:
+            data = (self._session_sealer or self._handshake).seal(data)
         try:
             self.socket.send(data)
         except OSError:
@@ -143,7 +154,8 @@ class Session:
                                          self.name, self.limits, self.streams)
             else:
                 data = wire.encode_connect(self._envelope(wire.CONTROL, 2, now), cookie,
-                                           self.role, self.name, self.limits, self.streams)
+                                           self.role, self.name, self.limits, self.streams,
+                                           self._key_pair[0] if self._key_pair else None)
             self._send(data, now)
             answer_by = min(deadline, time.monotonic() + interval_s)
             while time.monotonic() < answer_by:
@@ -166,6 +178,13 @@ class Session:
         w = r.message
         o = w.Object()
         self.session_id = w.SessionId()
+        if self._handshake is not None:
+            server_public = bytes(w.PublicKey(i) for i in range(w.PublicKeyLength()))
+            if len(server_public) != 32:
+                raise SessionError("sealed mode: the Welcome carries no server public key")
+            send, receive = sealing.client_session_keys(*self._key_pair, server_public,
+                                                        self._key)
+            self._session_sealer = sealing.SessionSealer(self.session_id, send, receive)
         self.welcome = {"tick_rate_hz": w.TickRateHz(), "object_id": o.ObjectId(),
                         "mesh_version": o.MeshVersion(), "vertex_count": o.VertexCount(),
                         "triangle_count": o.TriangleCount(),
@@ -212,6 +231,10 @@ class Session:
             data = self.socket.recv(2048)
         except (BlockingIOError, socket.timeout, TimeoutError, ConnectionRefusedError):
             return None
+        if self._handshake is not None:
+            data = self._unseal(data)
+            if data is None:
+                return None
         r = wire.decode(data)
         if r is None:
             return None
@@ -223,6 +246,15 @@ class Session:
             self._rtt_ns = max(0, now - e.echo_send_time_ns - e.echo_hold_ns)
         self._newest, self._newest_ns, self._last_received_ns = e, now, now
         return r
+
+    def _unseal(self, data):
+        """The plain datagram inside a sealed one, or None (not sealed, forged, replayed)."""
+        header = sealing.read_header(data)
+        if header is None:
+            return None
+        if header[0] == sealing.HANDSHAKE:
+            return self._handshake.open(data)
+        return self._session_sealer.open(data) if self._session_sealer else None
 
     def poll(self, timeout_s=0.0):
         """Handles every datagram that arrives within timeout_s (at least the waiting ones) and

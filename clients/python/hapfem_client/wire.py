@@ -111,13 +111,17 @@ def encode_hello(envelope, role, name, limits, streams):
         padding += max(1, HELLO_MIN_BYTES - len(data))
 
 
-def encode_connect(envelope, cookie, role, name, limits, streams):
+def encode_connect(envelope, cookie, role, name, limits, streams, public_key=None):
+    """public_key: the client's X25519 key for the sealed mode's session keys (32 bytes)."""
     builder = flatbuffers.Builder(512)
     hello = _hello_table(builder, role, name, limits, streams, 0)
     cookie_offset = builder.CreateByteVector(bytes(cookie))
+    key_offset = builder.CreateByteVector(bytes(public_key)) if public_key else None
     Connect.Start(builder)
     Connect.AddCookie(builder, cookie_offset)
     Connect.AddHello(builder, hello)
+    if key_offset is not None:
+        Connect.AddPublicKey(builder, key_offset)
     return _finish(builder, envelope, Message.Connect, Connect.End(builder))
 
 
