@@ -10,18 +10,31 @@ include(CMakePackageConfigHelpers)
 set(HAPFEM_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/hapfem)
 set(HAPFEM_DATA_DIR ${CMAKE_INSTALL_DATADIR}/hapfem)
 set(HAPFEM_DOC_DIR ${CMAKE_INSTALL_DATADIR}/doc/hapfem)
-# Debian keeps system units in /lib/systemd/system; under any other prefix they go beside it.
-if(CMAKE_INSTALL_PREFIX STREQUAL "/usr")
-  set(HAPFEM_SYSTEMD_UNIT_DIR /lib/systemd/system)
-else()
-  set(HAPFEM_SYSTEMD_UNIT_DIR lib/systemd/system)
-endif()
+# Installs FILES into the system folder `system` (e.g. /etc/hapfem) when the prefix chosen at
+# install time is /usr (a system install, the Debian packages), and into <prefix>/<local> for
+# any other prefix (cmake --install --prefix P writes nothing outside P). Decided when
+# installing, since --prefix overrides the configured prefix then.
+function(hapfem_install_system_files component system local)
+  set(rename)
+  cmake_parse_arguments(ARG "" "RENAME" "FILES" ${ARGN})
+  if(ARG_RENAME)
+    set(rename "RENAME ${ARG_RENAME}")
+  endif()
+  install(CODE "
+    if(CMAKE_INSTALL_PREFIX STREQUAL \"/usr\")
+      set(_hapfem_destination \"${system}\")
+    else()
+      set(_hapfem_destination \"\${CMAKE_INSTALL_PREFIX}/${local}\")
+    endif()
+    file(INSTALL DESTINATION \"\${_hapfem_destination}\" TYPE FILE ${rename}
+         FILES ${ARG_FILES})" COMPONENT ${component})
+endfunction()
 
 # ---- server: the daemon and the tools
 install(TARGETS hapfemd hapfem-load hapfem-device hapfem-view hapfem-sim
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT server)
-install(FILES configs/default.toml DESTINATION ${CMAKE_INSTALL_FULL_SYSCONFDIR}/hapfem
-        RENAME hapfemd.toml COMPONENT server)
+hapfem_install_system_files(server /etc/hapfem ${CMAKE_INSTALL_SYSCONFDIR}/hapfem
+  RENAME hapfemd.toml FILES ${PROJECT_SOURCE_DIR}/configs/default.toml)
 install(FILES configs/beam.toml configs/beam_fine.toml configs/cube.toml
         DESTINATION ${HAPFEM_DATA_DIR}/scenes COMPONENT server)
 install(FILES clients/load/plot_load.py DESTINATION ${HAPFEM_DATA_DIR} COMPONENT server)
@@ -32,8 +45,9 @@ install(FILES configs/monitoring/hapfem-dashboard.json configs/monitoring/hapfem
 file(READ configs/hapfemd-service-common.in HAPFEM_UNIT_COMMON)
 foreach(unit hapfemd.service hapfemd@.service)
   configure_file(configs/${unit}.in ${PROJECT_BINARY_DIR}/packaging/${unit} @ONLY)
-  install(FILES ${PROJECT_BINARY_DIR}/packaging/${unit}
-          DESTINATION ${HAPFEM_SYSTEMD_UNIT_DIR} COMPONENT server)
+  # Debian keeps system units in /lib/systemd/system.
+  hapfem_install_system_files(server /lib/systemd/system lib/systemd/system
+    FILES ${PROJECT_BINARY_DIR}/packaging/${unit})
 endforeach()
 install(FILES README.md docs/OPERATIONS.md docs/CONFIG.md docs/PROTOCOL.md docs/CLIENTS.md
               docs/HAPTICS.md docs/SOLVER.md docs/PERFORMANCE.md docs/ACCURACY.md

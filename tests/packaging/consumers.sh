@@ -16,6 +16,14 @@ root=$work/root
 step() { printf 'consumers: %s\n' "$*"; }
 cache() { sed -n "s|^$1:[A-Z]*=||p" "$build/CMakeCache.txt"; }
 
+# --prefix P puts everything under P, the config and the units too (at /usr they go to /etc
+# and /lib/systemd/system, as for the packages).
+step "cmake --install $build --prefix $work/prefix"
+cmake --install "$build" --prefix "$work/prefix" >"$work/install-prefix.log"
+for file in etc/hapfem/hapfemd.toml lib/systemd/system/hapfemd.service bin/hapfemd; do
+  [ -f "$work/prefix/$file" ] || { echo "consumers: --prefix installed no $file" >&2; exit 1; }
+done
+
 step "DESTDIR=$root cmake --install $build"
 DESTDIR=$root cmake --install "$build" >"$work/install.log"
 prefix=$root$(cache CMAKE_INSTALL_PREFIX)
