@@ -146,17 +146,25 @@ int main(int argc, char** argv) {
         static_cast<unsigned long long>(r.models_used),
         static_cast<unsigned long long>(contact.lost),
         static_cast<unsigned long long>(status.reconnects));
-    std::printf("force: largest %.3f N; work on the device %.6f J (<= 0: passive)\n", r.max_force_n,
-                device.energy_j());
+    // The verdict follows from the sign of the work the rendered force did on the device.
+    const double work_j = device.energy_j();
+    const bool passive = work_j <= 0.0;
+    std::printf("force: largest %.3f N; work on the device %+.6f J: %s\n", r.max_force_n, work_j,
+                passive ? "passive (no net energy put into the hand)"
+                        : "ACTIVE (the rendered force put net energy into the hand)");
     std::printf("pose -> model latency: p50 %.3f ms, p99 %.3f ms; round trip %.3f ms\n", p50, p99,
                 status.smoothed_rtt_ns * 1e-6);
     if (!json_path.empty()) {
-      const nlohmann::json figures = {
-          {"device", ds.info.name},       {"servo_ticks", r.servo_ticks},
-          {"late_ticks", r.late_ticks},   {"poses_sent", r.poses_sent},
-          {"models_used", r.models_used}, {"max_force_n", r.max_force_n},
-          {"work_j", device.energy_j()},  {"latency_p50_ms", p50},
-          {"latency_p99_ms", p99}};
+      const nlohmann::json figures = {{"device", ds.info.name},
+                                      {"servo_ticks", r.servo_ticks},
+                                      {"late_ticks", r.late_ticks},
+                                      {"poses_sent", r.poses_sent},
+                                      {"models_used", r.models_used},
+                                      {"max_force_n", r.max_force_n},
+                                      {"work_j", work_j},
+                                      {"passive", passive},
+                                      {"latency_p50_ms", p50},
+                                      {"latency_p99_ms", p99}};
       std::ofstream(json_path) << figures.dump(2, ' ', false,
                                                nlohmann::json::error_handler_t::replace)
                                << "\n";

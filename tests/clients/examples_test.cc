@@ -92,10 +92,10 @@ TEST(ExamplesTest, TheLoadTestersShortRunPassesItsThresholds) {
   EXPECT_EQ(output.find(" sessions up, "), std::string::npos) << output;
   std::ifstream in(json);
   const nlohmann::json figures = nlohmann::json::parse(in);  // throws if it is not JSON
-  EXPECT_EQ(figures["passed"], true) << figures.dump(2);
-  EXPECT_EQ(figures["sessions"].size(), 4u);
-  EXPECT_GE(figures["windows"].size(), 19u);  // 2 s in windows of 0.1 s
-  EXPECT_TRUE(figures["totals"]["latency_ms"]["p99"].is_number());
+  EXPECT_EQ(figures.at("passed"), true) << figures.dump(2);
+  EXPECT_EQ(figures.at("sessions").size(), 4u);
+  EXPECT_GE(figures.at("windows").size(), 19u);  // 2 s in windows of 0.1 s
+  EXPECT_TRUE(figures.at("totals").at("latency_ms").at("p99").is_number());
 }
 
 TEST(ExamplesTest, TheLoadTesterShowsItsProgressOnceASecond) {
@@ -147,10 +147,13 @@ TEST(ExamplesTest, TheDeviceBridgeTouchesTheBeamAndFeelsAForce) {
   EXPECT_EQ(status, 0) << output;
   std::ifstream in(json);
   const nlohmann::json figures = nlohmann::json::parse(in);
-  ASSERT_TRUE(figures["work_j"].is_number()) << figures.dump(2);
-  const double work_j = figures["work_j"];
+  ASSERT_TRUE(figures.at("work_j").is_number()) << figures.dump(2);  // at() throws if absent
+  const double work_j = figures.at("work_j");
   std::cout << "work of the rendered force on the device: " << work_j << " J\n";
   EXPECT_LE(std::abs(work_j), 1e-3) << figures.dump(2);
+  // The printed verdict is the sign of the work, whichever it is.
+  EXPECT_EQ(figures.at("passive"), work_j <= 0.0);
+  EXPECT_NE(output.find(work_j <= 0.0 ? ": passive (" : ": ACTIVE ("), std::string::npos) << output;
 }
 
 // LeakSanitizer's reports in a program's output, but those of the GL driver: Mesa's driver is
