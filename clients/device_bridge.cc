@@ -19,7 +19,7 @@ BridgeResult RunBridge(HapticDevice* device, Client* client, const BridgeSetting
   const int64_t start = NowNs();
   const int64_t ticks = static_cast<int64_t>(s.duration_s * s.servo_rate_hz);
   uint32_t newest_model = 0;
-  Eigen::Vector3d last = Eigen::Vector3d::Zero();
+  Eigen::Vector3d last = Eigen::Vector3d::Zero(), last_position = Eigen::Vector3d::Zero();
   for (int64_t tick = 0; tick < ticks; ++tick) {
     const int64_t due = start + tick * period_ns;
     std::this_thread::sleep_until(
@@ -28,6 +28,14 @@ BridgeResult RunBridge(HapticDevice* device, Client* client, const BridgeSetting
     if (now - due > period_ns) ++r.late_ticks;
     if (every_tick) every_tick((now - start) * 1e-9);
     const DeviceState state = device->Read();
+    // The force held since the last tick did its work along the path the device took since.
+    if (tick > 0) r.measured_work_j += last.dot(state.position_m - last_position);
+    last_position = state.position_m;
+    if (!device->ok()) {
+      device->Command(Eigen::Vector3d::Zero());
+      r.device_error = device->error();
+      break;
+    }
     if (tick % pose_every == 0) {
       protocol::ProbePose pose;
       const Eigen::Vector3d& p = state.position_m;

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <string>
 
 #include "clients/client.h"
 #include "clients/contact_renderer.h"
@@ -28,10 +29,14 @@ struct BridgeResult {
   uint64_t models_used = 0;       // contact models handed to the renderer
   double max_force_n = 0;         // rendered
   double max_force_change_n = 0;  // rendered, from one tick to the next
+  double measured_work_j = 0;     // each tick's force . the device's move until the next read, J
+  std::string device_error;       // why the loop stopped early: the device went away
 };
 
-/// Runs the loop for the settings' duration. `every_tick(t_s)` runs first in each tick (a
-/// scripted hand moves the simulated device's target there).
+/// Runs the loop for the settings' duration, or until the device is gone (!device->ok(): it is
+/// commanded zero, the loop ends with device_error; the server then ramps its force down as
+/// the poses stop). `every_tick(t_s)` runs first in each tick (a scripted hand moves the
+/// simulated device's target there).
 BridgeResult RunBridge(HapticDevice* device, Client* client, const BridgeSettings& settings,
                        const std::function<void(double t_s)>& every_tick);
 

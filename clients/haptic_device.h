@@ -37,6 +37,10 @@ class HapticDevice {
   virtual DeviceState Read() = 0;
   /// The force to render until the next tick, N, world frame (already within the limits).
   virtual void Command(const Eigen::Vector3d& force_n) = 0;
+  /// False once the device is gone (unplugged, an SDK error): the servo loop stops then.
+  virtual bool ok() const { return true; }
+  /// Why it is gone ("" while ok()).
+  virtual std::string error() const { return {}; }
 };
 
 }  // namespace hapfem::client

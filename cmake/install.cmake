@@ -33,6 +33,9 @@ endfunction()
 # ---- server: the daemon and the tools
 install(TARGETS hapfemd hapfem-load hapfem-device hapfem-view hapfem-sim
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT server)
+# hapfem-device's plugins, where it looks for them relative to itself (clients/device).
+install(TARGETS hapfem-device-sim-touch hapfem-device-sim-omega hapfem-device-dhd
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/hapfem/devices COMPONENT server)
 hapfem_install_system_files(server /etc/hapfem ${CMAKE_INSTALL_SYSCONFDIR}/hapfem
   RENAME hapfemd.toml FILES ${PROJECT_SOURCE_DIR}/configs/default.toml)
 install(FILES configs/beam.toml configs/beam_fine.toml configs/cube.toml
@@ -59,6 +62,7 @@ install(TARGETS hapfem_c EXPORT hapfemCApiTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT runtime NAMELINK_COMPONENT dev
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES clients/c_api/include/hapfem/hapfem_client.h
+              clients/device_plugins/include/hapfem/hapfem_device_plugin.h
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hapfem COMPONENT dev)
 install(TARGETS hapfem_client_portable hapfem_protocol_portable EXPORT hapfemClientTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev)

@@ -11,6 +11,7 @@ add_subdirectory(fuzz)
 add_subdirectory(packaging)
 add_subdirectory(csharp)
 add_subdirectory(monitoring)
+add_subdirectory(devices)
 
 if(HAPFEM_BUILD_BENCH)
 # hapfem-bench runs a small sweep and writes the JSON keys docs/PERFORMANCE.md describes (a

@@ -1,10 +1,10 @@
 // hapfem-device: the haptic device bridge (docs/CLIENTS.md). A servo loop at 1 kHz or more
-// renders hapfemd's contact models on a device. Ships a simulated device (a point mass held
-// by a scripted hand), so it runs anywhere; a real device plugs in through HapticDevice
-// (clients/haptic_device.h).
-//   hapfem-device --port 47600 --device touch --motion poke --centre 0.1,0,0.08 --depth 0.03
-// Exit status: 0 it ran (and felt --expect-force if given), 1 it felt less, 2 bad flags or no
-// session.
+// renders hapfemd's contact models on a device, loaded as a device plugin by name
+// (hapfem/hapfem_device_plugin.h): the simulated sim-touch and sim-omega (a point mass held by a
+// scripted hand) run anywhere.
+//   hapfem-device --port 47600 --device sim-touch --motion poke --centre 0.1,0,0.08 --depth 0.03
+// Exit status: 0 it ran (and felt --expect-force if given), 1 it felt less, 2 bad flags, no
+// device or no session, 3 the device went away during the run.
 
 #include <cstdio>
 #include <fstream>
@@ -16,9 +16,9 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "clients/device/plugin_device.h"
 #include "clients/device_bridge.h"
 #include "clients/probe_motion.h"
-#include "clients/simulated_device.h"
 #include "clients/statistics.h"
 
 int main(int argc, char** argv) {
@@ -37,8 +37,9 @@ int main(int argc, char** argv) {
   app.add_option("--host", host, "server (default 127.0.0.1)");
   app.add_option("--port", port, "server UDP port (default 47600)");
   app.add_option("--device", device_name,
-                 "simulated device: touch (3.3 N, 400 N/m) or omega "
-                 "(12 N, 5000 N/m)");
+                 "the device plugin, NAME[:OPTIONS] (libhapfem-device-NAME.so): sim-touch "
+                 "(3.3 N, 400 N/m), sim-omega (12 N, 5000 N/m); touch and omega are their "
+                 "short names");
   app.add_option("--servo-rate", bridge.servo_rate_hz, "servo loop rate, Hz (1000)")
       ->check(CLI::Range(100.0, 10000.0));
   app.add_option("--pose-rate", bridge.pose_rate_hz, "poses sent, Hz (1000)")
@@ -76,34 +77,33 @@ int main(int argc, char** argv) {
     }
     hand.centre_m = *point;
   }
-  SimulatedDeviceSettings ds;
-  if (device_name == "omega") {
-    ds.info = {"simulated omega.x", 12.0, 5000.0, 20.0};
-    ds.mass_kg = 0.3;
-    ds.damping_n_s_per_m = 1.0;
-  } else if (device_name != "touch") {
-    std::fprintf(stderr, "hapfem-device: --device %s: must be touch or omega\n",
-                 device_name.c_str());
-    return 2;
-  }
-  ds.servo_period_s = 1.0 / bridge.servo_rate_hz;
+  // NAME[:OPTIONS]; the simulated devices also by their short names, and told the servo rate.
+  const size_t colon = device_name.find(':');
+  std::string plugin = device_name.substr(0, colon);
+  std::string options = colon == std::string::npos ? "" : device_name.substr(colon + 1);
+  if (plugin == "touch" || plugin == "omega") plugin = "sim-" + plugin;
+  if (plugin.rfind("sim-", 0) == 0 && options.empty())
+    options = "rate=" + std::to_string(bridge.servo_rate_hz);
   bridge.renderer.use_stiffness = !zero_order_hold;
 
   try {
     ProbeMotion script(hand);
-    SimulatedDevice device(ds, script.At(0.0));
+    PluginDevice device(plugin, options);
+    const DeviceInfo device_info = device.info();
+    const bool simulated = device.SimulateHand(script.At(0.0));
     ClientSettings cs;
     cs.host = host;
     cs.port = port;
-    cs.connection.client_name = "hapfem-device (" + ds.info.name + ")";
+    cs.connection.client_name = "hapfem-device (" + device_info.name + ")";
     cs.reconnect.enabled = !no_reconnect;
     if (std::string error; !UseKeyFile(key_file, &cs.connection.key, &error)) {
       std::fprintf(stderr, "hapfem-device: --key-file %s\n", error.c_str());
       return 2;
     }
-    cs.connection.device_limits = hapfem::wire::DeviceLimits(
-        static_cast<float>(ds.info.max_force_n), static_cast<float>(ds.info.max_stiffness_n_per_m),
-        static_cast<float>(ds.info.max_damping_n_s_per_m));
+    cs.connection.device_limits =
+        hapfem::wire::DeviceLimits(static_cast<float>(device_info.max_force_n),
+                                   static_cast<float>(device_info.max_stiffness_n_per_m),
+                                   static_cast<float>(device_info.max_damping_n_s_per_m));
     std::mutex latency_mutex;
     std::vector<double> latencies_ms;
     cs.events.on_pose_answered = [&](uint32_t, int64_t ns) {
@@ -121,9 +121,9 @@ int main(int argc, char** argv) {
     if (!record_path.empty())
       poses.reserve(static_cast<size_t>(bridge.duration_s * bridge.servo_rate_hz) + 1);
     const BridgeResult r = RunBridge(&device, &client, bridge, [&](double t) {
-      device.set_hand_target(script.At(t));
+      if (simulated) device.SimulateHand(script.At(t));
       if (!record_path.empty() && poses.size() < poses.capacity())
-        poses.emplace_back(t, device.position());
+        poses.emplace_back(t, device.last_state().position_m);
     });
     const ClientStatus status = client.status();
     client.Close();
@@ -135,7 +135,7 @@ int main(int argc, char** argv) {
     const double p50 = Percentile(&l, 0.5), p99 = Percentile(&l, 0.99);
     const auto& contact =
         status.counters.channels[static_cast<size_t>(hapfem::wire::Channel::Contact)];
-    std::printf("hapfem-device: %s, %.0f Hz servo, %s for %.1f s\n", ds.info.name.c_str(),
+    std::printf("hapfem-device: %s, %.0f Hz servo, %s for %.1f s\n", device_info.name.c_str(),
                 bridge.servo_rate_hz, hand.kind.c_str(), bridge.duration_s);
     std::printf(
         "servo: %llu ticks, %llu late; %llu poses sent, %llu models rendered (%llu lost in the "
@@ -146,16 +146,23 @@ int main(int argc, char** argv) {
         static_cast<unsigned long long>(r.models_used),
         static_cast<unsigned long long>(contact.lost),
         static_cast<unsigned long long>(status.reconnects));
-    // The verdict follows from the sign of the work the rendered force did on the device.
-    const double work_j = device.energy_j();
+    // The verdict follows from the sign of the work the rendered force did on the device: a
+    // simulated device's own count, else the servo loop's (each force times the move it held
+    // for).
+    const double work_j = device.work_j().value_or(r.measured_work_j);
     const bool passive = work_j <= 0.0;
     std::printf("force: largest %.3f N; work on the device %+.6f J: %s\n", r.max_force_n, work_j,
                 passive ? "passive (no net energy put into the hand)"
                         : "ACTIVE (the rendered force put net energy into the hand)");
     std::printf("pose -> model latency: p50 %.3f ms, p99 %.3f ms; round trip %.3f ms\n", p50, p99,
                 status.smoothed_rtt_ns * 1e-6);
+    if (!r.device_error.empty()) {
+      std::fprintf(stderr, "hapfem-device: the device went away after %llu ticks: %s\n",
+                   static_cast<unsigned long long>(r.servo_ticks), r.device_error.c_str());
+      return 3;
+    }
     if (!json_path.empty()) {
-      const nlohmann::json figures = {{"device", ds.info.name},
+      const nlohmann::json figures = {{"device", device_info.name},
                                       {"servo_ticks", r.servo_ticks},
                                       {"late_ticks", r.late_ticks},
                                       {"poses_sent", r.poses_sent},
@@ -171,7 +178,8 @@ int main(int argc, char** argv) {
     }
     if (!record_path.empty()) {
       std::ofstream out(record_path);
-      out << "# hapfem-device " << ds.info.name << ": t_s x_m y_m z_m, one line per servo tick\n";
+      out << "# hapfem-device " << device_info.name
+          << ": t_s x_m y_m z_m, one line per servo tick\n";
       out.precision(9);
       for (const auto& [t, p] : poses)
         out << t << ' ' << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';

@@ -78,4 +78,6 @@ if grep -qF "$source/" "$prefix/bin/hapfem-load"; then
 fi
 run "$prefix/bin/hapfem-load" --port "$daemon_port" --http-port 0 --duration 1 --plot "$work/load.png"
 [ -s "$work/load.png" ] || { echo "consumers: the installed hapfem-load drew no plot" >&2; exit 1; }
-step "all consumers felt a force; the installed hapfem-load drew its plot"
+# 5. The installed hapfem-device finds its plugins relative to itself.
+run "$prefix/bin/hapfem-device" --port "$daemon_port" --device sim-touch --duration 1 --no-reconnect
+step "all consumers felt a force; the installed hapfem-load drew its plot, hapfem-device ran"

@@ -36,6 +36,8 @@ for package in hapfem "$runtime" libhapfem-client-dev python3-hapfem; do
 done
 
 has hapfem /usr/bin/hapfemd /usr/bin/hapfem-load /usr/bin/hapfem-device /usr/bin/hapfem-view \
+  '/usr/lib/[^/]+/hapfem/devices/libhapfem-device-sim-touch.so' \
+  '/usr/lib/[^/]+/hapfem/devices/libhapfem-device-dhd.so' \
   /etc/hapfem/hapfemd.toml /lib/systemd/system/hapfemd.service \
   '/lib/systemd/system/hapfemd@.service' /usr/share/hapfem/scenes/beam.toml \
   /usr/share/doc/hapfem/copyright /usr/share/doc/hapfem/OPERATIONS.md \
