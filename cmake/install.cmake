@@ -35,6 +35,7 @@ install(TARGETS hapfemd hapfem-load hapfem-device hapfem-view hapfem-sim
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT server)
 # hapfem-device's plugins, where it looks for them relative to itself (clients/device).
 install(TARGETS hapfem-device-sim-touch hapfem-device-sim-omega hapfem-device-dhd
+                hapfem-device-openhaptics
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/hapfem/devices COMPONENT server)
 hapfem_install_system_files(server /etc/hapfem ${CMAKE_INSTALL_SYSCONFDIR}/hapfem
   RENAME hapfemd.toml FILES ${PROJECT_SOURCE_DIR}/configs/default.toml)

@@ -3,8 +3,6 @@
 // opened (dlopen, symbols by dlsym), so nothing of the SDK is needed to build hapfem. Units are
 // the SDK's own: metres, m/s, newtons, N m; the device frame is the SDK's.
 //   hapfem-device --device dhd[:max_force=12,max_stiffness=5000,max_damping=20]
-#include <dlfcn.h>
-
 #include <hapfem/hapfem_device_plugin.h>
 
 #include <cmath>
@@ -13,7 +11,12 @@
 #include <new>
 #include <string>
 
+#include "clients/device_plugins/sdk_library.h"
+
 namespace {
+
+using hapfem::device_plugins::OpenSdk;
+using hapfem::device_plugins::Resolve;
 
 // The SDK's C entry points (dhdc.h); the trailing char is the device ID, -1 for the default.
 struct Dhd {
@@ -43,13 +46,6 @@ struct hapfem_device {
 };
 
 namespace {
-
-template <typename F>
-bool Resolve(void* library, const char* symbol, F* out, std::string* missing) {
-  *out = reinterpret_cast<F>(dlsym(library, symbol));
-  if (*out == nullptr) *missing = symbol;
-  return *out != nullptr;
-}
 
 // Rotation matrix (row-major, device frame) to a unit quaternion (w, x, y, z).
 void Quaternion(const double m[3][3], double q[4]) {
@@ -82,13 +78,11 @@ hapfem_device* Open(const char* options, char* error, size_t error_size) {
     delete d;
     return nullptr;
   };
-  d->library = dlopen(kLibrary, RTLD_NOW | RTLD_LOCAL);
-  if (d->library == nullptr) {
-    return fail(std::string("dhd: ") + kLibrary +
-                " not found: install Force Dimension's SDK and put its lib/release folder on "
-                "LD_LIBRARY_PATH (" +
-                dlerror() + ")");
-  }
+  std::string why;
+  d->library = OpenSdk(
+      "dhd", kLibrary,
+      "install Force Dimension's SDK and put its lib/release folder on LD_LIBRARY_PATH", &why);
+  if (d->library == nullptr) return fail(why);
   std::string missing;
   Dhd& s = d->dhd;
   if (!Resolve(d->library, "dhdOpen", &s.open, &missing) ||
