@@ -1,5 +1,5 @@
 #pragma once
-// The device side of the haptic contract (DESIGN.md 3.5, docs/PROTOCOL.md "The haptic
+// The device side of the haptic contract (docs/HAPTICS.md, docs/PROTOCOL.md "The haptic
 // contract"): a servo loop next to the motors, at 1 kHz or more, renders the force from the
 // newest local contact model the server sent, not from the network:
 //   F(x) = F0 + K (x - x0),   dx = x - x0 held within the model's validity radius,

@@ -1,5 +1,5 @@
 #pragma once
-// Stateless handshake cookies (docs/PROTOCOL.md section 5, DESIGN.md section 6): a cookie is
+// Stateless handshake cookies (docs/PROTOCOL.md section 5, docs/RELIABILITY.md): a cookie is
 //   issue time (8 bytes, ms, little-endian) || HMAC-SHA-256(key, issue time || address || port)
 // truncated to 24 bytes, 32 bytes in all. The server keeps no per-address state before the
 // cookie comes back: checking it needs only the key. The key rotates every lifetime; cookies

@@ -1,7 +1,7 @@
 #pragma once
 // The simulation thread's loop: sleep to the next absolute deadline, start the tick that is
 // due (skipping, not catching up, the ones that are too late: TickSchedule), run it, and
-// measure its period error and step time. DESIGN.md section 2; docs/OPERATIONS.md "The loop".
+// measure its period error and step time. docs/OPERATIONS.md "The loop".
 
 #include <atomic>
 #include <cstdint>

@@ -1,5 +1,5 @@
 #pragma once
-// What the haptic device is sent (DESIGN.md §6 "force safety"): a missed tick repeats the last
+// What the haptic device is sent (docs/RELIABILITY.md): a missed tick repeats the last
 // safe force for up to `hold_ticks`, then the force ramps linearly to zero over `ramp_ticks`;
 // a non-finite force is replaced by zero at once (and the ramp state reset); magnitude and
 // per-tick change are clamped. A guard starts disarmed and sends zero until the computed force

@@ -1,5 +1,5 @@
 #pragma once
-// The network side's ledger (DESIGN.md section 6): every datagram received is applied or
+// The network side's ledger (docs/RELIABILITY.md): every datagram received is applied or
 // counted under exactly one drop reason, so received = applied + sum of drops, exactly.
 // Network thread writes; the metrics page reads on the same thread.
 

@@ -1,5 +1,5 @@
 #pragma once
-// Token buckets for the server's caps (DESIGN.md section 6): over a cap, drop and count, never
+// Token buckets for the server's caps (docs/RELIABILITY.md): over a cap, drop and count, never
 // queue. SourceRateLimiter keeps one bucket per slot of a fixed table indexed by a keyed hash of
 // the source address, so it holds no per-address state and a flood from many addresses cannot
 // grow it (addresses that collide share a bucket). Network thread only.

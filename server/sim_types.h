@@ -1,6 +1,6 @@
 #pragma once
-// What the network side and the simulation thread hand each other (DESIGN.md section 2): probe
-// inputs through one triple buffer per probe slot, commands through an SPSC queue, and one
+// What the network side and the simulation thread hand each other (docs/OPERATIONS.md "The loop"):
+// probe inputs through one triple buffer per probe slot, commands through an SPSC queue, and one
 // TickOutput per tick through a triple buffer. All plain values of fixed size: nothing here
 // allocates when copied.
 

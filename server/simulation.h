@@ -1,6 +1,6 @@
 #pragma once
-// The body of every tick (the simulation thread's work, DESIGN.md section 2): apply commands,
-// take the newest pose of each probe, step the body with the probes' proxies in contact
+// The body of every tick (the simulation thread's work, docs/OPERATIONS.md "The loop"): apply
+// commands, take the newest pose of each probe, step the body with the probes' proxies in contact
 // (ProxyContact), guard each probe's force (ForceGuard), publish the TickOutput and, at the
 // frame rate, the surface.
 //
@@ -76,7 +76,7 @@ class Simulation final : public TickBody {
   ForceGuard guards_[kMaxProbes];
   uint64_t commands_applied_ = 0;
   int64_t ticks_run_ = 0, ticks_missed_ = 0;  // the loop's accounting, as the ticks arrive
-  uint64_t body_resets_ = 0;                   // TickOutput::body_resets
+  uint64_t body_resets_ = 0;                  // TickOutput::body_resets
   bool paused_ = false;
   bool shutting_down_ = false;
   bool finished_ = false;

@@ -1,8 +1,8 @@
 #pragma once
 // A lock-free triple buffer: one writer thread publishes whole values, one reader thread takes
 // the newest one; neither ever waits for the other, and the reader never sees a torn value
-// (DESIGN.md section 2). Three slots: the writer's, the reader's, and the one in between that
-// changes hands by an atomic exchange. Values are sized at construction (copies of `initial`),
+// (docs/OPERATIONS.md "The loop"). Three slots: the writer's, the reader's, and the one in between
+// that changes hands by an atomic exchange. Values are sized at construction (copies of `initial`),
 // so publishing allocates nothing as long as the writer only overwrites in place.
 
 #include <array>

@@ -1,6 +1,6 @@
 #pragma once
 // Solver values <-> wire structs (float32 on the wire, double in the solver). server/ is the one
-// place that translates between them (STYLE.md "Layout").
+// place that translates between them (README.md "Layout").
 
 #include <array>
 

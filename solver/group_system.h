@@ -1,5 +1,5 @@
 #pragma once
-// One group of the grouped corotated FEM ([Local Volume FEM], DESIGN.md section 3.2): its node
+// One group of the grouped corotated FEM ([Local Volume FEM], docs/SOLVER.md): its node
 // copies, lumped masses and constant implicit-Euler system, written for y = R^T x^{i+1}:
 //   A_j y = (1 + dt alpha) M_j R_j^T x_bar + dt^2 K_j X_j + dt^2 R_j^T f_c,     x^{i+1} = R_j y
 //   A_j   = (1 + dt alpha) M_j + dt^2 K_j    (fixed DOFs removed; factored once, at load)
@@ -11,7 +11,7 @@
 // with K_fc the coupling of free rows to fixed copies (A_j X_j = (1 + dt alpha) M_j X_j +
 // dt^2 K_j X_j on the free rows, and K_j X_j = K_ff X_f + K_fc X_c).
 //
-// [Local Volume FEM]: "Local Volume Based Corotated FEM" (../shared/paper/).
+// [Local Volume FEM]: "Local Volume Based Corotated FEM".
 
 #include <memory>
 #include <vector>
@@ -69,7 +69,7 @@ class GroupSystem {
   /// interface nodes. Load time.
   Eigen::MatrixXd InterfaceCompliance() const;
 
-  /// Steps 1-3 of DESIGN.md 3.2 for this group: prediction with external forces (paper eq. 6),
+  /// Steps 1-3 of docs/SOLVER.md for this group: prediction with external forces (paper eq. 6),
   /// one rotation by shape matching ([4] of the paper: Mueller et al. 2005), warm-started,
   /// and the constant-force part of the right-hand side. Realtime-safe.
   /// @param load_scale multiplies the external force (1: the model's loads).

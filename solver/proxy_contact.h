@@ -1,5 +1,5 @@
 #pragma once
-// Haptic contact (DESIGN.md 3.5): each probe is a rigid tool (sphere or capsule) held by a
+// Haptic contact (docs/HAPTICS.md): each probe is a rigid tool (sphere or capsule) held by a
 // proxy, a massless copy of the tool tied to the device pose by a virtual coupling (spring k_c,
 // damper b_c, both capped by the device's limits). The proxy never enters the body: proxy and
 // surface meet through unilateral constraints solved within the step, with the body's own

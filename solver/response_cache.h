@@ -2,7 +2,7 @@
 // A fixed number of slots, each holding the three columns of a constant system's inverse for
 // one node (its response to a unit force, GroupSystem::UnitResponse), computed when a contact
 // first needs them and kept until the least recently used slot is taken for another node.
-// The contact compliance W = H A^-1 H^T is built from them (DESIGN.md 3.5). Storage is
+// The contact compliance W = H A^-1 H^T is built from them (docs/HAPTICS.md). Storage is
 // allocated once; lookups and insertions allocate nothing.
 
 #include <cstdint>

@@ -1,4 +1,4 @@
-// hapfem-accuracy: the paper's experiments as numbers (DESIGN.md section 5).
+// hapfem-accuracy: the paper's experiments as numbers (docs/ACCURACY.md).
 //   Fig. 2  beam under 5x its weight at rest: grouped (1, 2, 4, 8 groups, both bind modes),
 //           the corotated reference and linear FEM, errors relative to the reference.
 //   Fig. 3  cube hanging under 200x its weight, released: recovery to rest.

@@ -152,7 +152,7 @@ struct StabilityCell {
 
 std::vector<StabilityCell> RunStability(const io::SceneConfig& config, bool quick) {
   const std::vector<DeviceModel> devices = {
-      // Effective mass and damping are this bench's assumptions; limits as DESIGN.md 3.5.
+      // Effective mass and damping are this bench's assumptions; limits as docs/HAPTICS.md.
       {"Touch", 0.05, 0.2, 3.3, 400.0},
       {"omega.x", 0.3, 1.0, 12.0, 5000.0},
   };

@@ -1,5 +1,5 @@
 #pragma once
-// The paper's experiments ([Local Volume FEM] section 4, DESIGN.md section 5) as reusable
+// The paper's experiments ([Local Volume FEM] section 4, docs/ACCURACY.md) as reusable
 // pieces: the scenes, running a solver to rest, and the error measures. Used by the accuracy
 // program (bench/accuracy) and by the tests, so both measure the same thing.
 
