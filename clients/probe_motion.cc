@@ -9,6 +9,15 @@
 
 namespace hapfem::client {
 
+MotionSettings DeviceHandPoke() {
+  MotionSettings m;
+  m.kind = "poke";
+  m.centre_m = {0.1, 0.0, 0.08};
+  m.depth_m = 0.03;
+  m.period_s = 3.0;
+  return m;
+}
+
 std::optional<Eigen::Vector3d> ParsePoint(const std::string& text) {
   double x, y, z;
   char rest;

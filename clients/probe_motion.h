@@ -29,6 +29,10 @@ struct MotionSettings {
   uint32_t seed = 1;
 };
 
+/// The hand hapfem-device's simulated devices follow by default: a poke from 8 cm down to 5 cm
+/// above x = 0.1 m on the default beam, every 3 s (the fake SDKs' devices in tests/ too).
+MotionSettings DeviceHandPoke();
+
 /// A point given on a command line as "x,y,z" (metres); nullopt if it is not three finite
 /// numbers.
 std::optional<Eigen::Vector3d> ParsePoint(const std::string& text);

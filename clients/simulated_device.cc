@@ -4,6 +4,14 @@
 
 namespace hapfem::client {
 
+SimulatedDeviceSettings SimulatedOmegaSettings() {
+  SimulatedDeviceSettings s;
+  s.info = {"simulated omega.x", 12.0, 5000.0, 20.0};
+  s.mass_kg = 0.3;
+  s.damping_n_s_per_m = 1.0;
+  return s;
+}
+
 SimulatedDevice::SimulatedDevice(const SimulatedDeviceSettings& settings,
                                  const Eigen::Vector3d& start_m)
     : s_(settings), x_(start_m), hand_target_(start_m) {

@@ -18,6 +18,10 @@ struct SimulatedDeviceSettings {
   int substeps = 10;
 };
 
+/// The simulated omega.x (docs/HAPTICS.md): the default settings (a Touch) with a Force
+/// Dimension omega.x's limits and a heavier, more damped mechanism (assumed figures).
+SimulatedDeviceSettings SimulatedOmegaSettings();
+
 class SimulatedDevice final : public HapticDevice {
  public:
   SimulatedDevice(const SimulatedDeviceSettings& settings, const Eigen::Vector3d& start_m);

@@ -26,11 +26,7 @@ int main(int argc, char** argv) {
   std::string host = "127.0.0.1", device_name = "touch", centre, json_path, record_path;
   uint16_t port = 47600;
   BridgeSettings bridge;
-  MotionSettings hand;
-  hand.kind = "poke";
-  hand.centre_m = {0.1, 0.0, 0.08};
-  hand.depth_m = 0.03;
-  hand.period_s = 3.0;
+  MotionSettings hand = DeviceHandPoke();
   bool zero_order_hold = false;
   double expect_force_n = 0.0;
   CLI::App app{"hapfem-device: renders hapfemd's contact models on a haptic device"};

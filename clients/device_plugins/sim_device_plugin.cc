@@ -24,15 +24,10 @@ namespace {
 
 using hapfem::client::SimulatedDeviceSettings;
 
-// The presets: a 3D Systems Touch and a Force Dimension omega.x, as docs/HAPTICS.md models them.
+// The presets: a 3D Systems Touch (the default settings) and a Force Dimension omega.x.
 SimulatedDeviceSettings Preset() {
-  SimulatedDeviceSettings s;
-  if (std::strcmp(HAPFEM_SIM_DEVICE, "sim-omega") == 0) {
-    s.info = {"simulated omega.x", 12.0, 5000.0, 20.0};
-    s.mass_kg = 0.3;
-    s.damping_n_s_per_m = 1.0;
-  }
-  return s;
+  return std::strcmp(HAPFEM_SIM_DEVICE, "sim-omega") == 0 ? hapfem::client::SimulatedOmegaSettings()
+                                                          : SimulatedDeviceSettings{};
 }
 
 hapfem_device* Open(const char* options, char* error, size_t error_size) {

@@ -9,34 +9,23 @@
 #include <memory>
 #include <string>
 
-#include "clients/probe_motion.h"
 #include "clients/simulated_device.h"
+#include "fake_hand.h"
 
 namespace {
 
-using hapfem::client::MotionSettings;
 using hapfem::client::ProbeMotion;
 using hapfem::client::SimulatedDevice;
 using hapfem::client::SimulatedDeviceSettings;
 
-constexpr double kServoPeriodS = 1e-3;  // each dhdSetForceAndTorque integrates one period
+using hapfem::testing::kFakeServoPeriodS;
 
 struct FakeDevice {
-  FakeDevice() : motion(Hand()), device(Settings(), motion.At(0.0)) {}
-  static MotionSettings Hand() {
-    MotionSettings m;
-    m.kind = "poke";
-    m.centre_m = {0.1, 0.0, 0.08};
-    m.depth_m = 0.03;
-    m.period_s = 3.0;
-    return m;
-  }
+  FakeDevice() : motion(hapfem::client::DeviceHandPoke()), device(Settings(), motion.At(0.0)) {}
   static SimulatedDeviceSettings Settings() {
-    SimulatedDeviceSettings s;
-    s.info = {"omega.3", 12.0, 5000.0, 20.0};
-    s.mass_kg = 0.3;
-    s.damping_n_s_per_m = 1.0;
-    s.servo_period_s = kServoPeriodS;
+    SimulatedDeviceSettings s = hapfem::client::SimulatedOmegaSettings();
+    s.info.name = "omega.3";
+    s.servo_period_s = kFakeServoPeriodS;
     return s;
   }
   ProbeMotion motion;
@@ -123,7 +112,7 @@ FAKE_DHD_API int dhdSetForceAndTorque(double fx, double fy, double fz, double, d
                                       char id) {
   if (!Present(id)) return -1;
   // The hand moves on with the servo tick; the force acts only once forces are enabled.
-  fake->t_s += kServoPeriodS;
+  fake->t_s += kFakeServoPeriodS;
   fake->device.set_hand_target(fake->motion.At(fake->t_s));
   const Eigen::Vector3d f =
       fake->forces_enabled ? Eigen::Vector3d(fx, fy, fz) : Eigen::Vector3d::Zero();

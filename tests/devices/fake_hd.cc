@@ -16,29 +16,20 @@
 #include <vector>
 
 #include "clients/device_plugins/hd_api.h"
-#include "clients/probe_motion.h"
 #include "clients/simulated_device.h"
+#include "fake_hand.h"
 
 namespace {
 
 using namespace hapfem::hd_api;  // NOLINT: the SDK's own names
-constexpr double kServoPeriodS = 1e-3;
 constexpr double kMillimetresPerMetre = 1e3;
 
 struct Fake {
-  Fake() : motion(Hand()), device(Settings(), motion.At(0.0)) {}
-  static hapfem::client::MotionSettings Hand() {
-    hapfem::client::MotionSettings m;
-    m.kind = "poke";
-    m.centre_m = {0.1, 0.0, 0.08};
-    m.depth_m = 0.03;
-    m.period_s = 3.0;
-    return m;
-  }
+  Fake() : motion(hapfem::client::DeviceHandPoke()), device(Settings(), motion.At(0.0)) {}
   static hapfem::client::SimulatedDeviceSettings Settings() {
     hapfem::client::SimulatedDeviceSettings s;  // the Touch: 3.3 N, 400 N/m, 2 N s/m
     s.info.name = "Touch";
-    s.servo_period_s = kServoPeriodS;
+    s.servo_period_s = hapfem::testing::kFakeServoPeriodS;
     return s;
   }
   hapfem::client::ProbeMotion motion;
@@ -115,7 +106,7 @@ FAKE_HD_API void hdEndFrame(HHD) {
   if (!fake) return;
   // The frame's force acts for one servo period; the hand moves on.
   fake->in_frame = false;
-  fake->t_s += kServoPeriodS;
+  fake->t_s += hapfem::testing::kFakeServoPeriodS;
   fake->device.set_hand_target(fake->motion.At(fake->t_s));
   fake->device.Command(fake->forces ? fake->force : Eigen::Vector3d::Zero());
 }
