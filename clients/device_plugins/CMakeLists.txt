@@ -8,7 +8,7 @@ function(hapfem_add_device_plugin name)
   target_include_directories(hapfem-device-${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include
                              ${PROJECT_SOURCE_DIR})
   target_link_options(hapfem-device-${name} PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined)
-  target_link_libraries(hapfem-device-${name} PRIVATE hapfem_warnings)
+  target_link_libraries(hapfem-device-${name} PRIVATE Eigen3::Eigen hapfem_warnings)
   add_dependencies(hapfem-device hapfem-device-${name})
 endfunction()
 

@@ -5,7 +5,8 @@
 //   hapfem-device --device dhd[:max_force=12,max_stiffness=5000,max_damping=20]
 #include <hapfem/hapfem_device_plugin.h>
 
-#include <cmath>
+#include <Eigen/Geometry>
+
 #include <cstdio>
 #include <cstring>
 #include <new>
@@ -46,28 +47,6 @@ struct hapfem_device {
 };
 
 namespace {
-
-// Rotation matrix (row-major, device frame) to a unit quaternion (w, x, y, z).
-void Quaternion(const double m[3][3], double q[4]) {
-  const double trace = m[0][0] + m[1][1] + m[2][2];
-  if (trace > 0) {
-    const double s = 0.5 / std::sqrt(trace + 1.0);
-    q[0] = 0.25 / s;
-    q[1] = (m[2][1] - m[1][2]) * s;
-    q[2] = (m[0][2] - m[2][0]) * s;
-    q[3] = (m[1][0] - m[0][1]) * s;
-    return;
-  }
-  int i = 0;
-  if (m[1][1] > m[0][0]) i = 1;
-  if (m[2][2] > m[i][i]) i = 2;
-  const int j = (i + 1) % 3, k = (i + 2) % 3;
-  const double s = 2.0 * std::sqrt(1.0 + m[i][i] - m[j][j] - m[k][k]);
-  q[0] = (m[k][j] - m[j][k]) / s;
-  q[1 + i] = 0.25 * s;
-  q[1 + j] = (m[j][i] + m[i][j]) / s;
-  q[1 + k] = (m[k][i] + m[i][k]) / s;
-}
 
 hapfem_device* Open(const char* options, char* error, size_t error_size) {
   hapfem_device* d = new (std::nothrow) hapfem_device;
@@ -161,7 +140,13 @@ int Read(hapfem_device* d, hapfem_device_state* state) {
     return Lost(d, "dhdGetLinearVelocity");
   double frame[3][3];
   if (d->dhd.get_orientation_frame(frame, d->id) < 0) return Lost(d, "dhdGetOrientationFrame");
-  Quaternion(frame, state->orientation);
+  // Row-major, the end effector's frame in the device's.
+  using RowMajor3d = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
+  const Eigen::Quaterniond q{Eigen::Matrix3d(Eigen::Map<const RowMajor3d>(&frame[0][0]))};
+  state->orientation[0] = q.w();
+  state->orientation[1] = q.x();
+  state->orientation[2] = q.y();
+  state->orientation[3] = q.z();
   state->buttons = 0;
   for (int b = 0; b < kButtons; ++b)
     if (d->dhd.get_button(b, d->id) > 0) state->buttons |= 1u << b;

@@ -8,8 +8,9 @@
 //   hapfem-device --device openhaptics[:DEVICE_NAME]   (the configuration's name; default one)
 #include <hapfem/hapfem_device_plugin.h>
 
+#include <Eigen/Geometry>
+
 #include <atomic>
-#include <cmath>
 #include <cstdio>
 #include <new>
 #include <string>
@@ -112,16 +113,13 @@ HDCallbackCode Servo(void* data) {
     s.position_m[i] = p[i] * kMetresPerMillimetre;
     s.velocity_m_per_s[i] = v[i] * kMetresPerMillimetre;
   }
-  // The rotation's columns are t[0..2], t[4..6], t[8..10]: m(r, c) = t[4c + r].
-  const auto m = [&](int r, int c) { return t[4 * c + r]; };
-  const double trace = m(0, 0) + m(1, 1) + m(2, 2);
-  const double w = std::sqrt(std::fmax(0.0, 1.0 + trace)) / 2.0;
-  s.orientation[0] = w;
-  if (w > 1e-6) {
-    s.orientation[1] = (m(2, 1) - m(1, 2)) / (4 * w);
-    s.orientation[2] = (m(0, 2) - m(2, 0)) / (4 * w);
-    s.orientation[3] = (m(1, 0) - m(0, 1)) / (4 * w);
-  }
+  // The transform is column-major 4x4; its upper-left 3x3 is the rotation.
+  const Eigen::Matrix4d transform = Eigen::Map<const Eigen::Matrix4d>(t);
+  const Eigen::Quaterniond q{Eigen::Matrix3d(transform.topLeftCorner<3, 3>())};
+  s.orientation[0] = q.w();
+  s.orientation[1] = q.x();
+  s.orientation[2] = q.y();
+  s.orientation[3] = q.z();
   s.buttons = static_cast<uint32_t>(buttons);
   d->state.Write(s);
   return HD_CALLBACK_CONTINUE;
