@@ -213,11 +213,11 @@ std::optional<uint32_t> Client::CopyFrame(std::span<float> positions_m, size_t* 
 }
 
 std::optional<uint32_t> Client::CopyFrame(std::vector<float>* positions_m) const {
+  // Sized to the frame, then copied into (the lock is recursive: one critical section).
   std::lock_guard lock(mutex_);
-  if (connection_->counters().frames_completed == 0) return std::nullopt;
-  const std::span<const float> p = connection_->frame_positions();
-  positions_m->assign(p.begin(), p.end());
-  return connection_->newest_frame();
+  positions_m->resize(connection_->frame_positions().size());
+  size_t floats = 0;
+  return CopyFrame(std::span<float>(*positions_m), &floats);
 }
 
 ClientStatus Client::status() const {

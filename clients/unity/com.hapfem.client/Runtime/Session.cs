@@ -28,20 +28,38 @@ namespace Hapfem
         public HapfemException(Result result, string message) : base(message) { Result = result; }
     }
 
-    /// <summary>What to connect to and as what (hapfem_config; defaults from the library).</summary>
+    /// <summary>What to connect to and as what (hapfem_config), with the library's defaults
+    /// (hapfem_config_default: 127.0.0.1:47600, haptic, the Touch's limits, every event).</summary>
     public sealed class SessionConfig
     {
-        public string Host = "127.0.0.1";
-        public ushort Port = 47600;
-        public Role Role = Role.Haptic;
+        public string Host;
+        public ushort Port;
+        public Role Role;
         public string ClientName = "hapfem-csharp";
         // The device's limits (haptic sessions); the server clamps to them.
-        public double MaxForceN = 3.3, MaxStiffnessNPerM = 400.0, MaxDampingNSPerM = 2.0;
+        public double MaxForceN, MaxStiffnessNPerM, MaxDampingNSPerM;
         // Requested stream rates, Hz (0: not wanted).
         public double ProxyStatesHz, VertexFramesHz, StatsHz;
         public bool FetchMesh;
-        // Which events to queue: bits 1 << EventKind; all by default.
-        public uint EventMask = 0x3f;
+        // Which events to queue: bits 1 << EventKind.
+        public uint EventMask;
+
+        public SessionConfig()
+        {
+            NativeConfig c;
+            NativeMethods.hapfem_config_default(out c);
+            Host = Marshal.PtrToStringAnsi(c.Host);
+            Port = c.Port;
+            Role = (Role)c.Role;
+            MaxForceN = c.MaxForceN;
+            MaxStiffnessNPerM = c.MaxStiffnessNPerM;
+            MaxDampingNSPerM = c.MaxDampingNSPerM;
+            ProxyStatesHz = c.ProxyStatesHz;
+            VertexFramesHz = c.VertexFramesHz;
+            StatsHz = c.StatsHz;
+            FetchMesh = c.FetchMesh != 0;
+            EventMask = c.EventMask;
+        }
     }
 
     public sealed class Session : IDisposable
