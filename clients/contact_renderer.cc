@@ -1,6 +1,7 @@
 #include "clients/contact_renderer.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include <Eigen/Eigenvalues>
 
@@ -8,6 +9,9 @@ namespace hapfem::client {
 namespace {
 
 Eigen::Vector3d FromWire(const wire::Vec3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
+
+// Below this stiffness along its force a model is a force without a spring: it stores nothing.
+constexpr double kSpringlessN_per_m = 1.0;
 
 }  // namespace
 
@@ -69,8 +73,8 @@ Eigen::Vector3d ContactRenderer::Evaluate(const LocalContactModel& m,
   return f;
 }
 
-Eigen::Vector3d ContactRenderer::Render(const Eigen::Vector3d& x_m, int64_t now_ns) {
-  if (!has_model_) return last_ = Eigen::Vector3d::Zero();
+Eigen::Vector3d ContactRenderer::ModelForce(const Eigen::Vector3d& x_m, int64_t now_ns) {
+  if (!has_model_) return Eigen::Vector3d::Zero();
   Eigen::Vector3d f = Evaluate(current_, x_m);
   if (fade_tick_ < settings_.crossfade_ticks) {
     const double a = static_cast<double>(fade_tick_ + 1) / settings_.crossfade_ticks;
@@ -81,13 +85,82 @@ Eigen::Vector3d ContactRenderer::Render(const Eigen::Vector3d& x_m, int64_t now_
     ++expired_ticks_;
     f *= RampFactor();
   }
-  const double n = f.norm();
-  if (n > settings_.max_force_n) f *= settings_.max_force_n / n;
-  if (!f.allFinite()) f.setZero();
+  return f;
+}
+
+Eigen::Vector3d ContactRenderer::ClampedToTheDevice(const Eigen::Vector3d& force_n) const {
+  if (!force_n.allFinite()) return Eigen::Vector3d::Zero();
+  const double n = force_n.norm();
+  return n > settings_.max_force_n ? Eigen::Vector3d(force_n * (settings_.max_force_n / n))
+                                   : force_n;
+}
+
+double ContactRenderer::StoredEnergy(const Eigen::Vector3d& force_n) const {
+  // The rendering as a spring along its force, k_n = -f^T K f / |f|^2, saturating at the
+  // device's force limit F_max: |F|^2 / (2 k_n) up to it, F_max / k_n per newton beyond.
+  const double f2 = force_n.squaredNorm();
+  if (f2 <= 0) return 0.0;
+  const double k_n = -force_n.dot(current_.stiffness_n_per_m * force_n) / f2;
+  if (k_n <= kSpringlessN_per_m) return 0.0;
+  const double f = std::sqrt(f2), held = std::min(f, settings_.max_force_n);
+  return (0.5 * held * held + settings_.max_force_n * (f - held)) / k_n;
+}
+
+Eigen::Vector3d ContactRenderer::PassivityDamping(const Eigen::Vector3d& x_m, int64_t now_ns,
+                                                  double deficit_j) const {
+  const Eigen::Vector3d dx = x_m - last_x_;
+  // A servo loop catching up after a late tick runs its ticks back to back: the velocity is
+  // taken over at least one nominal period.
+  const double dt_s = std::max((now_ns - last_ns_) * 1e-9, settings_.servo_period_s);
+  const double dx2 = dx.squaredNorm();
+  if (!has_position_ || dx2 <= 0 || deficit_j <= 0) return Eigen::Vector3d::Zero();
+  // A damper -alpha v that takes the deficit out over the next tick if the device repeats its
+  // last move: alpha v . dx = deficit.
+  const double alpha = std::min(settings_.max_damping_n_s_per_m, deficit_j * dt_s / dx2);
+  return -alpha * dx / dt_s;
+}
+
+Eigen::Vector3d ContactRenderer::Render(const Eigen::Vector3d& x_m, int64_t now_ns) {
+  // The passivity observer: the force held since the last tick worked along the move since.
+  if (has_position_ && x_m.allFinite()) {
+    const Eigen::Vector3d dx = x_m - last_x_;
+    observed_energy_j_ -= last_.dot(dx);
+    dissipated_energy_j_ -= last_damping_.dot(dx);
+  }
+  const Eigen::Vector3d model = ModelForce(x_m, now_ns);
+  Eigen::Vector3d f = ClampedToTheDevice(model);
+  // The rendering may give back what is stored in its spring, no more: a surplus (what the
+  // body dissipated) is forgotten over surplus_memory_s, not kept to be spent on a later
+  // oscillation; a deficit (what the delay and the zero-order hold generated) is taken out.
+  // Held at the force limit, the spring still stores what the hand does against it.
+  const double stored_j = StoredEnergy(model);
+  if (model.norm() <= settings_.max_force_n && observed_energy_j_ > stored_j) {
+    const double dt_s = has_position_ ? std::max((now_ns - last_ns_) * 1e-9, 0.0) : 0.0;
+    observed_energy_j_ =
+        stored_j + (observed_energy_j_ - stored_j) * std::exp(-dt_s / settings_.surplus_memory_s);
+  }
+  Eigen::Vector3d damping = Eigen::Vector3d::Zero();
+  if (settings_.passivity_control && x_m.allFinite()) {
+    double deficit_j = stored_j - observed_energy_j_;
+    damping = PassivityDamping(x_m, now_ns, deficit_j);
+    // What the damper, held within the device's limit, cannot take out, the spring gives up:
+    // its force is scaled so that it stores no more than it was given.
+    const Eigen::Vector3d dx = x_m - last_x_;
+    deficit_j += damping.dot(dx);
+    if (deficit_j > 0 && stored_j > 0)
+      f *= std::sqrt(std::max(0.0, stored_j - deficit_j) / stored_j);
+  }
+  f = ClampedToTheDevice(f + damping);
   const Eigen::Vector3d change = f - last_;
   const double c = change.norm();
   if (c > settings_.max_change_n_per_tick)
     f = last_ + change * (settings_.max_change_n_per_tick / c);
+  if (x_m.allFinite()) {
+    last_x_ = x_m;
+    last_ns_ = now_ns;
+    has_position_ = true;
+  }
+  last_damping_ = damping;
   return last_ = f;
 }
 

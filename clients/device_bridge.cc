@@ -13,6 +13,8 @@ BridgeResult RunBridge(HapticDevice* device, Client* client, const BridgeSetting
   RendererSettings rs = s.renderer;
   rs.max_force_n = info.max_force_n;
   rs.max_stiffness_n_per_m = info.max_stiffness_n_per_m;
+  rs.max_damping_n_s_per_m = info.max_damping_n_s_per_m;
+  rs.servo_period_s = 1.0 / s.servo_rate_hz;
   ContactRenderer renderer(rs);
   const int64_t period_ns = static_cast<int64_t>(1e9 / s.servo_rate_hz);
   const int pose_every = std::max(1, static_cast<int>(s.servo_rate_hz / s.pose_rate_hz + 0.5));
@@ -63,6 +65,7 @@ BridgeResult RunBridge(HapticDevice* device, Client* client, const BridgeSetting
     last = f;
     ++r.servo_ticks;
   }
+  r.dissipated_j = renderer.dissipated_energy_j();
   return r;
 }
 

@@ -19,7 +19,7 @@ struct BridgeSettings {
   double servo_rate_hz = 1000.0;
   double pose_rate_hz = 1000.0;  // poses sent, at most the servo rate
   double duration_s = 5.0;
-  RendererSettings renderer;  // its limits are set from the device's
+  RendererSettings renderer;  // its limits (force, stiffness, damping) are set from the device's
 };
 
 struct BridgeResult {
@@ -30,6 +30,7 @@ struct BridgeResult {
   double max_force_n = 0;         // rendered
   double max_force_change_n = 0;  // rendered, from one tick to the next
   double measured_work_j = 0;     // each tick's force . the device's move until the next read, J
+  double dissipated_j = 0;        // taken out by the renderer's passivity controller, J
   std::string device_error;       // why the loop stopped early: the device went away
 };
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <exception>
 #include <memory>
@@ -499,6 +500,25 @@ int hapfem_renderer_render(hapfem_renderer* renderer, const double x_m[3], int64
       renderer->renderer.Render(Eigen::Vector3d(x_m[0], x_m[1], x_m[2]), now_ns);
   for (int i = 0; i < 3; ++i) force_n[i] = f[i];
   return HAPFEM_OK;
+}
+
+int hapfem_renderer_set_passivity(hapfem_renderer* renderer, int enabled,
+                                  double max_damping_n_s_per_m) {
+  if (renderer == nullptr)
+    return Fail(HAPFEM_E_ARGUMENT, "hapfem_renderer_set_passivity: null renderer");
+  if (!(max_damping_n_s_per_m > 0) || !std::isfinite(max_damping_n_s_per_m))
+    return Fail(HAPFEM_E_ARGUMENT,
+                "hapfem_renderer_set_passivity: max_damping_n_s_per_m must be > 0, got " +
+                    std::to_string(max_damping_n_s_per_m));
+  hapfem::client::RendererSettings s = renderer->renderer.settings();
+  s.passivity_control = enabled != 0;
+  s.max_damping_n_s_per_m = max_damping_n_s_per_m;
+  renderer->renderer = hapfem::client::ContactRenderer(s);
+  return HAPFEM_OK;
+}
+
+double hapfem_renderer_dissipated_energy_j(const hapfem_renderer* renderer) {
+  return renderer == nullptr ? 0.0 : renderer->renderer.dissipated_energy_j();
 }
 
 // Engine conventions (hapfem_client.h). Each is a relabelling of axes by a reflection M

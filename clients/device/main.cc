@@ -49,6 +49,9 @@ int main(int argc, char** argv) {
   app.add_option("--period", hand.period_s, "poke / circle period, s (3)");
   app.add_option("--replay", hand.replay_file, "pose file for --motion replay");
   app.add_flag("--zero-order-hold", zero_order_hold, "render the force alone, not F + K dx");
+  bool no_passivity = false;
+  app.add_flag("--no-passivity", no_passivity,
+               "render the model without the time-domain passivity controller (docs/HAPTICS.md)");
   std::string key_file;
   app.add_option("--key-file", key_file,
                  "the server's pre-shared key (security.key_file): the sealed mode");
@@ -81,6 +84,7 @@ int main(int argc, char** argv) {
   if (plugin.rfind("sim-", 0) == 0 && options.empty())
     options = "rate=" + std::to_string(bridge.servo_rate_hz);
   bridge.renderer.use_stiffness = !zero_order_hold;
+  bridge.renderer.passivity_control = !no_passivity;
 
   try {
     ProbeMotion script(hand);
@@ -150,6 +154,8 @@ int main(int argc, char** argv) {
     std::printf("force: largest %.3f N; work on the device %+.6f J: %s\n", r.max_force_n, work_j,
                 passive ? "passive (no net energy put into the hand)"
                         : "ACTIVE (the rendered force put net energy into the hand)");
+    std::printf("passivity controller: %s, %.6f J dissipated\n", no_passivity ? "off" : "on",
+                r.dissipated_j);
     std::printf("pose -> model latency: p50 %.3f ms, p99 %.3f ms; round trip %.3f ms\n", p50, p99,
                 status.smoothed_rtt_ns * 1e-6);
     if (!r.device_error.empty()) {
@@ -166,6 +172,8 @@ int main(int argc, char** argv) {
                                       {"max_force_n", r.max_force_n},
                                       {"work_j", work_j},
                                       {"passive", passive},
+                                      {"passivity_control", !no_passivity},
+                                      {"dissipated_j", r.dissipated_j},
                                       {"latency_p50_ms", p50},
                                       {"latency_p99_ms", p99}};
       std::ofstream(json_path) << figures.dump(2, ' ', false,

@@ -46,6 +46,34 @@ TEST(CApiTest, BadArgumentsAreRefusedWithAnError) {
   EXPECT_EQ(hapfem_get_state(nullptr, &state), HAPFEM_E_ARGUMENT);
 }
 
+TEST(CApiTest, TheRenderersPassivityControllerIsOnByDefaultAndCanBeSet) {
+  // 2 N up at z = 10 mm, found with the device already there: nothing stored, so the
+  // controller renders nothing until the hand pushes; without it, F0 at once.
+  hapfem_contact_model model{};
+  model.pose_position_m[2] = 0.01;
+  model.force_n[2] = 2.0;
+  model.stiffness_n_per_m[8] = -400.0;
+  model.validity_radius_m = 0.005;
+  model.expires_ns = 1'000'000'000;
+  const double x[3] = {0, 0, 0.01};
+  double f[3] = {1, 1, 1};
+  hapfem_renderer* r = hapfem_renderer_create(3.3, 400.0);
+  ASSERT_NE(r, nullptr);
+  ASSERT_EQ(hapfem_renderer_set_model(r, &model), HAPFEM_OK);
+  ASSERT_EQ(hapfem_renderer_render(r, x, 0, f), HAPFEM_OK);
+  EXPECT_EQ(f[2], 0.0);
+  EXPECT_EQ(hapfem_renderer_dissipated_energy_j(r), 0.0);
+  EXPECT_EQ(hapfem_renderer_set_passivity(r, 1, 0.0), HAPFEM_E_ARGUMENT);
+  EXPECT_NE(std::string(hapfem_last_error()).find("max_damping_n_s_per_m"), std::string::npos);
+  ASSERT_EQ(hapfem_renderer_set_passivity(r, 0, 20.0), HAPFEM_OK);
+  ASSERT_EQ(hapfem_renderer_set_model(r, &model), HAPFEM_OK);
+  ASSERT_EQ(hapfem_renderer_render(r, x, 0, f), HAPFEM_OK);
+  EXPECT_NEAR(f[2], 1.0, 1e-12);  // from zero by the 1 N per tick slew clamp
+  EXPECT_EQ(hapfem_renderer_set_passivity(nullptr, 1, 2.0), HAPFEM_E_ARGUMENT);
+  EXPECT_EQ(hapfem_renderer_dissipated_energy_j(nullptr), 0.0);
+  hapfem_renderer_destroy(r);
+}
+
 TEST(CApiTest, TheLibrarysAbiIsTheHeadersAndAShortConfigIsRefused) {
   EXPECT_EQ(hapfem_abi_version(), static_cast<uint32_t>(HAPFEM_ABI_VERSION));
   hapfem_config config;

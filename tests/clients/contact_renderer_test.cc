@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "clients/simulated_device.h"
+
 namespace hapfem::client {
 namespace {
 
@@ -25,6 +27,7 @@ RendererSettings Settings() {
   s.max_force_n = 3.3;
   s.max_stiffness_n_per_m = 400;
   s.max_change_n_per_tick = 100;  // off, but in SlewsAtMostItsClampPerTick
+  s.passivity_control = false;    // the model's own rules; the controller has tests below
   return s;
 }
 
@@ -144,6 +147,111 @@ TEST(ContactRendererTest, TakesAContactModelMessage) {
   EXPECT_EQ(local.stiffness_n_per_m(2, 2), -300);
   EXPECT_NEAR(local.validity_radius_m, 0.004, 1e-9);
   EXPECT_EQ(local.expires_ns, 42);
+}
+
+// A wall at z = 0 of 400 N/m (force up below it), pressed by the simulated Touch whose hand
+// pulls it to 10 mm below the wall and holds it there, the renderer's model computed at the
+// device's pose `delay_ticks` ago each tick (the network delay of docs/HAPTICS.md's bench).
+struct WallRun {
+  double work_j = 0;        // by the rendered force on the device
+  double dissipated_j = 0;  // by the passivity controller's damper
+  double hold_force_n = 0;  // rendered, at the end
+  double swing_m = 0;       // of the device's height over the last 300 ticks
+};
+
+WallRun PressAWall(int delay_ticks, bool use_stiffness, bool passivity) {
+  constexpr double kWall = 400.0;
+  RendererSettings s;
+  s.max_force_n = 3.3;
+  s.max_stiffness_n_per_m = kWall;
+  s.use_stiffness = use_stiffness;
+  s.passivity_control = passivity;
+  ContactRenderer r(s);
+  SimulatedDevice device(SimulatedDeviceSettings(), Eigen::Vector3d(0, 0, 0.01));
+  std::vector<Eigen::Vector3d> poses;
+  WallRun run;
+  double low = 1e9, high = -1e9;
+  constexpr int kTicks = 3000;
+  for (int t = 0; t < kTicks; ++t) {
+    const Eigen::Vector3d x = device.Read().position_m;
+    poses.push_back(x);
+    const Eigen::Vector3d at = poses[std::max(0, t - delay_ticks)];
+    LocalContactModel m;
+    m.x0_m = at;
+    m.force_n = Eigen::Vector3d(0, 0, std::max(0.0, -kWall * at.z()));
+    m.stiffness_n_per_m = Eigen::Vector3d(0, 0, m.force_n.z() > 0 ? -kWall : 0).asDiagonal();
+    m.validity_radius_m = 0.005;
+    m.expires_ns = (t + 5) * kTickNs;
+    r.SetModel(m);
+    const Eigen::Vector3d f = r.Render(x, t * kTickNs);
+    device.set_hand_target(Eigen::Vector3d(0, 0, t < 500 ? 0.01 - 0.02 * t / 500 : -0.01));
+    device.Command(f);
+    if (t >= kTicks - 300) {
+      low = std::min(low, x.z());
+      high = std::max(high, x.z());
+    }
+    run.hold_force_n = f.z();
+  }
+  run.work_j = device.energy_j();
+  run.dissipated_j = r.dissipated_energy_j();
+  run.swing_m = high - low;
+  return run;
+}
+
+// The hand (300 N/m) 10 mm into a 400 N/m wall rests where the two balance: 10 mm * 300 * 400 /
+// 700 = 1.714 N.
+constexpr double kWallHoldN = 0.01 * 300.0 * 400.0 / 700.0;
+
+TEST(ContactRendererPassivityTest, TakesOutWhatADelayedForceGenerates) {
+  // The force alone, 20 ms late: the wall pushes the hand back harder than it was pushed in.
+  const WallRun active = PressAWall(20, /*use_stiffness=*/false, /*passivity=*/false);
+  EXPECT_GT(active.work_j, 1e-3);
+  EXPECT_GT(active.swing_m, 1e-3);
+  const WallRun controlled = PressAWall(20, /*use_stiffness=*/false, /*passivity=*/true);
+  // Passive within the integration's rounding (the bench's bound), settled, the wall still felt.
+  EXPECT_LE(controlled.work_j, 1e-6);
+  EXPECT_GT(controlled.dissipated_j, 0.0);
+  EXPECT_LT(controlled.swing_m, 5e-4);
+  EXPECT_NEAR(controlled.hold_force_n, kWallHoldN, 0.1 * kWallHoldN);
+}
+
+TEST(ContactRendererPassivityTest, TakesOnlyTheZeroOrderHoldsShareFromAnExactSpring) {
+  // The local model without delay is the wall itself; what is left is the zero-order hold's
+  // own generation, k/2 per tick's move squared (a pressing hand's 40 um per tick: 3.5 % of the
+  // spring's energy at the hold here), which the controller takes out, the damper while the
+  // device moves, the rest from the force.
+  const WallRun plain = PressAWall(0, true, false);
+  const WallRun controlled = PressAWall(0, true, true);
+  const double stored_j = 0.5 * kWallHoldN * kWallHoldN / 400.0;
+  EXPECT_NEAR(plain.hold_force_n, kWallHoldN, 1e-3);
+  EXPECT_NEAR(controlled.hold_force_n, kWallHoldN, 0.03 * kWallHoldN);
+  EXPECT_LE(controlled.work_j, 0.0);
+  EXPECT_LT(controlled.dissipated_j, 0.05 * stored_j);
+}
+
+TEST(ContactRendererPassivityTest, AModelFoundInsideGivesBackOnlyWhatTheHandPutIn) {
+  RendererSettings s;
+  s.max_change_n_per_tick = 100;
+  ContactRenderer r(s);
+  r.SetModel(Press(2.0));  // 2 N at z = 10 mm, the device already there, still
+  const Eigen::Vector3d x0(0, 0, 0.01);
+  EXPECT_TRUE(r.Render(x0, 0).isZero());  // nothing stored: a push now would be energy made up
+  EXPECT_TRUE(r.Render(x0, kTickNs).isZero());
+  // The hand pushes 2 mm further in over 20 ticks, then withdraws: what the force gives back on
+  // the way out is at most what the hand did against it on the way in.
+  double work_j = 0;
+  Eigen::Vector3d x = x0, f = Eigen::Vector3d::Zero();
+  for (int k = 1; k <= 40; ++k) {
+    const Eigen::Vector3d next = x0 - Eigen::Vector3d(0, 0, 1e-4 * (k <= 20 ? k : 40 - k));
+    work_j += f.dot(next - x);
+    x = next;
+    f = r.Render(x, (k + 1) * kTickNs);
+    if (k == 20) {
+      EXPECT_GT(f.z(), 0.5);  // the surface is felt from where the hand found it
+    }
+  }
+  EXPECT_LE(work_j, 1e-12);
+  EXPECT_GE(r.observed_energy_j(), -1e-12);
 }
 
 }  // namespace

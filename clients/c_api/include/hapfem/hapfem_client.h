@@ -282,7 +282,9 @@ HAPFEM_API const char* hapfem_version(void);
 
 /* The device-side renderer (docs/HAPTICS.md): F = F0 + K (x - x0) within the validity radius,
  * never pulling into the surface, cross-faded between models and ramped to zero on expiry,
- * clamped to the device's limits. For the device's servo loop; allocation-free per tick. */
+ * clamped to the device's limits, kept passive across the network's delay by a time-domain
+ * passivity controller (on by default, its damper within 2 N s/m until set). For the device's
+ * servo loop; allocation-free per tick. */
 typedef struct hapfem_renderer hapfem_renderer;
 HAPFEM_API hapfem_renderer* hapfem_renderer_create(double max_force_n,
                                                    double max_stiffness_n_per_m);
@@ -293,6 +295,13 @@ HAPFEM_API int hapfem_renderer_set_model(hapfem_renderer* renderer,
 /* One servo tick: the force to command at device position x_m, time now_ns. */
 HAPFEM_API int hapfem_renderer_render(hapfem_renderer* renderer, const double x_m[3],
                                       int64_t now_ns, double force_n[3]);
+/* The passivity controller: enabled (1) or not (0), and the device's damping limit, N s/m (> 0,
+ * the ceiling of its damper). Call before the first hapfem_renderer_render: the renderer
+ * starts over. */
+HAPFEM_API int hapfem_renderer_set_passivity(hapfem_renderer* renderer, int enabled,
+                                             double max_damping_n_s_per_m);
+/* What the passivity controller's damper has taken out so far, J (0 for a null renderer). */
+HAPFEM_API double hapfem_renderer_dissipated_energy_j(const hapfem_renderer* renderer);
 
 /* Engine conventions. The server's frame is right-handed and z up, in metres, with (w, x, y, z)
  * quaternions; these convert at the boundary. Each is an exact axis relabelling (and a unit
