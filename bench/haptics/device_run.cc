@@ -5,7 +5,6 @@
 #include <vector>
 
 #include "clients/contact_renderer.h"
-#include "clients/simulated_device.h"
 
 namespace hapfem::haptics {
 namespace {
@@ -20,7 +19,19 @@ struct Sent {
 
 }  // namespace
 
-DeviceRunResult RunDevice(HapticRig* rig, const DeviceModel& device, const DeviceRunSettings& s) {
+const char* ToString(Rendering rendering) {
+  switch (rendering) {
+    case Rendering::kForce:
+      return "force";
+    case Rendering::kModel:
+      return "model";
+    case Rendering::kModelPassivity:
+      return "model+passivity";
+  }
+  return "?";
+}
+
+DeviceRunResult RunDevice(HapticRig* rig, const DeviceModel& model, const DeviceRunSettings& s) {
   const double dt = rig->timestep_s();
   const double surface = rig->SurfaceZ(s.x_m, s.y_m);
   const double above = surface + s.radius_m + 0.01,
@@ -33,28 +44,26 @@ DeviceRunResult RunDevice(HapticRig* rig, const DeviceModel& device, const Devic
     if (t < kReleaseTicks) return pressed + (above - pressed) * t / kReleaseTicks;
     return above;
   };
+  const client::DeviceInfo& limits = model.device.info;
   client::RendererSettings rs;
-  rs.max_force_n = device.max_force_n;
-  rs.max_stiffness_n_per_m = device.max_stiffness_n_per_m;
-  rs.use_stiffness = s.local_model;
+  rs.max_force_n = limits.max_force_n;
+  rs.max_stiffness_n_per_m = limits.max_stiffness_n_per_m;
+  rs.max_damping_n_s_per_m = limits.max_damping_n_s_per_m;
+  rs.use_stiffness = s.rendering != Rendering::kForce;
+  rs.passivity_control = s.rendering == Rendering::kModelPassivity;
   client::ContactRenderer renderer(rs);
 
   const int total = kApproachTicks + kHoldTicks + kReleaseTicks + kRestTicks;
   const int delay = std::max(0, s.delay_ticks);
   std::vector<Sent> poses(total + 1);
   std::vector<client::LocalContactModel> models(total + 1);
-  client::SimulatedDeviceSettings ds;
-  ds.info = {device.name, device.max_force_n, device.max_stiffness_n_per_m, 0.0};
-  ds.mass_kg = device.mass_kg;
-  ds.damping_n_s_per_m = device.damping_n_s_per_m;
-  ds.hand_stiffness_n_per_m = s.hand_stiffness_n_per_m;
-  ds.hand_damping_n_s_per_m = s.hand_damping_n_s_per_m;
+  client::SimulatedDeviceSettings ds = model.device;
   ds.servo_period_s = dt;
   client::SimulatedDevice hand_held(ds, Vec3(s.x_m, s.y_m, above));
   ProbeDrive drive;
   drive.active = true;
   drive.tool = {ToolShape::kSphere, s.radius_m, 0.0};
-  drive.coupling = {std::min(s.coupling_n_per_m, device.max_stiffness_n_per_m), 0.0};
+  drive.coupling = {std::min(s.coupling_n_per_m, limits.max_stiffness_n_per_m), 0.0};
   DeviceRunResult r;
   double swing_min = 1e9, swing_max = -1e9, hold_force = 0;
   for (int t = 0; t < total; ++t) {
@@ -94,6 +103,7 @@ DeviceRunResult RunDevice(HapticRig* rig, const DeviceModel& device, const Devic
   r.energy_j = hand_held.energy_j();
   r.hold_swing_m = swing_max - swing_min;
   r.hold_force_n = hold_force;
+  r.dissipated_j = renderer.dissipated_energy_j();
   return r;
 }
 

@@ -8,24 +8,27 @@
 #include <string>
 
 #include "bench/haptics/haptic_rig.h"
+#include "clients/simulated_device.h"
 
 namespace hapfem::haptics {
 
+/// A simulated device (its mechanism and limits) and its short name in the JSON.
 struct DeviceModel {
   std::string name;
-  double mass_kg;
-  double damping_n_s_per_m;  // the mechanism's own
-  double max_force_n;
-  double max_stiffness_n_per_m;
+  client::SimulatedDeviceSettings device;
 };
+
+/// How the device side renders: the newest force alone (a zero-order hold), the local model
+/// F0 + K dx, or the local model with the time-domain passivity controller (the default).
+enum class Rendering { kForce, kModel, kModelPassivity };
+const char* ToString(Rendering rendering);
 
 struct DeviceRunSettings {
   int delay_ticks = 0;            // one way, each direction (round trip 2x), ms at 1 kHz
   double coupling_n_per_m = 400;  // k_c of the proxy (the server's, capped by the device)
-  bool local_model = true;        // render F0 + K dx (false: F0 alone)
-  double x_m = 0.3, y_m = 0.0;    // where the hand presses
+  Rendering rendering = Rendering::kModelPassivity;
+  double x_m = 0.3, y_m = 0.0;  // where the hand presses
   double radius_m = 0.01;
-  double hand_stiffness_n_per_m = 300.0, hand_damping_n_s_per_m = 2.0;
   double press_depth_m = 0.01;  // hand target below the surface at the hold
 };
 
@@ -34,6 +37,7 @@ struct DeviceRunResult {
   double hold_swing_m = 0;  // peak-to-peak of the device's height over the last 300 ms of the hold
   double max_force_n = 0;   // rendered
   double hold_force_n = 0;  // rendered, mean over the last 300 ms of the hold
+  double dissipated_j = 0;  // taken out by the passivity controller's damper
   bool finite = true;
   /// Passive (energy <= 1 uJ: rounding of the integration), settled (swing < 0.5 mm), finite.
   bool stable() const { return finite && energy_j <= 1e-6 && hold_swing_m < 5e-4; }

@@ -3,15 +3,18 @@
 //              same displacement; frictionless, it lies along the surface's normal
 //   stiffness  the reported 3x3 stiffness predicts the force change of a small probe move
 //   stroke     a stroke across the surface at 0.1 m/s: the largest tick-to-tick force change
-//   stability  a simulated device over a simulated network delay: passive and settled, per
-//              device, delay and coupling stiffness, with and without the local model
+//   passivity  a simulated device over a simulated network delay: passive and settled, per
+//              device, delay, coupling stiffness and rendering (the force alone, the local
+//              model, the local model with the passivity controller)
 // Everything runs in process on the scene (configs/beam.toml by default, with its damping
 // raised to --alpha so that the quasi-static checks settle in a second or two).
 //   build/release/bench/haptics/hapfem-haptics [--json FILE] [--quick]
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -145,37 +148,39 @@ StrokeCheck RunStroke(const io::SceneConfig& config) {
 struct StabilityCell {
   std::string device;
   int delay_ms;
-  bool local_model;
+  Rendering rendering;
   double coupling_n_per_m;
   DeviceRunResult run;
 };
 
+constexpr Rendering kRenderings[] = {Rendering::kModelPassivity, Rendering::kModel,
+                                     Rendering::kForce};
+
 std::vector<StabilityCell> RunStability(const io::SceneConfig& config, bool quick) {
-  const std::vector<DeviceModel> devices = {
-      // Effective mass and damping are this bench's assumptions; limits as docs/HAPTICS.md.
-      {"Touch", 0.05, 0.2, 3.3, 400.0},
-      {"omega.x", 0.3, 1.0, 12.0, 5000.0},
-  };
-  const std::vector<int> delays = quick ? std::vector<int>{0, 20} : std::vector<int>{0, 1, 5, 20};
+  // The simulated Touch and omega.x of hapfem-device (clients/simulated_device.h).
+  const std::vector<DeviceModel> devices = {{"touch", client::SimulatedDeviceSettings()},
+                                            {"omega", client::SimulatedOmegaSettings()}};
+  const std::vector<int> delays = {0, 1, 5, 20};
   std::vector<StabilityCell> cells;
   HapticRig settled(config, {});
   settled.Settle(kSettleTicks);
   for (const DeviceModel& device : devices) {
     std::vector<double> couplings;
-    for (double k = 100; k < device.max_stiffness_n_per_m; k *= 2) couplings.push_back(k);
-    couplings.push_back(device.max_stiffness_n_per_m);
-    if (quick) couplings = {device.max_stiffness_n_per_m};
+    const double limit = device.device.info.max_stiffness_n_per_m;
+    for (double k = 100; k < limit; k *= 2) couplings.push_back(k);
+    couplings.push_back(limit);
+    if (quick) couplings = {limit};
     for (int delay : delays) {
-      for (bool local : {true, false}) {
+      for (Rendering rendering : kRenderings) {
         for (double k : couplings) {
           HapticRig rig(config, {});
           rig.state() = settled.state();
           DeviceRunSettings s;
           s.delay_ticks = delay;
           s.coupling_n_per_m = k;
-          s.local_model = local;
+          s.rendering = rendering;
           s.radius_m = kRadius;
-          cells.push_back({device.name, delay, local, k, RunDevice(&rig, device, s)});
+          cells.push_back({device.name, delay, rendering, k, RunDevice(&rig, device, s)});
         }
       }
     }
@@ -200,14 +205,15 @@ std::string Json(const StaticCheck& st, const std::vector<StiffnessCheck>& stiff
   o << "],\n  \"stroke\": {\"speed_m_per_s\": " << stroke.speed_m_per_s
     << ", \"mean_force_n\": " << stroke.mean_force_n
     << ", \"max_change_n_per_tick\": " << stroke.max_change_n_per_tick
-    << ", \"clamp_n_per_tick\": 1.0},\n  \"stability\": [\n";
+    << ", \"clamp_n_per_tick\": 1.0},\n  \"passivity\": [\n";
   for (size_t i = 0; i < cells.size(); ++i) {
     const StabilityCell& c = cells[i];
     o << "    {\"device\": \"" << c.device << "\", \"delay_ms\": " << c.delay_ms
-      << ", \"local_model\": " << (c.local_model ? "true" : "false")
+      << ", \"renderer\": \"" << ToString(c.rendering) << "\""
       << ", \"coupling_n_per_m\": " << c.coupling_n_per_m << ", \"energy_j\": " << c.run.energy_j
       << ", \"hold_swing_m\": " << c.run.hold_swing_m
       << ", \"hold_force_n\": " << c.run.hold_force_n << ", \"max_force_n\": " << c.run.max_force_n
+      << ", \"dissipated_j\": " << c.run.dissipated_j
       << ", \"stable\": " << (c.run.stable() ? "true" : "false") << "}"
       << (i + 1 < cells.size() ? "," : "") << "\n";
   }
@@ -231,23 +237,25 @@ void PrintSummary(const StaticCheck& st, const std::vector<StiffnessCheck>& stif
                "stroke at %.2f m/s: mean force %.3f N, largest change %.4f N per tick "
                "(clamp 1 N)\n",
                stroke.speed_m_per_s, stroke.mean_force_n, stroke.max_change_n_per_tick);
-  std::fprintf(stderr, "stability: highest stable coupling stiffness, N/m (passive and settled)\n");
-  std::fprintf(stderr, "  %-8s %8s %18s %18s\n", "device", "delay", "with local model",
-               "force alone");
+  std::fprintf(stderr, "passivity: highest stable coupling stiffness, N/m (passive and settled)\n");
+  std::fprintf(stderr, "  %-6s %8s", "device", "delay");
+  for (Rendering rendering : kRenderings) std::fprintf(stderr, " %16s", ToString(rendering));
+  std::fprintf(stderr, "\n");
   for (size_t i = 0; i < cells.size();) {
     const StabilityCell& head = cells[i];
-    double best[2] = {0, 0};
+    double best[std::size(kRenderings)] = {};
     size_t j = i;
     for (; j < cells.size() && cells[j].device == head.device && cells[j].delay_ms == head.delay_ms;
          ++j) {
       const StabilityCell& c = cells[j];
-      if (c.run.stable()) {
-        double& b = best[c.local_model ? 0 : 1];
-        b = std::max(b, c.coupling_n_per_m);
-      }
+      double& b = best[static_cast<size_t>(
+          std::find(std::begin(kRenderings), std::end(kRenderings), c.rendering) -
+          std::begin(kRenderings))];
+      if (c.run.stable()) b = std::max(b, c.coupling_n_per_m);
     }
-    std::fprintf(stderr, "  %-8s %5d ms %18.0f %18.0f\n", head.device.c_str(), head.delay_ms,
-                 best[0], best[1]);
+    std::fprintf(stderr, "  %-6s %5d ms", head.device.c_str(), head.delay_ms);
+    for (double b : best) std::fprintf(stderr, " %16.0f", b);
+    std::fprintf(stderr, "\n");
     i = j;
   }
 }
@@ -262,7 +270,7 @@ int main(int argc, char** argv) {
   app.add_option("--scene", o.scene, "scene file (default configs/beam.toml)");
   app.add_option("--alpha", o.alpha_per_s, "mass damping for the runs, 1/s (default 30)");
   app.add_option("--json", o.json_path, "write JSON here instead of stdout");
-  app.add_flag("--quick", o.quick, "a short stability sweep (the smoke test)");
+  app.add_flag("--quick", o.quick, "the passivity sweep at each device's limit only (the test)");
   CLI11_PARSE(app, argc, argv);
   try {
     const hapfem::io::SceneConfig config = LoadConfig(o);
