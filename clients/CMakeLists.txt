@@ -11,6 +11,7 @@ function(hapfem_add_client_library name protocol)
     connection.cc
     contact_renderer.cc
     device_bridge.cc
+    mapped_device.cc
     probe_motion.cc
     server_metrics.cc
     simulated_device.cc

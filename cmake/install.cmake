@@ -41,6 +41,8 @@ hapfem_install_system_files(server /etc/hapfem ${CMAKE_INSTALL_SYSCONFDIR}/hapfe
   RENAME hapfemd.toml FILES ${PROJECT_SOURCE_DIR}/configs/default.toml)
 install(FILES configs/beam.toml configs/beam_fine.toml configs/cube.toml
         DESTINATION ${HAPFEM_DATA_DIR}/scenes COMPONENT server)
+install(FILES configs/devices/touch.toml configs/devices/omega.toml
+        DESTINATION ${HAPFEM_DATA_DIR}/devices COMPONENT server)
 install(FILES clients/load/plot_load.py DESTINATION ${HAPFEM_DATA_DIR} COMPONENT server)
 install(FILES configs/monitoring/hapfem-dashboard.json configs/monitoring/hapfem-alerts.yml
               configs/monitoring/hapfem-alerts-test.yml configs/monitoring/prometheus-scrape.yml
@@ -68,7 +70,8 @@ install(FILES clients/c_api/include/hapfem/hapfem_client.h
 install(TARGETS hapfem_client_portable hapfem_protocol_portable EXPORT hapfemClientTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev)
 install(FILES clients/client.h clients/connection.h clients/contact_renderer.h
-              clients/device_bridge.h clients/haptic_device.h clients/probe_motion.h
+              clients/device_bridge.h clients/haptic_device.h clients/mapped_device.h
+              clients/probe_motion.h
               clients/server_metrics.h clients/simulated_device.h clients/statistics.h
               clients/udp_socket.h
         DESTINATION ${HAPFEM_INSTALL_INCLUDEDIR}/clients COMPONENT dev)

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <fstream>
 #include <mutex>
+#include <numbers>
 #include <string>
 #include <utility>
 #include <vector>
@@ -16,6 +17,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "clients/device/device_config.h"
 #include "clients/device/plugin_device.h"
 #include "clients/device_bridge.h"
 #include "clients/probe_motion.h"
@@ -23,7 +25,8 @@
 
 int main(int argc, char** argv) {
   using namespace hapfem::client;
-  std::string host = "127.0.0.1", device_name = "touch", centre, json_path, record_path;
+  std::string host = "127.0.0.1", device_name = "touch", centre, json_path, record_path,
+              device_config;
   uint16_t port = 47600;
   BridgeSettings bridge;
   MotionSettings hand = DeviceHandPoke();
@@ -36,6 +39,9 @@ int main(int argc, char** argv) {
                  "the device plugin, NAME[:OPTIONS] (libhapfem-device-NAME.so): sim-touch "
                  "(3.3 N, 400 N/m), sim-omega (12 N, 5000 N/m); touch and omega are their "
                  "short names");
+  app.add_option("--device-config", device_config,
+                 "the device's workspace in the scene and its clutch button (TOML, "
+                 "docs/CLIENTS.md); by default the device's frame is the world's");
   app.add_option("--servo-rate", bridge.servo_rate_hz, "servo loop rate, Hz (1000)")
       ->check(CLI::Range(100.0, 10000.0));
   app.add_option("--pose-rate", bridge.pose_rate_hz, "poses sent, Hz (1000)")
@@ -88,9 +94,25 @@ int main(int argc, char** argv) {
 
   try {
     ProbeMotion script(hand);
-    PluginDevice device(plugin, options);
+    const WorkspaceMapping mapping =
+        device_config.empty() ? WorkspaceMapping() : LoadDeviceConfig(device_config);
+    PluginDevice plugin_device(plugin, options);
+    MappedDevice device(&plugin_device, mapping);
     const DeviceInfo device_info = device.info();
-    const bool simulated = device.SimulateHand(script.At(0.0));
+    if (!device_config.empty()) {
+      const Eigen::AngleAxisd turn(mapping.rotation);
+      const std::string clutch =
+          mapping.clutch_button < 0 ? "none" : "button " + std::to_string(mapping.clutch_button);
+      std::printf(
+          "workspace (%s): scale %g, offset %g,%g,%g m, turned %g deg about %g,%g,%g, force "
+          "scale %g, clutch %s\n",
+          device_config.c_str(), mapping.scale, mapping.offset_m.x(), mapping.offset_m.y(),
+          mapping.offset_m.z(), turn.angle() * 180.0 / std::numbers::pi, turn.axis().x(),
+          turn.axis().y(), turn.axis().z(), mapping.force_scale, clutch.c_str());
+    }
+    // A simulated device's hand follows the script in the world: it aims at the device point
+    // that maps there.
+    const bool simulated = plugin_device.SimulateHand(device.ToDevice(script.At(0.0)));
     ClientSettings cs;
     cs.host = host;
     cs.port = port;
@@ -121,7 +143,7 @@ int main(int argc, char** argv) {
     if (!record_path.empty())
       poses.reserve(static_cast<size_t>(bridge.duration_s * bridge.servo_rate_hz) + 1);
     const BridgeResult r = RunBridge(&device, &client, bridge, [&](double t) {
-      if (simulated) device.SimulateHand(script.At(t));
+      if (simulated) plugin_device.SimulateHand(device.ToDevice(script.At(t)));
       if (!record_path.empty() && poses.size() < poses.capacity())
         poses.emplace_back(t, device.last_state().position_m);
     });
@@ -146,10 +168,11 @@ int main(int argc, char** argv) {
         static_cast<unsigned long long>(r.models_used),
         static_cast<unsigned long long>(contact.lost),
         static_cast<unsigned long long>(status.reconnects));
-    // The verdict follows from the sign of the work the rendered force did on the device: a
-    // simulated device's own count, else the servo loop's (each force times the move it held
-    // for).
-    const double work_j = device.work_j().value_or(r.measured_work_j);
+    // The verdict follows from the sign of the work the rendered force did on the device, in
+    // its own frame: a simulated device's own count, else the servo loop's (each force times
+    // the move it held for; in the world, so times force_scale / scale).
+    const double work_j =
+        plugin_device.work_j().value_or(r.measured_work_j * mapping.force_scale / mapping.scale);
     const bool passive = work_j <= 0.0;
     std::printf("force: largest %.3f N; work on the device %+.6f J: %s\n", r.max_force_n, work_j,
                 passive ? "passive (no net energy put into the hand)"

@@ -1,9 +1,14 @@
 add_executable(hapfem_client_tests
   connection_test.cc
   contact_renderer_test.cc
+  device_config_test.cc
+  mapped_device_test.cc
   probe_motion_test.cc
 )
-target_link_libraries(hapfem_client_tests PRIVATE hapfem_client GTest::gtest_main hapfem_warnings)
+target_link_libraries(hapfem_client_tests PRIVATE hapfem_client hapfem_device_config
+                      GTest::gtest_main hapfem_warnings)
+target_compile_definitions(hapfem_client_tests PRIVATE
+  HAPFEM_DEVICE_CONFIGS="${PROJECT_SOURCE_DIR}/configs/devices")
 gtest_discover_tests(hapfem_client_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
 
 # The C API's engine conventions, through the shared library (no daemon).

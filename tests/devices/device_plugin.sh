@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # A vendor device plugin, unchanged, on its fake SDK (fake_dhd.cc, fake_hd.cc) against the real
-# hapfemd on 127.0.0.1: it presses the beam and feels a force; an unplugged device ends the run
-# with the SDK's reason (exit 3, the force commanded to zero); without the SDK's library, and
-# without a device, one clear line each (exit 2).
+# hapfemd on 127.0.0.1: it presses the beam and feels a force, also through a device config that
+# doubles its workspace and moves it back onto the beam; held clutched, it moves nothing and
+# feels nothing; an unplugged device ends the run with the SDK's reason (exit 3, the force
+# commanded to zero); without the SDK's library, and without a device, one clear line each
+# (exit 2).
 # Usage: device_plugin.sh dhd|openhaptics SOURCE_DIR HAPFEMD HAPFEM_DEVICE FAKE_SDK_DIR WORK_DIR
 set -euo pipefail
 . "$(dirname "$0")/../daemon.sh"
@@ -29,6 +31,15 @@ expect() {  # expect STATUS TEXT COMMAND...: the exit status and a line of the o
 }
 run="timeout 60 $device --port $daemon_port --device $plugin --no-reconnect"
 expect 0 "$name" env LD_LIBRARY_PATH="$fake" $run --duration 3 --expect-force 0.3
+# The fake's poke (8 cm down to 5 cm above x = 0.1 m) at scale 2 is twice as long, around the
+# same world point: x_world = (-0.1, 0, -0.08) + 2 x_device.
+printf '[mapping]\nscale = 2.0\noffset_m = [-0.1, 0.0, -0.08]\n' >"$work/scaled.toml"
+expect 0 "$name" env LD_LIBRARY_PATH="$fake" $run --duration 3 --expect-force 0.3 \
+  --device-config "$work/scaled.toml"
+# Button 1 clutches and is held the whole run: the probe stays where it began, above the beam.
+printf '[buttons]\nclutch = 1\n' >"$work/clutched.toml"
+expect 1 "force: largest 0.000 N" env LD_LIBRARY_PATH="$fake" "${env}_BUTTONS=2" $run \
+  --duration 2 --expect-force 0.3 --device-config "$work/clutched.toml"
 expect 3 "$lost" env LD_LIBRARY_PATH="$fake" "${env}_LOST_AFTER=1500" $run --duration 3
 expect 2 "$missing" $run --duration 1
 expect 2 "$absent" env LD_LIBRARY_PATH="$fake" "${env}_NO_DEVICE=1" $run --duration 1

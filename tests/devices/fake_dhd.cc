@@ -4,7 +4,8 @@
 // omega.x held by a scripted hand (clients/simulated_device.h, clients/probe_motion.h): a
 // poke from 8 cm down to 5 cm above x = 0.1 m, every 3 s, the device frame the scene's.
 // Environment: HAPFEM_FAKE_DHD_NO_DEVICE=1, dhdOpen finds none; HAPFEM_FAKE_DHD_LOST_AFTER=N,
-// the device is unplugged after N position reads.
+// the device is unplugged after N position reads; HAPFEM_FAKE_DHD_BUTTONS=MASK, the buttons
+// held (bit b: button b) all the time.
 #include <cstdlib>
 #include <memory>
 #include <string>
@@ -106,7 +107,10 @@ FAKE_DHD_API int dhdGetOrientationFrame(double matrix[3][3], char id) {
   return 0;
 }
 
-FAKE_DHD_API int dhdGetButton(int, char id) { return Present(id) ? 0 : -1; }
+FAKE_DHD_API int dhdGetButton(int index, char id) {
+  if (!Present(id)) return -1;
+  return hapfem::testing::HeldButtons("HAPFEM_FAKE_DHD_BUTTONS") >> index & 1;
+}
 
 FAKE_DHD_API int dhdSetForceAndTorque(double fx, double fy, double fz, double, double, double,
                                       char id) {

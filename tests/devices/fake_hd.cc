@@ -6,7 +6,8 @@
 // hdEndFrame, errors by hdGetError). The device is a simulated Touch held by a scripted hand
 // (clients/simulated_device.h): a poke from 8 cm to 5 cm above x = 0.1 m every 3 s.
 // Environment: HAPFEM_FAKE_HD_NO_DEVICE=1, hdInitDevice finds none;
-// HAPFEM_FAKE_HD_LOST_AFTER=N, the device is unplugged after N frames.
+// HAPFEM_FAKE_HD_LOST_AFTER=N, the device is unplugged after N frames;
+// HAPFEM_FAKE_HD_BUTTONS=MASK, the buttons held (HD_CURRENT_BUTTONS' bits) all the time.
 #include <atomic>
 #include <chrono>
 #include <cstdlib>
@@ -145,7 +146,7 @@ FAKE_HD_API void hdGetDoublev(HDenum what, double* out) {
 }
 
 FAKE_HD_API void hdGetIntegerv(HDenum what, int* out) {
-  if (what == HD_CURRENT_BUTTONS) *out = 0;
+  if (what == HD_CURRENT_BUTTONS) *out = hapfem::testing::HeldButtons("HAPFEM_FAKE_HD_BUTTONS");
 }
 
 FAKE_HD_API void hdSetDoublev(HDenum what, const double* in) {

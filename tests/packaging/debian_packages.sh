@@ -41,7 +41,8 @@ has hapfem /usr/bin/hapfemd /usr/bin/hapfem-load /usr/bin/hapfem-device /usr/bin
   /etc/hapfem/hapfemd.toml /lib/systemd/system/hapfemd.service \
   '/lib/systemd/system/hapfemd@.service' /usr/share/hapfem/scenes/beam.toml \
   /usr/share/doc/hapfem/copyright /usr/share/doc/hapfem/OPERATIONS.md \
-  /usr/share/hapfem/monitoring/hapfem-dashboard.json /usr/share/hapfem/monitoring/hapfem-alerts.yml
+  /usr/share/hapfem/monitoring/hapfem-dashboard.json /usr/share/hapfem/monitoring/hapfem-alerts.yml \
+  /usr/share/hapfem/devices/touch.toml /usr/share/hapfem/devices/omega.toml
 has "$runtime" "/usr/lib/[^/]+/libhapfem_client.so.$abi\..*" "/usr/share/doc/$runtime/copyright"
 has libhapfem-client-dev /usr/include/hapfem/hapfem_client.h /usr/include/hapfem/clients/client.h \
   /usr/include/hapfem/protocol/hapfem_generated.h '/usr/lib/[^/]+/cmake/hapfem/hapfemConfig.cmake' \
