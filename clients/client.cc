@@ -203,16 +203,16 @@ std::optional<protocol::CommandResult> Client::command_result(uint32_t command_i
   return std::nullopt;
 }
 
-std::optional<uint32_t> Client::CopyFrame(std::span<float> positions_m, size_t* floats) const {
+std::optional<FrameStamp> Client::CopyFrame(std::span<float> positions_m, size_t* floats) const {
   std::lock_guard lock(mutex_);
   if (connection_->counters().frames_completed == 0) return std::nullopt;
   const std::span<const float> p = connection_->frame_positions();
   *floats = p.size();
   if (p.size() <= positions_m.size()) std::copy(p.begin(), p.end(), positions_m.begin());
-  return connection_->newest_frame();
+  return FrameStamp{connection_->newest_frame(), connection_->newest_frame_tick()};
 }
 
-std::optional<uint32_t> Client::CopyFrame(std::vector<float>* positions_m) const {
+std::optional<FrameStamp> Client::CopyFrame(std::vector<float>* positions_m) const {
   // Sized to the frame, then copied into (the lock is recursive: one critical section).
   std::lock_guard lock(mutex_);
   positions_m->resize(connection_->frame_positions().size());

@@ -66,6 +66,12 @@ int64_t NowNs();
 /// the problem.
 bool UseKeyFile(const std::string& path, std::optional<protocol::Key>* key, std::string* error);
 
+/// A complete vertex frame: its id (one more per frame sent) and the server tick it shows.
+struct FrameStamp {
+  uint32_t frame_id = 0;
+  uint64_t sim_tick = 0;
+};
+
 class Client {
  public:
   /// @throws std::runtime_error if the host cannot be resolved.
@@ -99,12 +105,13 @@ class Client {
   std::optional<SurfaceMesh> mesh() const;
   /// The result of the command with this id, once it came.
   std::optional<protocol::CommandResult> command_result(uint32_t command_id) const;
-  /// Copies every surface vertex's newest position (3 floats each); returns the newest frame
-  /// id, or nullopt before any complete frame.
-  std::optional<uint32_t> CopyFrame(std::vector<float>* positions_m) const;
+  /// Copies every surface vertex's newest position (3 floats each); returns the newest frame's
+  /// id and server tick, or nullopt before any complete frame. Compare a frame with a contact
+  /// model of the same tick (ContactModel::sim_tick): the body moves between ticks.
+  std::optional<FrameStamp> CopyFrame(std::vector<float>* positions_m) const;
   /// The same into the caller's buffer, allocating nothing: sets *floats to the frame's size
   /// (3 per vertex) and copies only if it fits in positions_m.
-  std::optional<uint32_t> CopyFrame(std::span<float> positions_m, size_t* floats) const;
+  std::optional<FrameStamp> CopyFrame(std::span<float> positions_m, size_t* floats) const;
   ClientStatus status() const;
 
  private:

@@ -385,6 +385,7 @@ void Connection::OnFrameChunk(const protocol::VertexFrameChunk& chunk) {
   counters_.frames_replaced_incomplete = frames_->incomplete_frames_replaced();
   if (!frames_->newest_complete() || completed_frame_ == frames_->newest_frame()) return;
   completed_frame_ = frames_->newest_frame();
+  completed_frame_tick_ = chunk.sim_tick;
   ++counters_.frames_completed;
   if (events_.on_frame) events_.on_frame(*completed_frame_, chunk.sim_tick, frames_->positions());
 }

@@ -161,6 +161,8 @@ class Connection {
   /// Every surface vertex's newest position (3 floats each), empty before the Welcome.
   std::span<const float> frame_positions() const;
   uint32_t newest_frame() const;
+  /// The server tick of the newest complete frame (0 before one).
+  uint64_t newest_frame_tick() const { return completed_frame_tick_; }
   /// Frames the server sent us since the first chunk we received (frame ids count up by one
   /// per frame sent to the session), whether or not they completed here.
   uint64_t frames_seen() const;
@@ -244,6 +246,7 @@ class Connection {
   std::optional<SurfaceMesh> mesh_;
   std::unique_ptr<protocol::VertexFrameAssembler> frames_;
   std::optional<uint32_t> completed_frame_, first_frame_;
+  uint64_t completed_frame_tick_ = 0;
 };
 
 }  // namespace hapfem::client

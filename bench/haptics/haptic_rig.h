@@ -20,6 +20,7 @@ class HapticRig {
 
   const FemModel& model() const { return *scene_.model; }
   BodyState& state() { return state_; }
+  const BodyState& state() const { return state_; }
   ProxyContact& contact() { return *contact_; }
   double timestep_s() const { return solver_->settings().timestep_s; }
   /// The top surface's height above (x, y): the highest surface point there, m.

@@ -3,6 +3,7 @@
 //              same displacement; frictionless, it lies along the surface's normal
 //   stiffness  the reported 3x3 stiffness predicts the force change of a small probe move
 //   stroke     a stroke across the surface at 0.1 m/s: the largest tick-to-tick force change
+//   onset      a sphere lowered at 1 cm/s: its distance to the surface when the force begins
 //   passivity  a simulated device over a simulated network delay: passive and settled, per
 //              device, delay, coupling stiffness and rendering (the force alone, the local
 //              model, the local model with the passivity controller)
@@ -15,6 +16,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -30,6 +32,8 @@ namespace {
 constexpr double kRadius = 0.01;      // m: a stylus ball
 constexpr double kCoupling = 1000.0;  // N/m for the quasi-static checks
 constexpr int kSettleTicks = 2000;
+// The onset check's tool: the daemon's default probe (configs/default.toml [probe]).
+constexpr double kOnsetRadius = 0.02, kOnsetCoupling = 2000.0;
 
 struct Options {
   std::string scene = "configs/beam.toml";
@@ -145,6 +149,46 @@ StrokeCheck RunStroke(const io::SceneConfig& config) {
   return c;
 }
 
+struct OnsetCheck {
+  double speed_m_per_s, radius_m, gap_at_onset_m, force_at_onset_n;
+};
+
+// The tool's distance to the body's surface at this tick: the nearest point of any surface
+// triangle to the sphere's centre, less the radius.
+double SurfaceGap(const HapticRig& rig, const Vec3& centre, double radius_m) {
+  double nearest = std::numeric_limits<double>::infinity();
+  const BodyState& state = rig.state();
+  for (const Triangle& t : rig.model().mesh().surface()) {
+    double w[3];
+    const Vec3 p =
+        ClosestPointOnTriangle(centre, NodeOf(state.positions_m, t[0]),
+                               NodeOf(state.positions_m, t[1]), NodeOf(state.positions_m, t[2]), w);
+    nearest = std::min(nearest, (p - centre).norm());
+  }
+  return nearest - radius_m;
+}
+
+// A sphere lowered slowly onto the settled beam: the gap between it and the body's surface
+// (the same tick's, as the frames show it) when its force first becomes nonzero.
+OnsetCheck RunOnset(const io::SceneConfig& config, double radius_m, double coupling_n_per_m) {
+  HapticRig rig(config, {});
+  rig.Settle(kSettleTicks);
+  const double speed = 0.01, dt = rig.timestep_s(), x = 0.2, y = 0.0;
+  const double start = rig.SurfaceZ(x, y) + radius_m + 0.005;
+  OnsetCheck c{speed, radius_m, 0, 0};
+  for (int t = 0; t < 2000; ++t) {
+    ProbeDrive d = SphereDrive(x, y, start - radius_m, speed * dt * t, radius_m, coupling_n_per_m);
+    d.velocity_m_per_s = Vec3(0, 0, -speed);
+    const ProbeResult r = rig.Step(d);
+    if (r.force_n.norm() > 0) {
+      c.gap_at_onset_m = SurfaceGap(rig, d.position_m, radius_m);
+      c.force_at_onset_n = r.force_n.norm();
+      break;
+    }
+  }
+  return c;
+}
+
 struct StabilityCell {
   std::string device;
   int delay_ms;
@@ -189,7 +233,8 @@ std::vector<StabilityCell> RunStability(const io::SceneConfig& config, bool quic
 }
 
 std::string Json(const StaticCheck& st, const std::vector<StiffnessCheck>& stiffness,
-                 const StrokeCheck& stroke, const std::vector<StabilityCell>& cells) {
+                 const StrokeCheck& stroke, const OnsetCheck& onset,
+                 const std::vector<StabilityCell>& cells) {
   std::ostringstream o;
   o.precision(6);
   o << "{\n  \"static\": {\"force_n\": " << st.force_n
@@ -205,7 +250,10 @@ std::string Json(const StaticCheck& st, const std::vector<StiffnessCheck>& stiff
   o << "],\n  \"stroke\": {\"speed_m_per_s\": " << stroke.speed_m_per_s
     << ", \"mean_force_n\": " << stroke.mean_force_n
     << ", \"max_change_n_per_tick\": " << stroke.max_change_n_per_tick
-    << ", \"clamp_n_per_tick\": 1.0},\n  \"passivity\": [\n";
+    << ", \"clamp_n_per_tick\": 1.0},\n  \"onset\": {\"speed_m_per_s\": " << onset.speed_m_per_s
+    << ", \"radius_m\": " << onset.radius_m << ", \"gap_at_onset_m\": " << onset.gap_at_onset_m
+    << ", \"force_at_onset_n\": " << onset.force_at_onset_n
+    << ", \"bound_m\": 1e-4},\n  \"passivity\": [\n";
   for (size_t i = 0; i < cells.size(); ++i) {
     const StabilityCell& c = cells[i];
     o << "    {\"device\": \"" << c.device << "\", \"delay_ms\": " << c.delay_ms
@@ -222,7 +270,8 @@ std::string Json(const StaticCheck& st, const std::vector<StiffnessCheck>& stiff
 }
 
 void PrintSummary(const StaticCheck& st, const std::vector<StiffnessCheck>& stiffness,
-                  const StrokeCheck& stroke, const std::vector<StabilityCell>& cells) {
+                  const StrokeCheck& stroke, const OnsetCheck& onset,
+                  const std::vector<StabilityCell>& cells) {
   std::fprintf(stderr,
                "static: force %.3f N, displacement differs by %.4f %% (bound 2 %%), "
                "force-normal angle %.2e rad, %d contacts\n",
@@ -237,6 +286,11 @@ void PrintSummary(const StaticCheck& st, const std::vector<StiffnessCheck>& stif
                "stroke at %.2f m/s: mean force %.3f N, largest change %.4f N per tick "
                "(clamp 1 N)\n",
                stroke.speed_m_per_s, stroke.mean_force_n, stroke.max_change_n_per_tick);
+  std::fprintf(stderr,
+               "onset: a %.0f mm sphere lowered at %.0f mm/s first feels %.4f N %.4f mm from the "
+               "surface (bound 0.1 mm)\n",
+               1e3 * onset.radius_m, 1e3 * onset.speed_m_per_s, onset.force_at_onset_n,
+               1e3 * onset.gap_at_onset_m);
   std::fprintf(stderr, "passivity: highest stable coupling stiffness, N/m (passive and settled)\n");
   std::fprintf(stderr, "  %-6s %8s", "device", "delay");
   for (Rendering rendering : kRenderings) std::fprintf(stderr, " %16s", ToString(rendering));
@@ -281,9 +335,10 @@ int main(int argc, char** argv) {
       stiffness.push_back(RunStiffness(config, hapfem::Vec3(move, 0, 0), "tangential"));
     }
     const StrokeCheck stroke = RunStroke(config);
+    const OnsetCheck onset = RunOnset(config, kOnsetRadius, kOnsetCoupling);
     const std::vector<StabilityCell> cells = RunStability(config, o.quick);
-    PrintSummary(st, stiffness, stroke, cells);
-    const std::string json = Json(st, stiffness, stroke, cells);
+    PrintSummary(st, stiffness, stroke, onset, cells);
+    const std::string json = Json(st, stiffness, stroke, onset, cells);
     if (o.json_path.empty()) {
       std::fputs(json.c_str(), stdout);
     } else {

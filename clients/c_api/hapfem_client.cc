@@ -400,11 +400,12 @@ int hapfem_get_frame(hapfem_session* session, float* positions_m, size_t max_ver
   return Guard([&] {
     size_t floats = 0;
     const std::span<float> buffer(positions_m, positions_m != nullptr ? 3 * max_vertices : 0);
-    const std::optional<uint32_t> id = session->client->CopyFrame(buffer, &floats);
-    if (!id) return Fail(HAPFEM_E_NONE_YET, "no complete vertex frame yet");
+    const std::optional<hapfem::client::FrameStamp> frame =
+        session->client->CopyFrame(buffer, &floats);
+    if (!frame) return Fail(HAPFEM_E_NONE_YET, "no complete vertex frame yet");
     if (floats > buffer.size())
       return Fail(HAPFEM_E_TOO_SMALL, "hapfem_get_frame: the buffer is smaller than the frame");
-    *frame_id = *id;
+    *frame_id = frame->frame_id;
     return HAPFEM_OK;
   });
 }

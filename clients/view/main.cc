@@ -194,8 +194,9 @@ int Run(const Options& o) {
     if (!headless && glfwGetKey(window, GLFW_KEY_ESCAPE) == GLFW_PRESS) break;
     if (!headless && glfwGetKey(window, GLFW_KEY_R) == GLFW_PRESS)
       viewer.SendCommand(wire::CommandKind::Reset);
-    if (const std::optional<uint32_t> id = viewer.CopyFrame(&positions); id && id != shown_frame) {
-      shown_frame = id;
+    if (const std::optional<FrameStamp> frame = viewer.CopyFrame(&positions);
+        frame && frame->frame_id != shown_frame) {
+      shown_frame = frame->frame_id;
       view.SetPositions(positions);
       frame_times.push_back(t);
     }

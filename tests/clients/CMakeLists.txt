@@ -22,7 +22,8 @@ add_executable(hapfem_client_daemon_tests
   c_api_test.cc
   client_daemon_test.cc
 )
-target_link_libraries(hapfem_client_daemon_tests PRIVATE hapfem_client hapfem_c hapfem_test_daemon
+target_compile_definitions(hapfem_client_daemon_tests PRIVATE HAPFEM_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/configs/default.toml")
+target_link_libraries(hapfem_client_daemon_tests PRIVATE hapfem_client hapfem_c hapfem_test_daemon hapfem_solver
                       GTest::gtest_main hapfem_warnings)
 gtest_discover_tests(hapfem_client_daemon_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
                      PROPERTIES TIMEOUT 120)

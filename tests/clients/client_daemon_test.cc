@@ -11,11 +11,18 @@
 
 #include <atomic>
 #include <cmath>
+#include <deque>
+#include <fstream>
+#include <map>
 #include <memory>
+#include <mutex>
+#include <regex>
+#include <sstream>
 #include <thread>
 
 #include "clients/server_metrics.h"
 #include "daemon_process.h"
+#include "solver/probe_tool.h"
 
 namespace hapfem::client {
 namespace {
@@ -108,7 +115,7 @@ TEST(ClientDaemonTest, ViewerGetsTheMeshAndCompleteFrames) {
   const protocol::ObjectSummary object = client.status().welcome->object;
   std::optional<SurfaceMesh> mesh;
   std::vector<float> frame;
-  std::optional<uint32_t> frame_id;
+  std::optional<FrameStamp> frame_id;
   for (int i = 0; i < 300 && (!mesh || !frame_id || !client.stats()); ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
     mesh = client.mesh();
@@ -119,6 +126,15 @@ TEST(ClientDaemonTest, ViewerGetsTheMeshAndCompleteFrames) {
   EXPECT_EQ(mesh->triangles.size(), 3u * object.triangle_count);
   for (uint32_t index : mesh->triangles) EXPECT_LT(index, object.vertex_count);
   ASSERT_TRUE(frame_id);
+  // Each frame says the tick it shows: a later frame, a later tick.
+  std::optional<FrameStamp> later;
+  std::vector<float> later_frame;
+  for (int i = 0; i < 100 && (!later || later->frame_id == frame_id->frame_id); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    later = client.CopyFrame(&later_frame);
+  }
+  ASSERT_TRUE(later && later->frame_id != frame_id->frame_id);
+  EXPECT_GT(later->sim_tick, frame_id->sim_tick);
   ASSERT_EQ(frame.size(), 3u * object.vertex_count);
   // At rest (no gravity in the test scene) every vertex is where the mesh says.
   double largest_difference = 0;
@@ -225,6 +241,122 @@ TEST(ClientDaemonTest, AReconnectingClientRetriesAFullServerAndGetsInButNotABadR
   std::this_thread::sleep_for(std::chrono::milliseconds(200));  // four retry intervals
   EXPECT_EQ(refused.status().reconnects, 0u);
   EXPECT_EQ(refused.status().state, ConnectionState::kClosed);
+}
+
+}  // namespace
+}  // namespace hapfem::client
+
+namespace hapfem::client {
+namespace {
+
+// The distance from a sphere's centre to the surface of a frame, less the radius (negative:
+// inside): the nearest point of any of its triangles.
+double GapToFrame(const SurfaceMesh& mesh, const std::vector<float>& frame,
+                  const Eigen::Vector3d& centre, double radius_m) {
+  const auto vertex = [&](uint32_t i) {
+    return Eigen::Vector3d(frame[3 * i], frame[3 * i + 1], frame[3 * i + 2]);
+  };
+  double nearest = std::numeric_limits<double>::infinity();
+  for (size_t t = 0; t + 2 < mesh.triangles.size(); t += 3) {
+    double w[3];
+    const Eigen::Vector3d p =
+        ClosestPointOnTriangle(centre, vertex(mesh.triangles[t]), vertex(mesh.triangles[t + 1]),
+                               vertex(mesh.triangles[t + 2]), w);
+    nearest = std::min(nearest, (p - centre).norm());
+  }
+  return nearest - radius_m;
+}
+
+// Issue 18's new user: the default scene's 2 cm sphere lowered at 1 cm/s onto the sagged beam
+// at x = 0.2 m. The force begins when the sphere touches the surface of the frame of the same
+// tick, within 0.1 mm (a tick's travel is 10 um). The frames come every tick here
+// (frames.max_rate_hz = 1000); a client comparing a contact model with an older frame of a
+// beam still settling (alpha = 2/s) sees it begin up to millimetres off.
+TEST(ClientDaemonTest, TheForceBeginsWhereTheSameTicksFrameShowsTheSurface) {
+  std::ifstream in(HAPFEM_DEFAULT_CONFIG);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string config =
+      std::regex_replace(text.str(), std::regex("http_port = [0-9]+"), "http_port = 0");
+  config = std::regex_replace(config, std::regex("max_rate_hz = [0-9.]+"), "max_rate_hz = 1000.0");
+  DaemonProcess daemon(config);
+  ASSERT_TRUE(daemon.running());
+  constexpr double kRadius = 0.02, kX = 0.2, kSpeed = 0.01;  // the default [probe], m, m/s
+
+  std::mutex mutex;
+  std::map<uint64_t, std::vector<float>> frames;  // by tick, the newest 200
+  ClientSettings vs = SettingsFor(daemon, wire::Role::Viewer);
+  vs.connection.fetch_mesh = true;
+  vs.connection.streams = {wire::StreamRate(wire::Stream::VertexFrames, 1000.0f)};
+  vs.events.on_frame = [&](uint32_t, uint64_t tick, std::span<const float> p) {
+    std::lock_guard lock(mutex);
+    frames[tick].assign(p.begin(), p.end());
+    if (frames.size() > 200) frames.erase(frames.begin());
+  };
+  struct Model {
+    uint64_t tick;
+    Eigen::Vector3d position_m;
+    double force_n;
+  };
+  std::vector<Model> models;
+  ClientSettings hs = SettingsFor(daemon, wire::Role::Haptic);
+  hs.events.on_contact_model = [&](const ContactSample& m) {
+    const wire::Vec3& p = m.model.pose.position_m();
+    const wire::Vec3& f = m.model.force_n;
+    std::lock_guard lock(mutex);
+    models.push_back(
+        {m.model.sim_tick, Eigen::Vector3d(p.x(), p.y(), p.z()), std::hypot(f.x(), f.y(), f.z())});
+  };
+  Client viewer(vs), haptic(hs);
+  ASSERT_TRUE(viewer.Connect());
+  ASSERT_TRUE(haptic.Connect());
+  std::optional<SurfaceMesh> mesh;
+  std::vector<float> frame;
+  for (int i = 0; i < 300 && !(mesh && viewer.CopyFrame(&frame)); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    mesh = viewer.mesh();
+  }
+  ASSERT_TRUE(mesh && !frame.empty());
+  std::this_thread::sleep_for(std::chrono::seconds(2));  // the sag's first swings
+  viewer.CopyFrame(&frame);
+  // From 5 mm above the surface (as the newest frame shows it), one pose per millisecond.
+  const Eigen::Vector3d above(kX, 0.0, 0.0);
+  double start_z = 0.1;
+  for (double z = 0.1; z > -0.05; z -= 1e-4) {
+    if (GapToFrame(*mesh, frame, Eigen::Vector3d(kX, 0, z), kRadius) < 0.005) break;
+    start_z = z;
+  }
+  models.reserve(4000);
+  auto next = std::chrono::steady_clock::now();
+  std::optional<Model> onset;
+  for (int i = 0; i < 3000 && !onset; ++i) {
+    protocol::ProbePose pose;
+    pose.pose = wire::Pose(
+        wire::Vec3(static_cast<float>(kX), 0.0f, static_cast<float>(start_z - kSpeed * 1e-3 * i)),
+        wire::Quat(1, 0, 0, 0));
+    pose.linear_velocity_m_per_s = wire::Vec3(0, 0, static_cast<float>(-kSpeed));
+    haptic.SendPose(pose);
+    next += std::chrono::milliseconds(1);
+    std::this_thread::sleep_until(next);
+    std::lock_guard lock(mutex);
+    for (const Model& m : models)
+      if (m.force_n > 0 && !onset) onset = m;
+  }
+  ASSERT_TRUE(onset) << "no force in 3 s of lowering";
+  // The same tick's frame (a frame may be lost on the way: then the nearest within 2 ticks,
+  // the beam and the sphere moving by micrometres in between).
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  std::lock_guard lock(mutex);
+  auto at = frames.find(onset->tick);
+  for (uint64_t off = 1; off <= 2 && at == frames.end(); ++off) {
+    at = frames.find(onset->tick - off);
+    if (at == frames.end()) at = frames.find(onset->tick + off);
+  }
+  ASSERT_TRUE(at != frames.end()) << "no frame within 2 ticks of tick " << onset->tick;
+  const double gap = GapToFrame(*mesh, at->second, onset->position_m, kRadius);
+  std::cout << "force " << onset->force_n << " N begins at tick " << onset->tick << ", the sphere "
+            << gap * 1e3 << " mm from the surface of tick " << at->first << "\n";
+  EXPECT_LT(std::abs(gap), 1e-4);
 }
 
 }  // namespace

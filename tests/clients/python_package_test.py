@@ -28,6 +28,7 @@ with Session(port=port, role=wire.ROLE_VIEWER, name="python-package-test",
     assert triangles.dtype == np.uint32 and triangles.shape == (s.welcome["triangle_count"], 3)
     assert triangles.max() < n
     assert s.frame.dtype == np.float32 and s.frame.shape == (n, 3)
+    assert s.frame_tick is not None and s.frame_tick > 0, s.frame_tick
     # The default beam hangs under gravity: its static tip sag (Euler-Bernoulli) is 7.5 cm, and
     # released from rest it swings to at most twice that.
     moved = float(np.abs(s.frame - rest).max())

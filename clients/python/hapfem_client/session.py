@@ -74,6 +74,7 @@ class Session:
         self._last_chunk_ns = 0
         self.frame = None           # the newest complete frame: positions, m, float32 (N, 3)
         self.frame_id = None
+        self.frame_tick = None      # the server tick it shows (compare contact models of the same)
         self.frames_completed = 0
         self._frame_positions = None
         self._frame_of_vertex = None
@@ -356,6 +357,7 @@ class Session:
         self._frame_positions[first:first + count][take] = values[take]
         if frame != self.frame_id and np.all(self._frame_of_vertex == frame):
             self.frame_id = frame
+            self.frame_tick = c.SimTick()
             self.frame = self._frame_positions.copy()
             self.frames_completed += 1
 
