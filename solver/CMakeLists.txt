@@ -23,6 +23,7 @@ add_library(hapfem_solver STATIC
   proxy_contact.cc
   proxy_contact_clearance.cc
   proxy_contact_report.cc
+  proxy_contact_grasp.cc
   proxy_contact_search.cc
   proxy_contact_solve.cc
   response_cache.cc

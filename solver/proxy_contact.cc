@@ -29,6 +29,8 @@ void ValidateContactSettings(const ContactSettings& s) {
                "in [1, 1000000]");
   RequireValue(s.max_probes >= 1 && s.max_probes <= 64, "contact.max_probes", s.max_probes,
                "in [1, 64]");
+  RequireValue(s.grasp_release_n > 0 && s.grasp_release_n <= 1000, "contact.grasp_release_n",
+               s.grasp_release_n, "in (0, 1000]");
 }
 
 ProxyContact::ProxyContact(const FemModel* model, GroupedSolver* solver,
@@ -117,6 +119,10 @@ ProxyContact::ProxyContact(const FemModel* model, GroupedSolver* solver,
   response_ = Eigen::VectorXf::Zero(3 * max_group_nodes);
   active_.reserve(m);
   in_active_.assign(m, 0);
+  held_.assign(static_cast<size_t>(settings.max_probes) * kMaxHeld, Contact{});
+  const int held_rows = 3 * std::min(m, settings.max_probes * kMaxHeld);
+  held_system_ = Eigen::MatrixXd::Zero(held_rows, held_rows);
+  held_rhs_ = Eigen::VectorXd::Zero(held_rows);
   node_force_change_.assign(max_unique, Vec3::Zero());
   previous_force_.assign(max_unique, Vec3::Zero());
   forced_nodes_.reserve(max_unique);
@@ -160,14 +166,20 @@ void ProxyContact::Solve(std::span<const ProbeDrive> probes, const Eigen::Vector
   for (int g = 0; g < solver_->num_groups(); ++g)
     rotations_[g] = solver_->group_rotation(g).toRotationMatrix();
   StartProxies(probes, positions_m);
+  UpdateGrasps(probes);
   FindContacts(probes, positions_m);
+  BeginGrasps(probes, positions_m);
   MatchPreviousForces();
   ResolveNodes(body_moves);
   BuildCompliance(body_moves);
-  if (settings_.friction > 0) {
-    SolveWithFriction();
-  } else {
-    SolveNormal();
+  // The held points and the other contacts, each with the other's forces as they are: once
+  // when only one kind is there, in turns when both are.
+  bool held = false, free = false;
+  for (const Contact& c : contacts_) (c.held ? held : free) = true;
+  for (int round = 0; round < (held && free ? kGraspRounds : 1); ++round) {
+    if (free && settings_.friction > 0) SolveWithFriction();
+    if (free && settings_.friction <= 0) SolveNormal();
+    if (held) SolveHeld();
   }
   if (body_moves) ApplyCorrection(moving);
   StoreForces();

@@ -26,6 +26,12 @@
 // the body's static compliance (columns of (K + M/T^2)^-1, cached the same way), the normals
 // turning with the motion, in series with the coupling (StaticStiffness, proxy_contact_report).
 //
+// Grasping (docs/HAPTICS.md): while a probe's drive grasps, the surface points within the
+// margin of its tool when the grasp began are held to the proxy by bilateral constraints —
+// their 3D forces solved with the same compliance W, so the normal force may pull — until the
+// drive lets go or the force exceeds `grasp_release_n`; the stiffness is then the held patch's,
+// moving with the proxy, in series with the coupling.
+//
 // Realtime-safe after construction: nothing allocates in Step, Hold or Reset.
 
 #include <cstdint>
@@ -56,6 +62,7 @@ struct ProbeDrive {
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
   Vec3 velocity_m_per_s = Vec3::Zero();
   ProbeCoupling coupling;
+  bool grasp = false;  // hold the surface under the tool (the device's grasp button)
 };
 
 struct ContactReport {
@@ -78,6 +85,7 @@ struct ProbeResult {
   // connected, or was there when the body was reset, inside the body). Zero force until the
   // tool is clear of the body; the proxy starts there.
   bool waiting_for_clearance = false;
+  bool grasping = false;  // the tool holds the surface points under it
   static constexpr int kMaxReported = 4;
   ContactReport contacts[kMaxReported];  // the strongest pushing contacts, strongest first
   int reported = 0;
@@ -92,6 +100,7 @@ struct ContactSettings {
   int fills_per_step = 4;         // nodes whose cached columns may be computed per step, >= 1
   int cache_nodes = 512;          // cached nodes per system, >= 1
   int max_probes = 8;             // probe slots, >= 1
+  double grasp_release_n = 10.0;  // a grasp lets go past this force on the device, N, > 0
 };
 
 /// @throws ValidationError naming the key (contact.friction, ...).
@@ -142,6 +151,9 @@ class ProxyContact {
     Vec3 slip;        // tangential relative displacement in this step before the solve
     Vec3 unloaded;    // relative displacement if last step's forces were removed
     Vec3 lambda_prev, lambda;  // force on the body, N, world
+    bool held;                 // a grasp's bilateral constraint: the point moves with the proxy
+    Vec3 offset;               // held: the point's place relative to the proxy, world
+    Vec3 hold_error;           // held: the point's place now, less where the proxy holds it
   };
   struct Proxy {
     bool active = false;
@@ -150,6 +162,10 @@ class ProxyContact {
     Vec3 force_on_body = Vec3::Zero();  // sum of its contacts' lambda after the last step
     Vec3 start = Vec3::Zero(), target = Vec3::Zero();  // this step: before the solve, x_target
     double compliance = 0.0;                           // 1 / k_eff, m/N
+    // Grasping: the held points (contacts as found when the grasp began, their offsets), and
+    // whether the drive's grasp has let go (past the release force) until it is let up.
+    int held_begin = 0, held_count = 0;
+    bool released = false;
   };
   struct Unique {
     int node;
@@ -179,6 +195,13 @@ class ProxyContact {
   void BuildCompliance(bool body_moves);
   void SolveNormal();
   void SolveWithFriction();
+  void SolveHeld();  // the held contacts' forces, the others' fixed
+  // Grasping (proxy_contact_grasp.cc): lets go of released grasps; adds a grasping probe's
+  // held points in FindContacts; begins new grasps from the contacts found.
+  void UpdateGrasps(std::span<const ProbeDrive> probes);
+  void AddHeldContacts(int probe, const ProbeDrive& drive, const Eigen::VectorXd& x);
+  void BeginGrasps(std::span<const ProbeDrive> probes, const Eigen::VectorXd& x);
+  Mat3 GraspStiffness(int probe, double coupling_n_per_m);
   void ApplyCorrection(BodyState* state);
   void StoreForces();
   void Report(std::span<const ProbeDrive> probes, const Eigen::VectorXd& x,
@@ -214,6 +237,11 @@ class ProxyContact {
   int fills_left_ = 0;
   std::vector<Proxy> proxies_;
   std::vector<Contact> contacts_, previous_;
+  static constexpr int kMaxHeld = 16;     // held points per probe
+  static constexpr int kGraspRounds = 4;  // held and free contacts solved in turns
+  std::vector<Contact> held_;             // per probe, kMaxHeld slots: its grasp's points
+  Eigen::MatrixXd held_system_;           // scratch for the held forces and their stiffness
+  Eigen::VectorXd held_rhs_;
   std::vector<Mat3> rotations_;         // R_j of every group this step
   std::vector<int> candidates_;         // a probe's candidate nodes
   std::vector<int64_t> triangle_mark_;  // dedupe within a step and probe

@@ -38,7 +38,8 @@ void ProxyContact::Report(std::span<const ProbeDrive> probes, const Eigen::Vecto
       const Vec3 on_tool = c.axis_point + drive.tool.radius_m * c.normal;
       r.torque_n_m += (on_tool - q.start).cross(-c.lambda);
       const double normal_force = c.normal.dot(c.lambda);
-      if (!(normal_force > 0)) continue;
+      // Pushing contacts, and held points that carry a force (a grasp may pull).
+      if (c.held ? c.lambda.isZero(0.0) : !(normal_force > 0)) continue;
       ++r.contact_count;
       bool has_static = true;
       for (int i = 0; i < c.count; ++i) {
@@ -52,7 +53,7 @@ void ProxyContact::Report(std::span<const ProbeDrive> probes, const Eigen::Vecto
       report.gap_m = c.gap;
       report.force_n = normal_force;
       int at = r.reported;
-      while (at > 0 && r.contacts[at - 1].force_n < normal_force) --at;
+      while (at > 0 && std::abs(r.contacts[at - 1].force_n) < std::abs(normal_force)) --at;
       if (at >= ProbeResult::kMaxReported) continue;
       for (int j = std::min(r.reported, ProbeResult::kMaxReported - 1); j > at; --j) {
         r.contacts[j] = r.contacts[j - 1];
@@ -67,7 +68,18 @@ void ProxyContact::Report(std::span<const ProbeDrive> probes, const Eigen::Vecto
       if (k >= 0) r.contacts[j].compliance_m_per_n = StaticBlock(contacts_[k], contacts_[k]);
     }
 
-    r.stiffness_n_per_m = StaticStiffness(drive.coupling.stiffness_n_per_m, drive.tool.radius_m, x);
+    r.grasping = q.held_count > 0;
+    if (r.grasping) {
+      r.stiffness_n_per_m = GraspStiffness(static_cast<int>(p), drive.coupling.stiffness_n_per_m);
+      // Past the release force the grasp lets go (from the next step) until the grasp is let up.
+      if (r.force_n.norm() > settings_.grasp_release_n) {
+        q.held_count = 0;
+        q.released = true;
+      }
+    } else {
+      r.stiffness_n_per_m =
+          StaticStiffness(drive.coupling.stiffness_n_per_m, drive.tool.radius_m, x);
+    }
   }
 }
 

@@ -20,6 +20,10 @@ void ProxyContact::FindContacts(std::span<const ProbeDrive> probes, const Eigen:
   for (size_t p = 0; p < probes.size() && p < proxies_.size(); ++p) {
     const Proxy& q = proxies_[p];
     if (!q.active) continue;
+    if (q.held_count > 0) {  // grasping: the held points, nothing else
+      AddHeldContacts(static_cast<int>(p), probes[p], x);
+      continue;
+    }
     const PlacedTool tool(probes[p].tool, q.start, probes[p].orientation);
     const double reach = tool.radius_m + settings_.margin_m;
     const int64_t mark = stamp_ * 64 + static_cast<int64_t>(p);

@@ -13,16 +13,21 @@ void ProxyContact::SolveNormal() {
   // with no contact force at all (the step applied last step's; Unloaded removes them).
   const int m = static_cast<int>(contacts_.size());
   if (m == 0) return;
+  // Held points (a grasp, SolveHeld) keep their forces here: in h, out of z.
   for (int k = 0; k < m; ++k) {
-    h_[k] = contacts_[k].gap + contacts_[k].normal.dot(contacts_[k].unloaded);
-    z_[k] = std::max(0.0, contacts_[k].normal.dot(contacts_[k].lambda_prev));
+    const Contact& c = contacts_[k];
+    z_[k] = c.held ? 0.0 : std::max(0.0, c.normal.dot(c.lambda_prev));
+    h_[k] = c.gap + c.normal.dot(c.unloaded);
+    for (int l = 0; l < m && !c.held; ++l)
+      if (contacts_[l].held)
+        h_[k] += c.normal.dot(w_[static_cast<size_t>(k) * m + l] * contacts_[l].lambda);
   }
   const double tol = settings_.gap_tolerance_m;
   const auto gap_of = [&](int k) { return h_[k] + d_.row(k).head(m).dot(z_.head(m)); };
 
   // Active set: solve D_AA z_A = -h_A with the rest at zero; drop negative forces, add open
   // violated gaps; a few rounds.
-  for (int k = 0; k < m; ++k) in_active_[k] = z_[k] > 0 || gap_of(k) < 0;
+  for (int k = 0; k < m; ++k) in_active_[k] = !contacts_[k].held && (z_[k] > 0 || gap_of(k) < 0);
   for (int round = 0; round < 2 * m + 2; ++round) {
     active_.clear();
     for (int k = 0; k < m; ++k)
@@ -52,7 +57,7 @@ void ProxyContact::SolveNormal() {
     }
     if (changed) continue;  // the negative ones are out (their z is already zero)
     for (int k = 0; k < m; ++k) {
-      if (!in_active_[k] && gap_of(k) < -tol) {
+      if (!in_active_[k] && !contacts_[k].held && gap_of(k) < -tol) {
         in_active_[k] = 1;
         changed = true;
       }
@@ -63,6 +68,7 @@ void ProxyContact::SolveNormal() {
   for (int sweep = 0; sweep < settings_.solver_iterations; ++sweep) {
     double worst = 0.0;
     for (int k = 0; k < m; ++k) {
+      if (contacts_[k].held) continue;
       const double g = gap_of(k);
       const double next = std::max(0.0, z_[k] - g / d_(k, k));
       worst = std::max(worst, std::abs(next - z_[k]) * d_(k, k));
@@ -71,6 +77,7 @@ void ProxyContact::SolveNormal() {
     if (worst <= tol) break;
   }
   for (int k = 0; k < m; ++k) {
+    if (contacts_[k].held) continue;
     contacts_[k].lambda = z_[k] * contacts_[k].normal;
     contacts_[k].gap = gap_of(k);
   }
@@ -88,6 +95,7 @@ void ProxyContact::SolveWithFriction() {
     return u;
   };
   for (Contact& c : contacts_) {
+    if (c.held) continue;
     const double ln = std::max(0.0, c.normal.dot(c.lambda));
     Vec3 lt = c.lambda - c.normal.dot(c.lambda) * c.normal;
     if (lt.norm() > mu * ln) lt *= mu * ln / lt.norm();
@@ -97,6 +105,7 @@ void ProxyContact::SolveWithFriction() {
     double worst = 0.0;
     for (int k = 0; k < m; ++k) {
       Contact& c = contacts_[k];
+      if (c.held) continue;
       const Mat3& wkk = w_[static_cast<size_t>(k) * m + k];
       Vec3 u = moved(k);
       const double ln = c.normal.dot(c.lambda);
@@ -113,7 +122,8 @@ void ProxyContact::SolveWithFriction() {
     }
     if (worst <= settings_.gap_tolerance_m) break;
   }
-  for (int k = 0; k < m; ++k) contacts_[k].gap += contacts_[k].normal.dot(moved(k));
+  for (int k = 0; k < m; ++k)
+    if (!contacts_[k].held) contacts_[k].gap += contacts_[k].normal.dot(moved(k));
 }
 
 }  // namespace hapfem

@@ -4,6 +4,8 @@
 //   stiffness  the reported 3x3 stiffness predicts the force change of a small probe move
 //   stroke     a stroke across the surface at 0.1 m/s: the largest tick-to-tick force change
 //   onset      a sphere lowered at 1 cm/s: its distance to the surface when the force begins
+//   grasp      the beam's top held and lifted 5 mm: the force as a load, its direction and
+//              stiffness, its end when let go
 //   passivity  a simulated device over a simulated network delay: passive and settled, per
 //              device, delay, coupling stiffness and rendering (the force alone, the local
 //              model, the local model with the passivity controller)
@@ -72,6 +74,22 @@ Pressed PressAndSettle(HapticRig* rig, double x, double y, double depth_m) {
   return p;
 }
 
+// The displacement the node forces give as a load on a body without a probe (with the scene's
+// own loads), against the contact's, relative to the largest: the static check's measure.
+double LoadDifference(const io::SceneConfig& config, HapticRig* rig) {
+  const Eigen::VectorXd load = rig->contact().node_forces();
+  io::Scene scene = io::BuildScene(config);
+  std::unique_ptr<GroupedSolver> loaded = io::MakeGroupedSolver(scene);
+  loaded->set_contact_forces(&load);
+  BodyState state = RestState(*scene.model);
+  for (int t = 0; t < 2 * kSettleTicks; ++t) loaded->Step(&state);
+  HapticRig unloaded(config, {});
+  unloaded.Settle(2 * kSettleTicks);
+  const Eigen::VectorXd by_contact = rig->state().positions_m - unloaded.state().positions_m;
+  const Eigen::VectorXd by_load = state.positions_m - unloaded.state().positions_m;
+  return (by_contact - by_load).lpNorm<Eigen::Infinity>() / by_contact.lpNorm<Eigen::Infinity>();
+}
+
 struct StaticCheck {
   double force_n, displacement_difference_rel, normal_angle_rad;
   int contacts;
@@ -81,21 +99,9 @@ StaticCheck RunStatic(const io::SceneConfig& config) {
   HapticRig rig(config, {});
   rig.Settle(kSettleTicks);
   Pressed p = PressAndSettle(&rig, 0.2, 0.0, 0.005);
-  // The same forces as a load (with the scene's own loads) on a body without a probe.
-  const Eigen::VectorXd load = rig.contact().node_forces();
-  io::Scene scene = io::BuildScene(config);
-  std::unique_ptr<GroupedSolver> loaded = io::MakeGroupedSolver(scene);
-  loaded->set_contact_forces(&load);
-  BodyState state = RestState(*scene.model);
-  for (int t = 0; t < 2 * kSettleTicks; ++t) loaded->Step(&state);
-  HapticRig unloaded(config, {});
-  unloaded.Settle(2 * kSettleTicks);
-  const Eigen::VectorXd by_contact = rig.state().positions_m - unloaded.state().positions_m;
-  const Eigen::VectorXd by_load = state.positions_m - unloaded.state().positions_m;
   StaticCheck c;
   c.force_n = p.result.force_n.norm();
-  c.displacement_difference_rel =
-      (by_contact - by_load).lpNorm<Eigen::Infinity>() / by_contact.lpNorm<Eigen::Infinity>();
+  c.displacement_difference_rel = LoadDifference(config, &rig);
   // The surface's normal under the probe: the strongest contact's.
   const Vec3 normal = p.result.reported > 0 ? p.result.contacts[0].normal : Vec3::UnitZ();
   c.normal_angle_rad = std::acos(std::clamp(p.result.force_n.normalized().dot(normal), -1.0, 1.0));
@@ -146,6 +152,51 @@ StrokeCheck RunStroke(const io::SceneConfig& config) {
     c.mean_force_n += r.force_n.norm() / ticks;
     last = r.force_n;
   }
+  return c;
+}
+
+struct GraspCheck {
+  double lift_m, force_n, static_error_rel, stiffness_error_rel, stiffness_error_along_lift_rel;
+  bool force_toward_body;
+  int held_points, release_ticks;
+};
+
+// Grasping the beam's top at x = 0.3 m (the tool pressed 1 mm in, then the grasp held) and
+// lifting it 5 mm: the force as a load, its direction, its stiffness for a further 0.5 mm lift,
+// and the ticks until it is gone after the grasp is let up.
+GraspCheck RunGrasp(const io::SceneConfig& config) {
+  constexpr double kLift = 0.005, kMore = 0.0005;
+  HapticRig rig(config, {});
+  rig.Settle(kSettleTicks);
+  Pressed p = PressAndSettle(&rig, 0.3, 0.0, 0.001);
+  ProbeDrive d = p.drive;
+  d.grasp = true;
+  const Vec3 grasped = d.position_m;
+  for (int t = 1; t <= 500; ++t) {
+    d.position_m = grasped + Vec3(0, 0, kLift * t / 500.0);
+    p.result = rig.Step(d);
+  }
+  for (int t = 0; t < kSettleTicks; ++t) p.result = rig.Step(d);
+  GraspCheck c{};
+  c.lift_m = kLift;
+  c.force_n = p.result.force_n.norm();
+  c.held_points = p.result.contact_count;
+  c.force_toward_body = p.result.grasping && p.result.force_n.z() < 0;
+  c.static_error_rel = LoadDifference(config, &rig);
+  // A further 0.5 mm lift, settled: the change the stiffness predicted.
+  const ProbeResult before = p.result;
+  d.position_m.z() += kMore;
+  ProbeResult after;
+  for (int t = 0; t < kSettleTicks; ++t) after = rig.Step(d);
+  const Vec3 predicted = before.stiffness_n_per_m * Vec3(0, 0, kMore);
+  const Vec3 measured = after.force_n - before.force_n;
+  c.stiffness_error_rel = (predicted - measured).norm() / measured.norm();
+  c.stiffness_error_along_lift_rel =
+      std::abs(predicted.z() - measured.z()) / std::abs(measured.z());
+  // Let go: the ticks until no force is left.
+  d.grasp = false;
+  for (c.release_ticks = 1; c.release_ticks <= 1000; ++c.release_ticks)
+    if (rig.Step(d).force_n.norm() < 1e-6) break;
   return c;
 }
 
@@ -233,7 +284,7 @@ std::vector<StabilityCell> RunStability(const io::SceneConfig& config, bool quic
 }
 
 std::string Json(const StaticCheck& st, const std::vector<StiffnessCheck>& stiffness,
-                 const StrokeCheck& stroke, const OnsetCheck& onset,
+                 const StrokeCheck& stroke, const OnsetCheck& onset, const GraspCheck& grasp,
                  const std::vector<StabilityCell>& cells) {
   std::ostringstream o;
   o.precision(6);
@@ -253,7 +304,14 @@ std::string Json(const StaticCheck& st, const std::vector<StiffnessCheck>& stiff
     << ", \"clamp_n_per_tick\": 1.0},\n  \"onset\": {\"speed_m_per_s\": " << onset.speed_m_per_s
     << ", \"radius_m\": " << onset.radius_m << ", \"gap_at_onset_m\": " << onset.gap_at_onset_m
     << ", \"force_at_onset_n\": " << onset.force_at_onset_n
-    << ", \"bound_m\": 1e-4},\n  \"passivity\": [\n";
+    << ", \"bound_m\": 1e-4},\n  \"grasp\": {\"lift_m\": " << grasp.lift_m
+    << ", \"force_n\": " << grasp.force_n << ", \"held_points\": " << grasp.held_points
+    << ", \"static_error_rel\": " << grasp.static_error_rel
+    << ", \"stiffness_error_rel\": " << grasp.stiffness_error_rel
+    << ", \"stiffness_error_along_lift_rel\": " << grasp.stiffness_error_along_lift_rel
+    << ", \"force_toward_body\": " << (grasp.force_toward_body ? "true" : "false")
+    << ", \"release_ticks\": " << grasp.release_ticks
+    << ", \"static_bound_rel\": 0.02, \"stiffness_bound_rel\": 0.05},\n  \"passivity\": [\n";
   for (size_t i = 0; i < cells.size(); ++i) {
     const StabilityCell& c = cells[i];
     o << "    {\"device\": \"" << c.device << "\", \"delay_ms\": " << c.delay_ms
@@ -270,7 +328,7 @@ std::string Json(const StaticCheck& st, const std::vector<StiffnessCheck>& stiff
 }
 
 void PrintSummary(const StaticCheck& st, const std::vector<StiffnessCheck>& stiffness,
-                  const StrokeCheck& stroke, const OnsetCheck& onset,
+                  const StrokeCheck& stroke, const OnsetCheck& onset, const GraspCheck& grasp,
                   const std::vector<StabilityCell>& cells) {
   std::fprintf(stderr,
                "static: force %.3f N, displacement differs by %.4f %% (bound 2 %%), "
@@ -291,6 +349,14 @@ void PrintSummary(const StaticCheck& st, const std::vector<StiffnessCheck>& stif
                "surface (bound 0.1 mm)\n",
                1e3 * onset.radius_m, 1e3 * onset.speed_m_per_s, onset.force_at_onset_n,
                1e3 * onset.gap_at_onset_m);
+  std::fprintf(stderr,
+               "grasp: lifted %.0f mm, %.3f N %s on %d held points; as a load the displacement "
+               "differs by %.4f %% (bound 2 %%); a further 0.5 mm predicted within %.2f %% "
+               "(bound 5 %%; along the lift %.2f %%); let go, no force after %d ticks\n",
+               1e3 * grasp.lift_m, grasp.force_n,
+               grasp.force_toward_body ? "toward the body" : "NOT toward the body",
+               grasp.held_points, 100 * grasp.static_error_rel, 100 * grasp.stiffness_error_rel,
+               100 * grasp.stiffness_error_along_lift_rel, grasp.release_ticks);
   std::fprintf(stderr, "passivity: highest stable coupling stiffness, N/m (passive and settled)\n");
   std::fprintf(stderr, "  %-6s %8s", "device", "delay");
   for (Rendering rendering : kRenderings) std::fprintf(stderr, " %16s", ToString(rendering));
@@ -336,9 +402,10 @@ int main(int argc, char** argv) {
     }
     const StrokeCheck stroke = RunStroke(config);
     const OnsetCheck onset = RunOnset(config, kOnsetRadius, kOnsetCoupling);
+    const GraspCheck grasp = RunGrasp(config);
     const std::vector<StabilityCell> cells = RunStability(config, o.quick);
-    PrintSummary(st, stiffness, stroke, onset, cells);
-    const std::string json = Json(st, stiffness, stroke, onset, cells);
+    PrintSummary(st, stiffness, stroke, onset, grasp, cells);
+    const std::string json = Json(st, stiffness, stroke, onset, grasp, cells);
     if (o.json_path.empty()) {
       std::fputs(json.c_str(), stdout);
     } else {

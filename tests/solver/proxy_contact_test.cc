@@ -58,6 +58,19 @@ struct Rig {
   BodyState state;
 };
 
+// The contact's node forces as an external load on a fresh solver, stepped `steps` times: how
+// far its displacement is from the contact's, relative to the largest.
+double DifferenceUnderTheNodeForces(const Rig& rig, int steps) {
+  const Eigen::VectorXd load = rig.contact.node_forces();
+  GroupedSolver loaded(&rig.model, FourGroups());
+  loaded.set_contact_forces(&load);
+  BodyState state = RestState(rig.model);
+  for (int step = 0; step < steps; ++step) loaded.Step(&state);
+  const Eigen::VectorXd by_contact = rig.state.positions_m - rig.model.rest_positions_m();
+  const Eigen::VectorXd by_load = state.positions_m - rig.model.rest_positions_m();
+  return (by_contact - by_load).lpNorm<Eigen::Infinity>() / by_contact.lpNorm<Eigen::Infinity>();
+}
+
 // Smallest distance from a surface node to the sphere's centre, minus the radius.
 double SmallestGap(const FemModel& model, const BodyState& state, const Vec3& centre) {
   double gap = 1e9;
@@ -124,15 +137,7 @@ TEST(ProxyContactTest, ReportedForceAsALoadGivesTheSameDisplacement) {
   const ProbeResult pressed = rig.Run(drive, 1500);
   ASSERT_GT(pressed.contact_count, 0);
 
-  const Eigen::VectorXd load = rig.contact.node_forces();
-  GroupedSolver loaded(&rig.model, FourGroups());
-  loaded.set_contact_forces(&load);
-  BodyState state = RestState(rig.model);
-  for (int step = 0; step < 1500; ++step) loaded.Step(&state);
-  const Eigen::VectorXd by_contact = rig.state.positions_m - rig.model.rest_positions_m();
-  const Eigen::VectorXd by_load = state.positions_m - rig.model.rest_positions_m();
-  const double difference =
-      (by_contact - by_load).lpNorm<Eigen::Infinity>() / by_contact.lpNorm<Eigen::Infinity>();
+  const double difference = DifferenceUnderTheNodeForces(rig, 1500);
   EXPECT_LE(difference, 0.02);
 
   const Triangle& tri = rig.model.mesh().surface()[face];
@@ -281,6 +286,90 @@ TEST(ProxyContactTest, StepsAllocateNothing) {
   for (int i = 0; i < 50; ++i) rig.contact.Step({&drive, 1}, &rig.state, {&result, 1});
   EXPECT_EQ(counter.count(), 0);
   EXPECT_GT(result.contact_count, 0);
+}
+
+// Grasping (docs/HAPTICS.md): pressed 1 mm into the top at x = 0.3 m, held, and lifted 5 mm:
+// the held surface comes up with the tool, the force pulls the device back toward the body,
+// the node forces as a load give the same displacement, and letting go ends the force.
+TEST(ProxyContactTest, AGraspHoldsTheSurfaceAndLiftsIt) {
+  Rig rig;
+  ProbeDrive drive = SphereAt(0.3, 0.001);
+  rig.Run(drive, 500);
+  drive.grasp = true;
+  const Vec3 grasped = drive.position_m;
+  ProbeResult result;
+  for (int t = 1; t <= 500; ++t) {
+    drive.position_m = grasped + Vec3(0, 0, 0.005 * t / 500.0);
+    result = rig.Run(drive, 1);
+  }
+  result = rig.Run(drive, 1500);
+  EXPECT_TRUE(result.grasping);
+  EXPECT_GT(result.contact_count, 0);
+  EXPECT_LT(result.force_n.z(), -0.1);  // pulls the device back toward the body
+  // The surface came up: the top node at x = 0.3 m is above its rest height.
+  double top = -1;
+  for (int i : SurfaceNodes(rig.model.mesh())) {
+    const Vec3 rest = rig.model.mesh().rest_positions()[i];
+    if (std::abs(rest.x() - 0.3) < 1e-9 && std::abs(rest.y()) < 1e-9 && rest.z() > kTop - 1e-9)
+      top = NodeOf(rig.state.positions_m, i).z();
+  }
+  EXPECT_GT(top, kTop + 0.001);
+  // The node forces balance the reaction, and as a load give the same displacement.
+  Vec3 sum = Vec3::Zero();
+  for (int i = 0; i < rig.model.num_nodes(); ++i) sum += NodeOf(rig.contact.node_forces(), i);
+  EXPECT_LE((sum + result.force_n).norm(), 1e-9);
+  EXPECT_LE(DifferenceUnderTheNodeForces(rig, 2000), 0.02);
+  // The stiffness holds the lift: a further lift pulls harder.
+  EXPECT_LT(result.stiffness_n_per_m(2, 2), 0.0);
+  // Let go: the body falls away from the tool, no force from the next step on.
+  drive.grasp = false;
+  const ProbeResult released = rig.Run(drive, 1);
+  EXPECT_FALSE(released.grasping);
+  EXPECT_TRUE(released.force_n.isZero());
+}
+
+TEST(ProxyContactTest, AGraspLetsGoPastTheReleaseForceUntilItIsPressedAgain) {
+  ContactSettings settings;
+  settings.grasp_release_n = 0.5;
+  Rig rig(settings);
+  ProbeDrive drive = SphereAt(0.3, 0.001);
+  rig.Run(drive, 500);
+  drive.grasp = true;
+  const Vec3 grasped = drive.position_m;
+  bool held = false, let_go = false;
+  for (int t = 1; t <= 1000 && !let_go; ++t) {
+    drive.position_m = grasped + Vec3(0, 0, 0.01 * t / 1000.0);
+    const ProbeResult r = rig.Run(drive, 1);
+    held = held || r.grasping;
+    let_go = held && !r.grasping;
+    if (r.grasping) {
+      EXPECT_LE(r.force_n.norm(), 0.6);  // the release force and a tick's rise (10 um)
+    }
+  }
+  EXPECT_TRUE(held);
+  EXPECT_TRUE(let_go);
+  // Held down the grasp stays let go; let up and pressed again on the surface, it holds.
+  EXPECT_FALSE(rig.Run(drive, 5).grasping);
+  drive.grasp = false;
+  drive.position_m = grasped;
+  rig.Run(drive, 300);
+  drive.grasp = true;
+  EXPECT_TRUE(rig.Run(drive, 1).grasping);
+}
+
+TEST(ProxyContactTest, GraspingStepsAllocateNothing) {
+  Rig rig;
+  ProbeDrive drive = SphereAt(0.2, 0.002);
+  rig.Run(drive, 50);
+  drive.grasp = true;
+  ProbeResult result;
+  testing::AllocationScope counter;
+  for (int i = 0; i < 50; ++i) {
+    drive.position_m.z() += 2e-5;
+    rig.contact.Step({&drive, 1}, &rig.state, {&result, 1});
+  }
+  EXPECT_EQ(counter.count(), 0);
+  EXPECT_TRUE(result.grasping);
 }
 
 TEST(ProxyContactTest, ResetForgetsTheContact) {
