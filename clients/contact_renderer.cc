@@ -24,6 +24,7 @@ LocalContactModel ToLocalModel(const protocol::ContactModel& model, int64_t expi
       m.stiffness_n_per_m(r, c) = model.stiffness_n_per_m.m()->Get(3 * r + c);
   m.validity_radius_m = model.validity_radius_m;
   m.expires_ns = expires_ns;
+  m.bilateral = (model.flags & static_cast<uint32_t>(wire::ContactFlags::Grasping)) != 0;
   return m;
 }
 
@@ -67,9 +68,10 @@ Eigen::Vector3d ContactRenderer::Evaluate(const LocalContactModel& m,
   if (r > m.validity_radius_m) dx *= (r > 0 ? m.validity_radius_m / r : 0.0);
   Eigen::Vector3d f = m.force_n;
   if (settings_.use_stiffness) f.noalias() += m.stiffness_n_per_m * dx;
-  // Unilateral: along F0 the force may shrink to zero on withdrawal, never reverse.
+  // Unilateral: along F0 the force may shrink to zero on withdrawal, never reverse; a grasp
+  // holds both ways.
   const double f0 = m.force_n.norm();
-  if (f0 > 0 && f.dot(m.force_n) <= 0) f.setZero();
+  if (!m.bilateral && f0 > 0 && f.dot(m.force_n) <= 0) f.setZero();
   return f;
 }
 

@@ -4,14 +4,14 @@
 // newest local contact model the server sent, not from the network:
 //   F(x) = F0 + K (x - x0),   dx = x - x0 held within the model's validity radius,
 // never pulling the hand into the surface (the model's force may shrink to zero on withdrawal,
-// never reverse), cross-fading from the previous model over a few servo ticks, ramping to
-// zero when the newest model expires, and clamped to the device's limits. The motion during
-// the round trip is already in x - x0: that is the delay compensation. What the delay and the
-// servo's zero-order hold still make active, a time-domain passivity controller takes out
-// (Hannaford and Ryu, "Time-domain passivity control of haptic interfaces"): a passivity
-// observer sums the energy the hand has put into the rendering, and while that sum would go
-// below zero a variable damper, within the device's damping limit, dissipates the deficit.
-// Realtime-safe: the renderer allocates nothing.
+// never reverse; but while the tool grasps the surface, which may pull and push), cross-fading from
+// the previous model over a few servo ticks, ramping to zero when the newest model expires, and
+// clamped to the device's limits. The motion during the round trip is already in x - x0: that is
+// the delay compensation. What the delay and the servo's zero-order hold still make active, a
+// time-domain passivity controller takes out (Hannaford and Ryu, "Time-domain passivity control of
+// haptic interfaces"): a passivity observer sums the energy the hand has put into the rendering,
+// and while that sum would go below zero a variable damper, within the device's damping limit,
+// dissipates the deficit. Realtime-safe: the renderer allocates nothing.
 
 #include <cstdint>
 
@@ -28,6 +28,7 @@ struct LocalContactModel {
   Eigen::Matrix3d stiffness_n_per_m = Eigen::Matrix3d::Zero();  // K = dF/dx
   double validity_radius_m = 0.0;
   int64_t expires_ns = 0;  // on the device's clock
+  bool bilateral = false;  // a grasp (ContactFlags::Grasping): the force may pull and push
 };
 
 /// A ContactModel as the renderer takes it. @param expires_ns its expiry on the local clock:

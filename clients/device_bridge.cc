@@ -50,6 +50,7 @@ BridgeResult RunBridge(HapticDevice* device, Client* client, const BridgeSetting
       pose.linear_velocity_m_per_s = wire::Vec3(
           static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z()));
       pose.buttons = state.buttons;
+      pose.grasp = s.grasp_button >= 0 && (state.buttons >> s.grasp_button & 1u);
       r.poses_sent += client->SendPose(pose) != 0;
     }
     if (const std::optional<ContactSample> m = client->contact_model();
@@ -57,6 +58,7 @@ BridgeResult RunBridge(HapticDevice* device, Client* client, const BridgeSetting
       newest_model = m->sequence;
       renderer.SetModel(ToLocalModel(m->model, m->expires_ns));
       ++r.models_used;
+      if (m->model.flags & static_cast<uint32_t>(wire::ContactFlags::Grasping)) ++r.grasped_models;
     }
     const Eigen::Vector3d f = renderer.Render(state.position_m, NowNs());
     device->Command(f);

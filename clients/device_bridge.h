@@ -20,6 +20,7 @@ struct BridgeSettings {
   double pose_rate_hz = 1000.0;  // poses sent, at most the servo rate
   double duration_s = 5.0;
   RendererSettings renderer;  // its limits (force, stiffness, damping) are set from the device's
+  int grasp_button = -1;      // the button (0..31) that grasps while held, -1: none
 };
 
 struct BridgeResult {
@@ -27,6 +28,7 @@ struct BridgeResult {
   uint64_t late_ticks = 0;  // began more than one period after their time
   uint64_t poses_sent = 0;
   uint64_t models_used = 0;       // contact models handed to the renderer
+  uint64_t grasped_models = 0;    // of them, those that held the surface (Grasping)
   double max_force_n = 0;         // rendered
   double max_force_change_n = 0;  // rendered, from one tick to the next
   double measured_work_j = 0;     // each tick's force . the device's move until the next read, J

@@ -19,6 +19,7 @@ struct WorkspaceMapping {
   Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();  // device frame -> world
   double force_scale = 1.0;  // device newtons per world newton, > 0
   int clutch_button = -1;    // the button (0..31) that clutches, -1: none
+  int grasp_button = -1;     // the button that grasps (BridgeSettings::grasp_button), -1: none
 };
 
 class MappedDevice final : public HapticDevice {

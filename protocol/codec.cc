@@ -195,6 +195,7 @@ const char* Read(const w::ProbePose& in, ProbePose* out) {
   if (!Within(out->angular_velocity_rad_per_s, kMaxProbeAngularSpeedRadPerS))
     return "probe_pose.angular_velocity_rad_per_s";
   out->buttons = static_cast<uint32_t>(in.buttons());
+  out->grasp = in.grasp();
   return nullptr;
 }
 const char* Read(const w::ContactModel& in, ContactModel* out) {
@@ -391,7 +392,8 @@ flatbuffers::Offset<w::MissingChunks> Write(Builder& b, const MissingChunks& m) 
 }
 flatbuffers::Offset<w::ProbePose> Write(Builder& b, const ProbePose& m) {
   return w::CreateProbePose(b, m.probe_id, &m.pose, &m.linear_velocity_m_per_s,
-                            &m.angular_velocity_rad_per_s, static_cast<w::ButtonBits>(m.buttons));
+                            &m.angular_velocity_rad_per_s, static_cast<w::ButtonBits>(m.buttons),
+                            m.grasp);
 }
 flatbuffers::Offset<w::ContactModel> Write(Builder& b, const ContactModel& m) {
   const auto contacts = StructItems(b, m.contacts);

@@ -152,6 +152,7 @@ struct ProbePose {
   wire::Vec3 linear_velocity_m_per_s;
   wire::Vec3 angular_velocity_rad_per_s;
   uint32_t buttons = 0;
+  bool grasp = false;  // hold the surface under the tool
 };
 struct ContactModel {
   uint8_t probe_id = 0;

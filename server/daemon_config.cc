@@ -141,6 +141,7 @@ void ReadLoopAndHaptics(ConfigSection& root, DaemonConfig* c) {
     ReadInt(*s, "solver_iterations", 1, 1000, &c->contact.solver_iterations);
     ReadInt(*s, "fills_per_step", 1, 1000, &c->contact.fills_per_step);
     ReadInt(*s, "cache_nodes", 1, 1000000, &c->contact.cache_nodes);
+    ReadReal(*s, "grasp_release_n", 1e-3, 1000, &c->contact.grasp_release_n);
     s->Finish();
   }
   if (std::optional<ConfigSection> s = root.Section("force")) {

@@ -456,6 +456,7 @@ void SessionManager::OnProbePose(Session* s, const protocol::ProbePose& pose, in
   in.position_m = FromWire(pose.pose.position_m());
   in.orientation = FromWire(pose.pose.orientation());
   in.velocity_m_per_s = FromWire(pose.linear_velocity_m_per_s);
+  in.grasp = pose.grasp;
   in.guard = s->guard;
   in.coupling = s->coupling;
   in.max_stiffness_n_per_m = s->max_stiffness_n_per_m;

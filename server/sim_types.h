@@ -29,6 +29,7 @@ struct ProbeInput {
   Vec3 position_m = Vec3::Zero();  // world
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
   Vec3 velocity_m_per_s = Vec3::Zero();
+  bool grasp = false;                     // hold the surface under the tool
   ForceGuardSettings guard;               // the server's limits, clamped to the device's
   ProbeCoupling coupling;                 // the server's gains, clamped to the device's
   double max_stiffness_n_per_m = 1000.0;  // the device's limit on the stiffness it is sent

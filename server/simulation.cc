@@ -122,6 +122,7 @@ void Simulation::RunTick(const TickSchedule::Tick& tick, int64_t start_ns) noexc
     d.orientation = in.orientation;
     d.velocity_m_per_s = in.velocity_m_per_s;
     d.coupling = in.coupling;
+    d.grasp = in.grasp;
   }
 
   // The step with the proxies in contact (paused: the contact of the frozen body only).
@@ -232,6 +233,7 @@ void Simulation::GuardForces(const TickSchedule::Tick& tick, int64_t start_ns, b
       if (clamped) p.flags |= Bit(wire::ContactFlags::Clamped);
     }
     if (contact.contact_count > 0) p.flags |= Bit(wire::ContactFlags::InContact);
+    if (contact.grasping) p.flags |= Bit(wire::ContactFlags::Grasping);
     if (paused_) p.flags |= Bit(wire::ContactFlags::Paused);
     if (reset_happened || solver_reset) p.flags |= Bit(wire::ContactFlags::ResetHappened);
     all_zero = all_zero && p.force_n.isZero(0.0);

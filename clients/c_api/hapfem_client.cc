@@ -3,6 +3,7 @@
 #include "hapfem/hapfem_client.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -24,6 +25,7 @@ struct hapfem_session {
   // The HAPFEM_STATE_* the last STATE event said (a session starts connecting); written by the
   // client's callbacks only, under its lock.
   int reported_state = HAPFEM_STATE_CONNECTING;
+  std::atomic<bool> grasp{false};  // hapfem_set_grasp: sent with every pose
   std::unique_ptr<hapfem::client::Client> client;
 };
 
@@ -119,6 +121,7 @@ void FillContactModel(const hapfem::client::ContactSample& sample, hapfem_contac
   model->received_ns = sample.received_ns;
   model->expires_ns = sample.expires_ns;
   model->pose_sequence = m.pose_sequence;
+  static_assert(static_cast<uint32_t>(wire::ContactFlags::Grasping) == HAPFEM_FLAG_GRASPING);
   model->flags = m.flags;
   model->sim_tick = m.sim_tick;
   model->contact_count = static_cast<int>(m.contacts.size());
@@ -319,11 +322,18 @@ int hapfem_send_pose(hapfem_session* session, const double position_m[3],
     if (velocity_m_per_s != nullptr)
       pose.linear_velocity_m_per_s =
           wire::Vec3(f(velocity_m_per_s[0]), f(velocity_m_per_s[1]), f(velocity_m_per_s[2]));
+    pose.grasp = session->grasp.load(std::memory_order_relaxed);
     const uint32_t sent = session->client->SendPose(pose);
     if (sent == 0) return ClosedStatus(session->client->status());
     if (sequence != nullptr) *sequence = sent;
     return HAPFEM_OK;
   });
+}
+
+int hapfem_set_grasp(hapfem_session* session, int grasp) {
+  if (session == nullptr) return Fail(HAPFEM_E_ARGUMENT, "hapfem_set_grasp: null session");
+  session->grasp.store(grasp != 0, std::memory_order_relaxed);
+  return HAPFEM_OK;
 }
 
 int hapfem_get_contact_model(hapfem_session* session, hapfem_contact_model* model) {

@@ -42,11 +42,18 @@ void ReadMapping(ConfigSection& s, WorkspaceMapping* m) {
   s.Finish();
 }
 
-void ReadButtons(ConfigSection& s, WorkspaceMapping* m) {
-  if (std::optional<long long> b = s.Integer("clutch")) {
-    if (*b < 0 || *b > 31) s.FailValue("clutch", std::to_string(*b), "a button number, 0 to 31");
-    m->clutch_button = static_cast<int>(*b);
+void ReadButton(ConfigSection& s, std::string_view key, int* out) {
+  if (std::optional<long long> b = s.Integer(key)) {
+    if (*b < 0 || *b > 31) s.FailValue(key, std::to_string(*b), "a button number, 0 to 31");
+    *out = static_cast<int>(*b);
   }
+}
+
+void ReadButtons(ConfigSection& s, WorkspaceMapping* m) {
+  ReadButton(s, "clutch", &m->clutch_button);
+  ReadButton(s, "grasp", &m->grasp_button);
+  if (m->grasp_button >= 0 && m->grasp_button == m->clutch_button)
+    s.Fail("grasp", "must not be the clutch button");
   s.Finish();
 }
 

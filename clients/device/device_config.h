@@ -9,6 +9,7 @@
 //   force_scale = 1.0                # device newtons per world newton
 //   [buttons]
 //   clutch = 1                       # held: the device moves, the probe stays (indexing)
+//   grasp = 0                        # held: the tool holds the surface under it
 
 #include <string>
 #include <string_view>

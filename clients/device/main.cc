@@ -98,17 +98,19 @@ int main(int argc, char** argv) {
         device_config.empty() ? WorkspaceMapping() : LoadDeviceConfig(device_config);
     PluginDevice plugin_device(plugin, options);
     MappedDevice device(&plugin_device, mapping);
+    bridge.grasp_button = mapping.grasp_button;
     const DeviceInfo device_info = device.info();
     if (!device_config.empty()) {
       const Eigen::AngleAxisd turn(mapping.rotation);
-      const std::string clutch =
-          mapping.clutch_button < 0 ? "none" : "button " + std::to_string(mapping.clutch_button);
+      const auto button = [](int b) { return b < 0 ? "none" : "button " + std::to_string(b); };
+      const std::string clutch = button(mapping.clutch_button),
+                        grasp = button(mapping.grasp_button);
       std::printf(
           "workspace (%s): scale %g, offset %g,%g,%g m, turned %g deg about %g,%g,%g, force "
-          "scale %g, clutch %s\n",
+          "scale %g, clutch %s, grasp %s\n",
           device_config.c_str(), mapping.scale, mapping.offset_m.x(), mapping.offset_m.y(),
           mapping.offset_m.z(), turn.angle() * 180.0 / std::numbers::pi, turn.axis().x(),
-          turn.axis().y(), turn.axis().z(), mapping.force_scale, clutch.c_str());
+          turn.axis().y(), turn.axis().z(), mapping.force_scale, clutch.c_str(), grasp.c_str());
     }
     // A simulated device's hand follows the script in the world: it aims at the device point
     // that maps there.
@@ -179,6 +181,9 @@ int main(int argc, char** argv) {
                         : "ACTIVE (the rendered force put net energy into the hand)");
     std::printf("passivity controller: %s, %.6f J dissipated\n", no_passivity ? "off" : "on",
                 r.dissipated_j);
+    if (mapping.grasp_button >= 0)
+      std::printf("grasp (button %d): %llu models held the surface\n", mapping.grasp_button,
+                  static_cast<unsigned long long>(r.grasped_models));
     std::printf("pose -> model latency: p50 %.3f ms, p99 %.3f ms; round trip %.3f ms\n", p50, p99,
                 status.smoothed_rtt_ns * 1e-6);
     if (!r.device_error.empty()) {
@@ -192,6 +197,7 @@ int main(int argc, char** argv) {
                                       {"late_ticks", r.late_ticks},
                                       {"poses_sent", r.poses_sent},
                                       {"models_used", r.models_used},
+                                      {"grasped_models", r.grasped_models},
                                       {"max_force_n", r.max_force_n},
                                       {"work_j", work_j},
                                       {"passive", passive},

@@ -36,6 +36,7 @@ TEST(CApiTest, BadArgumentsAreRefusedWithAnError) {
   hapfem_contact_model model;
   EXPECT_EQ(hapfem_get_contact_model(nullptr, &model), HAPFEM_E_ARGUMENT);
   EXPECT_EQ(hapfem_renderer_render(nullptr, nullptr, 0, nullptr), HAPFEM_E_ARGUMENT);
+  EXPECT_EQ(hapfem_set_grasp(nullptr, 1), HAPFEM_E_ARGUMENT);
   hapfem_close(nullptr);  // allowed
   EXPECT_NE(std::string(hapfem_version()).find("protocol 1"), std::string::npos);
   hapfem_event event;

@@ -103,6 +103,45 @@ TEST(ClientDaemonTest, HapticClientFeelsTheBeamAndMeasuresItsLatency) {
   EXPECT_TRUE(gone);
 }
 
+// Grasping through the daemon: pressed 1 mm in, the pose's grasp held, lifted to 4 mm above
+// the top: the models say Grasping and the force pulls the device back down; let go, the force
+// is gone within the guard's ramp (force.ramp_ticks, 50 by default).
+TEST(ClientDaemonTest, AGraspPullsTheDeviceBackAndLetsGo) {
+  DaemonProcess daemon(DaemonConfigText(""));
+  ASSERT_TRUE(daemon.running());
+  Client client(SettingsFor(daemon, wire::Role::Haptic));
+  ASSERT_TRUE(client.Connect());
+  const auto flags_of = [](const ContactSample& m) { return m.model.flags; };
+  const uint32_t grasping = static_cast<uint32_t>(wire::ContactFlags::Grasping);
+  auto next = std::chrono::steady_clock::now();
+  std::optional<ContactSample> held, let_go;
+  int ticks_to_zero = -1;
+  for (int i = 0; i < 2500; ++i) {
+    // 1 mm in for 0.5 s, grasped from then on and lifted by 5 mm over 0.5 s, held 0.5 s, then
+    // let go (and held where it is).
+    const bool grasp = i >= 500 && i < 1500;
+    const double depth = 0.001 - 0.005 * std::clamp((i - 500) / 500.0, 0.0, 1.0);
+    protocol::ProbePose pose = PoseAtDepth(depth);
+    pose.grasp = grasp;
+    client.SendPose(pose);
+    next += std::chrono::milliseconds(1);
+    std::this_thread::sleep_until(next);
+    const std::optional<ContactSample> m = client.contact_model();
+    if (!m) continue;
+    if (i >= 1400 && i < 1500 && (flags_of(*m) & grasping)) held = m;
+    if (i >= 1500 && ticks_to_zero < 0 && m->model.force_n.z() == 0.0f) ticks_to_zero = i - 1500;
+    if (i >= 1500) let_go = m;
+  }
+  ASSERT_TRUE(held) << "no Grasping model at the end of the lift";
+  EXPECT_LT(held->model.force_n.z(), -0.1f);  // pulls the device back toward the body
+  ASSERT_TRUE(let_go);
+  EXPECT_EQ(flags_of(*let_go) & grasping, 0u);
+  EXPECT_GE(ticks_to_zero, 0);
+  EXPECT_LE(ticks_to_zero, 50 + 20);  // the ramp, and the round trip on a busy VM
+  std::cout << "grasped and lifted: " << held->model.force_n.z() << " N; let go, no force "
+            << ticks_to_zero << " ms later\n";
+}
+
 TEST(ClientDaemonTest, ViewerGetsTheMeshAndCompleteFrames) {
   DaemonProcess daemon(DaemonConfigText(""));
   ASSERT_TRUE(daemon.running());

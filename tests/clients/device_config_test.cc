@@ -19,6 +19,7 @@ rotation_deg = 90.0
 force_scale = 0.5
 [buttons]
 clutch = 1
+grasp = 0
 )",
                                                "touch.toml");
   EXPECT_EQ(m.scale, 2.0);
@@ -27,6 +28,7 @@ clutch = 1
   EXPECT_TRUE(m.rotation.isApprox(
       Eigen::Quaterniond(Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitZ()))));
   EXPECT_EQ(m.clutch_button, 1);
+  EXPECT_EQ(m.grasp_button, 0);
   // Nothing given: the device's frame is the world's, no clutch.
   const WorkspaceMapping none = ParseDeviceConfig("", "empty.toml");
   EXPECT_EQ(none.scale, 1.0);
@@ -63,6 +65,8 @@ TEST(DeviceConfigTest, BadValuesAreNamedWithTheirFileLineAndKey) {
       {"[mapping]\nscal = 2.0\n", "unknown key"},
       {"[buttons]\nclutch = 32\n", "buttons.clutch = 32: must be a button number, 0 to 31"},
       {"[buttons]\ngrab = 0\n", "unknown key"},
+      {"[buttons]\nclutch = 1\ngrasp = 1\n", "buttons.grasp: must not be the clutch button"},
+      {"[buttons]\ngrasp = -1\n", "buttons.grasp = -1: must be a button number, 0 to 31"},
       {"[mapping\n", "device.toml:1:"},
   };
   for (const auto& c : cases) {

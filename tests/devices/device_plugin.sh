@@ -40,6 +40,13 @@ expect 0 "$name" env LD_LIBRARY_PATH="$fake" $run --duration 3 --expect-force 0.
 printf '[buttons]\nclutch = 1\n' >"$work/clutched.toml"
 expect 1 "force: largest 0.000 N" env LD_LIBRARY_PATH="$fake" "${env}_BUTTONS=2" $run \
   --duration 2 --expect-force 0.3 --device-config "$work/clutched.toml"
+# Button 0 grasps and is held the whole run: the poke takes hold of the beam as it comes within
+# the contact margin and lifts it on the way up.
+printf '[buttons]\ngrasp = 0\n' >"$work/grasping.toml"
+expect 0 "models held the surface" env LD_LIBRARY_PATH="$fake" "${env}_BUTTONS=1" $run \
+  --duration 3 --expect-force 0.3 --device-config "$work/grasping.toml"
+grep -q "grasp (button 0): [1-9][0-9]* models held" "$work/out.txt" ||
+  { echo "device_plugin: no model held the surface" >&2; exit 1; }
 expect 3 "$lost" env LD_LIBRARY_PATH="$fake" "${env}_LOST_AFTER=1500" $run --duration 3
 expect 2 "$missing" $run --duration 1
 expect 2 "$absent" env LD_LIBRARY_PATH="$fake" "${env}_NO_DEVICE=1" $run --duration 1

@@ -119,15 +119,16 @@ class Session:
         self._send(data, now)
 
     def send_pose(self, position_m, orientation_wxyz=(1.0, 0.0, 0.0, 0.0),
-                  velocity_m_per_s=(0.0, 0.0, 0.0)):
-        """Sends the probe's pose; returns its sequence (the contact models echo it)."""
+                  velocity_m_per_s=(0.0, 0.0, 0.0), grasp=False):
+        """Sends the probe's pose; returns its sequence (the contact models echo it). grasp:
+        hold the surface under the tool (a device's grasp button held; docs/HAPTICS.md)."""
         if not self.connected:
             raise SessionError("send_pose: not connected")
         now = now_ns()
         self._sequence[wire.PROBE] += 1
         sequence = self._sequence[wire.PROBE]
         self._send(wire.encode_pose(self._envelope(wire.PROBE, sequence, now), position_m,
-                                    orientation_wxyz, velocity_m_per_s), now)
+                                    orientation_wxyz, velocity_m_per_s, grasp=grasp), now)
         return sequence
 
     def command(self, kind, argument="", timeout_s=2.0):

@@ -126,13 +126,15 @@ def encode_connect(envelope, cookie, role, name, limits, streams, public_key=Non
 
 
 def encode_pose(envelope, position_m, orientation_wxyz=(1.0, 0.0, 0.0, 0.0),
-                velocity_m_per_s=(0.0, 0.0, 0.0), probe_id=0):
+                velocity_m_per_s=(0.0, 0.0, 0.0), probe_id=0, grasp=False):
     builder = flatbuffers.Builder(256)
     ProbePose.Start(builder)
     ProbePose.AddProbeId(builder, probe_id)
     ProbePose.AddPose(builder, PoseStruct.CreatePose(builder, *position_m, *orientation_wxyz))
     ProbePose.AddLinearVelocityMPerS(builder, Vec3.CreateVec3(builder, *velocity_m_per_s))
     ProbePose.AddAngularVelocityRadPerS(builder, Vec3.CreateVec3(builder, 0.0, 0.0, 0.0))
+    if grasp:
+        ProbePose.AddGrasp(builder, True)
     return _finish(builder, envelope, Message.ProbePose, ProbePose.End(builder))
 
 

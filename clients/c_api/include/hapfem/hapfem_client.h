@@ -126,6 +126,7 @@ extern "C" {
 #define HAPFEM_FLAG_PAUSED 8u
 #define HAPFEM_FLAG_RESET_HAPPENED 16u
 #define HAPFEM_FLAG_ARMING 32u
+#define HAPFEM_FLAG_GRASPING 64u /* the tool holds the surface: the model may pull and push */
 
 /* Event kinds (hapfem_event.kind), and as bits (1u << kind) of hapfem_config.event_mask. */
 #define HAPFEM_EVENT_STATE 0          /* connected, or closed (a session starts connecting) */
@@ -225,6 +226,11 @@ HAPFEM_API int hapfem_get_state(hapfem_session* session, int* state);
 /* Says goodbye and frees the session (waits up to 50 ms). NULL is allowed. Races nothing:
  * no other call on this session may run during or after it. */
 HAPFEM_API void hapfem_close(hapfem_session* session);
+
+/* Grasping (docs/HAPTICS.md): nonzero, the poses sent from now on ask to hold the surface
+ * under the tool (a device's grasp button held); zero, to let go. HAPFEM_FLAG_GRASPING in the
+ * contact models says it holds. */
+HAPFEM_API int hapfem_set_grasp(hapfem_session* session, int grasp);
 
 /* Sends the probe's pose (haptic sessions): position_m[3], orientation[4] (w, x, y, z; NULL:
  * identity), velocity_m_per_s[3] (NULL: zero). *sequence (if not NULL) gets the pose's

@@ -9,3 +9,4 @@ class ContactFlags(object):
     Paused = 8
     ResetHappened = 16
     Arming = 32
+    Grasping = 64

@@ -75,7 +75,14 @@ class ProbePose(object):
             return self._tab.Get(flatbuffers.number_types.Uint32Flags, o + self._tab.Pos)
         return 0
 
-def ProbePoseStart(builder): builder.StartObject(5)
+    # ProbePose
+    def Grasp(self):
+        o = flatbuffers.number_types.UOffsetTFlags.py_type(self._tab.Offset(14))
+        if o != 0:
+            return bool(self._tab.Get(flatbuffers.number_types.BoolFlags, o + self._tab.Pos))
+        return False
+
+def ProbePoseStart(builder): builder.StartObject(6)
 def Start(builder):
     return ProbePoseStart(builder)
 def ProbePoseAddProbeId(builder, probeId): builder.PrependUint8Slot(0, probeId, 0)
@@ -93,6 +100,9 @@ def AddAngularVelocityRadPerS(builder, angularVelocityRadPerS):
 def ProbePoseAddButtons(builder, buttons): builder.PrependUint32Slot(4, buttons, 0)
 def AddButtons(builder, buttons):
     return ProbePoseAddButtons(builder, buttons)
+def ProbePoseAddGrasp(builder, grasp): builder.PrependBoolSlot(5, grasp, 0)
+def AddGrasp(builder, grasp):
+    return ProbePoseAddGrasp(builder, grasp)
 def ProbePoseEnd(builder): return builder.EndObject()
 def End(builder):
     return ProbePoseEnd(builder)
