@@ -46,14 +46,10 @@ void ProxyContact::BeginGrasps(std::span<const ProbeDrive> probes, const Eigen::
   for (size_t p = 0; p < proxies_.size() && p < probes.size(); ++p) {
     Proxy& q = proxies_[p];
     if (!q.active || !probes[p].grasp || q.held_count > 0 || q.released) continue;
-    // The surface points under the tool (its contacts within the margin, deepest first, as
-    // FindContacts sorted them): its nodes if any is, else the edges' and faces' points.
-    bool nodes = false;
-    for (const Contact& c : contacts_)
-      nodes = nodes || (c.probe == static_cast<int>(p) && c.key >= 0);
+    // The surface points under the tool: its contacts within the margin (nodes, edges' and
+    // faces' points), deepest first as FindContacts sorted them.
     for (Contact& c : contacts_) {
-      if (c.probe != static_cast<int>(p) || (nodes && c.key < 0) || q.held_count >= kMaxHeld)
-        continue;
+      if (c.probe != static_cast<int>(p) || q.held_count >= kMaxHeld) continue;
       Vec3 point = Vec3::Zero();
       for (int j = 0; j < c.count; ++j) point += c.weight[j] * NodeOf(x, c.node[j]);
       c.held = true;
