@@ -16,8 +16,6 @@
 #include <map>
 #include <memory>
 #include <mutex>
-#include <regex>
-#include <sstream>
 #include <thread>
 
 #include "clients/server_metrics.h"
@@ -312,12 +310,14 @@ double GapToFrame(const SurfaceMesh& mesh, const std::vector<float>& frame,
 // (frames.max_rate_hz = 1000); a client comparing a contact model with an older frame of a
 // beam still settling (alpha = 2/s) sees it begin up to millimetres off.
 TEST(ClientDaemonTest, TheForceBeginsWhereTheSameTicksFrameShowsTheSurface) {
+  // The default config, with a free metrics port and a frame every tick.
   std::ifstream in(HAPFEM_DEFAULT_CONFIG);
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string config =
-      std::regex_replace(text.str(), std::regex("http_port = [0-9]+"), "http_port = 0");
-  config = std::regex_replace(config, std::regex("max_rate_hz = [0-9.]+"), "max_rate_hz = 1000.0");
+  std::string config;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("http_port =", 0) == 0) line = "http_port = 0";
+    if (line.rfind("max_rate_hz =", 0) == 0) line = "max_rate_hz = 1000.0";
+    config += line + "\n";
+  }
   DaemonProcess daemon(config);
   ASSERT_TRUE(daemon.running());
   constexpr double kRadius = 0.02, kX = 0.2, kSpeed = 0.01;  // the default [probe], m, m/s
