@@ -254,6 +254,8 @@ class ProxyContact {
   Eigen::MatrixXd dense_;          // scratch for the active-set and stiffness solves
   Eigen::VectorXd z_, h_, rhs_;
   static constexpr int kStiffnessContacts = 8;  // the strongest, for the stiffness
+  // Tool-to-point distances below this have no direction of their own, m.
+  static constexpr double kTinyDistanceM = 1e-12;
   // The tool's move over which the normal's turn is a secant (ToolTurn): about the device's
   // move between two contact models (0.1 m/s over a few milliseconds of delay).
   static constexpr double kTurnSecantM = 0.5e-3;

@@ -6,12 +6,6 @@
 #include "solver/proxy_contact.h"
 
 namespace hapfem {
-namespace {
-
-// Tool-to-point distances below this have no direction of their own, m.
-constexpr double kTinyDistanceM = 1e-12;
-
-}  // namespace
 
 void ProxyContact::UpdateGrasps(std::span<const ProbeDrive> probes) {
   for (size_t p = 0; p < proxies_.size(); ++p) {

@@ -10,8 +10,6 @@ namespace {
 // A triangle's closest point nearer than this (in barycentric weight) to an edge belongs to
 // the edge's contact, and one near two edges (a corner) to the node's.
 constexpr double kInteriorWeight = 0.02;
-// Tool-to-point distances below this have no direction of their own, m.
-constexpr double kTinyDistanceM = 1e-12;
 
 }  // namespace
 
