@@ -50,7 +50,7 @@ BridgeResult RunBridge(HapticDevice* device, Client* client, const BridgeSetting
       pose.linear_velocity_m_per_s = wire::Vec3(
           static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z()));
       pose.buttons = state.buttons;
-      pose.grasp = s.grasp_button >= 0 && (state.buttons >> s.grasp_button & 1u);
+      pose.grasp = state.Holds(s.grasp_button);
       r.poses_sent += client->SendPose(pose) != 0;
     }
     if (const std::optional<ContactSample> m = client->contact_model();

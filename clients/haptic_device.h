@@ -27,6 +27,9 @@ struct DeviceState {
   Eigen::Vector3d velocity_m_per_s = Eigen::Vector3d::Zero();
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
   uint32_t buttons = 0;
+
+  /// True while button `button` (0..31) is held; false for -1 (no button).
+  bool Holds(int button) const { return button >= 0 && (buttons >> button & 1u); }
 };
 
 class HapticDevice {

@@ -26,7 +26,7 @@ Eigen::Vector3d MappedDevice::ToDevice(const Eigen::Vector3d& world_m) const {
 
 DeviceState MappedDevice::Read() {
   DeviceState s = device_->Read();
-  const bool held = mapping_.clutch_button >= 0 && (s.buttons >> mapping_.clutch_button & 1u);
+  const bool held = s.Holds(mapping_.clutch_button);
   // Pressed: the probe stays where the last tick left it (held from the start: where it is).
   if (held && !clutched_) held_m_ = has_read_ ? last_.position_m : ToWorld(s.position_m);
   has_read_ = true;
