@@ -131,10 +131,12 @@ TEST(ExamplesTest, TheLoadTesterExitsThreeWhenAThresholdIsMissed) {
 }
 
 // The device bridge with its simulated Touch: the scripted hand pokes the beam and the device
-// feels it. The rendered force does about 20 mJ of work each way over the poke (2 N over 1 cm);
-// its net work stays within 1 mJ. (Exact passivity is bench/haptics' business, on simulated
-// time: here the servo runs on the VM's wall clock, whose late ticks put the simulated
-// device's time and the server's out of step.)
+// feels it. The rendered force does about 20 mJ of work each way over the poke (2 N over 1 cm).
+// Its net work puts at most 1 mJ into the hand (exact passivity is bench/haptics' business, on
+// simulated time: here the servo runs on the VM's wall clock, whose late ticks put the simulated
+// device's time and the server's out of step), and takes out at most a quarter of the poke's:
+// the body's damping and the passivity controller's damper dissipate, but the hand feels a
+// spring, not a brake. (A CI run with 46 late ticks measured -2.2 mJ, 0.7 mJ of it the damper's.)
 TEST(ExamplesTest, TheDeviceBridgeTouchesTheBeamAndFeelsAForce) {
   DaemonProcess daemon(DaemonConfigText(""));
   ASSERT_TRUE(daemon.running());
@@ -150,7 +152,8 @@ TEST(ExamplesTest, TheDeviceBridgeTouchesTheBeamAndFeelsAForce) {
   ASSERT_TRUE(figures.at("work_j").is_number()) << figures.dump(2);  // at() throws if absent
   const double work_j = figures.at("work_j");
   std::cout << "work of the rendered force on the device: " << work_j << " J\n";
-  EXPECT_LE(std::abs(work_j), 1e-3) << figures.dump(2);
+  EXPECT_LE(work_j, 1e-3) << figures.dump(2);
+  EXPECT_GE(work_j, -5e-3) << figures.dump(2);
   // The printed verdict is the sign of the work, whichever it is.
   EXPECT_EQ(figures.at("passive"), work_j <= 0.0);
   EXPECT_NE(output.find(work_j <= 0.0 ? ": passive (" : ": ACTIVE ("), std::string::npos) << output;
