@@ -111,6 +111,46 @@ void ReadSessions(ConfigSection& root, DaemonConfig* c) {
   s->Finish();
 }
 
+const char* AuthorityKey(wire::Role role) {
+  switch (role) {
+    case wire::Role::Haptic:
+      return "haptic";
+    case wire::Role::Viewer:
+      return "viewer";
+    case wire::Role::Observer:
+      return "observer";
+    case wire::Role::LoadTest:
+      return "load_test";
+  }
+  return "";
+}
+
+// [authority]: per role, the list of commands it may send ("Reset", "LoadScene", ...).
+void ReadAuthority(ConfigSection& root, DaemonConfig* c) {
+  std::optional<ConfigSection> s = root.Section("authority");
+  if (!s) return;
+  AuthoritySettings& a = c->authority;
+  for (const wire::Role role : wire::EnumValuesRole()) {
+    const char* key = AuthorityKey(role);
+    const std::optional<std::vector<std::string>> names = s->StringList(key);
+    if (!names) continue;
+    uint32_t granted = 0;
+    for (const std::string& name : *names) {
+      const std::optional<wire::CommandKind> kind = CommandKindNamed(name);
+      if (!kind) {
+        s->FailValue(key, "\"" + name + "\"",
+                     "a list of Reset, Pause, Resume, StartRecording, StopRecording, LoadScene, "
+                     "InjectStall, InjectNaN");
+      }
+      granted |= AuthoritySettings::Bit(*kind);
+    }
+    a.granted[static_cast<size_t>(role)] = granted;
+  }
+  ReadReal(*s, "commands_per_s", 0.01, 1000, &a.commands_per_s);
+  ReadReal(*s, "commands_burst", 1, 1000, &a.commands_burst);
+  s->Finish();
+}
+
 void ReadLoopAndHaptics(ConfigSection& root, DaemonConfig* c) {
   if (std::optional<ConfigSection> s = root.Section("loop")) {
     ReadReal(*s, "tick_rate_hz", 10, 10000, &c->tick_rate_hz);
@@ -194,6 +234,12 @@ void ReadOperations(ConfigSection& root, const std::filesystem::path& base_dir, 
   if (std::optional<ConfigSection> s = root.Section("recording")) {
     ReadPath(*s, "directory", base_dir, &c->recording.directory);
     if (auto file = s->String("record_at_start")) c->recording.record_at_start = *file;
+    if (std::optional<long long> v = s->Integer("max_bytes")) {
+      if (*v < 4096 || *v > (1ll << 40))
+        s->FailValue("max_bytes", std::to_string(*v), "in [4096, 2^40]");
+      c->recording.max_bytes = static_cast<uint64_t>(*v);
+    }
+    ReadReal(*s, "max_duration_s", 1, 7 * 86400, &c->recording.max_duration_s);
     s->Finish();
   }
   if (std::optional<ConfigSection> s = root.Section("scenes")) {
@@ -220,6 +266,7 @@ DaemonConfig ParseDaemonConfig(std::string_view toml_text, const std::string& so
   ReadSecurity(root, &c, base_dir);  // first: the bind address depends on it
   ReadNetwork(root, &c);
   ReadSessions(root, &c);
+  ReadAuthority(root, &c);
   ReadLoopAndHaptics(root, &c);
   ReadOperations(root, base_dir, &c);
   c.scene = io::ReadSceneSections(&root, source, base_dir);

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "protocol/sealing.h"
+#include "server/command_authority.h"
 #include "server/force_guard.h"
 #include "server/sim_types.h"
 #include "solver/io/scene.h"
@@ -71,13 +72,16 @@ struct RealtimeSettings {
 
 struct RecordingSettings {
   std::filesystem::path directory = "recordings";  // StartRecording names files in it
-  std::string record_at_start;  // file name: record from the first tick; empty: on command
+  std::string record_at_start;        // file name: record from the first tick; empty: on command
+  uint64_t max_bytes = 512ull << 20;  // a recording stops when it would grow beyond
+  double max_duration_s = 3600;       // and after this long
 };
 
 struct DaemonConfig {
   std::string source;  // the config file, for messages
   NetworkSettings network;
   SessionSettings sessions;
+  AuthoritySettings authority;
   double tick_rate_hz = 1000.0;
   int late_threshold_us = 250;  // a tick starting later than this after its deadline is late
   ProbeSettings probe;

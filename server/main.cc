@@ -123,8 +123,8 @@ int Run(const Flags& flags) {
     return 2;
   }
   if (!config.recording.record_at_start.empty()) {
-    const auto [code, error] =
-        network->sessions().StartRecording(config.recording.record_at_start, 0, 0);
+    const auto [code, error] = network->sessions().StartRecording(config.recording.record_at_start,
+                                                                  0, 0, MonotonicNowNs());
     if (code != wire::ErrorCode::None) {
       std::cerr << "hapfemd: recording.record_at_start: " << error << "\n";
       return 2;

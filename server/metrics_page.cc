@@ -164,6 +164,13 @@ std::string PrometheusText(const LoopMetrics& loop, const SessionManager& sessio
         c.sessions_timed_out);
   Value(&out, "hapfem_control_retransmissions_total", "counter",
         "Reliable control datagrams sent again.", c.retransmissions);
+  Metric(&out, "hapfem_commands_refused_total", "counter",
+         "Commands refused before they were carried out: the role may not send them "
+         "([authority]), or the session sent them too often (authority.commands_per_s).");
+  fmt::format_to(std::back_inserter(out),
+                 "hapfem_commands_refused_total{{reason=\"not_allowed\"}} {}\n"
+                 "hapfem_commands_refused_total{{reason=\"rate_limited\"}} {}\n",
+                 c.commands_not_allowed, c.commands_rate_limited);
   Value(&out, "hapfem_sessions", "gauge", "Sessions open.", sessions.sessions().size());
 
   Metric(&out, "hapfem_role_sessions", "gauge", "Sessions open, by role.");

@@ -1,6 +1,11 @@
 #include "server/recorder.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <stdexcept>
 #include <vector>
 
@@ -34,6 +39,20 @@ void WriteRecord(std::ofstream* out, flatbuffers::FlatBufferBuilder* b) {
   out->write(reinterpret_cast<const char*>(b->GetBufferPointer()), b->GetSize());
 }
 
+// Creates the file only if nothing is at the path (not even a dangling link), so that a
+// recording never replaces a file; the stream then opens the empty file that was made.
+std::ofstream CreateNew(const std::filesystem::path& path) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    throw std::runtime_error(path.filename().string() + ": cannot create the recording (" +
+                             (errno == EEXIST ? std::string("a file of that name exists")
+                                              : std::string(std::strerror(errno))) +
+                             ")");
+  }
+  ::close(fd);
+  return std::ofstream(path, std::ios::binary);
+}
+
 }  // namespace
 
 std::string BuildFingerprint() {
@@ -53,11 +72,13 @@ std::string BuildFingerprint() {
   return fingerprint;
 }
 
-Recorder::Recorder(const std::filesystem::path& path, const RecordingHeader& header)
+Recorder::Recorder(const std::filesystem::path& path, const RecordingHeader& header,
+                   uint64_t max_bytes)
     : path_(path),
-      out_(path, std::ios::binary | std::ios::trunc),
-      queue_(std::make_unique<SpscQueue<TickRecord, 2048>>()) {
-  if (!out_) throw std::runtime_error(path.string() + ": cannot create the recording");
+      out_(CreateNew(path)),
+      queue_(std::make_unique<SpscQueue<TickRecord, 2048>>()),
+      max_bytes_(max_bytes) {
+  if (!out_) throw std::runtime_error(path.filename().string() + ": cannot create the recording");
   flatbuffers::FlatBufferBuilder b;
   const auto h = rec::CreateHeaderDirect(b, kRecordingFormat, HAPFEM_VERSION,
                                          BuildFingerprint().c_str(), header.config_source.c_str(),
@@ -66,7 +87,8 @@ Recorder::Recorder(const std::filesystem::path& path, const RecordingHeader& hea
   b.FinishSizePrefixed(rec::CreateRecord(b, rec::Entry::Header, h.Union()),
                        rec::RecordIdentifier());
   WriteRecord(&out_, &b);
-  if (!out_) throw std::runtime_error(path.string() + ": cannot write the recording");
+  if (!out_) throw std::runtime_error(path.filename().string() + ": cannot write the recording");
+  bytes_written_ = b.GetSize();
   writer_ = std::thread([this] { WriterLoop(); });
 }
 
@@ -130,6 +152,11 @@ void Recorder::Write(const TickRecord& r) {
       rec::CreateTickDirect(b, r.tick, r.missed, r.start_ns, r.paused, &commands, &probes);
   b.FinishSizePrefixed(rec::CreateRecord(b, rec::Entry::Tick, tick.Union()),
                        rec::RecordIdentifier());
+  if (bytes_written_ + b.GetSize() > max_bytes_) {
+    full_.store(true, std::memory_order_relaxed);
+    return;
+  }
+  bytes_written_ += b.GetSize();
   WriteRecord(&out_, &b);
   written_.fetch_add(1, std::memory_order_relaxed);
 }

@@ -35,9 +35,10 @@ std::string BuildFingerprint();
 
 class Recorder {
  public:
-  /// Creates the file, writes the header and starts the writer thread.
+  /// Creates the file (never over an existing one: O_EXCL), writes the header and starts the
+  /// writer thread. It writes at most max_bytes; then it drops the ticks and says it is full.
   /// @throws std::runtime_error naming the file if it cannot be created.
-  Recorder(const std::filesystem::path& path, const RecordingHeader& header);
+  Recorder(const std::filesystem::path& path, const RecordingHeader& header, uint64_t max_bytes);
   ~Recorder();  // Finish()
 
   /// Simulation thread. @returns false if the queue was full (the record is lost; the caller
@@ -52,6 +53,8 @@ class Recorder {
 
   const std::filesystem::path& path() const { return path_; }
   int64_t ticks_written() const { return written_.load(); }
+  /// Any thread: max_bytes was reached and ticks are no longer written (stop it).
+  bool full() const { return full_.load(std::memory_order_relaxed); }
 
  private:
   struct SceneText {
@@ -68,6 +71,8 @@ class Recorder {
   std::map<uint64_t, SceneText> scenes_;
   std::atomic<bool> finishing_{false};
   std::atomic<int64_t> written_{0};
+  uint64_t max_bytes_, bytes_written_ = 0;  // (the writer thread's)
+  std::atomic<bool> full_{false};
   std::thread writer_;
 };
 

@@ -16,6 +16,7 @@
 #include "protocol/sealing.h"
 #include "server/cookie_jar.h"
 #include "server/force_guard.h"
+#include "server/rate_limiter.h"
 
 namespace hapfem::server {
 
@@ -97,6 +98,7 @@ struct Session {
   // a Pong(0) does within a millisecond or so (docs/PROTOCOL.md section 4). 0: none owed.
   int64_t ack_owed_since_ns = 0;
   int64_t last_error_ns = INT64_MIN;  // Errors to this client: one per 2 s at most
+  BucketLevel command_rate;           // its commands (authority.commands_per_s)
   SessionCounters counters;
 };
 

@@ -39,6 +39,7 @@ SessionManager::SessionManager(const DaemonConfig& config, Simulation* simulatio
       sim_(simulation),
       sink_(sink),
       cookies_(config.sessions.cookie_lifetime_ms, Ms(now_ns)),
+      authority_(config.authority),
       source_limiter_(config.sessions.source_packets_per_s,
                       std::max(8.0, config.sessions.source_packets_per_s / 4)),
       source_handshake_limiter_(config.sessions.source_handshakes_per_s,
@@ -491,9 +492,13 @@ void SessionManager::OnMissingChunks(Session* s, const protocol::MissingChunks& 
 }
 
 void SessionManager::OnCommand(Session* s, const protocol::Command& m, int64_t now_ns) {
-  if (s->role == wire::Role::Observer) {
-    return SendResult(s->id, m.command_id, wire::ErrorCode::NotAllowed,
-                      "observers may not send commands", now_ns);
+  if (const std::optional<CommandRefusal> refused =
+          authority_.Check(s->role, m.kind, &s->command_rate, now_ns)) {
+    ++(refused->code == wire::ErrorCode::NotAllowed ? counters_.commands_not_allowed
+                                                    : counters_.commands_rate_limited);
+    return SendResult(s->id, m.command_id, refused->code,
+                      std::string(wire::EnumNameCommandKind(m.kind)) + ": " + refused->detail,
+                      now_ns);
   }
   SimCommand c;
   switch (m.kind) {
@@ -523,7 +528,7 @@ void SessionManager::OnCommand(Session* s, const protocol::Command& m, int64_t n
     }
     case wire::CommandKind::StartRecording: {
       const auto [code, error] =
-          StartRecording(std::string(m.argument.view()), s->id, m.command_id);
+          StartRecording(std::string(m.argument.view()), s->id, m.command_id, now_ns);
       if (code != wire::ErrorCode::None) SendResult(s->id, m.command_id, code, error, now_ns);
       return;
     }
@@ -531,8 +536,14 @@ void SessionManager::OnCommand(Session* s, const protocol::Command& m, int64_t n
       if (!recorder_) {
         return SendResult(s->id, m.command_id, wire::ErrorCode::BadValue, "not recording", now_ns);
       }
-      c.kind = SimCommand::Kind::kStopRecording;
-      break;
+      if (recording_owner_ != s->id) {
+        return SendResult(s->id, m.command_id, wire::ErrorCode::NotAllowed,
+                          "the recording belongs to the session that started it", now_ns);
+      }
+      if (!StopRecording(s->id, m.command_id, "stopped by its session")) {
+        return SendResult(s->id, m.command_id, wire::ErrorCode::Busy, "command queue full", now_ns);
+      }
+      return;
     case wire::CommandKind::InjectStall:
     case wire::CommandKind::InjectNaN: {
       if (!config_.fault_injection) {
@@ -576,12 +587,22 @@ bool SessionManager::SwapPending() const {
 
 std::pair<wire::ErrorCode, std::string> SessionManager::StartRecording(const std::string& file_name,
                                                                        uint64_t session_id,
-                                                                       uint32_t command_id) {
+                                                                       uint32_t command_id,
+                                                                       int64_t now_ns) {
   if (recorder_) {
-    return {wire::ErrorCode::BadValue, "already recording to " + recorder_->path().string()};
+    return {wire::ErrorCode::BadValue,
+            "already recording to " + recorder_->path().filename().string()};
   }
   if (std::optional<std::string> problem = FileNameProblem(file_name, "recording"))
     return {wire::ErrorCode::BadValue, *problem};
+  // A recording is never written where LoadScene reads scene files.
+  std::error_code error;
+  if (std::filesystem::weakly_canonical(config_.recording.directory, error) ==
+      std::filesystem::weakly_canonical(config_.scene_directory, error)) {
+    return {wire::ErrorCode::NotAllowed,
+            "recording.directory is the scene directory: recordings are not written where "
+            "scenes are loaded from"};
+  }
   const std::filesystem::path path = config_.recording.directory / file_name;
   try {
     std::filesystem::create_directories(config_.recording.directory);
@@ -591,10 +612,13 @@ std::pair<wire::ErrorCode, std::string> SessionManager::StartRecording(const std
     header.scene_source = scene_->scene().config.source;
     header.scene_text = scene_->scene().config.text;
     header.group_count = scene_->num_groups();
-    recorder_ = std::make_unique<Recorder>(path, header);
+    recorder_ = std::make_unique<Recorder>(path, header, config_.recording.max_bytes);
   } catch (const std::exception& e) {
     return {wire::ErrorCode::BadValue, e.what()};
   }
+  recording_owner_ = session_id;
+  recording_started_ns_ = now_ns;
+  recording_stopping_ = false;
   SimCommand c;
   c.kind = SimCommand::Kind::kStartRecording;
   c.recorder = recorder_.get();
@@ -604,6 +628,15 @@ std::pair<wire::ErrorCode, std::string> SessionManager::StartRecording(const std
   }
   Log(spdlog::level::info, "recording to " + path.string());
   return {wire::ErrorCode::None, ""};
+}
+
+bool SessionManager::StopRecording(uint64_t session_id, uint32_t command_id, const char* why) {
+  if (!recorder_ || recording_stopping_) return true;
+  if (!PushCommand({.kind = SimCommand::Kind::kStopRecording}, {0, session_id, command_id}))
+    return false;
+  recording_stopping_ = true;
+  Log(spdlog::level::info, std::string("recording ") + why);
+  return true;
 }
 
 }  // namespace hapfem::server

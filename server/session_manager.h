@@ -20,6 +20,7 @@
 #include <asio/ip/udp.hpp>
 
 #include "protocol/codec.h"
+#include "server/command_authority.h"
 #include "server/cookie_jar.h"
 #include "server/daemon_config.h"
 #include "server/latency_histogram.h"
@@ -61,8 +62,11 @@ class SessionManager {
   /// Starts recording into `file_name` in the recording directory (recording.record_at_start,
   /// or a StartRecording command of the session, which is answered once it took effect).
   /// @returns None, or the error code with what is wrong.
+  /// The recording belongs to that session (0: to nobody; record_at_start): it is stopped when
+  /// the session leaves, and at recording.max_bytes or max_duration_s.
   std::pair<wire::ErrorCode, std::string> StartRecording(const std::string& file_name,
-                                                         uint64_t session_id, uint32_t command_id);
+                                                         uint64_t session_id, uint32_t command_id,
+                                                         int64_t now_ns);
   /// SIGTERM: ramps every force to zero, then says goodbye to every client.
   void BeginShutdown(int64_t now_ns);
   /// When BeginShutdown was called; 0 before.
@@ -144,6 +148,7 @@ class SessionManager {
   Simulation* sim_;
   DatagramSink* sink_;
   CookieJar cookies_;
+  CommandAuthority authority_;
   SourceRateLimiter source_limiter_;
   SourceRateLimiter source_handshake_limiter_;
   TokenBucket handshake_limiter_;
@@ -194,6 +199,12 @@ class SessionManager {
   uint32_t load_command_id_ = 0;
 
   std::unique_ptr<Recorder> recorder_;  // while recording (and until the stop is applied)
+  uint64_t recording_owner_ = 0;        // the session that started it; 0: record_at_start
+  int64_t recording_started_ns_ = 0;
+  bool recording_stopping_ = false;  // its kStopRecording is queued
+  // Queues the stop (answered to session_id's command_id when applied; 0: nobody). False if the
+  // command queue is full (then it is tried again on the next housekeeping).
+  bool StopRecording(uint64_t session_id, uint32_t command_id, const char* why);
 
   bool shutting_down_ = false;
   int64_t shutdown_started_ns_ = 0;  // (shutting_down_ from then on)

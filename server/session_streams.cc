@@ -140,8 +140,8 @@ void SessionManager::FinishCommands(int64_t now_ns) {
     std::string detail;
     if (c.kind == SimCommand::Kind::kStopRecording && recorder_) {
       recorder_->Finish();
-      detail =
-          std::to_string(recorder_->ticks_written()) + " ticks in " + recorder_->path().string();
+      detail = std::to_string(recorder_->ticks_written()) + " ticks in " +
+               recorder_->path().filename().string();
       Log(spdlog::level::info, "recording stopped: " + detail);
       recorder_.reset();
     }
@@ -290,6 +290,15 @@ void SessionManager::SendMeshChunks(Session* s, int64_t now_ns) {
 // ------------------------------------------------------------------ housekeeping
 
 void SessionManager::Housekeep(int64_t now_ns) {
+  if (recorder_ && !recording_stopping_) {
+    if (recorder_->full()) {
+      StopRecording(0, 0, "stopped at recording.max_bytes");
+    } else if (now_ns - recording_started_ns_ > config_.recording.max_duration_s * 1e9) {
+      StopRecording(0, 0, "stopped at recording.max_duration_s");
+    } else if (recording_owner_ != 0 && !sessions_.count(recording_owner_)) {
+      StopRecording(0, 0, "stopped: the session that started it left");
+    }
+  }
   const SessionSettings& cfg = config_.sessions;
   std::vector<uint64_t> finished;
   for (auto& entry : sessions_) {
@@ -383,6 +392,9 @@ void SessionManager::StartClosing(Session* s, wire::GoodbyeReason reason, int64_
 void SessionManager::Remove(uint64_t session_id) {
   const auto it = sessions_.find(session_id);
   if (it == sessions_.end()) return;
+  // (A stop the command queue refuses is tried again by Housekeep.)
+  if (recorder_ && recording_owner_ == session_id)
+    StopRecording(0, 0, "stopped: the session that started it left");
   if (it->second.probe_slot >= 0) FreeProbeSlot(it->second.probe_slot);
   session_of_peer_.erase(it->second.peer);
   sessions_.erase(it);

@@ -162,6 +162,19 @@ std::optional<std::vector<long long>> ConfigSection::IntegerList(std::string_vie
   return values;
 }
 
+std::optional<std::vector<std::string>> ConfigSection::StringList(std::string_view key) {
+  const toml::node* node = Find(key);
+  if (!node) return std::nullopt;
+  const toml::array* array = node->as_array();
+  if (!array) FailType(key, *node, "an array of strings");
+  std::vector<std::string> values;
+  for (const toml::node& item : *array) {
+    if (!item.is_string()) Fail(key, "expected an array of strings");
+    values.push_back(*item.value<std::string>());
+  }
+  return values;
+}
+
 std::optional<ConfigSection> ConfigSection::Section(std::string_view key) {
   const toml::node* node = Find(key);
   if (!node) return std::nullopt;

@@ -65,6 +65,7 @@ class ConfigSection {
   bool IntegerOrWord(std::string_view key, std::string_view word, long long* value, bool* is_word);
   std::optional<Vec3> Vector3(std::string_view key);
   std::optional<std::vector<long long>> IntegerList(std::string_view key);
+  std::optional<std::vector<std::string>> StringList(std::string_view key);
   std::optional<ConfigSection> Section(std::string_view key);
   /// An array of tables ([[key]]); empty when absent.
   std::vector<ConfigSection> SectionList(std::string_view key);

@@ -248,7 +248,9 @@ TEST(CApiTest, TheEventMaskChoosesWhatIsQueuedAndAFullQueueCountsWhatItDrops) {
 }
 
 TEST(CApiTest, AViewerGetsTheMeshAFrameAndCommandResults) {
-  DaemonProcess daemon(DaemonConfigText(""));
+  // An operator's viewer: the config grants it commands (by default only haptic sessions may).
+  DaemonProcess daemon(
+      DaemonConfigText("[authority]\nviewer = [\"Pause\", \"Resume\", \"LoadScene\"]\n"));
   ASSERT_TRUE(daemon.running());
   hapfem_config config;
   hapfem_config_default(&config);

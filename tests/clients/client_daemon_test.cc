@@ -198,16 +198,21 @@ TEST(ClientDaemonTest, CommandsAreAnsweredByTheirResults) {
   ASSERT_TRUE(result);
   EXPECT_EQ(result->error, wire::ErrorCode::NotAllowed);  // observers may not command
 
-  Client viewer(SettingsFor(daemon, wire::Role::Viewer));
-  ASSERT_TRUE(viewer.Connect());
-  const uint32_t pause = viewer.SendCommand(wire::CommandKind::Pause);
-  result.reset();
-  for (int i = 0; i < 200 && !result; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    result = viewer.command_result(pause);
+  // By default a viewer may not change what a haptic user feels ([authority]); the haptic
+  // session itself may.
+  for (const wire::Role role : {wire::Role::Viewer, wire::Role::Haptic}) {
+    Client other(SettingsFor(daemon, role));
+    ASSERT_TRUE(other.Connect());
+    const uint32_t pause = other.SendCommand(wire::CommandKind::Pause);
+    result.reset();
+    for (int i = 0; i < 200 && !result; ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      result = other.command_result(pause);
+    }
+    ASSERT_TRUE(result);
+    EXPECT_EQ(result->error,
+              role == wire::Role::Haptic ? wire::ErrorCode::None : wire::ErrorCode::NotAllowed);
   }
-  ASSERT_TRUE(result);
-  EXPECT_EQ(result->error, wire::ErrorCode::None);
 }
 
 TEST(ClientDaemonTest, ASilentServerMeansNoAnswerAfterTheAttempts) {

@@ -126,7 +126,12 @@ public class HapfemTests
             Assert.IsTrue(WaitForEvent(session, 5000, e => { result = e; return e.Kind == EventKind.CommandResult; }));
             Assert.AreEqual(id, result.CommandId);
             Assert.AreEqual(Result.Rejected, result.Status);
-            Assert.AreEqual(Result.Ok, session.RunCommand(Command.Reset, null, 5000));
+            // By default a viewer may not change what a haptic user feels; a haptic session may.
+            Assert.AreEqual(Result.Rejected, session.RunCommand(Command.Reset, null, 5000));
+        }
+        using (Session haptic = Session.Open(Config(Role.Haptic), 5000))
+        {
+            Assert.AreEqual(Result.Ok, haptic.RunCommand(Command.Reset, null, 5000));
         }
     }
 

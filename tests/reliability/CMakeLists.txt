@@ -4,6 +4,7 @@ target_include_directories(hapfem_fault_proxy PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(hapfem_fault_proxy PRIVATE hapfem_warnings)
 
 add_executable(hapfem_reliability_tests
+  authority_test.cc
   bad_input_test.cc
   fault_matrix_test.cc
   fault_proxy_test.cc

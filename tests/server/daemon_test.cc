@@ -421,25 +421,6 @@ TEST(DaemonTest, MetricsAndHealthAnswerOverHttp) {
   EXPECT_EQ(HttpGet(daemon.http_port(), "/nope").rfind("HTTP/1.0 404", 0), 0u);
 }
 
-// Sends a command and waits for its result.
-std::optional<protocol::CommandResult> Command(UdpTestClient* client, wire::CommandKind kind,
-                                               const std::string& argument, uint32_t id,
-                                               int timeout_ms = 5000) {
-  protocol::Command c;
-  c.command_id = id;
-  c.kind = kind;
-  c.argument.Assign(argument);
-  client->Send(wire::Channel::Control, c);
-  const std::optional<Received> r = client->ReceiveUntil(
-      [&](const Received& d) {
-        const auto* result = std::get_if<protocol::CommandResult>(&d.datagram.message);
-        return result && result->command_id == id;
-      },
-      timeout_ms);
-  if (!r) return std::nullopt;
-  return As<protocol::CommandResult>(*r);
-}
-
 // Another scene for the scene folder (the config's): a shorter beam, as short.toml.
 void WriteShortBeamScene(const std::filesystem::path& directory) {
   std::ofstream(directory / "short.toml")
@@ -510,8 +491,14 @@ TEST(DaemonTest, MetricsPassPromtoolWithHistogramsBuildInfoAndPerProbeSeries) {
   EXPECT_EQ(metrics.find("session=\""), std::string::npos);
 }
 
+// Viewers that may operate the server: a lab's operator console ([authority] grants it; by
+// default only haptic sessions may send commands).
+constexpr const char* kOperatorViewers =
+    "[authority]\nviewer = [\"Reset\", \"Pause\", \"Resume\", \"LoadScene\", "
+    "\"StartRecording\", \"StopRecording\"]\n";
+
 TEST(DaemonTest, RecordingAcrossASceneLoadReplaysToTheSameForces) {
-  DaemonProcess daemon(DaemonConfigText(""));
+  DaemonProcess daemon(DaemonConfigText(kOperatorViewers));
   ASSERT_TRUE(daemon.running());
   WriteShortBeamScene(daemon.directory());
   UdpTestClient operator_client(daemon.udp_port());
@@ -535,7 +522,7 @@ TEST(DaemonTest, RecordingAcrossASceneLoadReplaysToTheSameForces) {
 }
 
 TEST(DaemonTest, RecordingByCommandReplaysToTheSameForcesBitForBit) {
-  DaemonProcess daemon(DaemonConfigText(""));
+  DaemonProcess daemon(DaemonConfigText(kOperatorViewers));
   ASSERT_TRUE(daemon.running());
   UdpTestClient operator_client(daemon.udp_port());
   ASSERT_TRUE(operator_client.Handshake(operator_client.MakeHello(wire::Role::Viewer, {})));
@@ -561,7 +548,7 @@ TEST(DaemonTest, RecordingByCommandReplaysToTheSameForcesBitForBit) {
 }
 
 TEST(DaemonTest, CommandsResetPauseAndLoadAnotherSceneWhileTheLoopRuns) {
-  DaemonProcess daemon(DaemonConfigText(""));
+  DaemonProcess daemon(DaemonConfigText(kOperatorViewers));
   ASSERT_TRUE(daemon.running());
   WriteShortBeamScene(daemon.directory());
   UdpTestClient viewer(daemon.udp_port());

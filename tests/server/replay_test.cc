@@ -68,7 +68,7 @@ TEST(ReplayTest, RecordingThenReplayingIsBitExact) {
                    &metrics);
     RecordingHeader header{config.source, config.text, config.scene.source, config.scene.text,
                            sim.current_scene()->num_groups()};
-    Recorder recorder(file, header);
+    Recorder recorder(file, header, 1ull << 30);
     ASSERT_TRUE(sim.commands().TryPush(
         {.kind = SimCommand::Kind::kStartRecording, .serial = 1, .recorder = &recorder}));
     int64_t t_ns = 1'000'000'000, index = 0;

@@ -169,4 +169,22 @@ std::optional<Received> UdpTestClient::Handshake(const protocol::Hello& hello, i
       timeout_ms);
 }
 
+std::optional<protocol::CommandResult> Command(UdpTestClient* client, wire::CommandKind kind,
+                                               const std::string& argument, uint32_t id,
+                                               int timeout_ms) {
+  protocol::Command c;
+  c.command_id = id;
+  c.kind = kind;
+  c.argument.Assign(argument);
+  client->Send(wire::Channel::Control, c);
+  const std::optional<Received> r = client->ReceiveUntil(
+      [&](const Received& d) {
+        const auto* result = std::get_if<protocol::CommandResult>(&d.datagram.message);
+        return result && result->command_id == id;
+      },
+      timeout_ms);
+  if (!r) return std::nullopt;
+  return As<protocol::CommandResult>(*r);
+}
+
 }  // namespace hapfem::server::testing

@@ -98,4 +98,9 @@ class UdpTestClient {
 
 int64_t SteadyNowNs();
 
+/// Sends a command and waits for its result (nothing if none came within timeout_ms).
+std::optional<protocol::CommandResult> Command(UdpTestClient* client, wire::CommandKind kind,
+                                               const std::string& argument, uint32_t id,
+                                               int timeout_ms = 5000);
+
 }  // namespace hapfem::server::testing
