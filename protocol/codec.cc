@@ -453,6 +453,7 @@ DecodeResult Decode(std::span<const uint8_t> bytes, Datagram* out) {
   out->envelope = {e.version(),      e.session_id(),   e.channel(),       e.sequence(),
                    e.send_time_ns(), e.echo_channel(), e.echo_sequence(), e.echo_send_time_ns(),
                    e.echo_hold_ns(), e.control_ack()};
+  result.envelope_read = true;
   result.bad_field = ReadMessage(*in, &out->message);
   return result;
 }

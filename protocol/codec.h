@@ -16,6 +16,7 @@ struct DecodeResult {
   wire::GateError gate = wire::GateError::kNone;
   // Non-null when the datagram opened but a value is bad: the field, e.g. "probe_pose.pose".
   const char* bad_field = nullptr;
+  bool envelope_read = false;  // the envelope's fields were read (also when a value is bad)
   bool ok() const { return gate == wire::GateError::kNone && bad_field == nullptr; }
   /// "size_mismatch", "bad_value", ... for drop counters.
   const char* reason() const;

@@ -164,6 +164,11 @@ std::string PrometheusText(const LoopMetrics& loop, const SessionManager& sessio
         c.sessions_timed_out);
   Value(&out, "hapfem_control_retransmissions_total", "counter",
         "Reliable control datagrams sent again.", c.retransmissions);
+  Value(&out, "hapfem_errors_sent_total", "counter",
+        "Errors sent to sessions for datagrams refused (docs/PROTOCOL.md section 4).",
+        c.errors_sent);
+  Value(&out, "hapfem_errors_withheld_total", "counter",
+        "Errors not sent: over the budget of one per code per 2 s per session.", c.errors_withheld);
   Metric(&out, "hapfem_commands_refused_total", "counter",
          "Commands refused before they were carried out: the role may not send them "
          "([authority]), or the session sent them too often (authority.commands_per_s).");

@@ -56,6 +56,9 @@ struct NetCounters {
   uint64_t retransmissions = 0;
   // Commands refused before they were carried out (docs/OPERATIONS.md "Authority").
   uint64_t commands_not_allowed = 0, commands_rate_limited = 0;
+  // Errors sent to sessions for refused datagrams, and those over the budget (one per code per
+  // 2 s per session) not sent.
+  uint64_t errors_sent = 0, errors_withheld = 0;
 
   uint64_t total_dropped() const {
     uint64_t sum = 0;

@@ -97,8 +97,10 @@ struct Session {
   // A reliable Control datagram was processed and nothing has carried its acknowledgement yet:
   // a Pong(0) does within a millisecond or so (docs/PROTOCOL.md section 4). 0: none owed.
   int64_t ack_owed_since_ns = 0;
-  int64_t last_error_ns = INT64_MIN;  // Errors to this client: one per 2 s at most
-  BucketLevel command_rate;           // its commands (authority.commands_per_s)
+  // Errors to this client: one per error code per 2 s at most (docs/PROTOCOL.md section 4).
+  std::array<int64_t, 8> next_error_ns{INT64_MIN, INT64_MIN, INT64_MIN, INT64_MIN,
+                                       INT64_MIN, INT64_MIN, INT64_MIN, INT64_MIN};
+  BucketLevel command_rate;  // its commands (authority.commands_per_s)
   SessionCounters counters;
 };
 

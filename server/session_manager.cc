@@ -14,7 +14,8 @@
 namespace hapfem::server {
 namespace {
 
-constexpr size_t kMinHelloBytes = 256;  // docs/PROTOCOL.md section 4
+constexpr size_t kMinHelloBytes = 256;     // docs/PROTOCOL.md section 4
+constexpr float kSlowestStreamHz = 0.01f;  // docs/PROTOCOL.md section 5: a stream's slowest rate
 
 int64_t Ms(int64_t ns) { return ns / 1'000'000; }
 
@@ -95,6 +96,16 @@ void SessionManager::OnDatagram(const asio::ip::udp::endpoint& from, std::span<c
       in_.envelope = {};
       Reject(from, received_size, wire::RejectReason::VersionUnsupported,
              "this server speaks protocol version 1", now_ns);
+    }
+    // A session's own datagram with a bad value is answered (docs/PROTOCOL.md section 4):
+    // a reliable Control one is consumed and acknowledged, so that it cannot wedge the stream.
+    if (decoded.envelope_read && in_.envelope.session_id != 0 &&
+        (!handshake_sealer_ || in_.envelope.session_id == sealed_for)) {
+      const auto it = sessions_.find(in_.envelope.session_id);
+      if (it != sessions_.end() && it->second.peer == from && !it->second.closing()) {
+        RefuseInSession(&it->second, wire::ErrorCode::BadValue,
+                        std::string(decoded.bad_field) + ": a value is out of range", now_ns);
+      }
     }
     return Drop(DropReasonOf(decoded.gate));
   }
@@ -287,7 +298,10 @@ StreamGrants SessionManager::Grant(wire::Role role,
   StreamGrants g;
   if (haptic) g.contact_models_hz = tick;  // the haptic contract: a model every tick
   for (const wire::StreamRate& r : wanted) {
-    const float hz = r.rate_hz();
+    // Not a positive finite rate: not sent; below the slowest rate: at the slowest rate.
+    const float hz = std::isfinite(r.rate_hz()) && r.rate_hz() > 0
+                         ? std::max(r.rate_hz(), kSlowestStreamHz)
+                         : 0.0f;
     switch (r.stream()) {
       case wire::Stream::ContactModels:
         if (load) g.contact_models_hz = hz > 0 ? tick : 0;
@@ -380,10 +394,35 @@ void SessionManager::OnSessionDatagram(Session* s, int64_t now_ns) {
   if (e.channel == wire::Channel::Probe) {
     if (const auto* pose = std::get_if<protocol::ProbePose>(&in_.message))
       return OnProbePose(s, *pose, now_ns);
+    SendError(s, wire::ErrorCode::NotAllowed, "only ProbePose goes on the Probe channel", e.channel,
+              e.sequence, now_ns);
     return Drop(DropReason::kNotAllowed);
   }
   if (e.channel == wire::Channel::Control) return OnControl(s, now_ns);
-  Drop(DropReason::kNotAllowed);  // clients send on the Probe and Control channels only
+  SendError(s, wire::ErrorCode::NotAllowed, "clients send on the Probe and Control channels only",
+            e.channel, e.sequence, now_ns);
+  Drop(DropReason::kNotAllowed);
+}
+
+void SessionManager::RefuseInSession(Session* s, wire::ErrorCode code, const std::string& detail,
+                                     int64_t now_ns) {
+  const protocol::Envelope& e = in_.envelope;
+  ++s->counters.received;
+  s->last_received_ns = now_ns;
+  if (e.channel == wire::Channel::Control) {
+    switch (s->control_in.Classify(e.sequence)) {
+      case ControlReceiver::Order::kNext:
+        s->control_in.Advance();  // a reliable message, refused: it takes its sequence
+        s->ack_owed_since_ns = now_ns;
+        break;
+      case ControlReceiver::Order::kDuplicate:
+        s->ack_owed_since_ns = now_ns;  // a repeat (or an unreliable one): acknowledge again
+        return;
+      case ControlReceiver::Order::kAhead:
+        return;  // its sender repeats it once the one before arrived
+    }
+  }
+  SendError(s, code, detail, e.channel, e.sequence, now_ns);
 }
 
 void SessionManager::OnControl(Session* s, int64_t now_ns) {
@@ -432,13 +471,20 @@ void SessionManager::OnControl(Session* s, int64_t now_ns) {
                                  " reports an error: " + wire::EnumNameErrorCode(error->code) +
                                  " " + std::string(error->detail.view()));
   } else {
-    return Drop(DropReason::kUnexpected);  // a server's message, or a repeated handshake
+    // A server's message, or a repeated handshake: consumed (acknowledged) and answered.
+    SendError(s, wire::ErrorCode::UnknownMessage, "not a message a server receives in a session",
+              e.channel, e.sequence, now_ns);
+    return Drop(DropReason::kUnexpected);
   }
   Applied();
 }
 
 void SessionManager::OnProbePose(Session* s, const protocol::ProbePose& pose, int64_t now_ns) {
-  if (s->probe_slot < 0) return Drop(DropReason::kNotAllowed);
+  if (s->probe_slot < 0) {
+    SendError(s, wire::ErrorCode::NotAllowed, "this session holds no probe", in_.envelope.channel,
+              in_.envelope.sequence, now_ns);
+    return Drop(DropReason::kNotAllowed);
+  }
   const uint32_t sequence = in_.envelope.sequence;
   if (s->newest_pose_sequence != 0) {
     if (!SequenceNewer(sequence, s->newest_pose_sequence)) {

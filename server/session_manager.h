@@ -93,6 +93,9 @@ class SessionManager {
   void OnConnect(const asio::ip::udp::endpoint& from, size_t size, int64_t now_ns);
   void OnSessionDatagram(Session* s, int64_t now_ns);
   void OnControl(Session* s, int64_t now_ns);
+  // A datagram of the session that is refused (in_ holds its envelope): a reliable Control
+  // one takes its sequence and is acknowledged; each is answered by an Error, budgeted.
+  void RefuseInSession(Session* s, wire::ErrorCode code, const std::string& detail, int64_t now_ns);
   void OnProbePose(Session* s, const protocol::ProbePose& pose, int64_t now_ns);
   void OnSubscribe(Session* s, const protocol::Subscribe& m, int64_t now_ns);
   void OnMeshRequest(Session* s, wire::MeshPart part);

@@ -15,6 +15,8 @@ constexpr int64_t kErrorSpacingNs = 2'000'000'000;  // one Error per 2 s per ses
 constexpr int64_t kAckDelayNs = 1'000'000;          // a Pong carries an owed ack after this
 constexpr int64_t kShutdownRampTimeoutNs = 500'000'000;
 
+// A granted rate is positive and at least the slowest (SessionManager::Grant): the period is
+// at most 100 s, far inside int64.
 int64_t PeriodNs(float hz) { return static_cast<int64_t>(1e9 / hz); }
 
 // Advances a stream's schedule by one period, or to now if it fell behind by more than one.
@@ -89,8 +91,13 @@ bool SessionManager::TransmitReliable(Session* s, int64_t now_ns) {
 
 void SessionManager::SendError(Session* s, wire::ErrorCode code, const std::string& detail,
                                wire::Channel channel, uint32_t sequence, int64_t now_ns) {
-  if (now_ns - s->last_error_ns < kErrorSpacingNs) return;
-  s->last_error_ns = now_ns;
+  int64_t& next = s->next_error_ns[static_cast<size_t>(code) % s->next_error_ns.size()];
+  if (now_ns < next) {
+    ++counters_.errors_withheld;
+    return;
+  }
+  next = now_ns + kErrorSpacingNs;
+  ++counters_.errors_sent;
   auto& e = Compose<protocol::Error>();
   e.code = code;
   e.detail.Assign(detail.substr(0, protocol::kMaxDetailBytes));

@@ -12,6 +12,7 @@ add_executable(hapfem_reliability_tests
   hostile_values_test.cc
   lifetime_test.cc
   paced_poses.cc
+  protocol_conformance_test.cc
   sealed_mode_test.cc
   soak_test.cc
   spawned_device.cc

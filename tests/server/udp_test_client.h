@@ -68,6 +68,8 @@ class UdpTestClient {
   uint32_t last_sequence(wire::Channel channel) const {
     return sequence_[static_cast<int>(channel)];
   }
+  /// The newest reliable Control sequence sent.
+  uint32_t control_sequence() const { return control_sequence_; }
   uint64_t bytes_sent() const { return bytes_sent_; }
   uint64_t bytes_received() const { return bytes_received_; }
   uint64_t undecodable() const { return undecodable_; }
