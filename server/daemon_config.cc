@@ -97,6 +97,7 @@ void ReadSessions(ConfigSection& root, DaemonConfig* c) {
   ReadInt(*s, "max_pending_handshakes", 1, 65536, &o.max_pending_handshakes);
   ReadReal(*s, "source_handshakes_per_s", 0.1, 1000, &o.source_handshakes_per_s);
   ReadReal(*s, "source_packets_per_s", 10, 1e6, &o.source_packets_per_s);
+  ReadReal(*s, "session_packets_per_s", 10, 1e6, &o.session_packets_per_s);
   ReadInt(*s, "cookie_lifetime_ms", 500, 60000, &o.cookie_lifetime_ms);
   ReadInt(*s, "ping_interval_ms", 10, 60000, &o.ping_interval_ms);
   ReadInt(*s, "warn_after_ms", 10, 600000, &o.warn_after_ms);

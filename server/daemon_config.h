@@ -26,10 +26,13 @@ struct NetworkSettings {
 
 struct SessionSettings {
   int max_sessions = 16;
-  int max_haptic_sessions = 4;         // <= kMaxProbes
-  int max_pending_handshakes = 4096;   // challenges within a cookie lifetime, in total
-  double source_handshakes_per_s = 4;  // Hellos answered per source address (burst: 2 s of it)
-  double source_packets_per_s = 4000;  // per-source token bucket rate (burst: 1/4 s of it)
+  int max_haptic_sessions = 4;          // <= kMaxProbes
+  int max_pending_handshakes = 4096;    // challenges within a cookie lifetime, in total
+  double source_handshakes_per_s = 4;   // Hellos and Rejects answered per source address and
+                                        // port (burst: 2 s of it)
+  double source_packets_per_s = 4000;   // datagrams not of a session, per source address (burst:
+                                        // 1/4 s of it)
+  double session_packets_per_s = 4000;  // each session's authenticated datagrams (burst: 1/4 s)
   int cookie_lifetime_ms = 5000;
   int ping_interval_ms = 1000;
   int warn_after_ms = 3000;

@@ -28,8 +28,16 @@ SourceRateLimiter::SourceRateLimiter(double packets_per_s, double burst)
 }
 
 bool SourceRateLimiter::Allow(const asio::ip::address& source, int64_t now_ns) {
-  // The random seed keeps a sender from choosing addresses that land in a victim's slot.
-  const uint64_t h = (std::hash<asio::ip::address>()(source) ^ seed_) * 0x9E3779B97F4A7C15ull;
+  return AllowHash(std::hash<asio::ip::address>()(source), now_ns);
+}
+
+bool SourceRateLimiter::Allow(const asio::ip::udp::endpoint& source, int64_t now_ns) {
+  return AllowHash(std::hash<asio::ip::udp::endpoint>()(source), now_ns);
+}
+
+bool SourceRateLimiter::AllowHash(uint64_t hash, int64_t now_ns) {
+  // The random seed keeps a sender from choosing sources that land in a victim's slot.
+  const uint64_t h = (hash ^ seed_) * 0x9E3779B97F4A7C15ull;
   return TakeToken(&levels_[h >> 52], rate_, burst_, now_ns);  // top 12 bits: 4096 slots
 }
 

@@ -1,13 +1,14 @@
 #pragma once
 // Token buckets for the server's caps (docs/RELIABILITY.md): over a cap, drop and count, never
 // queue. SourceRateLimiter keeps one bucket per slot of a fixed table indexed by a keyed hash of
-// the source address, so it holds no per-address state and a flood from many addresses cannot
-// grow it (addresses that collide share a bucket). Network thread only.
+// the source address (or address and port), so it holds no per-address state and a flood from many
+// addresses cannot grow it (addresses that collide share a bucket). Network thread only.
 
 #include <array>
 #include <cstdint>
 
 #include <asio/ip/address.hpp>
+#include <asio/ip/udp.hpp>
 
 namespace hapfem::server {
 
@@ -35,8 +36,11 @@ class SourceRateLimiter {
   static constexpr size_t kSlots = 4096;
   SourceRateLimiter(double packets_per_s, double burst);
   bool Allow(const asio::ip::address& source, int64_t now_ns);
+  /// Keyed by address and port: each socket its own bucket.
+  bool Allow(const asio::ip::udp::endpoint& source, int64_t now_ns);
 
  private:
+  bool AllowHash(uint64_t hash, int64_t now_ns);
   double rate_, burst_;
   std::array<BucketLevel, kSlots> levels_;
   uint64_t seed_;

@@ -100,7 +100,8 @@ struct Session {
   // Errors to this client: one per error code per 2 s at most (docs/PROTOCOL.md section 4).
   std::array<int64_t, 8> next_error_ns{INT64_MIN, INT64_MIN, INT64_MIN, INT64_MIN,
                                        INT64_MIN, INT64_MIN, INT64_MIN, INT64_MIN};
-  BucketLevel command_rate;  // its commands (authority.commands_per_s)
+  BucketLevel command_rate;   // its commands (authority.commands_per_s)
+  BucketLevel packet_budget;  // its datagrams (sessions.session_packets_per_s)
   SessionCounters counters;
 };
 

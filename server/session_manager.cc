@@ -41,6 +41,7 @@ SessionManager::SessionManager(const DaemonConfig& config, Simulation* simulatio
       sink_(sink),
       cookies_(config.sessions.cookie_lifetime_ms, Ms(now_ns)),
       authority_(config.authority),
+      session_packet_burst_(std::max(8.0, config.sessions.session_packets_per_s / 4)),
       source_limiter_(config.sessions.source_packets_per_s,
                       std::max(8.0, config.sessions.source_packets_per_s / 4)),
       source_handshake_limiter_(config.sessions.source_handshakes_per_s,
@@ -78,21 +79,39 @@ void SessionManager::OnDatagram(const asio::ip::udp::endpoint& from, std::span<c
   const size_t received_size = bytes.size();  // what travelled (sealed, in the sealed mode)
   const auto known = session_of_peer_.find(from);
   if (known == session_of_peer_.end()) counters_.unvalidated_bytes_in += bytes.size();
-  if (!source_limiter_.Allow(from.address(), now_ns)) return Drop(DropReason::kRateLimited);
+  // Budgets (docs/OPERATIONS.md "Sessions and limits"): a datagram from a session's address
+  // and port is charged to that session once it authenticates (its session id, and in the
+  // sealed mode its keys), so that no one else's traffic spends it; any other datagram to its
+  // source address's budget for unauthenticated traffic, before any work is done on it.
+  Session* const peer = known == session_of_peer_.end() ? nullptr : &sessions_.at(known->second);
+  if (!peer && !source_limiter_.Allow(from.address(), now_ns))
+    return Drop(DropReason::kRateLimited);
 
   // The sealed mode: nothing is read that does not open with the key; a stranger's datagram
   // is dropped without a reply.
   uint64_t sealed_for = 0;  // the session whose keys opened it; 0: the handshake's
   if (handshake_sealer_) {
-    if (const std::optional<DropReason> refused = OpenSealed(from, &bytes, &sealed_for))
+    if (const std::optional<DropReason> refused = OpenSealed(from, &bytes, &sealed_for)) {
+      if (peer && !source_limiter_.Allow(from.address(), now_ns))
+        return Drop(DropReason::kRateLimited);
       return Drop(*refused);
+    }
   }
 
   const protocol::DecodeResult decoded = protocol::Decode(bytes, &in_);
+  if (peer) {
+    const bool authenticated = decoded.envelope_read && in_.envelope.session_id == peer->id &&
+                               (!handshake_sealer_ || sealed_for == peer->id);
+    if (!(authenticated ? TakeToken(&peer->packet_budget, config_.sessions.session_packets_per_s,
+                                    session_packet_burst_, now_ns)
+                        : source_limiter_.Allow(from.address(), now_ns))) {
+      return Drop(DropReason::kRateLimited);
+    }
+  }
   if (!decoded.ok()) {
     if (decoded.gate == wire::GateError::kVersion && known == session_of_peer_.end()) {
-      // Tell a client of another version which versions this server speaks (if that is no
-      // larger than what it sent). The datagram is still counted as dropped.
+      // Tell a client of another version which versions this server speaks (if that is
+      // smaller than what it sent). The datagram is still counted as dropped.
       in_.envelope = {};
       Reject(from, received_size, wire::RejectReason::VersionUnsupported,
              "this server speaks protocol version 1", now_ns);
@@ -139,10 +158,7 @@ void SessionManager::OnHello(const asio::ip::udp::endpoint& from, size_t size, i
   }
   // Each source its share first, so that a flood from some addresses cannot take every
   // challenge from the others; then the total.
-  if (!source_handshake_limiter_.Allow(from.address(), now_ns) ||
-      !handshake_limiter_.TryTake(now_ns)) {
-    return Drop(DropReason::kHandshakeLimited);
-  }
+  if (!TakeHandshakeBudget(from, now_ns)) return Drop(DropReason::kHandshakeLimited);
   auto& challenge = Compose<protocol::Challenge>();
   const Cookie cookie = cookies_.Make(from, Ms(now_ns));
   challenge.cookie.Assign(cookie);
@@ -346,8 +362,21 @@ void SessionManager::SendWelcome(Session* s, int64_t now_ns) {
   TransmitReliable(s, now_ns);
 }
 
+bool SessionManager::TakeHandshakeBudget(const asio::ip::udp::endpoint& from, int64_t now_ns) {
+  // Each source address and port its share first, so that a flood from some cannot take
+  // every answer from the others (another client on the same address included); then the
+  // total.
+  return source_handshake_limiter_.Allow(from, now_ns) && handshake_limiter_.TryTake(now_ns);
+}
+
 void SessionManager::Reject(const asio::ip::udp::endpoint& to, size_t request_size,
                             wire::RejectReason reason, const std::string& detail, int64_t now_ns) {
+  // A Reject answers an address that has not proven it receives there: inside the handshake's
+  // budget, as a Challenge is (docs/PROTOCOL.md section 5).
+  if (!TakeHandshakeBudget(to, now_ns)) {
+    ++counters_.replies_withheld;
+    return;
+  }
   auto& r = Compose<protocol::Reject>();
   r.reason = reason;
   r.detail.Assign(detail.substr(0, protocol::kMaxDetailBytes));
@@ -368,8 +397,8 @@ bool SessionManager::ReplyUnvalidated(const asio::ip::udp::endpoint& to, size_t 
   e.control_ack = in_.envelope.sequence;
   const std::span<const uint8_t> bytes =
       Sealed(nullptr, encoder_.Encode(out_), SealWith::kHandshakeKey);
-  // Anti-amplification: never more bytes than the request to an address not yet validated.
-  if (bytes.empty() || bytes.size() > request_size) {
+  // Anti-amplification: fewer bytes than the request to an address not yet validated.
+  if (bytes.empty() || bytes.size() >= request_size) {
     ++counters_.replies_withheld;
     return false;
   }

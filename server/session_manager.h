@@ -101,7 +101,9 @@ class SessionManager {
   void OnMeshRequest(Session* s, wire::MeshPart part);
   void OnMissingChunks(Session* s, const protocol::MissingChunks& m);
   void OnCommand(Session* s, const protocol::Command& m, int64_t now_ns);
-  // Answers the datagram in in_ with the message composed in out_, if it is no larger.
+  // A Hello's answer or a Reject: the source's (address and port) share, then the total.
+  bool TakeHandshakeBudget(const asio::ip::udp::endpoint& from, int64_t now_ns);
+  // Answers the datagram in in_ with the message composed in out_, if it is smaller.
   bool ReplyUnvalidated(const asio::ip::udp::endpoint& to, size_t request_size, int64_t now_ns);
   void Reject(const asio::ip::udp::endpoint& to, size_t request_size, wire::RejectReason reason,
               const std::string& detail, int64_t now_ns);
@@ -152,6 +154,7 @@ class SessionManager {
   DatagramSink* sink_;
   CookieJar cookies_;
   CommandAuthority authority_;
+  double session_packet_burst_;  // a quarter second of sessions.session_packets_per_s
   SourceRateLimiter source_limiter_;
   SourceRateLimiter source_handshake_limiter_;
   TokenBucket handshake_limiter_;

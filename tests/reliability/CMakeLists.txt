@@ -6,6 +6,7 @@ target_link_libraries(hapfem_fault_proxy PRIVATE hapfem_warnings)
 add_executable(hapfem_reliability_tests
   authority_test.cc
   bad_input_test.cc
+  budget_test.cc
   fault_matrix_test.cc
   fault_proxy_test.cc
   flood_test.cc

@@ -123,7 +123,7 @@ TEST(FloodTest, AHandshakeFloodFromManySourcesLeavesARealClientItsWayIn) {
 
 TEST(FloodTest, AFloodingSessionIsHeldToItsQuotaAndTheNormalOneLosesNothing) {
   // A quota small enough to show: 2,000 datagrams/s per source (burst 500).
-  DaemonProcess daemon(DaemonConfigText("[sessions]\nsource_packets_per_s = 2000.0\n"));
+  DaemonProcess daemon(DaemonConfigText("[sessions]\nsession_packets_per_s = 2000.0\n"));
   ASSERT_TRUE(daemon.running());
   UdpTestClient normal(daemon.udp_port(), 1), flooder(daemon.udp_port(), 2);
   // Each haptic session takes the lowest free probe slot: the first to connect 0, the next 1.

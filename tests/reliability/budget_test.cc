@@ -1,0 +1,157 @@
+// Issue 19's cheap denials of service (docs/RELIABILITY.md "Budgets"), against the real hapfemd
+// on 127.0.0.1:
+// - keyless 1-byte junk at 20,000 datagrams/s from the haptic client's own address (another
+//   port) beside its session: the session's datagrams are charged to the session once they
+//   authenticate, the junk to its source's budget, so the session loses (almost) no pose — in
+//   the plain and the sealed mode;
+// - a Hello flood from one socket on 127.0.0.1 (20/s and 250/s) beside a new client on
+//   127.0.0.1: the handshake budget is kept per address and port, so the client connects.
+// Every loop is bounded in count and time; the counts are printed.
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <thread>
+
+#include "clients/client.h"
+#include "clients/server_metrics.h"
+#include "daemon_process.h"
+#include "paced_poses.h"
+#include "test_key.h"
+#include "udp_test_client.h"
+
+namespace hapfem::reliability {
+namespace {
+
+using server::testing::DaemonConfigText;
+using server::testing::DaemonProcess;
+using server::testing::UdpTestClient;
+
+// Sends 1-byte datagrams to 127.0.0.1:port from a socket of its own at per_ms a millisecond
+// until `stop`; @returns how many.
+uint64_t Junk(uint16_t port, int per_ms, const std::atomic<bool>& stop) {
+  const int fd = socket(AF_INET, SOCK_DGRAM, 0);
+  sockaddr_in to{};
+  to.sin_family = AF_INET;
+  to.sin_port = htons(port);
+  to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  const uint8_t byte = 0x42;
+  uint64_t sent = 0;
+  auto next = std::chrono::steady_clock::now();
+  for (int ms = 0; ms < 20'000 && !stop; ++ms) {  // at most 20 s
+    for (int i = 0; i < per_ms; ++i, ++sent)
+      sendto(fd, &byte, 1, 0, reinterpret_cast<const sockaddr*>(&to), sizeof to);
+    next += std::chrono::milliseconds(1);
+    std::this_thread::sleep_until(next);
+  }
+  close(fd);
+  return sent;
+}
+
+class KeylessJunkTest : public ::testing::TestWithParam<bool> {};
+
+TEST_P(KeylessJunkTest, FromTheClientsOwnAddressCostsItNoPoses) {
+  const bool sealed = GetParam();
+  const TestKeyFile key;
+  DaemonProcess daemon(DaemonConfigText(sealed ? key.ConfigSection() : ""));
+  ASSERT_TRUE(daemon.running());
+  client::ClientSettings settings;
+  settings.port = daemon.udp_port();
+  settings.connection.client_name = "haptic beside junk";
+  if (sealed) settings.connection.key = key.key();
+  client::Client haptic(settings);
+  ASSERT_TRUE(haptic.Connect(3000));
+
+  std::atomic<bool> stop{false};
+  uint64_t junk_sent = 0;
+  const auto junk_start = std::chrono::steady_clock::now();
+  std::thread junk([&] { junk_sent = Junk(daemon.udp_port(), 20, stop); });
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // the junk is flowing
+  const uint64_t sent_before = haptic.status().counters.poses_sent;
+  constexpr int kPoses = 2000;
+  auto next = std::chrono::steady_clock::now();
+  for (int i = 0; i < kPoses; ++i) {
+    haptic.SendPose(i < 200 ? Away() : Press());
+    next += std::chrono::milliseconds(1);
+    std::this_thread::sleep_until(next);
+  }
+  stop = true;
+  junk.join();
+  const double junk_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - junk_start).count();
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  const uint64_t poses_sent = haptic.status().counters.poses_sent - sent_before;
+
+  const std::string m = client::HttpGet("127.0.0.1", daemon.http_port(), "/metrics");
+  const auto value = [&](const std::string& name) { return client::MetricValue(m, name); };
+  const double applied = value(client::ProbeMetric("hapfem_probe_poses_total", 0));
+  const double lost = value(client::ProbeMetric("hapfem_probe_poses_lost_total", 0));
+  const double rate_limited = value("hapfem_datagrams_dropped_total{reason=\"rate_limited\"}");
+  std::printf(
+      "%s mode: %llu junk datagrams in %.2f s (%.0f / s) from 127.0.0.1 beside the session: "
+      "%llu poses sent, %.0f applied, %.0f lost (%.2f %%); %.0f datagrams rate-limited\n",
+      sealed ? "sealed" : "plain", static_cast<unsigned long long>(junk_sent), junk_s,
+      junk_sent / junk_s, static_cast<unsigned long long>(poses_sent), applied, lost,
+      100.0 * lost / std::max<double>(1.0, static_cast<double>(poses_sent)), rate_limited);
+  EXPECT_GT(junk_sent / junk_s, 15'000.0);  // the flood was there
+  EXPECT_GT(rate_limited, 0.0);             // and held to its budget
+  EXPECT_LE(lost, 0.01 * poses_sent);
+  EXPECT_GE(applied, 0.99 * poses_sent);
+}
+
+INSTANTIATE_TEST_SUITE_P(Modes, KeylessJunkTest, ::testing::Values(false, true),
+                         [](const auto& mode) { return mode.param ? "sealed" : "plain"; });
+
+class HelloFloodTest : public ::testing::TestWithParam<int> {};
+
+TEST_P(HelloFloodTest, FromTheSameAddressLeavesANewClientItsWayIn) {
+  const int hellos_per_s = GetParam();
+  DaemonProcess daemon(DaemonConfigText(""));
+  ASSERT_TRUE(daemon.running());
+  UdpTestClient flood(daemon.udp_port());  // 127.0.0.1, as the client
+  const protocol::Hello hello = flood.MakeHello(wire::Role::Haptic, {});
+  std::atomic<bool> stop{false};
+  std::thread flooder([&] {
+    auto next = std::chrono::steady_clock::now();
+    const auto period = std::chrono::microseconds(1'000'000 / hellos_per_s);
+    for (int i = 0; i < 10 * hellos_per_s && !stop; ++i) {  // at most 10 s
+      flood.Send(wire::Channel::Control, hello, true);
+      while (flood.Receive(0)) {
+      }
+      next += period;
+      std::this_thread::sleep_until(next);
+    }
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // its budget long drained
+  client::ClientSettings settings;
+  settings.port = daemon.udp_port();
+  settings.connection.role = wire::Role::Viewer;
+  client::Client newcomer(settings);
+  const auto start = std::chrono::steady_clock::now();
+  const bool connected = newcomer.Connect(1000);
+  const double connect_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  stop = true;
+  flooder.join();
+  const std::string m = client::HttpGet("127.0.0.1", daemon.http_port(), "/metrics");
+  std::printf(
+      "%d Hellos/s from 127.0.0.1: a new client on 127.0.0.1 %s in %.1f ms; %.0f Hellos "
+      "handshake-limited\n",
+      hellos_per_s, connected ? "connected" : "did NOT connect", connect_ms,
+      client::MetricValue(m, "hapfem_datagrams_dropped_total{reason=\"handshake_limited\"}"));
+  EXPECT_TRUE(connected);
+  EXPECT_LT(connect_ms, 1000.0);
+  EXPECT_GT(client::MetricValue(m, "hapfem_datagrams_dropped_total{reason=\"handshake_limited\"}"),
+            0.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Rates, HelloFloodTest, ::testing::Values(20, 250));
+
+}  // namespace
+}  // namespace hapfem::reliability
