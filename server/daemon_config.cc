@@ -94,6 +94,8 @@ void ReadSessions(ConfigSection& root, DaemonConfig* c) {
   SessionSettings& o = c->sessions;
   ReadInt(*s, "max_sessions", 1, 1024, &o.max_sessions);
   ReadInt(*s, "max_haptic_sessions", 0, kMaxProbes, &o.max_haptic_sessions);
+  ReadInt(*s, "max_sessions_per_address", 1, 1024, &o.max_sessions_per_address);
+  ReadInt(*s, "probe_idle_ms", 100, 600000, &o.probe_idle_ms);
   ReadInt(*s, "max_pending_handshakes", 1, 65536, &o.max_pending_handshakes);
   ReadReal(*s, "source_handshakes_per_s", 0.1, 1000, &o.source_handshakes_per_s);
   ReadReal(*s, "source_packets_per_s", 10, 1e6, &o.source_packets_per_s);

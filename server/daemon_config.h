@@ -27,6 +27,8 @@ struct NetworkSettings {
 struct SessionSettings {
   int max_sessions = 16;
   int max_haptic_sessions = 4;          // <= kMaxProbes
+  int max_sessions_per_address = 8;     // sessions from one source address at once
+  int probe_idle_ms = 5000;             // a probe's session sending no pose this long is dropped
   int max_pending_handshakes = 4096;    // challenges within a cookie lifetime, in total
   double source_handshakes_per_s = 4;   // Hellos and Rejects answered per source address and
                                         // port (burst: 2 s of it)

@@ -162,6 +162,9 @@ std::string PrometheusText(const LoopMetrics& loop, const SessionManager& sessio
   Value(&out, "hapfem_sessions_opened_total", "counter", "Sessions opened.", c.sessions_opened);
   Value(&out, "hapfem_sessions_timed_out_total", "counter", "Sessions dropped for silence.",
         c.sessions_timed_out);
+  Value(&out, "hapfem_sessions_probe_idle_total", "counter",
+        "Sessions dropped for holding a probe without sending poses (sessions.probe_idle_ms).",
+        c.probes_idle);
   Value(&out, "hapfem_control_retransmissions_total", "counter",
         "Reliable control datagrams sent again.", c.retransmissions);
   Value(&out, "hapfem_errors_sent_total", "counter",

@@ -69,6 +69,7 @@ struct Session {
   protocol::SessionSealer sealer;
   protocol::PublicKey public_key{};
   uint32_t newest_pose_sequence = 0;
+  int64_t newest_pose_ns = 0;         // when the newest pose (or, before one, the Connect) came
   uint32_t newest_answered_pose = 0;  // the newest pose a contact model was sent for
 
   // Streams.

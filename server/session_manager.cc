@@ -216,6 +216,13 @@ void SessionManager::OnConnect(const asio::ip::udp::endpoint& from, size_t size,
     return Reject(from, size, wire::RejectReason::ShuttingDown, "the server is stopping", now_ns);
   if (sessions_.size() >= static_cast<size_t>(config_.sessions.max_sessions))
     return Reject(from, size, wire::RejectReason::ServerFull, "no free session", now_ns);
+  // One address cannot take every session: the others keep a way in.
+  if (std::count_if(sessions_.begin(), sessions_.end(), [&](const auto& entry) {
+        return entry.second.peer.address() == from.address();
+      }) >= config_.sessions.max_sessions_per_address) {
+    return Reject(from, size, wire::RejectReason::ServerFull, "no free session for this address",
+                  now_ns);
+  }
   const protocol::Hello& hello = connect.hello;
   if (hello.role == wire::Role::Haptic &&
       !(hello.device_limits.max_force_n() > 0 && hello.device_limits.max_stiffness_n_per_m() > 0)) {
@@ -282,7 +289,7 @@ Session* SessionManager::Open(const asio::ip::udp::endpoint& from, const Cookie&
   s.control_in = ControlReceiver(in_.envelope.sequence + 1);
   s.newest_received = in_.envelope;
   s.newest_received_ns = now_ns;
-  s.last_received_ns = s.last_sent_ns = now_ns;
+  s.last_received_ns = s.last_sent_ns = s.newest_pose_ns = now_ns;
   s.next_proxy_ns = s.next_frame_ns = s.next_stats_ns = now_ns;
   s.body_resets_reported = tick_.body_resets;
   session_of_peer_[from] = id;
@@ -523,6 +530,7 @@ void SessionManager::OnProbePose(Session* s, const protocol::ProbePose& pose, in
     s->counters.poses_lost += sequence - s->newest_pose_sequence - 1;
   }
   s->newest_pose_sequence = sequence;
+  s->newest_pose_ns = now_ns;
   ++s->counters.poses;
 
   ProbeInput& in = sim_->probe_slot(s->probe_slot).write_slot();

@@ -328,6 +328,15 @@ void SessionManager::Housekeep(int64_t now_ns) {
       StartClosing(&s, wire::GoodbyeReason::Timeout, now_ns);
       continue;
     }
+    // A probe is for poses: a session holding one without sending them gives it up.
+    if (s.probe_slot >= 0 && now_ns - s.newest_pose_ns > cfg.probe_idle_ms * 1'000'000LL) {
+      ++counters_.probes_idle;
+      Log(spdlog::level::warn, "session " + std::to_string(id) + " sent no pose for " +
+                                   std::to_string((now_ns - s.newest_pose_ns) / 1'000'000) +
+                                   " ms: its probe is freed and the session dropped");
+      StartClosing(&s, wire::GoodbyeReason::Timeout, now_ns);
+      continue;
+    }
     if (silent_ns > cfg.warn_after_ms * 1'000'000LL && !s.warned_silent) {
       s.warned_silent = true;
       Log(spdlog::level::warn, "session " + std::to_string(id) + " silent for " +

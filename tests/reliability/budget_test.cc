@@ -17,7 +17,9 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <memory>
 #include <thread>
+#include <vector>
 
 #include "clients/client.h"
 #include "clients/server_metrics.h"
@@ -152,6 +154,77 @@ TEST_P(HelloFloodTest, FromTheSameAddressLeavesANewClientItsWayIn) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Rates, HelloFloodTest, ::testing::Values(20, 250));
+
+// Sessions squatted from one address: it gets sessions.max_sessions_per_address of them, and a
+// client from another address still gets in.
+TEST(SquattingTest, SessionsFromOneAddressLeaveOthersAWayIn) {
+  DaemonProcess daemon(DaemonConfigText(""));  // 16 sessions, 8 per address
+  ASSERT_TRUE(daemon.running());
+  std::vector<std::unique_ptr<UdpTestClient>> squatters;
+  int welcomed = 0, full = 0;
+  for (int i = 0; i < 16; ++i) {
+    squatters.push_back(std::make_unique<UdpTestClient>(daemon.udp_port(), 1));
+    const std::optional<server::testing::Received> reply =
+        squatters.back()->Handshake(squatters.back()->MakeHello(wire::Role::Observer, {}));
+    ASSERT_TRUE(reply) << i;
+    if (server::testing::Is<protocol::Welcome>(*reply)) ++welcomed;
+    if (const auto* r = std::get_if<protocol::Reject>(&reply->datagram.message))
+      full += r->reason == wire::RejectReason::ServerFull;
+  }
+  UdpTestClient other(daemon.udp_port(), 2);  // 127.0.0.2
+  const bool other_in =
+      server::testing::Welcomed(other.Handshake(other.MakeHello(wire::Role::Viewer, {})));
+  std::printf(
+      "16 sessions asked from 127.0.0.1: %d opened, %d ServerFull; a client from "
+      "127.0.0.2 %s\n",
+      welcomed, full, other_in ? "connected" : "did NOT connect");
+  EXPECT_EQ(welcomed, 8);
+  EXPECT_EQ(full, 8);
+  EXPECT_TRUE(other_in);
+}
+
+// Haptic sessions that never send a pose give their probes up after sessions.probe_idle_ms.
+TEST(SquattingTest, PoselessHapticSessionsReleaseTheirProbes) {
+  DaemonProcess daemon(DaemonConfigText("[sessions]\nprobe_idle_ms = 500\n"));
+  ASSERT_TRUE(daemon.running());
+  std::vector<std::unique_ptr<UdpTestClient>> idle;
+  for (int i = 0; i < 4; ++i) {
+    idle.push_back(std::make_unique<UdpTestClient>(daemon.udp_port()));
+    ASSERT_TRUE(server::testing::Welcomed(
+        idle.back()->Handshake(idle.back()->MakeHello(wire::Role::Haptic, {}))));
+  }
+  UdpTestClient late(daemon.udp_port());
+  const std::optional<server::testing::Received> refused =
+      late.Handshake(late.MakeHello(wire::Role::Haptic, {}));
+  ASSERT_TRUE(refused);
+  EXPECT_TRUE(server::testing::Is<protocol::Reject>(*refused));  // every probe held
+  const auto start = std::chrono::steady_clock::now();
+  int goodbyes = 0;
+  for (auto& c : idle) {
+    const std::optional<server::testing::Received> bye = c->ReceiveUntil(
+        [](const server::testing::Received& r) {
+          return server::testing::Is<protocol::Goodbye>(r);
+        },
+        2000);
+    goodbyes +=
+        bye && server::testing::As<protocol::Goodbye>(*bye).reason == wire::GoodbyeReason::Timeout;
+  }
+  const double released_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  UdpTestClient next(daemon.udp_port());
+  const bool next_in =
+      server::testing::Welcomed(next.Handshake(next.MakeHello(wire::Role::Haptic, {})));
+  const std::string m = client::HttpGet("127.0.0.1", daemon.http_port(), "/metrics");
+  std::printf(
+      "4 pose-less haptic sessions (probe_idle_ms 500): %d Goodbye(Timeout) within "
+      "%.0f ms of the check; a new haptic client %s; %.0f counted\n",
+      goodbyes, released_ms, next_in ? "got a probe" : "did NOT get a probe",
+      client::MetricValue(m, "hapfem_sessions_probe_idle_total"));
+  EXPECT_EQ(goodbyes, 4);
+  EXPECT_LT(released_ms, 1500.0);  // 500 ms and the housekeeping's period, on a late VM
+  EXPECT_TRUE(next_in);
+  EXPECT_EQ(client::MetricValue(m, "hapfem_sessions_probe_idle_total"), 4.0);
+}
 
 }  // namespace
 }  // namespace hapfem::reliability
