@@ -100,6 +100,7 @@ void ReadSessions(ConfigSection& root, DaemonConfig* c) {
   ReadReal(*s, "source_handshakes_per_s", 0.1, 1000, &o.source_handshakes_per_s);
   ReadReal(*s, "source_packets_per_s", 10, 1e6, &o.source_packets_per_s);
   ReadReal(*s, "session_packets_per_s", 10, 1e6, &o.session_packets_per_s);
+  ReadReal(*s, "session_bytes_per_s", 1e4, 1e9, &o.session_bytes_per_s);
   ReadInt(*s, "cookie_lifetime_ms", 500, 60000, &o.cookie_lifetime_ms);
   ReadInt(*s, "ping_interval_ms", 10, 60000, &o.ping_interval_ms);
   ReadInt(*s, "warn_after_ms", 10, 600000, &o.warn_after_ms);

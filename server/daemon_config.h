@@ -35,6 +35,7 @@ struct SessionSettings {
   double source_packets_per_s = 4000;   // datagrams not of a session, per source address (burst:
                                         // 1/4 s of it)
   double session_packets_per_s = 4000;  // each session's authenticated datagrams (burst: 1/4 s)
+  double session_bytes_per_s = 4e6;     // frames and mesh chunks to each session (burst: 1/4 s)
   int cookie_lifetime_ms = 5000;
   int ping_interval_ms = 1000;
   int warn_after_ms = 3000;

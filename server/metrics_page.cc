@@ -162,6 +162,10 @@ std::string PrometheusText(const LoopMetrics& loop, const SessionManager& sessio
   Value(&out, "hapfem_sessions_opened_total", "counter", "Sessions opened.", c.sessions_opened);
   Value(&out, "hapfem_sessions_timed_out_total", "counter", "Sessions dropped for silence.",
         c.sessions_timed_out);
+  Value(&out, "hapfem_frames_over_budget_total", "counter",
+        "Vertex frames not sent because the session's byte budget was spent "
+        "(sessions.session_bytes_per_s).",
+        c.frames_over_budget);
   Value(&out, "hapfem_sessions_probe_idle_total", "counter",
         "Sessions dropped for holding a probe without sending poses (sessions.probe_idle_ms).",
         c.probes_idle);

@@ -53,7 +53,8 @@ struct NetCounters {
   uint64_t unvalidated_bytes_in = 0, unvalidated_bytes_out = 0;
   uint64_t replies_withheld = 0;  // an answer to an unvalidated address larger than its request
   uint64_t challenges = 0, sessions_opened = 0, sessions_timed_out = 0, rejects = 0;
-  uint64_t probes_idle = 0;  // sessions dropped for holding a probe without poses
+  uint64_t probes_idle = 0;         // sessions dropped for holding a probe without poses
+  uint64_t frames_over_budget = 0;  // vertex frames not sent: the session's byte budget was spent
   uint64_t retransmissions = 0;
   // Commands refused before they were carried out (docs/OPERATIONS.md "Authority").
   uint64_t commands_not_allowed = 0, commands_rate_limited = 0;

@@ -21,6 +21,17 @@ bool TakeToken(BucketLevel* level, double rate_per_s, double burst, int64_t now_
   return true;
 }
 
+bool ByteBudget::HasRoom(double rate_per_s, double burst, int64_t now_ns) {
+  if (last_ns_ == INT64_MIN) {
+    bytes_ = burst;
+    last_ns_ = now_ns;
+  } else if (now_ns > last_ns_) {
+    bytes_ = std::min(burst, bytes_ + rate_per_s * 1e-9 * static_cast<double>(now_ns - last_ns_));
+    last_ns_ = now_ns;
+  }
+  return bytes_ > 0;
+}
+
 SourceRateLimiter::SourceRateLimiter(double packets_per_s, double burst)
     : rate_(packets_per_s), burst_(burst) {
   if (sodium_init() < 0) throw std::runtime_error("libsodium could not be initialised");

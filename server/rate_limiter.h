@@ -31,6 +31,18 @@ class TokenBucket {
   BucketLevel level_;
 };
 
+/// A byte budget checked before a datagram is sent and charged with what was sent, so it may go
+/// below zero by the last datagram; it refills at rate_per_s up to burst (and starts full).
+class ByteBudget {
+ public:
+  bool HasRoom(double rate_per_s, double burst, int64_t now_ns);
+  void Spend(uint64_t bytes) { bytes_ -= static_cast<double>(bytes); }
+
+ private:
+  double bytes_ = 0;
+  int64_t last_ns_ = INT64_MIN;  // never used
+};
+
 class SourceRateLimiter {
  public:
   static constexpr size_t kSlots = 4096;

@@ -103,6 +103,7 @@ struct Session {
                                        INT64_MIN, INT64_MIN, INT64_MIN, INT64_MIN};
   BucketLevel command_rate;   // its commands (authority.commands_per_s)
   BucketLevel packet_budget;  // its datagrams (sessions.session_packets_per_s)
+  ByteBudget bulk_budget;     // bytes of frames and mesh chunks to it (session_bytes_per_s)
   SessionCounters counters;
 };
 

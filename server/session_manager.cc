@@ -554,6 +554,9 @@ void SessionManager::OnMeshRequest(Session* s, wire::MeshPart part) {
   const int count = p == 0 ? static_cast<int>(o.vertex_count) : static_cast<int>(o.triangle_count);
   const int per = p == 0 ? protocol::kRestVerticesPerChunk : protocol::kTrianglesPerChunk;
   if (s->mesh_version != o.mesh_version) s->ForgetMeshTransfer(o.mesh_version);
+  // One transfer of a part at a time: a request while it is on its way changes nothing
+  // (MissingChunks asks for what did not arrive).
+  if (s->chunks_pending_count[p] > 0) return;
   s->chunks_pending[p].assign(protocol::ChunkCount(count, per), 1);
   s->chunks_pending_count[p] = s->chunks_pending[p].size();
 }

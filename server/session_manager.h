@@ -142,6 +142,9 @@ class SessionManager {
   void SendFrame(Session* s, const SurfaceFrame& frame, int64_t now_ns);
   void SendStats(Session* s, int64_t now_ns);
   void SendMeshChunks(Session* s, int64_t now_ns);
+  // Whether the session's bulk byte budget (frames and mesh chunks;
+  // sessions.session_bytes_per_s) has room for another datagram.
+  bool BulkBudgetLeft(Session* s, int64_t now_ns);
   void Housekeep(int64_t now_ns);
   void FinishCommands(int64_t now_ns);
   void StartClosing(Session* s, wire::GoodbyeReason reason, int64_t now_ns);

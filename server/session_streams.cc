@@ -231,7 +231,17 @@ void SessionManager::SendProxyStates(Session* s, int64_t now_ns) {
   }
 }
 
+bool SessionManager::BulkBudgetLeft(Session* s, int64_t now_ns) {
+  const double rate = config_.sessions.session_bytes_per_s;
+  return s->bulk_budget.HasRoom(rate, rate / 4, now_ns);
+}
+
 void SessionManager::SendFrame(Session* s, const SurfaceFrame& frame, int64_t now_ns) {
+  if (!BulkBudgetLeft(s, now_ns)) {
+    ++counters_.frames_over_budget;  // the whole frame, so that the ones sent are complete
+    return;
+  }
+  const uint64_t bytes_before = s->counters.bytes_out;
   const wire::VertexEncoding encoding =
       config_.frames.quantized ? wire::VertexEncoding::Quantized16 : wire::VertexEncoding::Float32;
   const int vertices = static_cast<int>(frame.positions_m.size() / 3);
@@ -246,6 +256,7 @@ void SessionManager::SendFrame(Session* s, const SurfaceFrame& frame, int64_t no
     protocol::FillVertexFrameChunk(frame.positions_m, encoding, frame.bounds, i, &c);
     Transmit(s, wire::Channel::Frames, now_ns);
   }
+  s->bulk_budget.Spend(s->counters.bytes_out - bytes_before);
 }
 
 void SessionManager::SendStats(Session* s, int64_t now_ns) {
@@ -274,10 +285,11 @@ void SessionManager::SendMeshChunks(Session* s, int64_t now_ns) {
     return;
   }
   int budget = config_.frames.max_chunks_per_tick;
-  for (int p = 0; p < 2 && budget > 0; ++p) {
+  for (int p = 0; p < 2 && budget > 0 && BulkBudgetLeft(s, now_ns); ++p) {
     std::vector<uint8_t>& pending = s->chunks_pending[p];
-    for (size_t i = 0; i < pending.size() && budget > 0; ++i) {
+    for (size_t i = 0; i < pending.size() && budget > 0 && BulkBudgetLeft(s, now_ns); ++i) {
       if (!pending[i]) continue;
+      const uint64_t bytes_before = s->counters.bytes_out;
       auto& c = Compose<protocol::MeshChunk>();
       c.object_id = scene_->summary().object_id;
       c.mesh_version = scene_->summary().mesh_version;
@@ -287,6 +299,7 @@ void SessionManager::SendMeshChunks(Session* s, int64_t now_ns) {
         protocol::FillTriangleChunk(scene_->triangles(), static_cast<int>(i), &c);
       }
       Transmit(s, wire::Channel::Mesh, now_ns);
+      s->bulk_budget.Spend(s->counters.bytes_out - bytes_before);
       pending[i] = 0;
       --s->chunks_pending_count[p];
       --budget;

@@ -226,5 +226,46 @@ TEST(SquattingTest, PoselessHapticSessionsReleaseTheirProbes) {
   EXPECT_EQ(client::MetricValue(m, "hapfem_sessions_probe_idle_total"), 4.0);
 }
 
+// A MeshRequest every millisecond: one transfer of a part at a time, and the mesh chunks held
+// to the session's byte budget (sessions.session_bytes_per_s; here 200 kB/s, a burst of 50 kB).
+TEST(ByteBudgetTest, AMeshRequestEveryMillisecondStaysInsideTheSessionsBudget) {
+  DaemonProcess daemon(DaemonConfigText("[sessions]\nsession_bytes_per_s = 200000.0\n"));
+  ASSERT_TRUE(daemon.running());
+  UdpTestClient viewer(daemon.udp_port());
+  const std::optional<server::testing::Received> welcome =
+      viewer.Handshake(viewer.MakeHello(wire::Role::Viewer, {}));
+  ASSERT_TRUE(server::testing::Welcomed(welcome));
+  const uint32_t object = server::testing::As<protocol::Welcome>(*welcome).object.object_id;
+  constexpr int kRequests = 2000;
+  uint64_t mesh_bytes = 0, mesh_chunks = 0, requests_bytes = 0;
+  const auto start = std::chrono::steady_clock::now();
+  auto next = start;
+  for (int i = 0; i < kRequests; ++i) {
+    protocol::MeshRequest r;
+    r.object_id = object;
+    r.part = i % 2 ? wire::MeshPart::Triangles : wire::MeshPart::RestPositions;
+    requests_bytes += viewer.Send(wire::Channel::Control, r);
+    while (const std::optional<server::testing::Received> d = viewer.Receive(0)) {
+      if (server::testing::Is<protocol::MeshChunk>(*d)) {
+        mesh_bytes += d->size;
+        ++mesh_chunks;
+      }
+    }
+    next += std::chrono::milliseconds(1);
+    std::this_thread::sleep_until(next);
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::printf(
+      "a MeshRequest every ms for %.2f s: %llu mesh chunks, %llu bytes (%.0f B/s; budget "
+      "200000 B/s + a 50000 B burst) for %llu bytes of requests\n",
+      seconds, static_cast<unsigned long long>(mesh_chunks),
+      static_cast<unsigned long long>(mesh_bytes), mesh_bytes / seconds,
+      static_cast<unsigned long long>(requests_bytes));
+  EXPECT_GT(mesh_chunks, 0u);
+  // The budget over the run, its burst, and the one datagram it may overdraw by.
+  EXPECT_LE(mesh_bytes, 200000.0 * seconds + 50000.0 + 1500.0);
+}
+
 }  // namespace
 }  // namespace hapfem::reliability
