@@ -74,6 +74,15 @@ std::optional<Key> ReadKeyFile(const std::filesystem::path& path, std::string* e
     *error = where + "the key file may be read by others than its owner (chmod 600 it)";
     return std::nullopt;
   }
+  // Exactly what the format says, before anything is read: 64 digits and a line end.
+  constexpr uintmax_t kMaxKeyFileBytes = 2 * sizeof(Key) + 2;
+  std::error_code size_error;
+  if (std::filesystem::file_size(path, size_error) > kMaxKeyFileBytes || size_error) {
+    *error = where +
+             "a key file holds 64 hexadecimal digits (32 bytes) and a line end, no more; e.g. "
+             "from 'openssl rand -hex 32'";
+    return std::nullopt;
+  }
   std::ifstream in(path, std::ios::binary);
   std::string text{std::istreambuf_iterator<char>(in), {}};
   while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();

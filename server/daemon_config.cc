@@ -318,7 +318,7 @@ void ApplyOverrides(const DaemonOverrides& o, DaemonConfig* c) {
 }
 
 DaemonConfig ReadDaemonConfig(const std::filesystem::path& path) {
-  return ParseDaemonConfig(io::ReadWholeFile(path, "config file"), path.string(),
+  return ParseDaemonConfig(io::ReadWholeFile(path, "config file", io::kMaxConfigFileBytes), path.string(),
                            path.parent_path());
 }
 

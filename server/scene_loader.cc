@@ -21,6 +21,13 @@ std::unique_ptr<SceneRuntime> SceneLoader::Build(io::SceneConfig config,
   return std::make_unique<SceneRuntime>(io::BuildScene(std::move(config)), contact, mesh_version);
 }
 
+std::string WithoutFolder(std::string text, const std::filesystem::path& folder) {
+  const std::string prefix = (folder / "").string();
+  for (size_t at = text.find(prefix); at != std::string::npos; at = text.find(prefix, at))
+    text.erase(at, prefix.size());
+  return text;
+}
+
 bool SceneLoader::Start(const std::string& file_name, uint32_t mesh_version, std::string* error) {
   if (std::optional<std::string> problem = FileNameProblem(file_name, "scene")) {
     *error = *problem;
@@ -31,7 +38,7 @@ bool SceneLoader::Start(const std::string& file_name, uint32_t mesh_version, std
     try {
       result_ = Build(io::ReadSceneConfig(path), contact_, tick_rate_hz_, mesh_version);
     } catch (const std::exception& e) {
-      error_ = e.what();
+      error_ = WithoutFolder(e.what(), directory_);
     }
     done_.store(true, std::memory_order_release);
   });

@@ -14,6 +14,10 @@
 
 namespace hapfem::server {
 
+/// `text` with every "folder/" taken out: what a client is told names files, not the server's
+/// folders (docs/OPERATIONS.md).
+std::string WithoutFolder(std::string text, const std::filesystem::path& folder);
+
 class SceneLoader {
  public:
   SceneLoader(std::filesystem::path directory, const ContactSettings& contact, double tick_rate_hz);
@@ -23,7 +27,8 @@ class SceneLoader {
   /// @returns false with *error set if the name is not allowed.
   bool Start(const std::string& file_name, uint32_t mesh_version, std::string* error);
   bool busy() const { return worker_.joinable(); }
-  /// When the load has finished: true, with *scene set, or *error (the file's message).
+  /// When the load has finished: true, with *scene set, or *error (the file's message, with
+  /// the scene folder taken out of it).
   bool Poll(std::unique_ptr<SceneRuntime>* scene, std::string* error);
 
   /// A scene as loaded at start-up or by a command (same rules: CheckSceneForDaemon).

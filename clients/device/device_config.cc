@@ -70,7 +70,7 @@ WorkspaceMapping ParseDeviceConfig(std::string_view toml_text, const std::string
 }
 
 WorkspaceMapping LoadDeviceConfig(const std::string& path) {
-  return ParseDeviceConfig(io::ReadWholeFile(path, "device config"), path);
+  return ParseDeviceConfig(io::ReadWholeFile(path, "device config", io::kMaxConfigFileBytes), path);
 }
 
 }  // namespace hapfem::client

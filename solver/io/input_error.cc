@@ -1,9 +1,13 @@
 #include "solver/io/input_error.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
 #include <cstdio>
-#include <fstream>
-#include <sstream>
-#include <system_error>
+#include <cstring>
 
 namespace hapfem::io {
 
@@ -12,15 +16,47 @@ void ThrowInputError(const std::string& source, int line, const std::string& mes
   throw InputError(source + ": " + message);
 }
 
-std::string ReadWholeFile(const std::filesystem::path& path, const std::string& what) {
-  std::error_code error;
-  if (std::filesystem::is_directory(path, error))
-    ThrowInputError(path.string(), 0, "is a folder, not a " + what);
-  std::ifstream in(path, std::ios::binary);
-  if (!in) ThrowInputError(path.string(), 0, "cannot open " + what);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
+std::string ReadWholeFile(const std::filesystem::path& path, const std::string& what,
+                          size_t max_bytes) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0)
+    ThrowInputError(path.string(), 0, "cannot open " + what + " (" + std::strerror(errno) + ")");
+  struct FdCloser {
+    int fd;
+    ~FdCloser() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) {
+    ThrowInputError(path.string(), 0, "cannot open " + what + " (" + std::strerror(errno) + ")");
+  }
+  if (S_ISDIR(st.st_mode)) ThrowInputError(path.string(), 0, "is a folder, not a " + what);
+  if (!S_ISREG(st.st_mode)) {
+    ThrowInputError(path.string(), 0,
+                    "is not a regular file (a FIFO, socket or device), not a " + what);
+  }
+  const auto too_large = [&](uint64_t bytes) {
+    ThrowInputError(path.string(), 0,
+                    "is " + std::to_string(bytes) + " bytes, more than the " +
+                        std::to_string(max_bytes) + " a " + what + " may have");
+  };
+  if (static_cast<uint64_t>(st.st_size) > max_bytes) too_large(static_cast<uint64_t>(st.st_size));
+  std::string text(static_cast<size_t>(st.st_size), '\0');
+  size_t have = 0;
+  for (;;) {  // (a file growing while it is read is read up to the limit)
+    if (have == text.size()) {
+      if (text.size() > max_bytes) too_large(text.size());
+      text.resize(std::min(max_bytes + 1, std::max<size_t>(2 * text.size(), 4096)));
+    }
+    const ssize_t n = ::read(fd, text.data() + have, text.size() - have);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0)
+      ThrowInputError(path.string(), 0, "cannot read " + what + " (" + std::strerror(errno) + ")");
+    if (n == 0) break;
+    have += static_cast<size_t>(n);
+  }
+  if (have > max_bytes) too_large(have);
+  text.resize(have);
+  return text;
 }
 
 namespace {

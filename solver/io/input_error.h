@@ -17,10 +17,18 @@ class InputError : public std::runtime_error {
 /// "source:line: message", or "source: message" when line <= 0.
 [[noreturn]] void ThrowInputError(const std::string& source, int line, const std::string& message);
 
-/// The whole file. @param what names it in errors ("config file", "mesh file").
-/// @throws InputError "path: cannot open <what>" (also for a folder: "path: is a folder, not a
-///         <what>").
-std::string ReadWholeFile(const std::filesystem::path& path, const std::string& what);
+/// The largest files read (docs/CONFIG.md "Files"): checked before anything is read.
+inline constexpr size_t kMaxConfigFileBytes = size_t{4} << 20;  // daemon configs, scene files
+inline constexpr size_t kMaxMeshFileBytes = size_t{512} << 20;  // .node/.ele, .msh
+
+/// The whole file, if it is a regular file of at most max_bytes. It is opened without blocking
+/// (a FIFO or a device is refused at once, never waited on). @param what names it in errors
+/// ("config file", "mesh file").
+/// @throws InputError "path: cannot open <what> (why)", "path: is a folder, not a <what>",
+///         "path: is not a regular file (a FIFO, socket or device), not a <what>", "path: is N
+///         bytes, more than the M a <what> may have".
+std::string ReadWholeFile(const std::filesystem::path& path, const std::string& what,
+                          size_t max_bytes);
 
 /// Text from a file, fit to quote in a one-line error: at most 40 characters (then "..."),
 /// bytes outside printable ASCII as \xNN.

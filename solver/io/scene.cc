@@ -207,7 +207,7 @@ SceneConfig ParseSceneConfig(std::string_view toml_text, const std::string& sour
 }
 
 SceneConfig ReadSceneConfig(const std::filesystem::path& path) {
-  return ParseSceneConfig(ReadWholeFile(path, "scene file"), path.string(), path.parent_path());
+  return ParseSceneConfig(ReadWholeFile(path, "scene file", kMaxConfigFileBytes), path.string(), path.parent_path());
 }
 
 Scene BuildScene(SceneConfig config) {

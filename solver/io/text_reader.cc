@@ -11,7 +11,7 @@ bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' ||
 }  // namespace
 
 TextReader TextReader::Open(const std::filesystem::path& path, char comment_char) {
-  return TextReader(path.string(), ReadWholeFile(path, "mesh file"), comment_char);
+  return TextReader(path.string(), ReadWholeFile(path, "mesh file", kMaxMeshFileBytes), comment_char);
 }
 
 TextReader::TextReader(std::string source, std::string text, char comment_char)

@@ -215,7 +215,7 @@ TEST(SceneTest, MissingSectionsAndFilesAreNamed) {
       with_file.substr(0, with_file.find("cells")) + with_file.substr(with_file.find("[material]"));
   EXPECT_EQ(LoadError(with_file), "scene.toml:3: mesh.length_unit_m = 0: must be > 0");
   with_file.replace(with_file.find("0.0"), 3, "1.0");
-  EXPECT_EQ(LoadError(with_file), "./no/such.msh: cannot open mesh file");
+  EXPECT_EQ(LoadError(with_file), "./no/such.msh: cannot open mesh file (No such file or directory)");
   EXPECT_THAT(
       [] {
         try {

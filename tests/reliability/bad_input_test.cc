@@ -5,6 +5,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <random>
@@ -14,6 +19,7 @@
 
 #include "daemon_process.h"
 #include "temp_file.h"
+#include "udp_test_client.h"
 
 namespace hapfem::reliability {
 namespace {
@@ -183,6 +189,78 @@ TEST(BadInputTableTest, EveryCaseIsOneClearLineAndExitStatus2) {
     shown.replace(shown.find(dir.string() + "/"), dir.string().size() + 1, "");
     std::printf("| %s | `%s` |\n", c.name, shown.c_str());
   }
+}
+
+// Files that are not what they say (issue 19): each refused at once with one line, without
+// reading them — a FIFO as the mesh (opening it used to hang the start), /dev/zero as the mesh
+// (it used to grow to 2 GB), a 1 GiB (sparse) key file (it took 13 s and 1.9 GB to refuse) and
+// a 1 GiB config file.
+TEST(BadInputTableTest, SpecialAndHugeFilesAreRefusedAtOnceWithoutReadingThem) {
+  const testing::TempDir folder;
+  const std::filesystem::path& dir = folder.path();
+  ASSERT_EQ(mkfifo((dir / "fifo.msh").c_str(), 0600), 0);
+  std::filesystem::create_symlink("/dev/zero", dir / "zero.msh");
+  const std::filesystem::path key = dir / "huge.key";
+  {
+    std::FILE* f = std::fopen(key.c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    ASSERT_EQ(ftruncate(fileno(f), off_t{1} << 30), 0);
+    std::fclose(f);
+    std::filesystem::permissions(
+        key, std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
+  }
+  {
+    std::FILE* f = std::fopen((dir / "huge.toml").c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    ASSERT_EQ(ftruncate(fileno(f), off_t{1} << 30), 0);
+    std::fclose(f);
+  }
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"", "huge.toml: is 1073741824 bytes, more than the 4194304 a config file may have"},
+      {SceneWithMesh("fifo.msh"), "fifo.msh: is not a regular file"},
+      {SceneWithMesh("zero.msh"), "zero.msh: is not a regular file"},
+      {"[security]\nkey_file = \"huge.key\"\n" + kBeam, "a key file holds 64 hexadecimal"},
+  };
+  for (const auto& [config, expected] : cases) {
+    SCOPED_TRACE(expected);
+    const std::string file = config.empty() ? "huge.toml" : "hapfemd.toml";
+    if (!config.empty()) folder.Write(file, config);
+    std::string output;
+    const auto start = std::chrono::steady_clock::now();
+    const int status =
+        RunHapfemd({"--config", (dir / file).string(), "--port", "0"}, 30000, &output);
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    std::printf("refused in %.0f ms: %s", ms, output.c_str());
+    EXPECT_EQ(status, 2) << output;
+    EXPECT_EQ(output.find('\n'), output.size() - 1) << "not one line: " << output;
+    EXPECT_THAT(output, HasSubstr(expected));
+    EXPECT_LT(ms, 5000.0);  // nothing read: a start that fails on a config takes ~10 ms
+  }
+}
+
+// A LoadScene of a FIFO in the scene folder (and of a link out of it to another file): refused
+// at once, the answer names no server folder, and SIGTERM still stops the daemon (a loader
+// blocked opening the FIFO used to keep it from exiting, and every later LoadScene was Busy).
+TEST(BadInputTableTest, ALoadSceneOfAFifoIsRefusedAndTheDaemonStillStops) {
+  server::testing::DaemonProcess daemon(server::testing::DaemonConfigText(""));
+  ASSERT_TRUE(daemon.running());
+  ASSERT_EQ(mkfifo((daemon.directory() / "pipe.toml").c_str(), 0600), 0);
+  std::filesystem::create_symlink("/etc/passwd", daemon.directory() / "passwd.toml");
+  server::testing::UdpTestClient haptic(daemon.udp_port());  // haptic sessions may LoadScene
+  ASSERT_TRUE(haptic.Handshake(haptic.MakeHello(wire::Role::Haptic, {})));
+  for (const auto& [name, id] : {std::pair{"pipe.toml", 1u}, {"passwd.toml", 2u}}) {
+    const auto result =
+        server::testing::Command(&haptic, wire::CommandKind::LoadScene, name, id, 5000);
+    ASSERT_TRUE(result) << name << ": no answer";
+    std::printf("LoadScene %s: %s\n", name, std::string(result->detail.view()).c_str());
+    EXPECT_EQ(result->error, wire::ErrorCode::BadValue);
+    EXPECT_NE(result->detail.view().find(name), std::string_view::npos);
+    EXPECT_EQ(result->detail.view().find(daemon.directory().string()), std::string_view::npos)
+        << "a server folder went to the client";
+  }
+  daemon.Signal(SIGTERM);
+  EXPECT_EQ(daemon.WaitForExit(5000), 0);
 }
 
 }  // namespace
