@@ -1,6 +1,7 @@
 #include "clients/connection.h"
 
 #include <algorithm>
+#include <chrono>
 
 namespace hapfem::client {
 namespace {
@@ -155,12 +156,19 @@ void Connection::Start(int64_t now_ns) {
   last_now_ns_ = now_ns;
   SetState(ConnectionState::kHelloSent);
   handshake_attempts_ = 0;
+  handshake_restarts_ = 0;
+  hellos_since_ns_ = now_ns;
   SendHandshake(now_ns);
 }
 
 void Connection::SendHandshake(int64_t now_ns) {
   // Hello is Control 1 and Connect Control 2, the same sequence on every attempt.
   if (state_ == ConnectionState::kHelloSent) {
+    // The wall clock, for the sealed mode's freshness check (docs/PROTOCOL.md section 11).
+    hello_.sent_unix_ms =
+        static_cast<uint64_t>(std::chrono::duration_cast<std::chrono::milliseconds>(
+                                  std::chrono::system_clock::now().time_since_epoch())
+                                  .count());
     out_.message = hello_;
     Transmit(wire::Channel::Control, 1, now_ns);
   } else {
@@ -218,11 +226,22 @@ void Connection::Receive(std::span<const uint8_t> bytes, int64_t now_ns) {
 void Connection::OnHandshake(const protocol::Datagram& d, int64_t now_ns) {
   if (const auto* challenge = std::get_if<protocol::Challenge>(&d.message)) {
     if (state_ != ConnectionState::kHelloSent) return;
+    if (d.envelope.echo_send_time_ns < hellos_since_ns_) return;  // a stale Challenge
     cookie_ = challenge->cookie;
     SetState(ConnectionState::kConnectSent);
     handshake_attempts_ = 0;
     SendHandshake(now_ns);
   } else if (const auto* reject = std::get_if<protocol::Reject>(&d.message)) {
+    // A cookie the server no longer takes (a stale Challenge, a server restarted): start over
+    // with a Hello, within the same attempts, rather than give up.
+    if (state_ == ConnectionState::kConnectSent && handshake_restarts_ < kMaxHandshakeRestarts &&
+        (reject->reason == wire::RejectReason::CookieExpired ||
+         reject->reason == wire::RejectReason::CookieInvalid)) {
+      ++handshake_restarts_;
+      SetState(ConnectionState::kHelloSent);
+      hellos_since_ns_ = now_ns;
+      return SendHandshake(now_ns);
+    }
     reject_ = *reject;
     SetState(ConnectionState::kClosed, CloseReason::kRejected);
   } else if (const auto* welcome = std::get_if<protocol::Welcome>(&d.message)) {

@@ -209,6 +209,12 @@ class Connection {
   protocol::BoundedVector<uint8_t, protocol::kCookieBytes> cookie_;
   int handshake_attempts_ = 0;
   int64_t next_handshake_ns_ = 0;
+  // When the first Hello of this handshake went out: a Challenge that echoes an older one is
+  // stale (replayed or delayed) and is ignored.
+  int64_t hellos_since_ns_ = 0;
+  // Handshakes started over after a Reject of the cookie: a few, not forever.
+  static constexpr int kMaxHandshakeRestarts = 3;
+  int handshake_restarts_ = 0;
 
   // Envelope state.
   uint64_t session_id_ = 0;

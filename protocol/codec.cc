@@ -102,6 +102,7 @@ const char* Read(const w::Hello& in, Hello* out) {
   if (!ReadStructs(in.streams(), &out->streams)) return "hello.streams";
   out->padding_bytes = in.padding() ? in.padding()->size() : 0;
   if (out->padding_bytes > kMaxHelloPadding) return "hello.padding";
+  out->sent_unix_ms = in.sent_unix_ms();
   return nullptr;
 }
 const char* Read(const w::Challenge& in, Challenge* out) {
@@ -350,7 +351,7 @@ flatbuffers::Offset<w::Hello> Write(Builder& b, const Hello& m) {
     padding = b.CreateUninitializedVector(m.padding_bytes, &zeros);
     std::fill(zeros, zeros + m.padding_bytes, uint8_t{0});
   }
-  return w::CreateHello(b, m.role, name, &m.device_limits, streams, padding);
+  return w::CreateHello(b, m.role, name, &m.device_limits, streams, padding, m.sent_unix_ms);
 }
 flatbuffers::Offset<w::Challenge> Write(Builder& b, const Challenge& m) {
   return w::CreateChallenge(b, Items(b, m.cookie), m.cookie_lifetime_ms);

@@ -96,7 +96,8 @@ struct Hello {
   BoundedString<kMaxNameBytes> client_name;
   wire::DeviceLimits device_limits;
   BoundedVector<wire::StreamRate, kMaxStreams> streams;
-  size_t padding_bytes = 0;  // zero bytes sent to reach the challenge's size
+  size_t padding_bytes = 0;   // zero bytes sent to reach the challenge's size
+  uint64_t sent_unix_ms = 0;  // the client's wall clock at sending; 0: absent
 };
 struct Challenge {
   BoundedVector<uint8_t, kCookieBytes> cookie;

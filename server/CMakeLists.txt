@@ -30,6 +30,7 @@ add_library(hapfem_server STATIC
   realtime.cc
   recorder.cc
   replay.cc
+  replay_cache.cc
   scene_loader.cc
   scene_runtime.cc
   session_manager.cc

@@ -68,6 +68,7 @@ void ReadSecurity(ConfigSection& root, DaemonConfig* c, const std::filesystem::p
     c->key = protocol::ReadKeyFile(file, &error);
     if (!c->key) s->Fail("key_file", error);
   }
+  ReadReal(*s, "hello_freshness_s", 1, 3600, &c->hello_freshness_s);
   s->Finish();
 }
 const char* LogLevelProblem(const std::string& level) {
@@ -318,8 +319,8 @@ void ApplyOverrides(const DaemonOverrides& o, DaemonConfig* c) {
 }
 
 DaemonConfig ReadDaemonConfig(const std::filesystem::path& path) {
-  return ParseDaemonConfig(io::ReadWholeFile(path, "config file", io::kMaxConfigFileBytes), path.string(),
-                           path.parent_path());
+  return ParseDaemonConfig(io::ReadWholeFile(path, "config file", io::kMaxConfigFileBytes),
+                           path.string(), path.parent_path());
 }
 
 }  // namespace hapfem::server

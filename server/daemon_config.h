@@ -101,6 +101,7 @@ struct DaemonConfig {
   std::filesystem::path scene_directory;  // LoadScene finds scene files here
   bool fault_injection = false;           // [testing]: InjectStall / InjectNaN commands accepted
   std::optional<protocol::Key> key;       // [security] key_file: the sealed mode
+  double hello_freshness_s = 30;          // [security]: a sealed Hello's clock within this
   io::SceneConfig scene;                  // the scene it starts with
   std::string text;                       // the whole file, as read (recordings keep it)
 };

@@ -40,7 +40,7 @@ const char* DropReasonName(DropReason reason) {
                                            "handshake_limited", "no_session",   "wrong_source",
                                            "closing",           "not_allowed",  "stale",
                                            "duplicate",         "out_of_order", "unexpected",
-                                           "unauthenticated",   "replayed"};
+                                           "unauthenticated",   "replayed",     "handshake_stale"};
   const int i = static_cast<int>(reason) - static_cast<int>(DropReason::kBadValue);
   static_assert(sizeof kAfterGate / sizeof *kAfterGate ==
                 static_cast<size_t>(DropReason::kCount) -

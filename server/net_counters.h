@@ -35,7 +35,9 @@ enum class DropReason : uint8_t {
   kUnexpected,        // a message a server never receives (Challenge, Welcome, ...)
   // The sealed mode (security.key_file).
   kUnauthenticated,  // not sealed, or it does not open with the key (a stranger, a corruption)
-  kReplayed,         // a session counter seen before, or older than the replay window
+  kReplayed,         // a session counter seen before, or older than the replay window; a
+                     // sealed Hello or a Connect's cookie answered before
+  kHandshakeStale,   // a sealed Hello whose clock is outside security.hello_freshness_s
   kCount
 };
 

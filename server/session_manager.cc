@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <chrono>
 #include <cmath>
 #include <optional>
 
@@ -150,8 +151,39 @@ void SessionManager::OnHandshake(const asio::ip::udp::endpoint& from, size_t siz
   Drop(DropReason::kNoSession);
 }
 
+std::optional<DropReason> SessionManager::StaleOrReplayedHello(const protocol::Hello& hello,
+                                                               int64_t now_ns) {
+  const auto unix_ms = std::chrono::duration_cast<std::chrono::milliseconds>(
+                           std::chrono::system_clock::now().time_since_epoch())
+                           .count();
+  const double freshness_ms = 1e3 * config_.hello_freshness_s;
+  if (!(std::abs(static_cast<double>(unix_ms) - static_cast<double>(hello.sent_unix_ms)) <=
+        freshness_ms)) {
+    return DropReason::kHandshakeStale;
+  }
+  // Remembered for as long as its clock could still pass: twice the window.
+  const auto remember_ns = static_cast<int64_t>(2e6 * freshness_ms);
+  switch (hellos_seen_.Insert(handshake_nonce_, now_ns, now_ns + remember_ns)) {
+    case ReplayCache::Seen::kNew:
+      return std::nullopt;
+    case ReplayCache::Seen::kSeen:
+      return DropReason::kReplayed;
+    case ReplayCache::Seen::kNoRoom:
+      break;
+  }
+  return DropReason::kHandshakeLimited;  // the client sends another Hello, another nonce
+}
+
 void SessionManager::OnHello(const asio::ip::udp::endpoint& from, size_t size, int64_t now_ns) {
   if (size < kMinHelloBytes) return Drop(DropReason::kHelloTooSmall);
+  // The sealed mode: a Hello is answered once, and only while its clock is fresh; a replayed
+  // one gets nothing (and spends no budget).
+  if (handshake_sealer_) {
+    if (const std::optional<DropReason> refused =
+            StaleOrReplayedHello(std::get<protocol::Hello>(in_.message), now_ns)) {
+      return Drop(*refused);
+    }
+  }
   if (shutting_down_) {
     Applied();
     return Reject(from, size, wire::RejectReason::ShuttingDown, "the server is stopping", now_ns);
@@ -173,6 +205,10 @@ std::optional<DropReason> SessionManager::OpenSealed(const asio::ip::udp::endpoi
   const std::optional<protocol::SealedHeader> header = protocol::ReadSealedHeader(*bytes);
   if (!header) return DropReason::kUnauthenticated;
   if (header->kind != protocol::kSealedSession) {
+    if (bytes->size() >= protocol::kSealedHeaderBytes + protocol::kHandshakeNonceBytes) {
+      std::copy_n(bytes->begin() + protocol::kSealedHeaderBytes, handshake_nonce_.size(),
+                  handshake_nonce_.begin());
+    }
     *bytes = handshake_sealer_->Open(*bytes, opened_);
     return bytes->empty() ? std::optional(DropReason::kUnauthenticated) : std::nullopt;
   }
@@ -192,6 +228,15 @@ std::optional<DropReason> SessionManager::OpenSealed(const asio::ip::udp::endpoi
 
 void SessionManager::OnConnect(const asio::ip::udp::endpoint& from, size_t size, int64_t now_ns) {
   const auto& connect = std::get<protocol::Connect>(in_.message);
+  Cookie cookie;
+  std::copy(connect.cookie.begin(), connect.cookie.end(), cookie.begin());
+  // A cookie opens one session: a Connect replayed after its session left opens nothing and
+  // gets nothing (a repeated Connect of the live session gets its Welcome again, below).
+  if (cookies_used_.Contains(cookie, now_ns)) {
+    const auto known = session_of_peer_.find(from);
+    if (known == session_of_peer_.end() || sessions_.at(known->second).cookie != cookie)
+      return Drop(DropReason::kReplayed);
+  }
   Applied();
   switch (cookies_.Check({connect.cookie.data(), connect.cookie.size()}, from, Ms(now_ns))) {
     case CookieJar::Verdict::kInvalid:
@@ -201,9 +246,6 @@ void SessionManager::OnConnect(const asio::ip::udp::endpoint& from, size_t size,
     case CookieJar::Verdict::kValid:
       break;
   }
-  Cookie cookie;
-  std::copy(connect.cookie.begin(), connect.cookie.end(), cookie.begin());
-
   // A repeated Connect: the Welcome was lost. A new cookie from the same address and port:
   // the client started over, and its old session goes.
   if (const auto known = session_of_peer_.find(from); known != session_of_peer_.end()) {
@@ -243,6 +285,8 @@ void SessionManager::OnConnect(const asio::ip::udp::endpoint& from, size_t size,
   if (Open(from, cookie, hello, sealing, now_ns) == nullptr) {
     return Reject(from, size, wire::RejectReason::RoleUnavailable, "no free probe", now_ns);
   }
+  cookies_used_.Insert(cookie, now_ns,
+                       now_ns + 2 * int64_t{config_.sessions.cookie_lifetime_ms} * 1'000'000);
 }
 
 Session* SessionManager::Open(const asio::ip::udp::endpoint& from, const Cookie& cookie,

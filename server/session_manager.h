@@ -27,6 +27,7 @@
 #include "server/net_counters.h"
 #include "server/rate_limiter.h"
 #include "server/recorder.h"
+#include "server/replay_cache.h"
 #include "server/scene_loader.h"
 #include "server/session.h"
 #include "server/simulation.h"
@@ -168,6 +169,15 @@ class SessionManager {
   // The sealed mode (security.key_file): the handshake's key, and room to open and seal in.
   // The opened datagram is decoded in place: aligned as a receive buffer is.
   std::optional<protocol::HandshakeSealer> handshake_sealer_;
+  // The nonce of the sealed handshake datagram being handled (OpenSealed), and the nonces of
+  // the sealed Hellos answered within the freshness window: each is answered once.
+  std::array<uint8_t, protocol::kHandshakeNonceBytes> handshake_nonce_{};
+  ReplayCache hellos_seen_;
+  // The cookies sessions were opened with, until they expire: a Connect replayed after its
+  // session left opens nothing.
+  ReplayCache cookies_used_;
+  // A sealed Hello's freshness and uniqueness: why it is dropped, or nothing.
+  std::optional<DropReason> StaleOrReplayedHello(const protocol::Hello& hello, int64_t now_ns);
   alignas(8) std::array<uint8_t, protocol::kMaxSealedBytes> opened_{};
   std::array<uint8_t, protocol::kMaxSealedBytes> sealed_{};
   // Opens a sealed datagram in place (*bytes: then the plain one, in opened_) with the

@@ -113,6 +113,47 @@ TEST(ConnectionTest, HandshakeIsHelloOfAtLeast256BytesThenConnectWithTheCookie) 
   EXPECT_TRUE(std::holds_alternative<protocol::Pong>(server.received.back().message));
 }
 
+// A Challenge that answers a Hello sent before this handshake began (replayed, or delayed) is
+// ignored; a Reject of the cookie (a stale Challenge got through, or the server restarted)
+// starts the handshake over instead of giving up.
+TEST(ConnectionTest, AStaleChallengeIsIgnoredAndARejectedCookieStartsOver) {
+  ScriptedServer server;
+  Connection c({}, {}, server.Sink());
+  c.Start(100 * kMs);
+  ASSERT_EQ(server.Count<protocol::Hello>(), 1);
+  EXPECT_GT(std::get<protocol::Hello>(server.received[0].message).sent_unix_ms, 0u);
+  protocol::Challenge challenge;
+  challenge.cookie.Assign(std::vector<uint8_t>(32, 7));
+  challenge.cookie_lifetime_ms = 5000;
+  protocol::Datagram stale;
+  stale.envelope.channel = wire::Channel::Control;
+  stale.envelope.sequence = 1;
+  stale.envelope.echo_channel = wire::Channel::Control;
+  stale.envelope.echo_sequence = 1;
+  stale.envelope.echo_send_time_ns = 50 * kMs;  // a Hello of before this handshake
+  stale.message = challenge;
+  protocol::Encoder encoder;
+  const std::span<const uint8_t> stale_bytes = encoder.Encode(stale);
+  c.Receive(std::vector<uint8_t>(stale_bytes.begin(), stale_bytes.end()), 101 * kMs);
+  EXPECT_EQ(c.state(), ConnectionState::kHelloSent);
+  EXPECT_EQ(server.Count<protocol::Connect>(), 0);
+
+  c.Receive(server.Make(wire::Channel::Control, 1, challenge, 102 * kMs), 102 * kMs);
+  ASSERT_EQ(server.Count<protocol::Connect>(), 1);
+  protocol::Reject expired;
+  expired.reason = wire::RejectReason::CookieExpired;
+  c.Receive(server.Make(wire::Channel::Control, 1, expired, 103 * kMs), 103 * kMs);
+  EXPECT_EQ(c.state(), ConnectionState::kHelloSent);
+  EXPECT_EQ(server.Count<protocol::Hello>(), 2);  // started over
+  // A Reject of another reason ends it.
+  c.Receive(server.Make(wire::Channel::Control, 1, challenge, 104 * kMs), 104 * kMs);
+  protocol::Reject full;
+  full.reason = wire::RejectReason::ServerFull;
+  c.Receive(server.Make(wire::Channel::Control, 1, full, 105 * kMs), 105 * kMs);
+  EXPECT_EQ(c.state(), ConnectionState::kClosed);
+  EXPECT_EQ(c.close_reason(), CloseReason::kRejected);
+}
+
 TEST(ConnectionTest, AnUnansweredHelloIsRetriedThenGivenUp) {
   ScriptedServer server;
   ConnectionSettings s;

@@ -131,5 +131,73 @@ TEST(SealedModeTest, AKeyFileOthersMayReadIsRefusedAtStart) {
       << daemon.ReadLog();
 }
 
+// Issue 19: the sealed handshake does not replay. A captured sealed Hello, replayed by a
+// stranger or by its own sender, gets 0 bytes; a Hello whose clock is a minute off gets 0
+// bytes; a captured Connect replayed after its session left opens no session (it used to make
+// a zombie that held a probe for seconds).
+TEST(SealedModeTest, AReplayedHelloOrConnectGetsNothingAndOpensNothing) {
+  const TestKeyFile key;
+  DaemonProcess daemon(DaemonConfigText(key.ConfigSection() +
+                                        "[sessions]\nwarn_after_ms = 100\ndrop_after_ms = 300\n"));
+  ASSERT_TRUE(daemon.running());
+  const auto metric = [&](const std::string& name) {
+    return client::MetricValue(client::HttpGet("127.0.0.1", daemon.http_port(), "/metrics"), name);
+  };
+
+  // A Hello answered once.
+  UdpTestClient sender(daemon.udp_port());
+  sender.SealHandshakes(key.key());
+  sender.Send(wire::Channel::Control, sender.MakeHello(wire::Role::Haptic, {}));
+  const std::vector<uint8_t> hello = sender.last_sent();
+  ASSERT_TRUE(
+      sender.ReceiveUntil([](const Received& r) { return Is<protocol::Challenge>(r); }, 2000));
+  UdpTestClient stranger(daemon.udp_port(), 3);  // 127.0.0.3
+  stranger.SendRaw(hello);
+  sender.SendRaw(hello);
+  EXPECT_FALSE(stranger.Receive(300)) << "a replayed Hello got an answer";
+  EXPECT_FALSE(sender.Receive(0)) << "a replayed Hello got an answer";
+  EXPECT_EQ(stranger.bytes_received(), 0u);
+
+  // A Hello whose clock is a minute behind.
+  UdpTestClient late(daemon.udp_port());
+  late.SealHandshakes(key.key());
+  protocol::Hello old_hello = late.MakeHello(wire::Role::Haptic, {});
+  old_hello.sent_unix_ms -= 60'000;
+  late.Send(wire::Channel::Control, old_hello);
+  EXPECT_FALSE(late.Receive(300)) << "a stale Hello got an answer";
+
+  // A Connect replayed after its session timed out.
+  UdpTestClient holder(daemon.udp_port());
+  holder.SealHandshakes(key.key());
+  ASSERT_TRUE(Welcomed(holder.Handshake(holder.MakeHello(wire::Role::Haptic, {}))));
+  const std::vector<uint8_t> connect = holder.last_sent();
+  // (Its session's datagrams are sealed with keys this client does not derive: the server's
+  // gauge says when the silent session is gone.)
+  for (int i = 0; i < 60 && metric("hapfem_sessions") > 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_EQ(metric("hapfem_sessions"), 0.0) << "the silent session was not dropped";
+  while (holder.Receive(50)) {  // its goodbyes
+  }
+  const uint64_t before = holder.bytes_received();
+  holder.SendRaw(connect);
+  while (holder.Receive(300)) {
+  }
+  const double opened = metric("hapfem_sessions_opened_total");
+  const double replayed = metric("hapfem_datagrams_dropped_total{reason=\"replayed\"}");
+  const double stale = metric("hapfem_datagrams_dropped_total{reason=\"handshake_stale\"}");
+  std::printf(
+      "replays: a sealed Hello replayed twice: %llu bytes to the stranger; a Hello 60 s "
+      "old: %llu bytes; a Connect replayed after its session left: %llu bytes, "
+      "sessions opened %.0f; dropped %.0f replayed, %.0f handshake_stale\n",
+      static_cast<unsigned long long>(stranger.bytes_received()),
+      static_cast<unsigned long long>(late.bytes_received()),
+      static_cast<unsigned long long>(holder.bytes_received() - before), opened, replayed, stale);
+  EXPECT_EQ(holder.bytes_received(), before) << "a replayed Connect got an answer";
+  EXPECT_EQ(late.bytes_received(), 0u);
+  EXPECT_EQ(opened, 1.0);
+  EXPECT_EQ(replayed, 3.0);  // two Hellos, one Connect
+  EXPECT_EQ(stale, 1.0);
+}
+
 }  // namespace
 }  // namespace hapfem::reliability

@@ -5,6 +5,7 @@ add_executable(hapfem_server_tests
   force_guard_test.cc
   latency_histogram_test.cc
   replay_test.cc
+  replay_cache_test.cc
   simulation_test.cc
   tick_schedule_test.cc
   triple_buffer_test.cc

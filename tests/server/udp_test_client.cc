@@ -42,6 +42,7 @@ void UdpTestClient::SealHandshakes(const protocol::Key& pre_shared_key) {
 }
 
 void UdpTestClient::SendRaw(std::span<const uint8_t> bytes) {
+  last_sent_.assign(bytes.begin(), bytes.end());
   if (send(fd_, bytes.data(), bytes.size(), 0) == static_cast<ssize_t>(bytes.size()))
     bytes_sent_ += bytes.size();
 }
@@ -134,6 +135,9 @@ protocol::Hello UdpTestClient::MakeHello(wire::Role role,
   h.client_name.Assign("integration-test");
   h.device_limits = wire::DeviceLimits(3.3f, 400.0f, 2.0f);
   h.streams.Assign(streams);
+  h.sent_unix_ms = static_cast<uint64_t>(std::chrono::duration_cast<std::chrono::milliseconds>(
+                                             std::chrono::system_clock::now().time_since_epoch())
+                                             .count());
   // Pad to 256 bytes: measure the unpadded size and add the difference.
   protocol::Datagram d;
   d.message = h;

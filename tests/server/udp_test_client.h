@@ -68,6 +68,8 @@ class UdpTestClient {
   uint32_t last_sequence(wire::Channel channel) const {
     return sequence_[static_cast<int>(channel)];
   }
+  /// The bytes of the newest datagram sent, as they went (sealed, if so): to replay them.
+  const std::vector<uint8_t>& last_sent() const { return last_sent_; }
   /// The newest reliable Control sequence sent.
   uint32_t control_sequence() const { return control_sequence_; }
   uint64_t bytes_sent() const { return bytes_sent_; }
@@ -96,6 +98,7 @@ class UdpTestClient {
   std::optional<protocol::HandshakeSealer> sealer_;
   protocol::PublicKey public_key_{};  // for the Connect (no session keys are derived)
   std::array<uint8_t, protocol::kMaxSealedBytes> sealed_{};
+  std::vector<uint8_t> last_sent_;
 };
 
 int64_t SteadyNowNs();

@@ -4,6 +4,8 @@ kept current by scripts/generate-python-protocol.sh) on Debian's python3-flatbuf
 """
 from dataclasses import dataclass, field
 
+import time
+
 import flatbuffers
 from hapfem.wire import (Challenge, Command, CommandResult, Connect, ContactModel,
                          Datagram, DeviceLimits, Envelope, Goodbye, Hello, MeshChunk,
@@ -82,7 +84,7 @@ def _finish(builder, envelope, message_type, message):
     return bytes(builder.Output())
 
 
-def _hello_table(builder, role, name, limits, streams, padding):
+def _hello_table(builder, role, name, limits, streams, padding, sent_unix_ms=0):
     name_offset = builder.CreateString(name[:64])
     Hello.StartStreamsVector(builder, len(streams))
     for stream, rate in reversed(streams):
@@ -96,16 +98,20 @@ def _hello_table(builder, role, name, limits, streams, padding):
     Hello.AddStreams(builder, streams_offset)
     if padding_offset is not None:
         Hello.AddPadding(builder, padding_offset)
+    if sent_unix_ms:
+        Hello.AddSentUnixMs(builder, sent_unix_ms)
     return Hello.End(builder)
 
 
 def encode_hello(envelope, role, name, limits, streams):
-    """A Hello padded to at least 256 bytes (the server never answers more than it got)."""
+    """A Hello padded to at least 256 bytes (the server never answers more than it got),
+    with the wall clock the sealed mode checks (docs/PROTOCOL.md section 11)."""
     padding = 0
+    sent_unix_ms = int(time.time() * 1000)
     while True:
         builder = flatbuffers.Builder(512)
         data = _finish(builder, envelope, Message.Hello,
-                       _hello_table(builder, role, name, limits, streams, padding))
+                       _hello_table(builder, role, name, limits, streams, padding, sent_unix_ms))
         if len(data) >= HELLO_MIN_BYTES:
             return data
         padding += max(1, HELLO_MIN_BYTES - len(data))

@@ -104,7 +104,14 @@ class Hello(object):
         o = flatbuffers.number_types.UOffsetTFlags.py_type(self._tab.Offset(12))
         return o == 0
 
-def HelloStart(builder): builder.StartObject(5)
+    # Hello
+    def SentUnixMs(self):
+        o = flatbuffers.number_types.UOffsetTFlags.py_type(self._tab.Offset(14))
+        if o != 0:
+            return self._tab.Get(flatbuffers.number_types.Uint64Flags, o + self._tab.Pos)
+        return 0
+
+def HelloStart(builder): builder.StartObject(6)
 def Start(builder):
     return HelloStart(builder)
 def HelloAddRole(builder, role): builder.PrependUint8Slot(0, role, 0)
@@ -128,6 +135,9 @@ def AddPadding(builder, padding):
 def HelloStartPaddingVector(builder, numElems): return builder.StartVector(1, numElems, 1)
 def StartPaddingVector(builder, numElems):
     return HelloStartPaddingVector(builder, numElems)
+def HelloAddSentUnixMs(builder, sentUnixMs): builder.PrependUint64Slot(5, sentUnixMs, 0)
+def AddSentUnixMs(builder, sentUnixMs):
+    return HelloAddSentUnixMs(builder, sentUnixMs)
 def HelloEnd(builder): return builder.EndObject()
 def End(builder):
     return HelloEnd(builder)
