@@ -29,6 +29,7 @@ add_library(hapfem_server STATIC
   rate_limiter.cc
   realtime.cc
   recorder.cc
+  rendered_page.cc
   replay.cc
   replay_cache.cc
   scene_loader.cc

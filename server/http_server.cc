@@ -5,6 +5,7 @@
 #include <asio/streambuf.hpp>
 #include <asio/write.hpp>
 
+#include <cerrno>
 #include <chrono>
 #include <istream>
 #include <memory>
@@ -15,6 +16,7 @@ namespace {
 
 constexpr size_t kMaxRequestBytes = 8192;
 constexpr auto kRequestTimeout = std::chrono::seconds(2);
+constexpr auto kAcceptBackoff = std::chrono::milliseconds(100);  // out of descriptors
 
 const char* Reason(int status) {
   switch (status) {
@@ -34,11 +36,19 @@ const char* Reason(int status) {
 // One connection: read the request head, answer, close. Kept alive by its handlers.
 class Connection : public std::enable_shared_from_this<Connection> {
  public:
-  Connection(asio::ip::tcp::socket socket, const HttpServer::Handler* handler)
+  // @param allowed whether its request may be answered (the server's rate); else 503.
+  // @param open the server's count of open connections, one of them this.
+  Connection(asio::ip::tcp::socket socket, const HttpServer::Handler* handler, bool allowed,
+             std::shared_ptr<int> open)
       : socket_(std::move(socket)),
         timer_(socket_.get_executor()),
         buffer_(kMaxRequestBytes),
-        handler_(handler) {}
+        handler_(handler),
+        allowed_(allowed),
+        open_(std::move(open)) {
+    ++*open_;
+  }
+  ~Connection() { --*open_; }
 
   void Start() {
     auto self = shared_from_this();
@@ -61,6 +71,8 @@ class Connection : public std::enable_shared_from_this<Connection> {
       in >> method >> target;
       if (method != "GET") {
         response = {405, "text/plain; charset=utf-8", "only GET\n"};
+      } else if (!allowed_) {
+        response = {503, "text/plain; charset=utf-8", "too many requests\n"};
       } else {
         response = (*handler_)(target);
       }
@@ -81,13 +93,15 @@ class Connection : public std::enable_shared_from_this<Connection> {
   asio::steady_timer timer_;
   asio::streambuf buffer_;
   const HttpServer::Handler* handler_;
+  bool allowed_;
+  std::shared_ptr<int> open_;
   std::string reply_;
 };
 
 }  // namespace
 
 HttpServer::HttpServer(asio::io_context* io, uint16_t port, Handler handler)
-    : acceptor_(*io), handler_(std::move(handler)) {
+    : acceptor_(*io), backoff_(*io), handler_(std::move(handler)) {
   const asio::ip::tcp::endpoint local(asio::ip::address_v4::loopback(), port);
   acceptor_.open(local.protocol());
   acceptor_.set_option(asio::ip::tcp::acceptor::reuse_address(true));
@@ -102,7 +116,24 @@ void HttpServer::Start() { Accept(); }
 void HttpServer::Accept() {
   acceptor_.async_accept([this](const std::error_code& error, asio::ip::tcp::socket socket) {
     if (error == asio::error::operation_aborted) return;
-    if (!error) std::make_shared<Connection>(std::move(socket), &handler_)->Start();
+    if (error == asio::error::no_descriptors || error.value() == ENFILE) {
+      // Out of descriptors: the pending connection stays queued; try again later rather than
+      // spin on accept (a flood of idle connections at the descriptor limit).
+      accept_backoffs_.fetch_add(1, std::memory_order_relaxed);
+      backoff_.expires_after(kAcceptBackoff);
+      backoff_.async_wait([this](const std::error_code& e) {
+        if (!e) Accept();
+      });
+      return;
+    }
+    if (!error && *open_connections_ < kMaxConnections) {
+      const bool allowed =
+          requests_.TryTake(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                std::chrono::steady_clock::now().time_since_epoch())
+                                .count());
+      std::make_shared<Connection>(std::move(socket), &handler_, allowed, open_connections_)
+          ->Start();
+    }  // (beyond kMaxConnections the socket is closed at once)
     Accept();
   });
 }

@@ -1,14 +1,22 @@
 #pragma once
 // A minimal HTTP/1.0 server for the operator's endpoints on loopback: GET /metrics
 // (Prometheus text) and GET /healthz ("ok" while the loop ticks, 503 otherwise). One request per
-// connection, bounded request size and time. Network thread (the io_context's).
+// connection, bounded request size and time, at most kMaxConnections at once and
+// kMaxRequestsPerS answered (beyond: 503); out of descriptors (EMFILE), the acceptor waits
+// before it tries again instead of spinning. Runs on the HTTP thread (its own io_context), never
+// on the network thread that carries the poses.
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 
 #include <asio/io_context.hpp>
 #include <asio/ip/tcp.hpp>
+#include <asio/steady_timer.hpp>
+
+#include "server/rate_limiter.h"
 
 namespace hapfem::server {
 
@@ -26,11 +34,20 @@ class HttpServer {
   void Start();
   uint16_t port() const { return acceptor_.local_endpoint().port(); }
 
+  static constexpr int kMaxConnections = 64;
+  static constexpr double kMaxRequestsPerS = 50;
+  /// Accepts that failed for want of descriptors (each followed by a pause).
+  uint64_t accept_backoffs() const { return accept_backoffs_.load(std::memory_order_relaxed); }
+
  private:
   void Accept();
 
   asio::ip::tcp::acceptor acceptor_;
+  asio::steady_timer backoff_;
   Handler handler_;
+  std::shared_ptr<int> open_connections_ = std::make_shared<int>(0);
+  TokenBucket requests_{kMaxRequestsPerS, kMaxRequestsPerS / 2};
+  std::atomic<uint64_t> accept_backoffs_{0};
 };
 
 }  // namespace hapfem::server

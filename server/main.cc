@@ -6,6 +6,7 @@
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 #include <asio/io_context.hpp>
+#include <asio/post.hpp>
 #include <asio/signal_set.hpp>
 
 #include <atomic>
@@ -24,6 +25,7 @@
 #include "server/network.h"
 #include "server/realtime.h"
 #include "server/recorder.h"
+#include "server/rendered_page.h"
 #include "server/replay.h"
 #include "server/scene_loader.h"
 #include "server/simulation.h"
@@ -32,6 +34,8 @@ namespace hapfem::server {
 namespace {
 
 constexpr int64_t kShutdownLimitNs = 900'000'000;  // goodbyes or not, exit within a second
+// /metrics is rendered at most this often, however many pages are asked for.
+constexpr int64_t kMetricsPageMaxAgeNs = 100'000'000;
 
 // The eventfd the simulation thread writes after every tick; closed last.
 struct NotifyFd {
@@ -95,23 +99,35 @@ int Run(const Flags& flags) {
   const NotifyFd notify;
   LoopMetrics metrics;
   Simulation simulation(SimulationSettingsFrom(config, notify.fd), std::move(scene), &metrics);
-  asio::io_context io;
+  asio::io_context io;       // the network thread's: the poses, the sessions
+  asio::io_context http_io;  // the HTTP thread's: /metrics and /healthz
   std::unique_ptr<Network> network;
   std::unique_ptr<HttpServer> http;
+  RenderedPage metrics_page;
   std::atomic<bool> stop{false};
-  int64_t last_tick_change_ns = MonotonicNowNs();
+  std::atomic<int64_t> last_tick_change_ns{MonotonicNowNs()};
   int64_t last_ticks = 0;
   try {
     network = std::make_unique<Network>(&io, config, &simulation, notify.fd);
     if (config.metrics.http) {
-      http =
-          std::make_unique<HttpServer>(&io, config.metrics.http_port, [&](const std::string& path) {
+      http = std::make_unique<HttpServer>(
+          &http_io, config.metrics.http_port, [&](const std::string& path) {
             if (path == "/metrics") {
-              return HttpResponse{200, "text/plain; version=0.0.4; charset=utf-8",
-                                  PrometheusText(metrics, network->sessions())};
+              // Rendered on the network thread (it owns the sessions), at most every 100 ms.
+              const std::optional<std::string> page = metrics_page.Fresh(
+                  MonotonicNowNs(), kMetricsPageMaxAgeNs,
+                  [&] {
+                    asio::post(io, [&] {
+                      metrics_page.Store(PrometheusText(metrics, network->sessions()),
+                                         MonotonicNowNs());
+                    });
+                  },
+                  std::chrono::seconds(1));
+              if (!page) return HttpResponse{503, "text/plain; charset=utf-8", "not rendered\n"};
+              return HttpResponse{200, "text/plain; version=0.0.4; charset=utf-8", *page};
             }
             if (path == "/healthz") {
-              const bool ticking = MonotonicNowNs() - last_tick_change_ns < 1'000'000'000;
+              const bool ticking = MonotonicNowNs() - last_tick_change_ns.load() < 1'000'000'000;
               return ticking ? HttpResponse{200, "text/plain; charset=utf-8", "ok\n"}
                              : HttpResponse{503, "text/plain; charset=utf-8", "loop not ticking\n"};
             }
@@ -179,7 +195,7 @@ int Run(const Flags& flags) {
       last_ticks = ticks;
       last_tick_change_ns = now_ns;
     }
-    if (watchdog && now_ns - last_tick_change_ns < 1'000'000'000 &&
+    if (watchdog && now_ns - last_tick_change_ns.load() < 1'000'000'000 &&
         now_ns - last_watchdog_ns > static_cast<int64_t>(watchdog_usec) * 500) {
       sd_notify(0, "WATCHDOG=1");
       last_watchdog_ns = now_ns;
@@ -194,12 +210,18 @@ int Run(const Flags& flags) {
       io.stop();
     }
   });
-  if (http) http->Start();
+  std::thread http_thread;
+  if (http) {
+    http->Start();
+    http_thread = std::thread([&] { http_io.run(); });
+  }
   spdlog::info("listening on udp {}:{}{}", config.network.bind_address, network->port(),
                http ? ", metrics http 127.0.0.1:" + std::to_string(http->port()) : "");
   sd_notify(0, "READY=1");
 
   io.run();
+  http_io.stop();  // (a /metrics waiting for the stopped network thread gives up within 1 s)
+  if (http_thread.joinable()) http_thread.join();
   stop.store(true);
   sim_thread.join();
   WriteLog(&sessions);

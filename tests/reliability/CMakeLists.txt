@@ -11,6 +11,7 @@ add_executable(hapfem_reliability_tests
   fault_proxy_test.cc
   flood_test.cc
   hostile_values_test.cc
+  http_flood_test.cc
   lifetime_test.cc
   paced_poses.cc
   protocol_conformance_test.cc
