@@ -8,9 +8,7 @@ namespace {
 
 constexpr int64_t kMs = 1'000'000;
 constexpr int64_t kMaxPollGapNs = 5 * kMs;
-constexpr int64_t kGoodbyeSpacingNs = 10 * kMs;
 constexpr int64_t kMeshRequestAgainNs = 1000 * kMs;  // no chunk at all of a requested part
-constexpr size_t kHelloMinBytes = 256;               // docs/PROTOCOL.md section 5
 constexpr uint32_t kMaxMeshElements = 10'000'000;
 
 bool IsReliable(const protocol::Message& m) {
@@ -77,10 +75,10 @@ Connection::Connection(ConnectionSettings settings, ConnectionEvents events, Sen
   // Pad to the minimum Hello size (anti-amplification): measure, then add the difference.
   out_.message = hello_;
   const size_t unpadded = encoder_.Encode(out_).size();
-  hello_.padding_bytes = unpadded < kHelloMinBytes ? kHelloMinBytes - unpadded : 0;
+  hello_.padding_bytes = unpadded < wire::kMinHelloBytes ? wire::kMinHelloBytes - unpadded : 0;
   for (;;) {
     out_.message = hello_;
-    if (encoder_.Encode(out_).size() >= kHelloMinBytes) break;
+    if (encoder_.Encode(out_).size() >= wire::kMinHelloBytes) break;
     ++hello_.padding_bytes;
   }
 }
@@ -415,7 +413,7 @@ void Connection::Poll(int64_t now_ns) {
     out_.message = protocol::Goodbye{wire::GoodbyeReason::ClientQuit};
     SendUnreliable(now_ns);
     --goodbyes_left_;
-    next_goodbye_ns_ = now_ns + kGoodbyeSpacingNs;
+    next_goodbye_ns_ = now_ns + wire::kGoodbyeSpacingNs;
   }
   if (state_ == ConnectionState::kHelloSent || state_ == ConnectionState::kConnectSent) {
     if (now_ns < next_handshake_ns_) return;
@@ -490,7 +488,7 @@ void Connection::Close(int64_t now_ns) {
   if (state_ != ConnectionState::kClosed)
     SetState(ConnectionState::kClosed, CloseReason::kClientGoodbye);
   if (!talked) return;
-  goodbyes_left_ = 3;
+  goodbyes_left_ = wire::kGoodbyeCount;
   next_goodbye_ns_ = now_ns;
   Poll(now_ns);
 }

@@ -89,8 +89,8 @@ struct ConnectionCounters {
   uint64_t datagrams_sent = 0, datagrams_received = 0, bytes_sent = 0, bytes_received = 0;
   uint64_t undecodable = 0;  // received datagrams the codec refused
   uint64_t poses_sent = 0;
-  std::array<ChannelCounts, 7> channels{};  // by wire::Channel
-  uint64_t frames_completed = 0;            // vertex frames whose every vertex arrived
+  std::array<ChannelCounts, wire::kChannelCount> channels{};  // by wire::Channel
+  uint64_t frames_completed = 0;  // vertex frames whose every vertex arrived
   uint64_t frame_chunks_applied = 0, frame_chunks_stale = 0, frame_chunks_duplicate = 0;
   uint64_t frames_replaced_incomplete = 0;
   uint64_t missing_chunk_requests = 0;
@@ -218,7 +218,8 @@ class Connection {
 
   // Envelope state.
   uint64_t session_id_ = 0;
-  std::array<uint32_t, 7> sequence_{};  // per channel, the last sent (not Control)
+  std::array<uint32_t, wire::kChannelCount>
+      sequence_{};  // per channel, the last sent (not Control)
   protocol::Envelope newest_received_;
   int64_t newest_received_ns_ = 0, last_received_ns_ = 0, last_sent_ns_ = 0, last_now_ns_ = 0;
   protocol::ClockSync clock_;

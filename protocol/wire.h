@@ -16,5 +16,13 @@ inline constexpr size_t kMaxDatagramBytes = 1200;
 /// Bytes 8..11 of every plain datagram: a datagram is a size-prefixed FlatBuffer (4-byte
 /// little-endian size of the rest, then the root offset, then this identifier).
 inline constexpr char kFileIdentifier[] = "HAPF";
+/// Channels (Channel::MIN .. Channel::MAX): per-channel state is an array of this many.
+inline constexpr size_t kChannelCount = static_cast<size_t>(Channel::MAX) + 1;
+/// A Hello is at least this large (padded), including the size prefix: an unvalidated address
+/// never gets more bytes than it sent (docs/PROTOCOL.md section 4).
+inline constexpr size_t kMinHelloBytes = 256;
+/// Goodbye is unreliable: sent this many times, this far apart (docs/PROTOCOL.md section 4).
+inline constexpr int kGoodbyeCount = 3;
+inline constexpr int64_t kGoodbyeSpacingNs = 10'000'000;
 
 }  // namespace hapfem::wire

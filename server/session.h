@@ -55,8 +55,9 @@ struct Session {
   double max_stiffness_n_per_m = 0.0;  // the device's
 
   // Envelope state.
-  std::array<uint32_t, 7> sent_sequence{};  // per channel, the last sent (Control: see control)
-  protocol::Envelope newest_received;       // for the echo fields
+  std::array<uint32_t, wire::kChannelCount>
+      sent_sequence{};                 // per channel, the last sent (Control: see control)
+  protocol::Envelope newest_received;  // for the echo fields
   int64_t newest_received_ns = 0;
   protocol::ClockSync clock;
   ControlSender control{kWelcomeSequence};
@@ -89,7 +90,8 @@ struct Session {
     mesh_version = new_mesh_version;
   }
 
-  // Leaving: Goodbye is sent 3 times, 10 ms apart, then the session is removed.
+  // Leaving: Goodbye is sent wire::kGoodbyeCount times, kGoodbyeSpacingNs apart, then the
+  // session is removed.
   int goodbyes_left = 0;
   int64_t next_goodbye_ns = 0;
   wire::GoodbyeReason goodbye_reason = wire::GoodbyeReason::ClientQuit;

@@ -15,7 +15,6 @@
 namespace hapfem::server {
 namespace {
 
-constexpr size_t kMinHelloBytes = 256;     // docs/PROTOCOL.md section 4
 constexpr float kSlowestStreamHz = 0.01f;  // docs/PROTOCOL.md section 5: a stream's slowest rate
 
 int64_t Ms(int64_t ns) { return ns / 1'000'000; }
@@ -175,7 +174,7 @@ std::optional<DropReason> SessionManager::StaleOrReplayedHello(const protocol::H
 }
 
 void SessionManager::OnHello(const asio::ip::udp::endpoint& from, size_t size, int64_t now_ns) {
-  if (size < kMinHelloBytes) return Drop(DropReason::kHelloTooSmall);
+  if (size < wire::kMinHelloBytes) return Drop(DropReason::kHelloTooSmall);
   // The sealed mode: a Hello is answered once, and only while its clock is fresh; a replayed
   // one gets nothing (and spends no budget).
   if (handshake_sealer_) {

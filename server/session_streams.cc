@@ -10,7 +10,6 @@
 namespace hapfem::server {
 namespace {
 
-constexpr int64_t kGoodbyeSpacingNs = 10'000'000;   // docs/PROTOCOL.md: 3 times, 10 ms apart
 constexpr int64_t kErrorSpacingNs = 2'000'000'000;  // one Error per 2 s per session
 constexpr int64_t kAckDelayNs = 1'000'000;          // a Pong carries an owed ack after this
 constexpr int64_t kShutdownRampTimeoutNs = 500'000'000;
@@ -328,7 +327,7 @@ void SessionManager::Housekeep(int64_t now_ns) {
       if (now_ns >= s.next_goodbye_ns) {
         Compose<protocol::Goodbye>().reason = s.goodbye_reason;
         Transmit(&s, wire::Channel::Control, now_ns);
-        s.next_goodbye_ns = now_ns + kGoodbyeSpacingNs;
+        s.next_goodbye_ns = now_ns + wire::kGoodbyeSpacingNs;
         if (--s.goodbyes_left == 0) finished.push_back(id);
       }
       continue;
@@ -411,7 +410,7 @@ void SessionManager::Housekeep(int64_t now_ns) {
 }
 
 void SessionManager::StartClosing(Session* s, wire::GoodbyeReason reason, int64_t now_ns) {
-  s->goodbyes_left = 3;
+  s->goodbyes_left = wire::kGoodbyeCount;
   s->next_goodbye_ns = now_ns;
   s->goodbye_reason = reason;
   if (s->probe_slot >= 0) FreeProbeSlot(s->probe_slot);
