@@ -34,8 +34,8 @@ namespace hapfem::server {
 namespace {
 
 constexpr int64_t kShutdownLimitNs = 900'000'000;  // goodbyes or not, exit within a second
-// /metrics is rendered at most this often, however many pages are asked for.
-constexpr int64_t kMetricsPageMaxAgeNs = 100'000'000;
+// /metrics is rendered at most once in this long, however many pages are asked for.
+constexpr int64_t kMetricsPageIntervalNs = 100'000'000;
 
 // The eventfd the simulation thread writes after every tick; closed last.
 struct NotifyFd {
@@ -113,9 +113,10 @@ int Run(const Flags& flags) {
       http = std::make_unique<HttpServer>(
           &http_io, config.metrics.http_port, [&](const std::string& path) {
             if (path == "/metrics") {
-              // Rendered on the network thread (it owns the sessions), at most every 100 ms.
+              // Rendered on the network thread (it owns the sessions) after the request came,
+              // at most once per 100 ms.
               const std::optional<std::string> page = metrics_page.Fresh(
-                  MonotonicNowNs(), kMetricsPageMaxAgeNs,
+                  MonotonicNowNs(), kMetricsPageIntervalNs,
                   [&] {
                     asio::post(io, [&] {
                       metrics_page.Store(PrometheusText(metrics, network->sessions()),

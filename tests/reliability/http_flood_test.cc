@@ -2,7 +2,7 @@
 // HTTP runs on a thread of its own, /metrics is rendered at most every 100 ms however many are
 // asked for, and at the descriptor limit the acceptor backs off instead of spinning.
 // - 400 idle TCP connections to the HTTP port of a daemon started with RLIMIT_NOFILE 256;
-// - /metrics asked for as fast as one client can;
+// - /metrics asked for by 8 clients at once, each as fast as it is answered;
 // each beside a haptic session sending 2,000 poses at 1 kHz: the poses keep flowing, and the
 // daemon's CPU (from /proc) is not spent spinning. Bounded: a few seconds each.
 #include <arpa/inet.h>
@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <mutex>
 #include <set>
 #include <sstream>
 #include <string>
@@ -138,21 +139,26 @@ TEST(HttpFloodTest, AMetricsFloodIsRenderedAtMostTenTimesASecond) {
   ASSERT_TRUE(
       server::testing::Welcomed(haptic.Handshake(haptic.MakeHello(wire::Role::Haptic, {}))));
   std::atomic<bool> stop{false};
+  std::mutex seen;
   int answers = 0, pages = 0;
   std::set<std::string> renderings;
-  std::thread flood([&] {
-    for (int i = 0; i < 20'000 && !stop; ++i) {  // bounded: at most 20,000 requests
-      const std::string page = client::HttpGet("127.0.0.1", daemon.http_port(), "/metrics", 1000);
-      ++answers;
-      if (page.rfind("HTTP/1.0 200", 0) != 0) continue;
-      ++pages;
-      renderings.insert(page);
-    }
-  });
+  std::vector<std::thread> flood;
+  for (int t = 0; t < 8; ++t) {  // 8 clients at once, each as fast as it is answered
+    flood.emplace_back([&] {
+      for (int i = 0; i < 5'000 && !stop; ++i) {  // bounded: at most 5,000 requests each
+        const std::string page = client::HttpGet("127.0.0.1", daemon.http_port(), "/metrics", 1000);
+        std::lock_guard<std::mutex> lock(seen);
+        ++answers;
+        if (page.rfind("HTTP/1.0 200", 0) != 0) continue;
+        ++pages;
+        renderings.insert(page);
+      }
+    });
+  }
   const auto start = std::chrono::steady_clock::now();
   const double cores = Press2000(daemon, &haptic);
   stop = true;
-  flood.join();
+  for (std::thread& t : flood) t.join();
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const double applied = Metric(daemon, kPoses);
