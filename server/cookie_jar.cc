@@ -8,7 +8,7 @@
 namespace hapfem::server {
 namespace {
 
-constexpr size_t kTimeBytes = 8;
+constexpr size_t kTimeBytes = kCookieTimeBytes;
 constexpr size_t kMacBytes = kCookieBytes - kTimeBytes;
 
 }  // namespace

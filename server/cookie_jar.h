@@ -18,6 +18,12 @@ namespace hapfem::server {
 
 inline constexpr size_t kCookieBytes = 32;
 using Cookie = std::array<uint8_t, kCookieBytes>;
+/// A cookie is its issue time (ms, little-endian) and then a MAC.
+inline constexpr size_t kCookieTimeBytes = 8;
+/// The cookie's MAC part: random to anyone without the key (what a cache of cookies keys on).
+inline std::span<const uint8_t> CookieMac(const Cookie& cookie) {
+  return std::span<const uint8_t>(cookie).subspan(kCookieTimeBytes);
+}
 
 class CookieJar {
  public:

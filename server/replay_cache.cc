@@ -5,7 +5,7 @@
 
 namespace hapfem::server {
 
-ReplayCache::ReplayCache(size_t buckets) : buckets_(buckets) {
+ReplayCache::ReplayCache(size_t buckets) : bucket_count_(buckets) {
   if (buckets == 0 || (buckets & (buckets - 1)) != 0)
     throw std::invalid_argument("ReplayCache: the bucket count must be a power of two");
 }
@@ -20,6 +20,7 @@ std::pair<uint64_t, uint64_t> ReplayCache::Split(std::span<const uint8_t> id) {
 
 bool ReplayCache::Contains(std::span<const uint8_t> id, int64_t now_ns) const {
   const auto [a, b] = Split(id);
+  if (buckets_.empty()) return false;
   for (const Entry& e : buckets_[a & (buckets_.size() - 1)])
     if (e.expires_ns > now_ns && e.a == a && e.b == b) return true;
   return false;
@@ -28,6 +29,7 @@ bool ReplayCache::Contains(std::span<const uint8_t> id, int64_t now_ns) const {
 ReplayCache::Seen ReplayCache::Insert(std::span<const uint8_t> id, int64_t now_ns,
                                       int64_t expires_ns) {
   const auto [a, b] = Split(id);
+  if (buckets_.empty()) buckets_.resize(bucket_count_);
   std::array<Entry, kWays>& bucket = buckets_[a & (buckets_.size() - 1)];
   Entry* free = nullptr;
   for (Entry& e : bucket) {

@@ -1,9 +1,10 @@
 #pragma once
 // Identifiers seen recently (docs/PROTOCOL.md section 11): a sealed Hello's nonce, a cookie a
 // session was opened with. Each is remembered until it expires, so that a datagram replayed
-// within that time is recognised and gets no answer. A fixed table (no allocation after
-// construction) of 4-way buckets indexed by the identifier's first bytes: the identifiers are
-// random (nonces, MACs), so no sender can aim at a bucket. Network thread only.
+// within that time is recognised and gets no answer. A fixed table of 4-way buckets indexed by the
+// identifier's first bytes: the identifiers are random (nonces, MACs), so no sender can aim at a
+// bucket. The table is allocated on the first Insert (a server that never sees a sealed Hello never
+// holds it). Network thread only.
 
 #include <array>
 #include <cstdint>
@@ -36,7 +37,8 @@ class ReplayCache {
   };
   static constexpr size_t kWays = 4;
   static std::pair<uint64_t, uint64_t> Split(std::span<const uint8_t> id);
-  std::vector<std::array<Entry, kWays>> buckets_;
+  size_t bucket_count_;
+  std::vector<std::array<Entry, kWays>> buckets_;  // empty until the first Insert
 };
 
 }  // namespace hapfem::server

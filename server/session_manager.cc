@@ -231,7 +231,8 @@ void SessionManager::OnConnect(const asio::ip::udp::endpoint& from, size_t size,
   std::copy(connect.cookie.begin(), connect.cookie.end(), cookie.begin());
   // A cookie opens one session: a Connect replayed after its session left opens nothing and
   // gets nothing (a repeated Connect of the live session gets its Welcome again, below).
-  if (cookies_used_.Contains(cookie, now_ns)) {
+  const std::span<const uint8_t> cookie_mac = CookieMac(cookie);  // random: the cache's key
+  if (cookies_used_.Contains(cookie_mac, now_ns)) {
     const auto known = session_of_peer_.find(from);
     if (known == session_of_peer_.end() || sessions_.at(known->second).cookie != cookie)
       return Drop(DropReason::kReplayed);
@@ -284,7 +285,7 @@ void SessionManager::OnConnect(const asio::ip::udp::endpoint& from, size_t size,
   if (Open(from, cookie, hello, sealing, now_ns) == nullptr) {
     return Reject(from, size, wire::RejectReason::RoleUnavailable, "no free probe", now_ns);
   }
-  cookies_used_.Insert(cookie, now_ns,
+  cookies_used_.Insert(cookie_mac, now_ns,
                        now_ns + 2 * int64_t{config_.sessions.cookie_lifetime_ms} * 1'000'000);
 }
 
