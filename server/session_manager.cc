@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <bit>
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -50,6 +51,9 @@ SessionManager::SessionManager(const DaemonConfig& config, Simulation* simulatio
       handshake_limiter_(
           config.sessions.max_pending_handshakes * 1000.0 / config.sessions.cookie_lifetime_ms,
           config.sessions.max_pending_handshakes),
+      // Cookies are issued at most max_pending_handshakes per lifetime and remembered for two:
+      // twice that many, in 4-way buckets at half load at most.
+      cookies_used_(std::bit_ceil(static_cast<size_t>(config.sessions.max_pending_handshakes))),
       scene_(simulation->current_scene()),
       loader_(config.scene_directory, config.contact, config.tick_rate_hz) {
   next_mesh_version_ = scene_->summary().mesh_version + 1;

@@ -174,7 +174,8 @@ class SessionManager {
   std::array<uint8_t, protocol::kHandshakeNonceBytes> handshake_nonce_{};
   ReplayCache hellos_seen_;
   // The cookies sessions were opened with, until they expire: a Connect replayed after its
-  // session left opens nothing.
+  // session left opens nothing. (The sealed Hellos' table: ReplayCache's default size; a
+  // full bucket drops the Hello, whose sender tries again.)
   ReplayCache cookies_used_;
   // A sealed Hello's freshness and uniqueness: why it is dropped, or nothing.
   std::optional<DropReason> StaleOrReplayedHello(const protocol::Hello& hello, int64_t now_ns);
