@@ -8,28 +8,21 @@
 
 namespace hapfem::server {
 
-bool TakeToken(BucketLevel* level, double rate_per_s, double burst, int64_t now_ns) {
-  if (level->tokens < 0) {
+void Refill(BucketLevel* level, double rate_per_s, double burst, int64_t now_ns) {
+  if (level->last_ns == INT64_MIN) {
     level->tokens = burst;
   } else if (now_ns > level->last_ns) {
     level->tokens = std::min(
         burst, level->tokens + rate_per_s * 1e-9 * static_cast<double>(now_ns - level->last_ns));
   }
   level->last_ns = std::max(level->last_ns, now_ns);
+}
+
+bool TakeToken(BucketLevel* level, double rate_per_s, double burst, int64_t now_ns) {
+  Refill(level, rate_per_s, burst, now_ns);
   if (level->tokens < 1.0) return false;
   level->tokens -= 1.0;
   return true;
-}
-
-bool ByteBudget::HasRoom(double rate_per_s, double burst, int64_t now_ns) {
-  if (last_ns_ == INT64_MIN) {
-    bytes_ = burst;
-    last_ns_ = now_ns;
-  } else if (now_ns > last_ns_) {
-    bytes_ = std::min(burst, bytes_ + rate_per_s * 1e-9 * static_cast<double>(now_ns - last_ns_));
-    last_ns_ = now_ns;
-  }
-  return bytes_ > 0;
 }
 
 SourceRateLimiter::SourceRateLimiter(double packets_per_s, double burst)

@@ -14,10 +14,12 @@ namespace hapfem::server {
 
 /// A bucket's level; the rate and size are its owner's.
 struct BucketLevel {
-  double tokens = -1;  // < 0: never used (full)
-  int64_t last_ns = 0;
+  double tokens = 0;            // may be below zero for a ByteBudget
+  int64_t last_ns = INT64_MIN;  // never used: full
 };
-/// Refills `level` at rate_per_s up to burst and takes one token if there is one.
+/// Refills `level` at rate_per_s up to burst (a level never used is full).
+void Refill(BucketLevel* level, double rate_per_s, double burst, int64_t now_ns);
+/// Refills `level` and takes one token if there is one.
 bool TakeToken(BucketLevel* level, double rate_per_s, double burst, int64_t now_ns);
 
 class TokenBucket {
@@ -35,12 +37,14 @@ class TokenBucket {
 /// below zero by the last datagram; it refills at rate_per_s up to burst (and starts full).
 class ByteBudget {
  public:
-  bool HasRoom(double rate_per_s, double burst, int64_t now_ns);
-  void Spend(uint64_t bytes) { bytes_ -= static_cast<double>(bytes); }
+  bool HasRoom(double rate_per_s, double burst, int64_t now_ns) {
+    Refill(&level_, rate_per_s, burst, now_ns);
+    return level_.tokens > 0;
+  }
+  void Spend(uint64_t bytes) { level_.tokens -= static_cast<double>(bytes); }
 
  private:
-  double bytes_ = 0;
-  int64_t last_ns_ = INT64_MIN;  // never used
+  BucketLevel level_;  // in bytes
 };
 
 class SourceRateLimiter {
