@@ -309,6 +309,8 @@ void SessionManager::SendMeshChunks(Session* s, int64_t now_ns) {
 // ------------------------------------------------------------------ housekeeping
 
 void SessionManager::Housekeep(int64_t now_ns) {
+  // The one place a recording's limits and its session's leaving stop it (a stop the command
+  // queue refuses is tried again on the next pass).
   if (recorder_ && !recording_stopping_) {
     if (recorder_->full()) {
       StopRecording(0, 0, "stopped at recording.max_bytes");
@@ -420,9 +422,6 @@ void SessionManager::StartClosing(Session* s, wire::GoodbyeReason reason, int64_
 void SessionManager::Remove(uint64_t session_id) {
   const auto it = sessions_.find(session_id);
   if (it == sessions_.end()) return;
-  // (A stop the command queue refuses is tried again by Housekeep.)
-  if (recorder_ && recording_owner_ == session_id)
-    StopRecording(0, 0, "stopped: the session that started it left");
   if (it->second.probe_slot >= 0) FreeProbeSlot(it->second.probe_slot);
   session_of_peer_.erase(it->second.peer);
   sessions_.erase(it);
