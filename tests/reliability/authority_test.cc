@@ -136,6 +136,21 @@ TEST(AuthorityTest, ARecordingStopsWithItsSessionAndNeverReplacesAFile) {
   EXPECT_EQ(server::testing::RunHapfemd({"--replay", file.string()}, 60000, &output), 0) << output;
 }
 
+// A recording folder that is the scene folder: StartRecording is refused, and nothing is written
+// where LoadScene reads scenes.
+TEST(AuthorityTest, NoRecordingIsWrittenIntoTheSceneFolder) {
+  DaemonProcess daemon(DaemonConfigText(
+      "[authority]\nviewer = [\"StartRecording\"]\n[recording]\ndirectory = \".\"\n"));
+  ASSERT_TRUE(daemon.running());
+  UdpTestClient viewer(daemon.udp_port());
+  ASSERT_TRUE(
+      server::testing::Welcomed(viewer.Handshake(viewer.MakeHello(wire::Role::Viewer, {}))));
+  const auto refused = Command(&viewer, wire::CommandKind::StartRecording, "run.toml", 1);
+  ASSERT_TRUE(refused);
+  EXPECT_EQ(refused->error, wire::ErrorCode::NotAllowed) << refused->detail.view();
+  EXPECT_FALSE(std::filesystem::exists(daemon.directory() / "run.toml"));
+}
+
 // recording.max_bytes bounds a recording: it stops there, and what was written replays.
 TEST(AuthorityTest, ARecordingStopsAtItsSizeLimit) {
   DaemonProcess daemon(
