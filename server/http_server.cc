@@ -11,6 +11,8 @@
 #include <memory>
 #include <system_error>
 
+#include "server/clock.h"
+
 namespace hapfem::server {
 namespace {
 
@@ -119,7 +121,6 @@ void HttpServer::Accept() {
     if (error == asio::error::no_descriptors || error.value() == ENFILE) {
       // Out of descriptors: the pending connection stays queued; try again later rather than
       // spin on accept (a flood of idle connections at the descriptor limit).
-      accept_backoffs_.fetch_add(1, std::memory_order_relaxed);
       backoff_.expires_after(kAcceptBackoff);
       backoff_.async_wait([this](const std::error_code& e) {
         if (!e) Accept();
@@ -127,10 +128,7 @@ void HttpServer::Accept() {
       return;
     }
     if (!error && *open_connections_ < kMaxConnections) {
-      const bool allowed =
-          requests_.TryTake(std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                std::chrono::steady_clock::now().time_since_epoch())
-                                .count());
+      const bool allowed = requests_.TryTake(MonotonicNowNs());
       std::make_shared<Connection>(std::move(socket), &handler_, allowed, open_connections_)
           ->Start();
     }  // (beyond kMaxConnections the socket is closed at once)

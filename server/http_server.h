@@ -6,7 +6,6 @@
 // before it tries again instead of spinning. Runs on the HTTP thread (its own io_context), never
 // on the network thread that carries the poses.
 
-#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -36,8 +35,6 @@ class HttpServer {
 
   static constexpr int kMaxConnections = 64;
   static constexpr double kMaxRequestsPerS = 50;
-  /// Accepts that failed for want of descriptors (each followed by a pause).
-  uint64_t accept_backoffs() const { return accept_backoffs_.load(std::memory_order_relaxed); }
 
  private:
   void Accept();
@@ -47,7 +44,6 @@ class HttpServer {
   Handler handler_;
   std::shared_ptr<int> open_connections_ = std::make_shared<int>(0);
   TokenBucket requests_{kMaxRequestsPerS, kMaxRequestsPerS / 2};
-  std::atomic<uint64_t> accept_backoffs_{0};
 };
 
 }  // namespace hapfem::server
