@@ -163,10 +163,7 @@ void Connection::SendHandshake(int64_t now_ns) {
   // Hello is Control 1 and Connect Control 2, the same sequence on every attempt.
   if (state_ == ConnectionState::kHelloSent) {
     // The wall clock, for the sealed mode's freshness check (docs/PROTOCOL.md section 11).
-    hello_.sent_unix_ms =
-        static_cast<uint64_t>(std::chrono::duration_cast<std::chrono::milliseconds>(
-                                  std::chrono::system_clock::now().time_since_epoch())
-                                  .count());
+    hello_.sent_unix_ms = protocol::UnixNowMs();
     out_.message = hello_;
     Transmit(wire::Channel::Control, 1, now_ns);
   } else {

@@ -14,11 +14,20 @@
 // and a smoothed round trip and its variation as TCP does (RFC 6298).
 
 #include <array>
+#include <chrono>
 #include <cstdint>
 
 #include "protocol/messages.h"
 
 namespace hapfem::protocol {
+
+/// The wall clock a Hello carries (Hello.sent_unix_ms; the sealed mode's freshness check): ms
+/// since 1970-01-01 UTC.
+inline uint64_t UnixNowMs() {
+  return static_cast<uint64_t>(std::chrono::duration_cast<std::chrono::milliseconds>(
+                                   std::chrono::system_clock::now().time_since_epoch())
+                                   .count());
+}
 
 class ClockSync {
  public:

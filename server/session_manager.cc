@@ -156,9 +156,7 @@ void SessionManager::OnHandshake(const asio::ip::udp::endpoint& from, size_t siz
 
 std::optional<DropReason> SessionManager::StaleOrReplayedHello(const protocol::Hello& hello,
                                                                int64_t now_ns) {
-  const auto unix_ms = std::chrono::duration_cast<std::chrono::milliseconds>(
-                           std::chrono::system_clock::now().time_since_epoch())
-                           .count();
+  const uint64_t unix_ms = protocol::UnixNowMs();
   const double freshness_ms = 1e3 * config_.hello_freshness_s;
   if (!(std::abs(static_cast<double>(unix_ms) - static_cast<double>(hello.sent_unix_ms)) <=
         freshness_ms)) {

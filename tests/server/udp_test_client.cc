@@ -135,9 +135,7 @@ protocol::Hello UdpTestClient::MakeHello(wire::Role role,
   h.client_name.Assign("integration-test");
   h.device_limits = wire::DeviceLimits(3.3f, 400.0f, 2.0f);
   h.streams.Assign(streams);
-  h.sent_unix_ms = static_cast<uint64_t>(std::chrono::duration_cast<std::chrono::milliseconds>(
-                                             std::chrono::system_clock::now().time_since_epoch())
-                                             .count());
+  h.sent_unix_ms = protocol::UnixNowMs();
   // Pad to 256 bytes: measure the unpadded size and add the difference.
   protocol::Datagram d;
   d.message = h;

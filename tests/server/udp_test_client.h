@@ -11,6 +11,7 @@
 #include <span>
 #include <vector>
 
+#include "protocol/clock_sync.h"
 #include "protocol/codec.h"
 #include "protocol/sealing.h"
 
