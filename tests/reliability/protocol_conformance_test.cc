@@ -5,12 +5,19 @@
 // - Errors answer the other refused in-session datagrams (a MeshRequest for no object, a
 //   viewer's ProbePose), at most one per code per 2 s.
 // - A stream at any requested rate stays within the caps (a rate of 1e-10 Hz used to overflow
-//   the period and send the stream every tick).
+//   the period and send the stream every tick), for one viewer and for 15 at once.
 // Every wait is bounded.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <limits>
+#include <memory>
 #include <set>
+#include <thread>
+#include <vector>
 
 #include "clients/server_metrics.h"
 #include "daemon_process.h"
@@ -112,6 +119,92 @@ TEST(ProtocolConformanceTest, AStreamAtAnyRateStaysInsideTheCaps) {
   EXPECT_LE(slow, 1u);   // the first at once, the next after 100 s (the slowest rate)
   EXPECT_LE(fast, 52u);  // the cap, and one more for where the second starts
   EXPECT_GE(fast, 25u);  // it is sent: half the cap on this VM at worst
+}
+
+// 15 viewers at once, each asking VertexFrames at another rate — from below the slowest to
+// beyond what a float holds, and the rates that are not rates: each gets at most its granted
+// rate (frames.max_rate_hz at most), so the bytes out stay what the caps allow (15 such viewers
+// used to pull 42 MB/s).
+TEST(ProtocolConformanceTest, FifteenViewersAtAnyRateStayInsideTheCaps) {
+  DaemonProcess daemon(DaemonConfigText(""));  // frames.max_rate_hz 120, 8 sessions per address
+  ASSERT_TRUE(daemon.running());
+  constexpr double kCapHz = 120.0, kSlowestHz = 0.01;
+  const float inf = std::numeric_limits<float>::infinity();
+  const std::vector<float> rates = {1e-10f,
+                                    1e-3f,
+                                    0.01f,
+                                    0.5f,
+                                    1.0f,
+                                    30.0f,
+                                    60.0f,
+                                    120.0f,
+                                    121.0f,
+                                    1e3f,
+                                    1e6f,
+                                    1e9f,
+                                    std::numeric_limits<float>::max(),
+                                    inf,
+                                    std::numeric_limits<float>::quiet_NaN()};
+  std::vector<std::unique_ptr<UdpTestClient>> viewers;
+  for (size_t i = 0; i < rates.size(); ++i) {
+    viewers.push_back(std::make_unique<UdpTestClient>(daemon.udp_port(), 1 + i % 2));
+    UdpTestClient& v = *viewers.back();
+    // A Hello with a rate that is no number is no Hello (the decoder's gate: no answer); such
+    // rates come in a Subscribe, which is answered by an Error and changes no grant.
+    const wire::StreamRate rate(wire::Stream::VertexFrames, rates[i]);
+    const bool finite = std::isfinite(rates[i]);
+    ASSERT_TRUE(server::testing::Welcomed(v.Handshake(v.MakeHello(
+        wire::Role::Viewer, finite ? std::vector{rate} : std::vector<wire::StreamRate>{}))))
+        << "viewer " << i;
+    if (!finite) {
+      protocol::Subscribe subscribe;
+      subscribe.streams.PushBack(rate);
+      v.Send(wire::Channel::Control, subscribe);
+    }
+  }
+  std::vector<std::set<uint32_t>> frames(rates.size());
+  std::vector<uint64_t> bytes(rates.size(), 0);
+  size_t largest_chunk = 0;
+  const int64_t start = server::testing::SteadyNowNs();
+  const int64_t end = start + 3'000'000'000LL;
+  while (server::testing::SteadyNowNs() < end) {
+    for (size_t i = 0; i < viewers.size(); ++i) {
+      while (const std::optional<Received> r = viewers[i]->Receive(0)) {
+        if (const auto* f = std::get_if<protocol::VertexFrameChunk>(&r->datagram.message)) {
+          frames[i].insert(f->frame_id);
+          bytes[i] += r->size;
+          largest_chunk = std::max(largest_chunk, r->size);
+        }
+      }
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  const double seconds = (server::testing::SteadyNowNs() - start) * 1e-9;
+  uint64_t total = 0;
+  double allowed = 0;  // bytes: each viewer's granted rate over the run, one more frame
+  for (size_t i = 0; i < rates.size(); ++i) {
+    total += bytes[i];
+    const bool sent = std::isfinite(rates[i]) && rates[i] > 0;
+    const double granted_hz = sent ? std::min(std::max<double>(rates[i], kSlowestHz), kCapHz) : 0;
+    const double frame_bytes = frames[i].empty() ? 0.0 : double(bytes[i]) / frames[i].size();
+    std::printf("  asked %-12g Hz: granted %7.2f Hz, %3zu frames (%.1f/s), %7.0f B/s\n",
+                double(rates[i]), granted_hz, frames[i].size(), frames[i].size() / seconds,
+                bytes[i] / seconds);
+    EXPECT_LE(double(frames[i].size()), granted_hz * seconds + 2) << "asked " << rates[i];
+    if (!sent) {
+      EXPECT_EQ(frames[i].size(), 0u) << "asked " << rates[i];
+    }
+    allowed += (granted_hz * seconds + 2) * frame_bytes;
+  }
+  const double cap_bytes_per_s =
+      15 * kCapHz * double(bytes[7]) / std::max<size_t>(1, frames[7].size());
+  std::printf(
+      "15 viewers at any rate for %.2f s: %.0f B/s out in frames (15 viewers at the %g Hz cap: "
+      "%.0f B/s); largest chunk %zu B\n",
+      seconds, total / seconds, kCapHz, cap_bytes_per_s, largest_chunk);
+  EXPECT_LE(double(total), allowed + 1.0);
+  EXPECT_LE(total / seconds, cap_bytes_per_s * 1.05);
+  EXPECT_GE(frames[7].size(), 120u);  // the 120 Hz viewer is served: a third of it on this VM
 }
 
 }  // namespace
