@@ -19,9 +19,15 @@ bool Finite(const w::Mat3& m) {
     if (!Finite(v)) return false;
   return true;
 }
+// A squared norm of (within kUnitLengthTolerance) one.
+bool UnitLength(float norm2) {
+  return std::isfinite(norm2) && std::abs(std::sqrt(norm2) - 1.0f) <= kUnitLengthTolerance;
+}
 bool UnitQuaternion(const w::Quat& q) {
-  const float n2 = q.w() * q.w() + q.x() * q.x() + q.y() * q.y() + q.z() * q.z();
-  return std::isfinite(n2) && std::abs(std::sqrt(n2) - 1.0f) <= kUnitQuaternionTolerance;
+  return UnitLength(q.w() * q.w() + q.x() * q.x() + q.y() * q.y() + q.z() * q.z());
+}
+bool UnitVector(const w::Vec3& v) {
+  return UnitLength(v.x() * v.x() + v.y() * v.y() + v.z() * v.z());
 }
 bool Valid(const w::Pose& p) { return Finite(p.position_m()) && UnitQuaternion(p.orientation()); }
 // Finite, and every component within +-limit.
@@ -133,6 +139,23 @@ const char* Read(const w::Welcome& in, Welcome* out) {
   out->drop_after_ms = in.drop_after_ms();
   if (!ReadString(in.server_name(), &out->server_name)) return "welcome.server_name";
   if (!ReadPublicKey(in.public_key(), &out->public_key)) return "welcome.public_key";
+  out->tool.reset();
+  if (const w::ToolGeometry* t = in.tool()) {
+    out->tool = ToolGeometry{t->shape(), t->radius_m(), t->length_m()};
+    if (!InRange(t->shape())) return "welcome.tool.shape";
+    if (!Finite(t->radius_m()) || t->radius_m() <= 0) return "welcome.tool.radius_m";
+    if (!Finite(t->length_m()) || t->length_m() < 0) return "welcome.tool.length_m";
+  }
+  out->gravity_m_per_s2.reset();
+  if (const w::Vec3* g = in.gravity_m_per_s2()) {
+    if (!Finite(*g)) return "welcome.gravity_m_per_s2";
+    out->gravity_m_per_s2 = *g;
+  }
+  out->up.reset();
+  if (const w::Vec3* u = in.up()) {
+    if (!UnitVector(*u)) return "welcome.up";
+    out->up = *u;
+  }
   return nullptr;
 }
 const char* Read(const w::Reject& in, Reject* out) {
@@ -370,8 +393,12 @@ flatbuffers::Offset<w::Welcome> Write(Builder& b, const Welcome& m) {
                                              o.triangle_count, o.tet_count, &o.rest_bounds);
   const auto name = Text(b, m.server_name);
   const auto key = m.public_key.empty() ? 0 : Items(b, m.public_key);
+  const auto tool =
+      m.tool ? w::CreateToolGeometry(b, m.tool->shape, m.tool->radius_m, m.tool->length_m) : 0;
   return w::CreateWelcome(b, m.session_id, m.tick_rate_hz, granted, object, m.ping_interval_ms,
-                          m.warn_after_ms, m.drop_after_ms, name, key);
+                          m.warn_after_ms, m.drop_after_ms, name, key, tool,
+                          m.gravity_m_per_s2 ? &*m.gravity_m_per_s2 : nullptr,
+                          m.up ? &*m.up : nullptr);
 }
 flatbuffers::Offset<w::Reject> Write(Builder& b, const Reject& m) {
   return w::CreateReject(b, m.reason, Text(b, m.detail), m.min_version, m.max_version);

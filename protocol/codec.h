@@ -25,8 +25,9 @@ struct DecodeResult {
 /// Decodes a datagram into *out (overwritten; its message alternative is replaced).
 DecodeResult Decode(std::span<const uint8_t> bytes, Datagram* out);
 
-/// |q| may differ from 1 by this much (float round-off of poses composed on the client).
-inline constexpr float kUnitQuaternionTolerance = 1e-3f;
+/// A unit quaternion's or direction's length may differ from 1 by this much (float round-off
+/// of poses composed on the client).
+inline constexpr float kUnitLengthTolerance = 1e-3f;
 /// A ProbePose's bounds, per component (docs/PROTOCOL.md section 2): far beyond any device's
 /// workspace and any hand's speed, far inside float range. A pose past them is no device's; it
 /// would throw the probe's proxy as far (and take it as many steps to come back).

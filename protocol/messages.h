@@ -8,6 +8,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string_view>
 #include <variant>
@@ -113,6 +114,10 @@ struct ObjectSummary {
   uint32_t object_id = 0, mesh_version = 0, vertex_count = 0, triangle_count = 0, tet_count = 0;
   wire::Bounds rest_bounds;
 };
+struct ToolGeometry {
+  wire::ToolShape shape = wire::ToolShape::Sphere;
+  float radius_m = 0, length_m = 0;  // m; radius > 0, length >= 0 (0 for a sphere)
+};
 struct Welcome {
   uint64_t session_id = 0;
   float tick_rate_hz = 0;
@@ -121,6 +126,9 @@ struct Welcome {
   uint32_t ping_interval_ms = 0, warn_after_ms = 0, drop_after_ms = 0;
   BoundedString<kMaxNameBytes> server_name;
   BoundedVector<uint8_t, kPublicKeyBytes> public_key;  // sealed mode only
+  // Absent from an older server (appended fields, docs/PROTOCOL.md section 8).
+  std::optional<ToolGeometry> tool;
+  std::optional<wire::Vec3> gravity_m_per_s2, up;
 };
 struct Reject {
   wire::RejectReason reason = wire::RejectReason::BadRequest;

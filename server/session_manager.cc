@@ -412,6 +412,10 @@ void SessionManager::SendWelcome(Session* s, int64_t now_ns) {
   w.drop_after_ms = static_cast<uint32_t>(config_.sessions.drop_after_ms);
   w.server_name.Assign(config_.sessions.server_name);
   if (handshake_sealer_) w.public_key.Assign(s->public_key);
+  w.tool = ToWire(config_.probe.tool);
+  const Vec3& gravity = scene_->scene().config.boundary.gravity_m_per_s2;
+  w.gravity_m_per_s2 = ToWire(gravity);
+  w.up = UpFromGravity(gravity);
   TransmitReliable(s, now_ns);
 }
 

@@ -6,7 +6,9 @@
 
 #include <Eigen/Geometry>
 
+#include "protocol/messages.h"
 #include "protocol/wire.h"
+#include "solver/probe_tool.h"
 #include "solver/types.h"
 
 namespace hapfem::server {
@@ -25,6 +27,16 @@ inline wire::Mat3 ToWire(const Mat3& m) {
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) rows[3 * r + c] = static_cast<float>(m(r, c));
   return wire::Mat3(flatbuffers::span<const float, 9>(rows));
+}
+inline protocol::ToolGeometry ToWire(const ProbeTool& tool) {
+  return {tool.shape == ToolShape::kCapsule ? wire::ToolShape::Capsule : wire::ToolShape::Sphere,
+          static_cast<float>(tool.radius_m), static_cast<float>(tool.length_m)};
+}
+/// The world's up direction the Welcome states (protocol/hapfem.fbs): against gravity, or +z
+/// in a scene without it.
+inline wire::Vec3 UpFromGravity(const Vec3& gravity_m_per_s2) {
+  const double g = gravity_m_per_s2.norm();
+  return g > 0 ? ToWire(Vec3(-gravity_m_per_s2 / g)) : wire::Vec3(0, 0, 1);
 }
 inline Vec3 FromWire(const wire::Vec3& v) { return Vec3(v.x(), v.y(), v.z()); }
 /// A unit quaternion (the decoder checked |q| within 1e-3 of 1; this normalises it).

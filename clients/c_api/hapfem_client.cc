@@ -372,6 +372,30 @@ int hapfem_get_status(hapfem_session* session, hapfem_status* status) {
   });
 }
 
+int hapfem_get_world(hapfem_session* session, hapfem_world* world) {
+  if (session == nullptr || world == nullptr)
+    return Fail(HAPFEM_E_ARGUMENT, "hapfem_get_world: null session or world");
+  return Guard([&] {
+    const std::optional<hapfem::protocol::Welcome> w = session->client->status().welcome;
+    if (!w) return Fail(HAPFEM_E_NONE_YET, "not welcomed yet");
+    if (!w->tool || !w->gravity_m_per_s2 || !w->up)
+      return Fail(HAPFEM_E_NONE_YET, "the server's welcome names no tool or world (older server)");
+    *world = hapfem_world{};
+    world->tool_shape =
+        w->tool->shape == wire::ToolShape::Capsule ? HAPFEM_TOOL_CAPSULE : HAPFEM_TOOL_SPHERE;
+    world->tool_radius_m = w->tool->radius_m;
+    world->tool_length_m = w->tool->length_m;
+    const wire::Vec3 &g = *w->gravity_m_per_s2, &up = *w->up;
+    world->gravity_m_per_s2[0] = g.x();
+    world->gravity_m_per_s2[1] = g.y();
+    world->gravity_m_per_s2[2] = g.z();
+    world->up[0] = up.x();
+    world->up[1] = up.y();
+    world->up[2] = up.z();
+    return HAPFEM_OK;
+  });
+}
+
 int hapfem_get_stats(hapfem_session* session, hapfem_stats* stats) {
   if (session == nullptr || stats == nullptr)
     return Fail(HAPFEM_E_ARGUMENT, "hapfem_get_stats: null session or stats");

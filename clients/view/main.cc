@@ -38,7 +38,7 @@ struct Options {
   int width = 960, height = 640;
   bool probe = false;
   std::string probe_at;
-  double probe_radius_m = 0.02;
+  double probe_radius_m = 0;  // 0: the tool's radius from the server's Welcome
   double timeout_s = 10.0;
   double frame_rate_hz = 60.0;
 };
@@ -88,11 +88,19 @@ int Run(const Options& o) {
     return 2;
   }
   const ClientStatus connected = viewer.status();
+  // The tool the server simulates, and its up (an older server's Welcome says neither).
+  const protocol::Welcome& welcome = *connected.welcome;
+  const double probe_radius_m = o.probe_radius_m > 0 ? o.probe_radius_m
+                                : welcome.tool       ? welcome.tool->radius_m
+                                                     : 0.02;
+  const Eigen::Vector3d up =
+      welcome.up ? Eigen::Vector3d(welcome.up->x(), welcome.up->y(), welcome.up->z())
+                 : Eigen::Vector3d::UnitZ();
   std::unique_ptr<Client> prober;
   // A probe held at a point comes down to it from 5 cm above at 5 cm/s: from outside the body,
   // so that its force is armed (docs/HAPTICS.md) before it touches.
   const std::optional<Eigen::Vector3d> probe_target = probe_position;
-  if (probe_position) probe_position->z() += 0.05;
+  if (probe_position) *probe_position += 0.05 * up;
   if (o.probe || probe_position) {
     ClientSettings ps = vs;
     ps.connection.role = wire::Role::Haptic;
@@ -105,11 +113,12 @@ int Run(const Options& o) {
                    ToString(prober->status().close_reason));
       return 2;
     }
-    if (!probe_position) {  // above the middle of the body
-      const wire::Bounds& b = connected.welcome->object.rest_bounds;
-      probe_position = Eigen::Vector3d(0.5 * (b.min_m().x() + b.max_m().x()),
-                                       0.5 * (b.min_m().y() + b.max_m().y()),
-                                       b.max_m().z() + 2 * o.probe_radius_m);
+    if (!probe_position) {  // above the middle of the body (along up)
+      const wire::Bounds& b = welcome.object.rest_bounds;
+      const Eigen::Vector3d lo(b.min_m().x(), b.min_m().y(), b.min_m().z());
+      const Eigen::Vector3d hi(b.max_m().x(), b.max_m().y(), b.max_m().z());
+      const double half_height = 0.5 * (hi - lo).cwiseProduct(up).cwiseAbs().sum();
+      probe_position = 0.5 * (lo + hi) + (half_height + 2 * probe_radius_m) * up;
     }
   }
   const auto deadline =
@@ -175,8 +184,8 @@ int Run(const Options& o) {
     last = now;
     const double t = std::chrono::duration<double>(now - started).count();
     if (prober) {
-      if (probe_target && probe_position->z() > probe_target->z())
-        probe_position->z() = std::max(probe_target->z(), probe_position->z() - 0.05 * dt);
+      const double above_m = probe_target ? (*probe_position - *probe_target).dot(up) : 0.0;
+      if (above_m > 0) *probe_position -= std::min(above_m, 0.05 * dt) * up;
       if (!headless) {  // W/S: y, A/D: x, Q/E: z, 5 cm/s
         const auto key = [&](int k) { return glfwGetKey(window, k) == GLFW_PRESS ? 1.0 : 0.0; };
         *probe_position +=
@@ -207,7 +216,7 @@ int Run(const Options& o) {
     for (const protocol::ProxyState& p : viewer.proxy_states())
       proxies.push_back({Eigen::Vector3d(p.pose.position_m().x(), p.pose.position_m().y(),
                                          p.pose.position_m().z()),
-                         o.probe_radius_m, p.in_contact});
+                         probe_radius_m, p.in_contact});
     const ClientStatus st = viewer.status();
     std::vector<std::string> text = {
         Format("HAPFEMD %.0f HZ  SURFACE %u VERTICES  %u TRIANGLES", st.welcome->tick_rate_hz,
@@ -236,7 +245,7 @@ int Run(const Options& o) {
     view.Draw(width, height, camera, proxies, text);
 
     if (headless) {
-      const bool arrived = !probe_target || probe_position->z() <= probe_target->z();
+      const bool arrived = !probe_target || (*probe_position - *probe_target).dot(up) <= 0;
       const bool ready = shown_frame && (!prober || (probe_in_contact && arrived));
       if (ready) ++rendered_after_ready;
       if (rendered_after_ready >= o.frames || std::chrono::steady_clock::now() > deadline) {
@@ -290,7 +299,8 @@ int main(int argc, char** argv) {
   app.add_option("--height", o.height, "window height, px (640)")->check(CLI::Range(64, 8192));
   app.add_flag("--probe", o.probe, "a probe of its own, moved with W/A/S/D/Q/E");
   app.add_option("--probe-at", o.probe_at, "a probe of its own held at x,y,z, m");
-  app.add_option("--probe-radius", o.probe_radius_m, "drawn radius of the proxies, m (0.02)");
+  app.add_option("--probe-radius", o.probe_radius_m,
+                 "drawn radius of the proxies, m (the server's tool)");
   app.add_option("--timeout", o.timeout_s, "seconds to wait for the mesh, frames, contact (10)");
   app.add_option("--frame-rate", o.frame_rate_hz, "vertex frames asked, Hz (60)")
       ->check(CLI::Range(1.0, 240.0));

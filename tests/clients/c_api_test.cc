@@ -209,6 +209,32 @@ TEST(CApiTest, AGameLoopDrainsStateModelsStatsMeshAndCommandResultsWithoutWaitin
   hapfem_close(session);
 }
 
+// The welcome's tool and world reach the C API: a capsule tool and gravity along -y.
+TEST(CApiTest, TheWorldSaysTheToolGravityAndUp) {
+  DaemonProcess daemon(
+      DaemonConfigText("[probe]\nshape = \"capsule\"\nradius_m = 0.005\nlength_m = 0.08\n"
+                       "[boundary]\ngravity_m_per_s2 = [0.0, -9.81, 0.0]\n"));
+  ASSERT_TRUE(daemon.running());
+  hapfem_config config;
+  hapfem_config_default(&config);
+  config.port = daemon.udp_port();
+  hapfem_session* session = nullptr;
+  ASSERT_EQ(hapfem_open(&config, 5000, &session), HAPFEM_OK) << hapfem_last_error();
+  hapfem_world world;
+  ASSERT_EQ(hapfem_get_world(session, &world), HAPFEM_OK) << hapfem_last_error();
+  EXPECT_EQ(world.tool_shape, HAPFEM_TOOL_CAPSULE);
+  EXPECT_FLOAT_EQ(world.tool_radius_m, 0.005f);  // float on the wire
+  EXPECT_FLOAT_EQ(world.tool_length_m, 0.08f);
+  EXPECT_FLOAT_EQ(world.gravity_m_per_s2[1], -9.81f);
+  EXPECT_EQ(world.gravity_m_per_s2[0], 0.0);
+  EXPECT_EQ(world.gravity_m_per_s2[2], 0.0);
+  EXPECT_EQ(world.up[0], 0.0);
+  EXPECT_EQ(world.up[1], 1.0);
+  EXPECT_EQ(world.up[2], 0.0);
+  EXPECT_EQ(hapfem_get_world(session, nullptr), HAPFEM_E_ARGUMENT);
+  hapfem_close(session);
+}
+
 TEST(CApiTest, TheEventMaskChoosesWhatIsQueuedAndAFullQueueCountsWhatItDrops) {
   DaemonProcess daemon(DaemonConfigText(""));
   ASSERT_TRUE(daemon.running());

@@ -29,6 +29,11 @@ with Session(port=port, role=wire.ROLE_VIEWER, name="python-package-test",
     assert triangles.max() < n
     assert s.frame.dtype == np.float32 and s.frame.shape == (n, 3)
     assert s.frame_tick is not None and s.frame_tick > 0, s.frame_tick
+    # configs/default.toml's tool (a 2 cm sphere) and world (gravity -9.81 m/s^2 along z).
+    tool = s.welcome["tool"]
+    assert tool["shape"] == wire.TOOL_SPHERE and abs(tool["radius_m"] - 0.02) < 1e-7, tool
+    assert s.welcome["gravity_m_per_s2"] == (0.0, 0.0, np.float32(-9.81)), s.welcome
+    assert s.welcome["up"] == (0.0, 0.0, 1.0), s.welcome["up"]
     # The default beam hangs under gravity: its static tip sag (Euler-Bernoulli) is 7.5 cm, and
     # released from rest it swings to at most twice that.
     moved = float(np.abs(s.frame - rest).max())

@@ -41,6 +41,7 @@ public class HapfemTests
         Assert.AreEqual(224, Marshal.SizeOf(typeof(ContactModel)));
         Assert.AreEqual(88, Marshal.SizeOf(typeof(Status)));
         Assert.AreEqual(88, Marshal.SizeOf(typeof(Stats)));
+        Assert.AreEqual(72, Marshal.SizeOf(typeof(World)));
         Assert.AreEqual(352, Marshal.SizeOf(typeof(Event)));
         Assert.AreEqual(NativeMethods.AbiVersion, NativeMethods.hapfem_abi_version());
         StringAssert.Contains("protocol 1", Session.LibraryVersion);
@@ -77,6 +78,11 @@ public class HapfemTests
             Assert.LessOrEqual(model.PoseSequence, sequence);
             Assert.Greater(model.SimTick, 0ul);
             Assert.AreNotEqual(0u, model.Flags & (uint)ContactFlags.InContact);
+            World world;
+            Assert.IsTrue(session.TryGetWorld(out world));
+            Assert.AreEqual(ToolShape.Sphere, world.ToolShape);
+            Assert.AreEqual(0.02, world.ToolRadiusM, 1e-7);  // the daemon's default tool
+            Assert.AreEqual(1.0, world.Up.Z, 0.0);
             Status status = session.Status;
             Assert.AreEqual(1, status.Connected);
             Assert.AreEqual(1000.0, status.TickRateHz);

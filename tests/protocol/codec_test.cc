@@ -111,6 +111,32 @@ TEST(CodecTest, NonFiniteNumbersAndBadQuaternionsAreRejectedByField) {
   EXPECT_STREQ(r.reason(), "bad_value");
 }
 
+TEST(CodecTest, AWelcomesToolAndWorldAreCheckedByField) {
+  const auto error = [](auto change) {
+    Welcome w;
+    w.session_id = 1;
+    w.tick_rate_hz = 1000;
+    w.tool = ToolGeometry{wire::ToolShape::Capsule, 0.005f, 0.08f};
+    w.gravity_m_per_s2 = wire::Vec3(0, 0, -9.81f);
+    w.up = wire::Vec3(0, 0, 1);
+    change(&w);
+    Encoder encoder;
+    Datagram out;
+    const DecodeResult r = Decode(encoder.Encode({{}, w}), &out);
+    return std::string(r.ok() ? "ok" : r.bad_field);
+  };
+  EXPECT_EQ(error([](Welcome*) {}), "ok");
+  EXPECT_EQ(error([](Welcome* w) { w->tool.reset(), w->gravity_m_per_s2.reset(), w->up.reset(); }),
+            "ok");  // an older server's
+  EXPECT_EQ(error([](Welcome* w) { w->tool->radius_m = 0; }), "welcome.tool.radius_m");
+  EXPECT_EQ(error([](Welcome* w) { w->tool->length_m = -1; }), "welcome.tool.length_m");
+  EXPECT_EQ(error([](Welcome* w) { w->tool->shape = static_cast<wire::ToolShape>(9); }),
+            "welcome.tool.shape");
+  EXPECT_EQ(error([](Welcome* w) { w->gravity_m_per_s2 = wire::Vec3(NAN, 0, 0); }),
+            "welcome.gravity_m_per_s2");
+  EXPECT_EQ(error([](Welcome* w) { w->up = wire::Vec3(0, 0, 2); }), "welcome.up");
+}
+
 TEST(CodecTest, OversizedCountsAndInconsistentChunksAreRejected) {
   // Built with the generated API, past what the plain structs can hold.
   flatbuffers::FlatBufferBuilder b;

@@ -115,6 +115,13 @@ class RandomMessages {
         m.drop_after_ms = 10000;
         m.server_name = Text<kMaxNameBytes>(kMaxNameBytes);
         m.public_key = PublicKeyValue();
+        if (rng_() % 4 != 0) {  // an older server's Welcome (without them) one time in four
+          m.tool = ToolGeometry{Pick<w::ToolShape>(), Real(1e-3f, 0.05f), Real(0, 0.2f)};
+          m.gravity_m_per_s2 = Vector();
+          const w::Vec3 g(Real(1, 2), Real(), Real());  // never near zero
+          const float n = std::sqrt(g.x() * g.x() + g.y() * g.y() + g.z() * g.z());
+          m.up = w::Vec3(g.x() / n, g.y() / n, g.z() / n);
+        }
         return m;
       }
       case 4:

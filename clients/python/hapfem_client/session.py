@@ -34,6 +34,16 @@ def _newer(a, b):
     return 0 < d < 0x80000000
 
 
+def _tool_and_world(w):
+    """The Welcome's tool, gravity and up (docs/PROTOCOL.md section 3); None each from an
+    older server that does not send them."""
+    t, g, up = w.Tool(), w.GravityMPerS2(), w.Up()
+    return {"tool": None if t is None else {"shape": t.Shape(), "radius_m": t.RadiusM(),
+                                           "length_m": t.LengthM()},
+            "gravity_m_per_s2": None if g is None else (g.X(), g.Y(), g.Z()),
+            "up": None if up is None else (up.X(), up.Y(), up.Z())}
+
+
 class Session:
     def __init__(self, host="127.0.0.1", port=47600, role=wire.ROLE_HAPTIC,
                  name="hapfem-python", limits=(3.3, 400.0, 2.0), streams=(),
@@ -192,6 +202,7 @@ class Session:
                         "triangle_count": o.TriangleCount(),
                         "ping_interval_ms": w.PingIntervalMs(),
                         "drop_after_ms": w.DropAfterMs()}
+        self.welcome.update(_tool_and_world(w))
         self.connected = True
         self._ack_owed = True
         n = o.VertexCount()

@@ -119,6 +119,12 @@ extern "C" {
 #define HAPFEM_COMMAND_STOP_RECORDING 4
 #define HAPFEM_COMMAND_LOAD_SCENE 5 /* argument: a file name in the scene folder */
 
+/* Tool shapes (hapfem_world.tool_shape). */
+#define HAPFEM_TOOL_SPHERE 0 /* the points within tool_radius_m of the pose's position */
+#define HAPFEM_TOOL_CAPSULE                                         \
+  1 /* within tool_radius_m of a segment of tool_length_m along the \
+       tool's local z axis, centred on the pose's position */
+
 /* Contact model flags (bits of hapfem_contact_model.flags). */
 #define HAPFEM_FLAG_IN_CONTACT 1u
 #define HAPFEM_FLAG_CLAMPED 2u
@@ -179,6 +185,16 @@ typedef struct hapfem_status {
   uint64_t contact_models_lost; /* gaps in the contact-model stream */
   uint64_t events_dropped;      /* events the queue had no room for (drain it more often) */
 } hapfem_status;
+
+/* What the server simulates around the probe, from its welcome (docs/PROTOCOL.md section 3):
+ * the tool a pose is the pose of, and the world's gravity and up direction. */
+typedef struct hapfem_world {
+  int tool_shape; /* HAPFEM_TOOL_* */
+  double tool_radius_m;
+  double tool_length_m;       /* capsule only; 0 for a sphere */
+  double gravity_m_per_s2[3]; /* world frame; zero: the scene has none */
+  double up[3];               /* unit, world frame: against gravity (+z without it) */
+} hapfem_world;
 
 /* The server's statistics (the Stats stream, stats_hz). */
 typedef struct hapfem_stats {
@@ -243,6 +259,10 @@ HAPFEM_API int hapfem_send_pose(hapfem_session* session, const double position_m
 HAPFEM_API int hapfem_get_contact_model(hapfem_session* session, hapfem_contact_model* model);
 
 HAPFEM_API int hapfem_get_status(hapfem_session* session, hapfem_status* status);
+
+/* The tool and the world of the session's welcome; HAPFEM_E_NONE_YET before it, or from an
+ * older server whose welcome does not say. */
+HAPFEM_API int hapfem_get_world(hapfem_session* session, hapfem_world* world);
 
 /* The newest server statistics (stats_hz > 0); HAPFEM_E_NONE_YET before the first. */
 HAPFEM_API int hapfem_get_stats(hapfem_session* session, hapfem_stats* stats);

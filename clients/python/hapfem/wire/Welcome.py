@@ -132,7 +132,40 @@ class Welcome(object):
         o = flatbuffers.number_types.UOffsetTFlags.py_type(self._tab.Offset(20))
         return o == 0
 
-def WelcomeStart(builder): builder.StartObject(9)
+    # Welcome
+    def Tool(self):
+        o = flatbuffers.number_types.UOffsetTFlags.py_type(self._tab.Offset(22))
+        if o != 0:
+            x = self._tab.Indirect(o + self._tab.Pos)
+            from hapfem.wire.ToolGeometry import ToolGeometry
+            obj = ToolGeometry()
+            obj.Init(self._tab.Bytes, x)
+            return obj
+        return None
+
+    # Welcome
+    def GravityMPerS2(self):
+        o = flatbuffers.number_types.UOffsetTFlags.py_type(self._tab.Offset(24))
+        if o != 0:
+            x = o + self._tab.Pos
+            from hapfem.wire.Vec3 import Vec3
+            obj = Vec3()
+            obj.Init(self._tab.Bytes, x)
+            return obj
+        return None
+
+    # Welcome
+    def Up(self):
+        o = flatbuffers.number_types.UOffsetTFlags.py_type(self._tab.Offset(26))
+        if o != 0:
+            x = o + self._tab.Pos
+            from hapfem.wire.Vec3 import Vec3
+            obj = Vec3()
+            obj.Init(self._tab.Bytes, x)
+            return obj
+        return None
+
+def WelcomeStart(builder): builder.StartObject(12)
 def Start(builder):
     return WelcomeStart(builder)
 def WelcomeAddSessionId(builder, sessionId): builder.PrependUint64Slot(0, sessionId, 0)
@@ -168,6 +201,15 @@ def AddPublicKey(builder, publicKey):
 def WelcomeStartPublicKeyVector(builder, numElems): return builder.StartVector(1, numElems, 1)
 def StartPublicKeyVector(builder, numElems):
     return WelcomeStartPublicKeyVector(builder, numElems)
+def WelcomeAddTool(builder, tool): builder.PrependUOffsetTRelativeSlot(9, flatbuffers.number_types.UOffsetTFlags.py_type(tool), 0)
+def AddTool(builder, tool):
+    return WelcomeAddTool(builder, tool)
+def WelcomeAddGravityMPerS2(builder, gravityMPerS2): builder.PrependStructSlot(10, flatbuffers.number_types.UOffsetTFlags.py_type(gravityMPerS2), 0)
+def AddGravityMPerS2(builder, gravityMPerS2):
+    return WelcomeAddGravityMPerS2(builder, gravityMPerS2)
+def WelcomeAddUp(builder, up): builder.PrependStructSlot(11, flatbuffers.number_types.UOffsetTFlags.py_type(up), 0)
+def AddUp(builder, up):
+    return WelcomeAddUp(builder, up)
 def WelcomeEnd(builder): return builder.EndObject()
 def End(builder):
     return WelcomeEnd(builder)

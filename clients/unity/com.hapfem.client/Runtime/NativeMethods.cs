@@ -28,6 +28,7 @@ namespace Hapfem
         [DllImport(Library)]
         internal static extern int hapfem_get_contact_model(SessionHandle session, out ContactModel model);
         [DllImport(Library)] internal static extern int hapfem_get_status(SessionHandle session, out Status status);
+        [DllImport(Library)] internal static extern int hapfem_get_world(SessionHandle session, out World world);
         [DllImport(Library)] internal static extern int hapfem_get_stats(SessionHandle session, out Stats stats);
         [DllImport(Library)]
         internal static extern int hapfem_get_mesh(SessionHandle session, float[] positionsM,

@@ -194,6 +194,10 @@ namespace Hapfem
             }
         }
 
+        /// <summary>The tool and world of the server's welcome; false before it, or from an
+        /// older server that does not say.</summary>
+        public bool TryGetWorld(out World world) { return NativeMethods.hapfem_get_world(handle_, out world) == 0; }
+
         public bool TryGetStats(out Stats stats) { return NativeMethods.hapfem_get_stats(handle_, out stats) == 0; }
 
         /// <summary>The surface mesh (FetchMesh): rest positions (3 floats a vertex, m) and

@@ -86,6 +86,18 @@ namespace Hapfem
         public ulong ContactModelsLost, EventsDropped;
     }
 
+    public enum ToolShape { Sphere = 0, Capsule = 1 }
+
+    /// <summary>hapfem_world: the server's tool (a pose is the pose of its reference point) and
+    /// the world's gravity and up direction, in hapfem's frame (Conventions converts).</summary>
+    [StructLayout(LayoutKind.Sequential)]
+    public struct World
+    {
+        public ToolShape ToolShape;
+        public double ToolRadiusM, ToolLengthM;
+        public Vec3 GravityMPerS2, Up;
+    }
+
     /// <summary>hapfem_stats: the server's statistics.</summary>
     [StructLayout(LayoutKind.Sequential)]
     public struct Stats
