@@ -194,51 +194,5 @@ TEST(CodecTest, EncodeAndDecodeAllocateNothingAfterWarmUp) {
   EXPECT_EQ(scope.count(), 0);
 }
 
-TEST(CodecTest, WorkedSessionDatagramsHaveTheDocumentedSizes) {
-  // docs/PROTOCOL.md section 9 quotes these sizes; this keeps them true.
-  Encoder encoder;
-  const auto size = [&encoder](Message m) {
-    Datagram d;
-    d.envelope.sequence = 1;
-    d.envelope.send_time_ns = 123'456'789'012;
-    d.message = m;
-    return encoder.Encode(d).size();
-  };
-  Hello hello;
-  hello.client_name.Assign("touch-lab-1");
-  hello.device_limits = w::DeviceLimits(3.3f, 400, 2);
-  hello.streams.PushBack(w::StreamRate(w::Stream::ContactModels, 1000));
-  hello.streams.PushBack(w::StreamRate(w::Stream::ProxyStates, 90));
-  Challenge challenge;
-  for (uint8_t i = 0; i < kCookieBytes; ++i) challenge.cookie.PushBack(i);
-  challenge.cookie_lifetime_ms = 5000;
-  Welcome welcome;
-  welcome.session_id = 0x1234567890abcdefULL;
-  welcome.tick_rate_hz = 1000;
-  welcome.granted = hello.streams;
-  welcome.server_name.Assign("hapfemd");
-  welcome.ping_interval_ms = 1000;
-  welcome.warn_after_ms = 3000;
-  welcome.drop_after_ms = 10000;
-  ProbePose pose;
-  pose.pose = w::Pose(w::Vec3(0.1f, 0.2f, 0.3f), w::Quat(1, 0, 0, 0));
-  ContactModel model;
-  model.pose = pose.pose;
-  model.contacts.PushBack(w::Contact());
-  EXPECT_EQ(size(hello), 152u);
-  EXPECT_EQ(size(challenge), 136u);
-  EXPECT_EQ(size(Connect{challenge.cookie, hello, {}}), 208u);
-  EXPECT_EQ(size(welcome), 224u);
-  EXPECT_EQ(size(MeshRequest{1, w::MeshPart::RestPositions}), 96u);
-  EXPECT_EQ(size(pose), 152u);
-  EXPECT_EQ(size(model), 264u);
-  for (int i = 0; i < 3; ++i) model.contacts.PushBack(w::Contact());
-  EXPECT_EQ(size(model), 456u);
-  EXPECT_EQ(size(Ping{}), 88u);
-  EXPECT_EQ(size(Goodbye{}), 88u);
-  hello.padding_bytes = 92;  // the padded Hello of the worked session: the spec's minimum
-  EXPECT_EQ(size(hello), 256u);
-}
-
 }  // namespace
 }  // namespace hapfem::protocol

@@ -29,9 +29,11 @@ add_dependencies(hapfem_test_daemon hapfemd)
 
 add_executable(hapfem_daemon_tests
   daemon_test.cc
+  worked_session_test.cc
 )
 target_link_libraries(hapfem_daemon_tests PRIVATE hapfem_test_client hapfem_test_daemon
                       GTest::gtest_main hapfem_warnings)
-target_compile_definitions(hapfem_daemon_tests PRIVATE HAPFEM_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(hapfem_daemon_tests PRIVATE HAPFEM_VERSION="${PROJECT_VERSION}"
+                           HAPFEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(hapfem_daemon_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
                      PROPERTIES TIMEOUT 120)
