@@ -109,6 +109,7 @@ GroupWork GroupSystem::MakeWork() const {
   w.rhs_base = Eigen::VectorXd::Zero(3 * f);
   w.rhs = w.u = Eigen::VectorXd::Zero(3 * f);
   w.interface = Eigen::VectorXd::Zero(3 * interface_nodes_.size());
+  if (factor_) w.factor_work = factor_->MakeWorkspace();
   return w;
 }
 
@@ -185,7 +186,7 @@ void GroupSystem::ToWorld(const Mat3& r, int local, const Eigen::VectorXd& u, in
 void GroupSystem::Solve(GroupWork* w) const {
   if (num_free_nodes() == 0) return;  // x stays at rest
   AssembleRhs(w);
-  factor_->Solve(w->rhs, &w->u);
+  factor_->Solve(w->rhs, &w->u, &w->factor_work);
   const Mat3 r = w->rotation.toRotationMatrix();
   for (int f = 0; f < num_free_nodes(); ++f) ToWorld(r, free_nodes_[f], w->u, f, w);
 }
@@ -193,8 +194,8 @@ void GroupSystem::Solve(GroupWork* w) const {
 void GroupSystem::SolveInterface(GroupWork* w) const {
   if (num_free_nodes() == 0) return;
   AssembleRhs(w);
-  factor_->Forward(w->rhs);
-  factor_->SolveTail(&w->interface);
+  factor_->Forward(w->rhs, &w->factor_work);
+  factor_->SolveTail(&w->interface, &w->factor_work);
   const Mat3 r = w->rotation.toRotationMatrix();
   for (size_t k = 0; k < interface_nodes_.size(); ++k)
     ToWorld(r, interface_nodes_[k], w->interface, static_cast<int>(k), w);
@@ -209,9 +210,9 @@ void GroupSystem::FinishWithForceChange(GroupWork* w) const {
       Eigen::Ref<Eigen::Vector3d> change = w->interface.segment<3>(3 * k);
       change = dt2 * (r.transpose() * change);
     }
-    factor_->AddToTail(w->interface);
+    factor_->AddToTail(w->interface, &w->factor_work);
   }
-  factor_->Backward(&w->u);
+  factor_->Backward(&w->u, &w->factor_work);
   for (int f = 0; f < num_free_nodes(); ++f) ToWorld(r, free_nodes_[f], w->u, f, w);
 }
 
@@ -222,7 +223,7 @@ void GroupSystem::UnitResponse(int local, GroupWork* w, Eigen::Ref<Eigen::Matrix
   for (int d = 0; d < 3; ++d) {
     w->rhs.setZero();
     w->rhs[3 * free + d] = 1.0;
-    factor_->Solve(w->rhs, &w->u);
+    factor_->Solve(w->rhs, &w->u, &w->factor_work);
     for (int f = 0; f < num_free_nodes(); ++f)
       out.block<3, 1>(3 * free_nodes_[f], d) = w->u.segment<3>(3 * f).cast<float>();
   }

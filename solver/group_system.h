@@ -38,6 +38,7 @@ struct GroupWork {
   Eigen::VectorXd interface;  // per interface node (3 * interface nodes): u, or a force change
   Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();  // R_j, warm start
   int rotation_iterations = 0;
+  SparseCholesky::Workspace factor_work;  // the substitutions' state (A_j's factor only read)
 };
 
 class GroupSystem {

@@ -42,15 +42,17 @@ class SupernodalFactor {
     rows_.assign(s, s + l.ssize);
     values_ =
         Eigen::Map<const Eigen::VectorXd>(x, static_cast<Eigen::Index>(l.xsize)).cast<Scalar>();
-    gather_ = Vector::Zero(std::max<Eigen::Index>(static_cast<Eigen::Index>(l.maxesize), 1));
+    gather_rows_ = std::max<Eigen::Index>(static_cast<Eigen::Index>(l.maxesize), 1);
   }
 
   int num_supernodes() const { return static_cast<int>(supernodes_.size()); }
   int first_col(int supernode) const { return supernodes_[supernode].first_col; }
   int64_t nonzeros() const { return values_.size(); }
+  /// The length of the `gather` scratch the substitutions take.
+  Eigen::Index gather_rows() const { return gather_rows_; }
 
-  /// v = L^-1 v over supernodes [first, end).
-  void Forward(Scalar* v, int base, int first) const {
+  /// v = L^-1 v over supernodes [first, end); gather: gather_rows() of scratch.
+  void Forward(Scalar* v, int base, int first, Vector* gather) const {
     for (int k = first; k < num_supernodes(); ++k) {
       const Supernode& sn = supernodes_[k];
       const Eigen::Map<const Matrix> block(values_.data() + sn.value_offset, sn.rows, sn.cols);
@@ -58,14 +60,14 @@ class SupernodalFactor {
       block.topRows(sn.cols).template triangularView<Eigen::Lower>().solveInPlace(xs);
       const int below = sn.rows - sn.cols;
       if (below == 0) continue;
-      gather_.head(below).noalias() = block.bottomRows(below) * xs;
+      gather->head(below).noalias() = block.bottomRows(below) * xs;
       const int* row = rows_.data() + sn.row_offset + sn.cols;
-      for (int i = 0; i < below; ++i) v[row[i] - base] -= gather_[i];
+      for (int i = 0; i < below; ++i) v[row[i] - base] -= (*gather)[i];
     }
   }
 
-  /// v = L^-T v over supernodes [first, end), last to first.
-  void Backward(Scalar* v, int base, int first) const {
+  /// v = L^-T v over supernodes [first, end), last to first; gather: as Forward's.
+  void Backward(Scalar* v, int base, int first, Vector* gather) const {
     for (int k = num_supernodes() - 1; k >= first; --k) {
       const Supernode& sn = supernodes_[k];
       const Eigen::Map<const Matrix> block(values_.data() + sn.value_offset, sn.rows, sn.cols);
@@ -73,8 +75,8 @@ class SupernodalFactor {
       const int below = sn.rows - sn.cols;
       if (below > 0) {
         const int* row = rows_.data() + sn.row_offset + sn.cols;
-        for (int i = 0; i < below; ++i) gather_[i] = v[row[i] - base];
-        xs.noalias() -= block.bottomRows(below).transpose() * gather_.head(below);
+        for (int i = 0; i < below; ++i) (*gather)[i] = v[row[i] - base];
+        xs.noalias() -= block.bottomRows(below).transpose() * gather->head(below);
       }
       block.topRows(sn.cols).template triangularView<Eigen::Lower>().transpose().solveInPlace(xs);
     }
@@ -84,7 +86,7 @@ class SupernodalFactor {
   std::vector<Supernode> supernodes_;
   std::vector<int> rows_;
   Vector values_;
-  mutable Vector gather_;  // the rows below a supernode's triangle
+  Eigen::Index gather_rows_ = 1;  // the most rows below a supernode's triangle
 };
 
 // A fill-reducing order with the tail DOFs last: the better of AMD and METIS (fewer nonzeros
@@ -140,16 +142,14 @@ struct SparseCholesky::Impl {
   int tail_first_supernode = 0;
   std::unique_ptr<SupernodalFactor<double>> factor_d;
   std::unique_ptr<SupernodalFactor<float>> factor_f;
-  mutable Eigen::VectorXd z_d, tail_d;  // forward state and tail workspace, one per precision
-  mutable Eigen::VectorXf z_f, tail_f;
 
-  // Calls op(factor, z, tail) with the members of the factor's precision.
+  // Calls op(factor, z, tail, gather) with the factor and w's vectors of its precision.
   template <typename Op>
-  void Dispatch(Op&& op) const {
+  void Dispatch(Workspace* w, Op&& op) const {
     if (factor_d) {
-      op(*factor_d, z_d, tail_d);
+      op(*factor_d, w->z_d, w->tail_d, w->gather_d);
     } else {
-      op(*factor_f, z_f, tail_f);
+      op(*factor_f, w->z_f, w->tail_f, w->gather_f);
     }
   }
 };
@@ -208,7 +208,8 @@ SparseCholesky::SparseCholesky(const Eigen::SparseMatrix<double>& a, const std::
   cholmod_free_factor(&l, &common);
   cholmod_finish(&common);
 
-  s.Dispatch([&](auto& f, auto& z, auto& t) {
+  Workspace unused;
+  s.Dispatch(&unused, [&](auto& f, auto&, auto&, auto&) {
     // The tail starts at the supernode holding its first column.
     int k = f.num_supernodes();
     if (first_tail < s.size) {
@@ -217,9 +218,18 @@ SparseCholesky::SparseCholesky(const Eigen::SparseMatrix<double>& a, const std::
     }
     s.tail_first_supernode = k;
     s.tail_begin = k < f.num_supernodes() ? f.first_col(k) : s.size;
+  });
+}
+
+SparseCholesky::Workspace SparseCholesky::MakeWorkspace() const {
+  const Impl& s = *impl_;
+  Workspace w;
+  s.Dispatch(&w, [&](auto& f, auto& z, auto& t, auto& gather) {
     z.setZero(s.size);
     t.setZero(s.size - s.tail_begin);
+    gather.setZero(f.gather_rows());
   });
+  return w;
 }
 
 SparseCholesky::~SparseCholesky() = default;
@@ -232,45 +242,45 @@ int64_t SparseCholesky::factor_nonzeros() const {
   return impl_->factor_d ? impl_->factor_d->nonzeros() : impl_->factor_f->nonzeros();
 }
 
-void SparseCholesky::Solve(const Eigen::VectorXd& b, Eigen::VectorXd* x) const {
-  Forward(b);
-  Backward(x);
+void SparseCholesky::Solve(const Eigen::VectorXd& b, Eigen::VectorXd* x, Workspace* w) const {
+  Forward(b, w);
+  Backward(x, w);
 }
 
-void SparseCholesky::Forward(const Eigen::VectorXd& b) const {
+void SparseCholesky::Forward(const Eigen::VectorXd& b, Workspace* w) const {
   const Impl& s = *impl_;
-  s.Dispatch([&](const auto& f, auto& z, auto&) {
+  s.Dispatch(w, [&](const auto& f, auto& z, auto&, auto& gather) {
     using Scalar = typename std::decay_t<decltype(z)>::Scalar;
     for (int k = 0; k < s.size; ++k) z[k] = static_cast<Scalar>(b[s.perm[k]]);
-    f.Forward(z.data(), 0, 0);
+    f.Forward(z.data(), 0, 0, &gather);
   });
 }
 
-void SparseCholesky::SolveTail(Eigen::VectorXd* x_tail) const {
+void SparseCholesky::SolveTail(Eigen::VectorXd* x_tail, Workspace* w) const {
   const Impl& s = *impl_;
-  s.Dispatch([&](const auto& f, auto& z, auto& t) {
+  s.Dispatch(w, [&](const auto& f, auto& z, auto& t, auto& gather) {
     t = z.tail(t.size());
-    f.Backward(t.data(), s.tail_begin, s.tail_first_supernode);
+    f.Backward(t.data(), s.tail_begin, s.tail_first_supernode, &gather);
     for (size_t k = 0; k < s.tail_pos.size(); ++k) (*x_tail)[k] = t[s.tail_pos[k] - s.tail_begin];
   });
 }
 
-void SparseCholesky::AddToTail(const Eigen::VectorXd& delta_tail) const {
+void SparseCholesky::AddToTail(const Eigen::VectorXd& delta_tail, Workspace* w) const {
   const Impl& s = *impl_;
-  s.Dispatch([&](const auto& f, auto& z, auto& t) {
+  s.Dispatch(w, [&](const auto& f, auto& z, auto& t, auto& gather) {
     using Scalar = typename std::decay_t<decltype(z)>::Scalar;
     t.setZero();
     for (size_t k = 0; k < s.tail_pos.size(); ++k)
       t[s.tail_pos[k] - s.tail_begin] = static_cast<Scalar>(delta_tail[k]);
-    f.Forward(t.data(), s.tail_begin, s.tail_first_supernode);
+    f.Forward(t.data(), s.tail_begin, s.tail_first_supernode, &gather);
     z.tail(t.size()) += t;
   });
 }
 
-void SparseCholesky::Backward(Eigen::VectorXd* x) const {
+void SparseCholesky::Backward(Eigen::VectorXd* x, Workspace* w) const {
   const Impl& s = *impl_;
-  s.Dispatch([&](const auto& f, auto& z, auto&) {
-    f.Backward(z.data(), 0, 0);
+  s.Dispatch(w, [&](const auto& f, auto& z, auto&, auto& gather) {
+    f.Backward(z.data(), 0, 0, &gather);
     for (int k = 0; k < s.size; ++k) (*x)[s.perm[k]] = static_cast<double>(z[k]);
   });
 }
@@ -279,12 +289,13 @@ Eigen::MatrixXd SparseCholesky::TailInverse() const {
   const Impl& s = *impl_;
   const int m = static_cast<int>(s.tail_pos.size());
   Eigen::MatrixXd inverse(m, m);
-  s.Dispatch([&](const auto& f, auto&, auto& t) {
+  Workspace w = MakeWorkspace();
+  s.Dispatch(&w, [&](const auto& f, auto&, auto& t, auto& gather) {
     for (int col = 0; col < m; ++col) {
       t.setZero();
       t[s.tail_pos[col] - s.tail_begin] = 1;
-      f.Forward(t.data(), s.tail_begin, s.tail_first_supernode);
-      f.Backward(t.data(), s.tail_begin, s.tail_first_supernode);
+      f.Forward(t.data(), s.tail_begin, s.tail_first_supernode, &gather);
+      f.Backward(t.data(), s.tail_begin, s.tail_first_supernode, &gather);
       for (int row = 0; row < m; ++row) inverse(row, col) = t[s.tail_pos[row] - s.tail_begin];
     }
   });

@@ -37,22 +37,37 @@ class SparseCholesky {
   /// Nonzeros stored in L.
   int64_t factor_nonzeros() const;
 
-  // All operations below are realtime-safe; thread-safe across instances, not on one instance
-  // (they use the instance's workspace and forward-substitution state).
+  /// What one solve writes: the forward-substitution state z and the scratch of the tail and
+  /// of the supernodes, in the factor's precision. The factor itself is only read, so any
+  /// number of solves may run on one factor at once, each with a workspace of its own.
+  class Workspace {
+   public:
+    Workspace() = default;
+
+   private:
+    friend class SparseCholesky;
+    Eigen::VectorXd z_d, tail_d, gather_d;
+    Eigen::VectorXf z_f, tail_f, gather_f;
+  };
+  /// A workspace sized for this factor. Allocates: load time.
+  Workspace MakeWorkspace() const;
+
+  // All operations below are realtime-safe (no allocation) and only read the factor; they
+  // write `w` (made by this factor's MakeWorkspace), which one thread at a time may use.
 
   /// x = A^-1 b. x must not alias b.
-  void Solve(const Eigen::VectorXd& b, Eigen::VectorXd* x) const;
+  void Solve(const Eigen::VectorXd& b, Eigen::VectorXd* x, Workspace* w) const;
 
   /// Split solve, in this order per right-hand side: Forward(b); then any number of
   /// SolveTail and AddToTail; then Backward(&x) gives x = A^-1 (b + all deltas).
-  /// Forward: z = L^-1 P b, kept in the instance.
-  void Forward(const Eigen::VectorXd& b) const;
-  /// The solution at the tail DOFs (in the order given at construction) for the current z.
-  void SolveTail(Eigen::VectorXd* x_tail) const;
+  /// Forward: z = L^-1 P b, kept in w.
+  void Forward(const Eigen::VectorXd& b, Workspace* w) const;
+  /// The solution at the tail DOFs (in the order given at construction) for w's z.
+  void SolveTail(Eigen::VectorXd* x_tail, Workspace* w) const;
   /// z += L^-1 P d, for d zero outside the tail; delta_tail holds d at the tail DOFs.
-  void AddToTail(const Eigen::VectorXd& delta_tail) const;
+  void AddToTail(const Eigen::VectorXd& delta_tail, Workspace* w) const;
   /// x = P^T L^-T z.
-  void Backward(Eigen::VectorXd* x) const;
+  void Backward(Eigen::VectorXd* x, Workspace* w) const;
 
   /// The tail block of A^-1, in the tail's order, by tail-only substitutions. Load time.
   Eigen::MatrixXd TailInverse() const;

@@ -60,8 +60,9 @@ void BM_SupernodalOwn(benchmark::State& state, FactorPrecision precision) {
   const SparseCholesky factor(a, {}, precision);
   const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(a.rows(), -1.0, 1.0);
   Eigen::VectorXd x(a.rows());
+  SparseCholesky::Workspace work = factor.MakeWorkspace();
   for (auto _ : state) {
-    factor.Solve(b, &x);
+    factor.Solve(b, &x, &work);
     benchmark::DoNotOptimize(x.data());
   }
   Label(state, a);

@@ -90,16 +90,18 @@ struct Row {
 // One bare substitution over all groups (forward + backward with each group's factor).
 double FloorMs(const GroupedSolver& solver, int repetitions) {
   std::vector<Eigen::VectorXd> b, y;
+  std::vector<GroupWork> work;
   for (int g = 0; g < solver.num_groups(); ++g) {
     const int n = 3 * solver.group(g).num_free_nodes();
     b.push_back(Eigen::VectorXd::LinSpaced(n, -1.0, 1.0));
     y.push_back(Eigen::VectorXd::Zero(n));
+    work.push_back(solver.group(g).MakeWork());
   }
   std::vector<double> ms;
   for (int r = 0; r < repetitions; ++r) {
     const auto start = Clock::now();
     for (int g = 0; g < solver.num_groups(); ++g) {
-      if (b[g].size() > 0) solver.group(g).factor()->Solve(b[g], &y[g]);
+      if (b[g].size() > 0) solver.group(g).factor()->Solve(b[g], &y[g], &work[g].factor_work);
     }
     ms.push_back(Ms(start, Clock::now()));
   }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <stdexcept>
+#include <thread>
 
 #include <Eigen/Dense>
 
@@ -51,8 +52,9 @@ class SparseCholeskyTest : public ::testing::Test {
 
 TEST_F(SparseCholeskyTest, SolvesToRoundOff) {
   const SparseCholesky factor(a_);
+  SparseCholesky::Workspace w = factor.MakeWorkspace();
   Eigen::VectorXd x(a_.rows());
-  factor.Solve(b_, &x);
+  factor.Solve(b_, &x, &w);
   EXPECT_LT((a_ * x - b_).norm() / b_.norm(), 1e-13);
   EXPECT_EQ(factor.tail_columns(), 0);
 }
@@ -60,8 +62,9 @@ TEST_F(SparseCholeskyTest, SolvesToRoundOff) {
 TEST_F(SparseCholeskyTest, SinglePrecisionFactorLosesOnlyFloatDigits) {
   // Relative error of a single-precision solve: about cond(A) * 2^-24; cond is ~120 here.
   const SparseCholesky factor(a_, {}, FactorPrecision::kSingle);
+  SparseCholesky::Workspace w = factor.MakeWorkspace();
   Eigen::VectorXd x(a_.rows());
-  factor.Solve(b_, &x);
+  factor.Solve(b_, &x, &w);
   const Eigen::VectorXd exact = dense_inverse_ * b_;
   EXPECT_LT((x - exact).norm() / exact.norm(), 1e-5);
 }
@@ -74,8 +77,9 @@ TEST_F(SparseCholeskyTest, TailDofsAreOrderedLastAndSplitSolveMatchesTheFullSolv
   EXPECT_LT(factor.tail_columns(), 2 * static_cast<int>(tail.size()));
 
   Eigen::VectorXd x_tail(tail.size()), delta(tail.size()), x(a_.rows());
-  factor.Forward(b_);
-  factor.SolveTail(&x_tail);
+  SparseCholesky::Workspace w = factor.MakeWorkspace();
+  factor.Forward(b_, &w);
+  factor.SolveTail(&x_tail, &w);
   const Eigen::VectorXd exact = dense_inverse_ * b_;
   for (size_t k = 0; k < tail.size(); ++k) EXPECT_NEAR(x_tail[k], exact[tail[k]], 1e-12);
 
@@ -85,9 +89,9 @@ TEST_F(SparseCholeskyTest, TailDofsAreOrderedLastAndSplitSolveMatchesTheFullSolv
     delta[k] = 0.5 - 0.01 * k;
     b_changed[tail[k]] += delta[k];
   }
-  factor.AddToTail(delta);
-  factor.SolveTail(&x_tail);
-  factor.Backward(&x);
+  factor.AddToTail(delta, &w);
+  factor.SolveTail(&x_tail, &w);
+  factor.Backward(&x, &w);
   const Eigen::VectorXd exact_changed = dense_inverse_ * b_changed;
   EXPECT_LT((x - exact_changed).norm() / exact_changed.norm(), 1e-13);
   for (size_t k = 0; k < tail.size(); ++k) EXPECT_NEAR(x_tail[k], x[tail[k]], 1e-12);
@@ -106,14 +110,39 @@ TEST_F(SparseCholeskyTest, SolvesAllocateNothing) {
   for (FactorPrecision precision : {FactorPrecision::kDouble, FactorPrecision::kSingle}) {
     const SparseCholesky factor(a_, tail, precision);
     Eigen::VectorXd x(a_.rows()), x_tail(tail.size()), delta = Eigen::VectorXd::Ones(tail.size());
+    SparseCholesky::Workspace w = factor.MakeWorkspace();
     const testing::AllocationScope scope;
-    factor.Solve(b_, &x);
-    factor.Forward(b_);
-    factor.SolveTail(&x_tail);
-    factor.AddToTail(delta);
-    factor.Backward(&x);
+    factor.Solve(b_, &x, &w);
+    factor.Forward(b_, &w);
+    factor.SolveTail(&x_tail, &w);
+    factor.AddToTail(delta, &w);
+    factor.Backward(&x, &w);
     EXPECT_EQ(scope.count(), 0);
   }
+}
+
+TEST_F(SparseCholeskyTest, TwoThreadsSolveOnOneFactorEachWithItsWorkspace) {
+  // The factor is only read: split solves with different right-hand sides, interleaved on two
+  // threads, each give their own answer (under TSan or ASan a shared state would show).
+  const std::vector<int> tail = Face(kGrid);
+  const SparseCholesky factor(a_, tail, FactorPrecision::kSingle);
+  const Eigen::VectorXd b2 = -2.0 * b_;
+  Eigen::VectorXd x1(a_.rows()), x2(a_.rows());
+  const auto solve = [&](const Eigen::VectorXd& b, Eigen::VectorXd* x) {
+    SparseCholesky::Workspace w = factor.MakeWorkspace();
+    Eigen::VectorXd x_tail(tail.size());
+    for (int i = 0; i < 2000; ++i) {
+      factor.Forward(b, &w);
+      factor.SolveTail(&x_tail, &w);
+      factor.Backward(x, &w);
+    }
+  };
+  std::thread other(solve, std::cref(b2), &x2);
+  solve(b_, &x1);
+  other.join();
+  const Eigen::VectorXd exact = dense_inverse_ * b_;
+  EXPECT_LT((x1 - exact).norm() / exact.norm(), 1e-5);
+  EXPECT_LT((x2 + 2.0 * exact).norm() / (2.0 * exact.norm()), 1e-5);
 }
 
 TEST(SparseCholeskyErrorTest, IndefiniteMatrixIsRejected) {
