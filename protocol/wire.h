@@ -24,5 +24,8 @@ inline constexpr size_t kMinHelloBytes = 256;
 /// Goodbye is unreliable: sent this many times, this far apart (docs/PROTOCOL.md section 4).
 inline constexpr int kGoodbyeCount = 3;
 inline constexpr int64_t kGoodbyeSpacingNs = 10'000'000;
+/// A positive stream rate below this is granted at this rate, Hz (docs/PROTOCOL.md section 5):
+/// one every 100 s.
+inline constexpr float kSlowestStreamHz = 0.01f;
 
 }  // namespace hapfem::wire

@@ -16,8 +16,6 @@
 namespace hapfem::server {
 namespace {
 
-constexpr float kSlowestStreamHz = 0.01f;  // docs/PROTOCOL.md section 5: a stream's slowest rate
-
 int64_t Ms(int64_t ns) { return ns / 1'000'000; }
 
 // An InjectStall argument: milliseconds in [1, 10000].
@@ -369,7 +367,7 @@ StreamGrants SessionManager::Grant(wire::Role role,
   for (const wire::StreamRate& r : wanted) {
     // Not a positive finite rate: not sent; below the slowest rate: at the slowest rate.
     const float hz = std::isfinite(r.rate_hz()) && r.rate_hz() > 0
-                         ? std::max(r.rate_hz(), kSlowestStreamHz)
+                         ? std::max(r.rate_hz(), wire::kSlowestStreamHz)
                          : 0.0f;
     switch (r.stream()) {
       case wire::Stream::ContactModels:

@@ -128,7 +128,7 @@ TEST(ProtocolConformanceTest, AStreamAtAnyRateStaysInsideTheCaps) {
 TEST(ProtocolConformanceTest, FifteenViewersAtAnyRateStayInsideTheCaps) {
   DaemonProcess daemon(DaemonConfigText(""));  // frames.max_rate_hz 120, 8 sessions per address
   ASSERT_TRUE(daemon.running());
-  constexpr double kCapHz = 120.0, kSlowestHz = 0.01;
+  constexpr double kCapHz = 120.0;
   const float inf = std::numeric_limits<float>::infinity();
   const std::vector<float> rates = {1e-10f,
                                     1e-3f,
@@ -185,7 +185,8 @@ TEST(ProtocolConformanceTest, FifteenViewersAtAnyRateStayInsideTheCaps) {
   for (size_t i = 0; i < rates.size(); ++i) {
     total += bytes[i];
     const bool sent = std::isfinite(rates[i]) && rates[i] > 0;
-    const double granted_hz = sent ? std::min(std::max<double>(rates[i], kSlowestHz), kCapHz) : 0;
+    const double granted_hz =
+        sent ? std::min(std::max<double>(rates[i], wire::kSlowestStreamHz), kCapHz) : 0;
     const double frame_bytes = frames[i].empty() ? 0.0 : double(bytes[i]) / frames[i].size();
     std::printf("  asked %-12g Hz: granted %7.2f Hz, %3zu frames (%.1f/s), %7.0f B/s\n",
                 double(rates[i]), granted_hz, frames[i].size(), frames[i].size() / seconds,
