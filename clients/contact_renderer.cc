@@ -5,10 +5,10 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "clients/wire_eigen.h"
+
 namespace hapfem::client {
 namespace {
-
-Eigen::Vector3d FromWire(const wire::Vec3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
 
 // Below this stiffness along its force a model is a force without a spring: it stores nothing.
 constexpr double kSpringlessN_per_m = 1.0;

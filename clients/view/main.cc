@@ -22,6 +22,7 @@
 #include "clients/probe_motion.h"
 #include "clients/view/png_file.h"
 #include "clients/view/scene_view.h"
+#include "clients/wire_eigen.h"
 
 namespace {
 
@@ -93,9 +94,7 @@ int Run(const Options& o) {
   const double probe_radius_m = o.probe_radius_m > 0 ? o.probe_radius_m
                                 : welcome.tool       ? welcome.tool->radius_m
                                                      : 0.02;
-  const Eigen::Vector3d up =
-      welcome.up ? Eigen::Vector3d(welcome.up->x(), welcome.up->y(), welcome.up->z())
-                 : Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d up = welcome.up ? FromWire(*welcome.up) : Eigen::Vector3d::UnitZ();
   std::unique_ptr<Client> prober;
   // A probe held at a point comes down to it from 5 cm above at 5 cm/s: from outside the body,
   // so that its force is armed (docs/HAPTICS.md) before it touches.
@@ -115,8 +114,7 @@ int Run(const Options& o) {
     }
     if (!probe_position) {  // above the middle of the body (along up)
       const wire::Bounds& b = welcome.object.rest_bounds;
-      const Eigen::Vector3d lo(b.min_m().x(), b.min_m().y(), b.min_m().z());
-      const Eigen::Vector3d hi(b.max_m().x(), b.max_m().y(), b.max_m().z());
+      const Eigen::Vector3d lo = FromWire(b.min_m()), hi = FromWire(b.max_m());
       const double half_height = 0.5 * (hi - lo).cwiseProduct(up).cwiseAbs().sum();
       probe_position = 0.5 * (lo + hi) + (half_height + 2 * probe_radius_m) * up;
     }
@@ -214,9 +212,7 @@ int Run(const Options& o) {
 
     std::vector<ProxyDraw> proxies;
     for (const protocol::ProxyState& p : viewer.proxy_states())
-      proxies.push_back({Eigen::Vector3d(p.pose.position_m().x(), p.pose.position_m().y(),
-                                         p.pose.position_m().z()),
-                         probe_radius_m, p.in_contact});
+      proxies.push_back({FromWire(p.pose.position_m()), probe_radius_m, p.in_contact});
     const ClientStatus st = viewer.status();
     std::vector<std::string> text = {
         Format("HAPFEMD %.0f HZ  SURFACE %u VERTICES  %u TRIANGLES", st.welcome->tick_rate_hz,
