@@ -208,9 +208,8 @@ SparseCholesky::SparseCholesky(const Eigen::SparseMatrix<double>& a, const std::
   cholmod_free_factor(&l, &common);
   cholmod_finish(&common);
 
-  Workspace unused;
-  s.Dispatch(&unused, [&](auto& f, auto&, auto&, auto&) {
-    // The tail starts at the supernode holding its first column.
+  // The tail starts at the supernode holding its first column.
+  const auto find_tail = [&](const auto& f) {
     int k = f.num_supernodes();
     if (first_tail < s.size) {
       k = 0;
@@ -218,7 +217,12 @@ SparseCholesky::SparseCholesky(const Eigen::SparseMatrix<double>& a, const std::
     }
     s.tail_first_supernode = k;
     s.tail_begin = k < f.num_supernodes() ? f.first_col(k) : s.size;
-  });
+  };
+  if (s.factor_d) {
+    find_tail(*s.factor_d);
+  } else {
+    find_tail(*s.factor_f);
+  }
 }
 
 SparseCholesky::Workspace SparseCholesky::MakeWorkspace() const {
