@@ -9,9 +9,11 @@
 #include <cstdlib>
 #include <fstream>
 #include <map>
+#include <span>
 #include <sstream>
 #include <string>
 #include <thread>
+#include <typeinfo>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -33,12 +35,20 @@ std::string Format(const char* format, auto... values) {
 }
 
 std::string StreamsText(std::span<const wire::StreamRate> streams) {
-  static const char* const kNames[] = {"ContactModels", "ProxyStates", "VertexFrames", "Stats"};
   std::string text;
   for (const wire::StreamRate& s : streams)
-    text += Format("%s%s %g Hz", text.empty() ? "" : ", ", kNames[static_cast<int>(s.stream())],
+    text += Format("%s%s %g Hz", text.empty() ? "" : ", ", wire::EnumNameStream(s.stream()),
                    s.rate_hz());
   return text;
+}
+
+// The next datagram holding M (a test failure, and an empty one, after 3 s without).
+template <typename M>
+Received Next(UdpTestClient* c) {
+  const std::optional<Received> r =
+      c->ReceiveUntil([](const Received& d) { return Is<M>(d); }, 3000);
+  EXPECT_TRUE(r) << "no " << typeid(M).name();
+  return r.value_or(Received{});
 }
 
 // The table of the session below: one row per step, sizes as sent and received.
@@ -49,12 +59,6 @@ std::string RunWorkedSession(uint16_t port) {
                            const std::string& size) {
     rows.push_back(Format("| %zu | %s | %s | %s |", rows.size() + 1, datagram.c_str(),
                           sequence.c_str(), size.c_str()));
-  };
-  const auto next = [&c]<typename M>(M*) {
-    const std::optional<Received> r =
-        c.ReceiveUntil([](const Received& d) { return Is<M>(d); }, 3000);
-    EXPECT_TRUE(r) << "no " << typeid(M).name();
-    return r.value_or(Received{});
   };
 
   protocol::Hello hello =
@@ -83,7 +87,7 @@ std::string RunWorkedSession(uint16_t port) {
       Format("Control %u", c.control_sequence()),
       Format("%zu B (%zu unpadded)", hello_bytes, unpadded_bytes));
 
-  const Received challenge = next(static_cast<protocol::Challenge*>(nullptr));
+  const Received challenge = Next<protocol::Challenge>(&c);
   if (!Is<protocol::Challenge>(challenge)) return "";
   const auto& ch = As<protocol::Challenge>(challenge);
   row(Format("S→C Challenge(%zu-byte cookie, %u ms), echo = (Control, 1)", ch.cookie.size(),
@@ -97,7 +101,7 @@ std::string RunWorkedSession(uint16_t port) {
   row("C→S Connect(cookie, the same Hello fields, no padding)",
       Format("Control %u", c.control_sequence()), Format("%zu B", connect_bytes));
 
-  const Received welcomed = next(static_cast<protocol::Welcome*>(nullptr));
+  const Received welcomed = Next<protocol::Welcome>(&c);
   if (!Is<protocol::Welcome>(welcomed)) return "";
   const auto& w = As<protocol::Welcome>(welcomed);
   const protocol::ObjectSummary& o = w.object;
