@@ -36,10 +36,10 @@ uint64_t ReadLittleEndian(const uint8_t* in) {
   return v;
 }
 
-void WriteHeader(uint8_t kind, uint64_t session_id, uint8_t* out) {
+void WriteHeader(uint8_t kind, uint64_t id, uint8_t* out) {
   std::memcpy(out, kMagic, 4);
   out[4] = kind;
-  WriteLittleEndian(session_id, out + 5);
+  WriteLittleEndian(id, out + 5);
 }
 
 // A session key: the exchange's key for that direction, keyed with the pre-shared key.
@@ -108,17 +108,25 @@ std::optional<SealedHeader> ReadSealedHeader(std::span<const uint8_t> bytes) {
   return SealedHeader{bytes[4], ReadLittleEndian(bytes.data() + 5)};
 }
 
+uint64_t KeyId(const Key& pre_shared_key) {
+  InitSodium();
+  uint8_t subkey[crypto_kdf_BYTES_MIN];
+  crypto_kdf_derive_from_key(subkey, sizeof subkey, 2, kKdfContext, pre_shared_key.data());
+  const uint64_t id = ReadLittleEndian(subkey);
+  sodium_memzero(subkey, sizeof subkey);
+  return id != 0 ? id : 1;  // 0 names the shared key of an older client
+}
+
 // ------------------------------------------------------------------ handshake
 
-HandshakeSealer::HandshakeSealer(const Key& pre_shared_key) {
-  InitSodium();
+HandshakeSealer::HandshakeSealer(const Key& pre_shared_key) : key_id_(KeyId(pre_shared_key)) {
   crypto_kdf_derive_from_key(key_.data(), key_.size(), 1, kKdfContext, pre_shared_key.data());
 }
 
 std::span<const uint8_t> HandshakeSealer::Seal(std::span<const uint8_t> plain,
                                                std::span<uint8_t> out) const {
   if (out.size() < plain.size() + kHandshakeOverhead) return {};
-  WriteHeader(kSealedHandshake, 0, out.data());
+  WriteHeader(kSealedHandshake, key_id_, out.data());
   uint8_t* nonce = out.data() + kSealedHeaderBytes;
   randombytes_buf(nonce, kHandshakeNonceBytes);  // 192 random bits: never twice
   const size_t ad = kSealedHeaderBytes + kHandshakeNonceBytes;
@@ -230,7 +238,7 @@ std::span<const uint8_t> SessionSealer::Seal(std::span<const uint8_t> plain,
 SessionSealer::Opened SessionSealer::Open(std::span<const uint8_t> sealed, std::span<uint8_t> out,
                                           std::span<const uint8_t>* plain) {
   const std::optional<SealedHeader> h = ReadSealedHeader(sealed);
-  if (!ready_ || !h || h->kind != kSealedSession || h->session_id != session_id_ ||
+  if (!ready_ || !h || h->kind != kSealedSession || h->id != session_id_ ||
       sealed.size() < kSessionOverhead) {
     return Opened::kNotSession;
   }

@@ -2,11 +2,13 @@
 // The sealed mode (docs/PROTOCOL.md section 11): with a pre-shared key, every datagram is an
 // AEAD box (libsodium) around a plain one:
 //
-//   "HFSL" | kind (1 byte) | session id (8, little-endian) | nonce | ciphertext | tag (16)
+//   "HFSL" | kind (1 byte) | id (8, little-endian) | nonce | ciphertext | tag (16)
 //
 // - kind 1, handshake (Hello, Challenge, Connect, Welcome, Reject): XChaCha20-Poly1305 under
-//   the handshake key (derived from the pre-shared key), a random 24-byte nonce. Without the
-//   key no Hello opens, so a stranger gets no reply at all.
+//   the handshake key (derived from the pre-shared key), a random 24-byte nonce; the id is the
+//   key's id (KeyId), so that a server holding a key per client knows which opens it (0 from
+//   older clients: the server's shared key). Without the key no Hello opens, so a stranger
+//   gets no reply at all.
 // - kind 2, session: ChaCha20-Poly1305 (IETF) under the session's key for that direction, the
 //   nonce an 8-byte counter, one per datagram sent, never repeated. The session keys come from
 //   an X25519 exchange at connect (the public keys ride in the Connect and the Welcome) mixed
@@ -45,10 +47,15 @@ inline constexpr size_t kMaxSealedBytes = wire::kMaxDatagramBytes + kHandshakeOv
 /// its owner only. @returns the key, or nullopt with *error naming the file and the problem.
 std::optional<Key> ReadKeyFile(const std::filesystem::path& path, std::string* error);
 
-/// Whether `bytes` are a sealed datagram (start with "HFSL"); its kind and session id.
+/// A key's public name in the handshake's sealed header: 8 bytes derived from it (libsodium's
+/// KDF, subkey 2 of the handshake's context), never 0. Reveals nothing of the key.
+uint64_t KeyId(const Key& pre_shared_key);
+
+/// Whether `bytes` are a sealed datagram (start with "HFSL"); its kind and id (a session
+/// datagram's session id, a handshake datagram's key id).
 struct SealedHeader {
   uint8_t kind = 0;
-  uint64_t session_id = 0;
+  uint64_t id = 0;
 };
 std::optional<SealedHeader> ReadSealedHeader(std::span<const uint8_t> bytes);
 
@@ -56,6 +63,8 @@ std::optional<SealedHeader> ReadSealedHeader(std::span<const uint8_t> bytes);
 class HandshakeSealer {
  public:
   explicit HandshakeSealer(const Key& pre_shared_key);
+  /// KeyId of the pre-shared key: written into the header of what this seals.
+  uint64_t key_id() const { return key_id_; }
   /// Seals `plain` into out (at least plain.size() + kHandshakeOverhead bytes). @returns the
   /// sealed bytes (a prefix of out), empty if out is too small.
   std::span<const uint8_t> Seal(std::span<const uint8_t> plain, std::span<uint8_t> out) const;
@@ -65,6 +74,7 @@ class HandshakeSealer {
 
  private:
   Key key_;
+  uint64_t key_id_;
 };
 
 /// One side's ephemeral key pair for a session's exchange.

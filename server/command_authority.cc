@@ -12,11 +12,15 @@ std::optional<wire::CommandKind> CommandKindNamed(std::string_view name) {
   return std::nullopt;
 }
 
-std::optional<CommandRefusal> CommandAuthority::Check(wire::Role role, wire::CommandKind kind,
-                                                      BucketLevel* rate, int64_t now_ns) const {
+uint32_t CommandAuthority::GrantedTo(wire::Role role) const {
   const auto r = static_cast<size_t>(role);
-  if (r >= settings_.granted.size() || !(settings_.granted[r] & AuthoritySettings::Bit(kind)))
-    return CommandRefusal{wire::ErrorCode::NotAllowed, "this session's role may not send it"};
+  return r < settings_.granted.size() ? settings_.granted[r] : 0;
+}
+
+std::optional<CommandRefusal> CommandAuthority::Check(uint32_t granted, wire::CommandKind kind,
+                                                      BucketLevel* rate, int64_t now_ns) const {
+  if (!(granted & AuthoritySettings::Bit(kind)))
+    return CommandRefusal{wire::ErrorCode::NotAllowed, "this session may not send it"};
   if (!TakeToken(rate, settings_.commands_per_s, settings_.commands_burst, now_ns))
     return CommandRefusal{wire::ErrorCode::Busy, "too many commands: authority.commands_per_s"};
   return std::nullopt;

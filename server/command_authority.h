@@ -1,6 +1,8 @@
 #pragma once
 // Who may send which command (docs/OPERATIONS.md "Authority"): the commands each role is
-// granted by the daemon config's [authority] section, and how often one session may command.
+// granted by the daemon config's [authority] section (a client with a credential of its own
+// has that credential's instead, fixed when its session opens), and how often one session may
+// command.
 // By default a haptic session may send every command and no other role any: a viewer or an
 // observer cannot change what a haptic user feels. Fault injection also needs
 // testing.fault_injection. Network thread only; no allocation after construction.
@@ -35,7 +37,7 @@ std::optional<wire::CommandKind> CommandKindNamed(std::string_view name);
 
 /// Why a command is refused before it is carried out.
 struct CommandRefusal {
-  wire::ErrorCode code;  // NotAllowed (role), Busy (rate)
+  wire::ErrorCode code;  // NotAllowed (not granted), Busy (rate)
   const char* detail;    // for the CommandResult: names the rule, no server state
 };
 
@@ -43,9 +45,11 @@ class CommandAuthority {
  public:
   explicit CommandAuthority(const AuthoritySettings& settings) : settings_(settings) {}
 
-  /// Decides a command of a session of `role`, charging its rate bucket `rate` when the role
-  /// may send it. @returns the refusal, or nothing if it may go ahead.
-  std::optional<CommandRefusal> Check(wire::Role role, wire::CommandKind kind, BucketLevel* rate,
+  /// The commands [authority] grants a session of `role` (AuthoritySettings::Bit each).
+  uint32_t GrantedTo(wire::Role role) const;
+  /// Decides a command of a session granted `granted`, charging its rate bucket `rate` when
+  /// it may send it. @returns the refusal, or nothing if it may go ahead.
+  std::optional<CommandRefusal> Check(uint32_t granted, wire::CommandKind kind, BucketLevel* rate,
                                       int64_t now_ns) const;
 
  private:

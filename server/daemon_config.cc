@@ -2,6 +2,7 @@
 
 #include <asio/ip/address.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -58,15 +59,95 @@ const char* SetBindAddress(const std::string& address, bool sealed, NetworkSetti
   return nullptr;
 }
 
+const char* AuthorityKey(wire::Role role) {
+  switch (role) {
+    case wire::Role::Haptic:
+      return "haptic";
+    case wire::Role::Viewer:
+      return "viewer";
+    case wire::Role::Observer:
+      return "observer";
+    case wire::Role::LoadTest:
+      return "load_test";
+  }
+  return "";
+}
+
+// A key file named by `key` of section s (relative to base_dir), or nothing when absent.
+std::optional<protocol::Key> ReadKeyFileAt(ConfigSection& s, std::string_view key,
+                                           const std::filesystem::path& base_dir) {
+  std::filesystem::path file;
+  ReadPath(s, key, base_dir, &file);
+  if (file.empty()) return std::nullopt;
+  std::string error;
+  std::optional<protocol::Key> k = protocol::ReadKeyFile(file, &error);
+  if (!k) s.Fail(key, error);
+  return k;
+}
+
+// The commands a list names (Reset, LoadScene, ...), one bit each.
+uint32_t ReadCommandList(ConfigSection& s, std::string_view key,
+                         const std::vector<std::string>& names) {
+  uint32_t granted = 0;
+  for (const std::string& name : names) {
+    const std::optional<wire::CommandKind> kind = CommandKindNamed(name);
+    if (!kind) {
+      s.FailValue(key, "\"" + name + "\"",
+                  "a list of Reset, Pause, Resume, StartRecording, StopRecording, LoadScene, "
+                  "InjectStall, InjectNaN");
+    }
+    granted |= AuthoritySettings::Bit(*kind);
+  }
+  return granted;
+}
+
+// [[security.client]]: name, key_file, roles, commands (docs/OPERATIONS.md "Credentials").
+ClientCredential ReadClient(ConfigSection& s, const std::filesystem::path& base_dir) {
+  ClientCredential c;
+  const std::optional<std::string> name = s.String("name");
+  if (!name || name->empty() || name->size() > 64) s.Fail("name", "a client's name: 1 to 64 bytes");
+  c.name = *name;
+  const std::optional<protocol::Key> key = ReadKeyFileAt(s, "key_file", base_dir);
+  if (!key) s.Fail("key_file", "a client needs its key file (64 hexadecimal digits)");
+  c.key = *key;
+  const std::optional<std::vector<std::string>> roles = s.StringList("roles");
+  for (const std::string& role : roles.value_or(std::vector<std::string>{})) {
+    bool known = false;
+    for (const wire::Role r : wire::EnumValuesRole()) {
+      if (role == AuthorityKey(r)) {
+        c.roles |= uint32_t{1} << static_cast<unsigned>(r);
+        known = true;
+      }
+    }
+    if (!known)
+      s.FailValue("roles", "\"" + role + "\"", "a list of haptic, viewer, observer, load_test");
+  }
+  if (c.roles == 0)
+    s.Fail("roles", "a client needs at least one role (haptic, viewer, observer, load_test)");
+  if (auto names = s.StringList("commands")) c.commands = ReadCommandList(s, "commands", *names);
+  s.Finish();
+  return c;
+}
+
 void ReadSecurity(ConfigSection& root, DaemonConfig* c, const std::filesystem::path& base_dir) {
   std::optional<ConfigSection> s = root.Section("security");
   if (!s) return;
-  std::filesystem::path file;
-  ReadPath(*s, "key_file", base_dir, &file);
-  if (!file.empty()) {
-    std::string error;
-    c->key = protocol::ReadKeyFile(file, &error);
-    if (!c->key) s->Fail("key_file", error);
+  c->key = ReadKeyFileAt(*s, "key_file", base_dir);
+  std::vector<uint64_t> key_ids;
+  if (c->key) key_ids.push_back(protocol::KeyId(*c->key));
+  for (ConfigSection& client : s->SectionList("client")) {
+    ClientCredential credential = ReadClient(client, base_dir);
+    for (const ClientCredential& other : c->clients) {
+      if (other.name == credential.name)
+        client.Fail("name", "\"" + credential.name + "\" names another client too");
+    }
+    const uint64_t id = protocol::KeyId(credential.key);
+    if (std::find(key_ids.begin(), key_ids.end(), id) != key_ids.end())
+      client.Fail("key_file",
+                  "the same key as another client's or security.key_file: each client needs a key "
+                  "of its own");
+    key_ids.push_back(id);
+    c->clients.push_back(std::move(credential));
   }
   ReadReal(*s, "hello_freshness_s", 1, 3600, &c->hello_freshness_s);
   s->Finish();
@@ -81,7 +162,7 @@ void ReadNetwork(ConfigSection& root, DaemonConfig* c) {
   std::optional<ConfigSection> s = root.Section("network");
   if (!s) return;
   if (auto address = s->String("bind_address")) {
-    if (const char* problem = SetBindAddress(*address, c->key.has_value(), &c->network))
+    if (const char* problem = SetBindAddress(*address, c->sealed(), &c->network))
       s->FailValue("bind_address", "\"" + *address + "\"", problem);
   }
   ReadPort(*s, "port", &c->network.port);
@@ -116,20 +197,6 @@ void ReadSessions(ConfigSection& root, DaemonConfig* c) {
   s->Finish();
 }
 
-const char* AuthorityKey(wire::Role role) {
-  switch (role) {
-    case wire::Role::Haptic:
-      return "haptic";
-    case wire::Role::Viewer:
-      return "viewer";
-    case wire::Role::Observer:
-      return "observer";
-    case wire::Role::LoadTest:
-      return "load_test";
-  }
-  return "";
-}
-
 // [authority]: per role, the list of commands it may send ("Reset", "LoadScene", ...).
 void ReadAuthority(ConfigSection& root, DaemonConfig* c) {
   std::optional<ConfigSection> s = root.Section("authority");
@@ -139,17 +206,7 @@ void ReadAuthority(ConfigSection& root, DaemonConfig* c) {
     const char* key = AuthorityKey(role);
     const std::optional<std::vector<std::string>> names = s->StringList(key);
     if (!names) continue;
-    uint32_t granted = 0;
-    for (const std::string& name : *names) {
-      const std::optional<wire::CommandKind> kind = CommandKindNamed(name);
-      if (!kind) {
-        s->FailValue(key, "\"" + name + "\"",
-                     "a list of Reset, Pause, Resume, StartRecording, StopRecording, LoadScene, "
-                     "InjectStall, InjectNaN");
-      }
-      granted |= AuthoritySettings::Bit(*kind);
-    }
-    a.granted[static_cast<size_t>(role)] = granted;
+    a.granted[static_cast<size_t>(role)] = ReadCommandList(*s, key, *names);
   }
   ReadReal(*s, "commands_per_s", 0.01, 1000, &a.commands_per_s);
   ReadReal(*s, "commands_burst", 1, 1000, &a.commands_burst);
@@ -307,7 +364,7 @@ void CheckSceneForDaemon(const io::SceneConfig& scene, double tick_rate_hz) {
 
 void ApplyOverrides(const DaemonOverrides& o, DaemonConfig* c) {
   if (o.bind_address) {
-    if (const char* problem = SetBindAddress(*o.bind_address, c->key.has_value(), &c->network))
+    if (const char* problem = SetBindAddress(*o.bind_address, c->sealed(), &c->network))
       throw io::InputError("--bind " + *o.bind_address + ": must be " + problem);
   }
   if (o.port) c->network.port = *o.port;

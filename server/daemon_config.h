@@ -8,10 +8,12 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "protocol/sealing.h"
 #include "server/command_authority.h"
 #include "server/force_guard.h"
+#include "server/key_ring.h"
 #include "server/sim_types.h"
 #include "solver/io/scene.h"
 #include "solver/proxy_contact.h"
@@ -100,10 +102,14 @@ struct DaemonConfig {
   RecordingSettings recording;
   std::filesystem::path scene_directory;  // LoadScene finds scene files here
   bool fault_injection = false;           // [testing]: InjectStall / InjectNaN commands accepted
-  std::optional<protocol::Key> key;       // [security] key_file: the sealed mode
+  std::optional<protocol::Key> key;       // [security] key_file: the sealed mode's shared key
+  std::vector<ClientCredential> clients;  // [[security.client]]: a key of each client's own
   double hello_freshness_s = 30;          // [security]: a sealed Hello's clock within this
   io::SceneConfig scene;                  // the scene it starts with
   std::string text;                       // the whole file, as read (recordings keep it)
+
+  /// The sealed mode: a shared key or a client's own.
+  bool sealed() const { return key.has_value() || !clients.empty(); }
 };
 
 /// Parses a daemon config. @param base_dir resolves relative paths (the file's folder). The

@@ -16,6 +16,7 @@
 #include "protocol/sealing.h"
 #include "server/cookie_jar.h"
 #include "server/force_guard.h"
+#include "server/key_ring.h"
 #include "server/rate_limiter.h"
 
 namespace hapfem::server {
@@ -49,9 +50,10 @@ struct Session {
   wire::Role role = wire::Role::Observer;
   std::string name;
   StreamGrants grants;
-  int probe_slot = -1;                 // the simulation's probe slot, for sessions that send poses
-  ForceGuardSettings guard;            // the server's force limits, clamped to the device's
-  ProbeCoupling coupling;              // the server's coupling gains, clamped to the device's
+  uint32_t commands = 0;     // the commands it may send (AuthoritySettings::Bit), fixed at Connect
+  int probe_slot = -1;       // the simulation's probe slot, for sessions that send poses
+  ForceGuardSettings guard;  // the server's force limits, clamped to the device's
+  ProbeCoupling coupling;    // the server's coupling gains, clamped to the device's
   double max_stiffness_n_per_m = 0.0;  // the device's
 
   // Envelope state.
@@ -66,7 +68,9 @@ struct Session {
   int64_t last_received_ns = 0, last_sent_ns = 0;
   bool warned_silent = false;
 
-  // The sealed mode: the session's keys and counters, and the server's public key for it.
+  // The sealed mode: the key its handshake opened with (the shared one or its client's), the
+  // session's keys and counters, and the server's public key for it.
+  const KeyRing::Entry* key = nullptr;
   protocol::SessionSealer sealer;
   protocol::PublicKey public_key{};
   uint32_t newest_pose_sequence = 0;

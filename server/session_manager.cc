@@ -49,13 +49,13 @@ SessionManager::SessionManager(const DaemonConfig& config, Simulation* simulatio
       handshake_limiter_(
           config.sessions.max_pending_handshakes * 1000.0 / config.sessions.cookie_lifetime_ms,
           config.sessions.max_pending_handshakes),
+      keys_(config_.key, config_.clients),
       // Cookies are issued at most max_pending_handshakes per lifetime and remembered for two:
       // twice that many, in 4-way buckets at half load at most.
       cookies_used_(std::bit_ceil(static_cast<size_t>(config.sessions.max_pending_handshakes))),
       scene_(simulation->current_scene()),
       loader_(config.scene_directory, config.contact, config.tick_rate_hz) {
   next_mesh_version_ = scene_->summary().mesh_version + 1;
-  if (config.key) handshake_sealer_.emplace(*config.key);
 }
 
 SessionManager::~SessionManager() {
@@ -92,7 +92,8 @@ void SessionManager::OnDatagram(const asio::ip::udp::endpoint& from, std::span<c
   // The sealed mode: nothing is read that does not open with the key; a stranger's datagram
   // is dropped without a reply.
   uint64_t sealed_for = 0;  // the session whose keys opened it; 0: the handshake's
-  if (handshake_sealer_) {
+  handshake_key_ = nullptr;
+  if (!keys_.empty()) {
     if (const std::optional<DropReason> refused = OpenSealed(from, &bytes, &sealed_for)) {
       if (peer && !source_limiter_.Allow(from.address(), now_ns))
         return Drop(DropReason::kRateLimited);
@@ -103,7 +104,7 @@ void SessionManager::OnDatagram(const asio::ip::udp::endpoint& from, std::span<c
   const protocol::DecodeResult decoded = protocol::Decode(bytes, &in_);
   if (peer) {
     const bool authenticated = decoded.envelope_read && in_.envelope.session_id == peer->id &&
-                               (!handshake_sealer_ || sealed_for == peer->id);
+                               (keys_.empty() || sealed_for == peer->id);
     if (!(authenticated ? TakeToken(&peer->packet_budget, config_.sessions.session_packets_per_s,
                                     session_packet_burst_, now_ns)
                         : source_limiter_.Allow(from.address(), now_ns))) {
@@ -121,7 +122,7 @@ void SessionManager::OnDatagram(const asio::ip::udp::endpoint& from, std::span<c
     // A session's own datagram with a bad value is answered (docs/PROTOCOL.md section 4):
     // a reliable Control one is consumed and acknowledged, so that it cannot wedge the stream.
     if (decoded.envelope_read && in_.envelope.session_id != 0 &&
-        (!handshake_sealer_ || in_.envelope.session_id == sealed_for)) {
+        (keys_.empty() || in_.envelope.session_id == sealed_for)) {
       const auto it = sessions_.find(in_.envelope.session_id);
       if (it != sessions_.end() && it->second.peer == from && !it->second.closing()) {
         RefuseInSession(&it->second, wire::ErrorCode::BadValue,
@@ -131,7 +132,7 @@ void SessionManager::OnDatagram(const asio::ip::udp::endpoint& from, std::span<c
     return Drop(DropReasonOf(decoded.gate));
   }
   // A session's datagrams in its own box, the handshake's in the handshake's.
-  if (handshake_sealer_ && in_.envelope.session_id != sealed_for)
+  if (!keys_.empty() && in_.envelope.session_id != sealed_for)
     return Drop(DropReason::kUnauthenticated);
   if (in_.envelope.session_id == 0) return OnHandshake(from, received_size, now_ns);
 
@@ -177,7 +178,7 @@ void SessionManager::OnHello(const asio::ip::udp::endpoint& from, size_t size, i
   if (size < wire::kMinHelloBytes) return Drop(DropReason::kHelloTooSmall);
   // The sealed mode: a Hello is answered once, and only while its clock is fresh; a replayed
   // one gets nothing (and spends no budget).
-  if (handshake_sealer_) {
+  if (!keys_.empty()) {
     if (const std::optional<DropReason> refused =
             StaleOrReplayedHello(std::get<protocol::Hello>(in_.message), now_ns)) {
       return Drop(*refused);
@@ -208,10 +209,16 @@ std::optional<DropReason> SessionManager::OpenSealed(const asio::ip::udp::endpoi
       std::copy_n(bytes->begin() + protocol::kSealedHeaderBytes, handshake_nonce_.size(),
                   handshake_nonce_.begin());
     }
-    *bytes = handshake_sealer_->Open(*bytes, opened_);
-    return bytes->empty() ? std::optional(DropReason::kUnauthenticated) : std::nullopt;
+    // The key the header names (a client's own, or the shared one), and only that key.
+    handshake_key_ = keys_.Find(header->id);
+    if (handshake_key_) *bytes = handshake_key_->sealer.Open(*bytes, opened_);
+    if (!handshake_key_ || bytes->empty()) {
+      handshake_key_ = nullptr;
+      return DropReason::kUnauthenticated;
+    }
+    return std::nullopt;
   }
-  const auto it = sessions_.find(header->session_id);
+  const auto it = sessions_.find(header->id);
   if (it == sessions_.end()) return DropReason::kNoSession;
   if (it->second.peer != from) return DropReason::kWrongSource;
   switch (it->second.sealer.Open(*bytes, opened_, bytes)) {
@@ -250,7 +257,8 @@ void SessionManager::OnConnect(const asio::ip::udp::endpoint& from, size_t size,
   // the client started over, and its old session goes.
   if (const auto known = session_of_peer_.find(from); known != session_of_peer_.end()) {
     Session& old = sessions_.at(known->second);
-    if (old.cookie == cookie && !old.closing()) return SendWelcome(&old, now_ns);
+    if (old.cookie == cookie && old.key == handshake_key_ && !old.closing())
+      return SendWelcome(&old, now_ns);
     Log(spdlog::level::info, "session " + std::to_string(old.id) + " replaced by a new one");
     Remove(old.id);
   }
@@ -266,6 +274,14 @@ void SessionManager::OnConnect(const asio::ip::udp::endpoint& from, size_t size,
                   now_ns);
   }
   const protocol::Hello& hello = connect.hello;
+  // A client's own key grants the roles its credential names.
+  if (handshake_key_ && handshake_key_->credential &&
+      !(handshake_key_->credential->roles & (uint32_t{1} << static_cast<unsigned>(hello.role)))) {
+    return Reject(from, size, wire::RejectReason::RoleUnavailable,
+                  std::string("this client's credential does not grant the role ") +
+                      wire::EnumNameRole(hello.role),
+                  now_ns);
+  }
   if (hello.role == wire::Role::Haptic &&
       !(hello.device_limits.max_force_n() > 0 && hello.device_limits.max_stiffness_n_per_m() > 0)) {
     return Reject(from, size, wire::RejectReason::BadRequest,
@@ -274,10 +290,12 @@ void SessionManager::OnConnect(const asio::ip::udp::endpoint& from, size_t size,
   // The sealed mode: the session's keys from the exchange (the client's public key rides in
   // its Connect, the server's goes back in the Welcome).
   std::optional<SessionSealing> sealing;
-  if (handshake_sealer_) {
+  if (handshake_key_) {
     const protocol::KeyPair pair = protocol::KeyPair::Generate();
     sealing.emplace().public_key = pair.public_key;
-    if (!protocol::ServerSessionKeys(pair, connect.public_key, *config_.key, &sealing->keys)) {
+    sealing->key = handshake_key_;
+    if (!protocol::ServerSessionKeys(pair, connect.public_key, handshake_key_->key,
+                                     &sealing->keys)) {
       return Reject(from, size, wire::RejectReason::BadRequest,
                     "the sealed mode needs the client's public key in its Connect", now_ns);
     }
@@ -316,6 +334,9 @@ Session* SessionManager::Open(const asio::ip::udp::endpoint& from, const Cookie&
   s.role = hello.role;
   s.name = std::string(hello.client_name.view());
   s.grants = grants;
+  // Commands: a client's own credential says which; otherwise [authority] by role.
+  const ClientCredential* credential = sealing && sealing->key ? sealing->key->credential : nullptr;
+  s.commands = credential ? credential->commands : authority_.GrantedTo(hello.role);
   s.probe_slot = slot;
   s.guard = config_.force;
   s.guard.max_force_n =
@@ -327,6 +348,7 @@ Session* SessionManager::Open(const asio::ip::udp::endpoint& from, const Cookie&
       std::min(config_.probe.coupling.damping_n_s_per_m,
                static_cast<double>(hello.device_limits.max_damping_n_s_per_m()));
   if (sealing) {
+    s.key = sealing->key;
     s.sealer = protocol::SessionSealer(id, sealing->keys);
     s.public_key = sealing->public_key;
   }
@@ -348,9 +370,11 @@ Session* SessionManager::Open(const asio::ip::udp::endpoint& from, const Cookie&
     sim_->probe_slot(slot).Publish();
   }
   ++counters_.sessions_opened;
-  Log(spdlog::level::info,
-      "session " + std::to_string(id) + " opened: " + wire::EnumNameRole(s.role) + " \"" + s.name +
-          "\" from " + Describe(from) + (slot >= 0 ? ", probe " + std::to_string(slot) : ""));
+  Log(spdlog::level::info, "session " + std::to_string(id) +
+                               " opened: " + wire::EnumNameRole(s.role) + " \"" + s.name +
+                               "\" from " + Describe(from) +
+                               (credential ? " with the credential of " + credential->name : "") +
+                               (slot >= 0 ? ", probe " + std::to_string(slot) : ""));
   SendWelcome(&s, now_ns);
   return &s;
 }
@@ -409,7 +433,7 @@ void SessionManager::SendWelcome(Session* s, int64_t now_ns) {
   w.warn_after_ms = static_cast<uint32_t>(config_.sessions.warn_after_ms);
   w.drop_after_ms = static_cast<uint32_t>(config_.sessions.drop_after_ms);
   w.server_name.Assign(config_.sessions.server_name);
-  if (handshake_sealer_) w.public_key.Assign(s->public_key);
+  if (s->key) w.public_key.Assign(s->public_key);
   w.tool = ToWire(config_.probe.tool);
   const Vec3& gravity = scene_->scene().config.boundary.gravity_m_per_s2;
   w.gravity_m_per_s2 = ToWire(gravity);
@@ -627,7 +651,7 @@ void SessionManager::OnMissingChunks(Session* s, const protocol::MissingChunks& 
 
 void SessionManager::OnCommand(Session* s, const protocol::Command& m, int64_t now_ns) {
   if (const std::optional<CommandRefusal> refused =
-          authority_.Check(s->role, m.kind, &s->command_rate, now_ns)) {
+          authority_.Check(s->commands, m.kind, &s->command_rate, now_ns)) {
     ++(refused->code == wire::ErrorCode::NotAllowed ? counters_.commands_not_allowed
                                                     : counters_.commands_rate_limited);
     return SendResult(s->id, m.command_id, refused->code,

@@ -110,6 +110,7 @@ class SessionManager {
               const std::string& detail, int64_t now_ns);
   StreamGrants Grant(wire::Role role, std::span<const wire::StreamRate> wanted) const;
   struct SessionSealing {
+    const KeyRing::Entry* key = nullptr;  // the key the handshake opened with
     protocol::SessionKeys keys;
     protocol::PublicKey public_key{};  // the server's, for the Welcome
   };
@@ -166,9 +167,12 @@ class SessionManager {
   protocol::Datagram in_;   // the datagram being handled
   protocol::Datagram out_;  // scratch for the one being sent
 
-  // The sealed mode (security.key_file): the handshake's key, and room to open and seal in.
-  // The opened datagram is decoded in place: aligned as a receive buffer is.
-  std::optional<protocol::HandshakeSealer> handshake_sealer_;
+  // The sealed mode (security.key_file, [[security.client]]): the keys a handshake may open
+  // with, the one that opened the handshake datagram being handled (its replies are sealed
+  // with it), and room to open and seal in. The opened datagram is decoded in place: aligned
+  // as a receive buffer is.
+  KeyRing keys_;
+  const KeyRing::Entry* handshake_key_ = nullptr;
   // The nonce of the sealed handshake datagram being handled (OpenSealed), and the nonces of
   // the sealed Hellos answered within the freshness window: each is answered once.
   std::array<uint8_t, protocol::kHandshakeNonceBytes> handshake_nonce_{};

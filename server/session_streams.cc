@@ -27,8 +27,13 @@ void Reschedule(int64_t* next_ns, float hz, int64_t now_ns) {
 
 std::span<const uint8_t> SessionManager::Sealed(Session* s, std::span<const uint8_t> plain,
                                                 SealWith seal) {
-  if (!handshake_sealer_ || plain.empty()) return plain;
-  if (seal == SealWith::kHandshakeKey) return handshake_sealer_->Seal(plain, sealed_);
+  if (keys_.empty() || plain.empty()) return plain;
+  if (seal == SealWith::kHandshakeKey) {
+    // A session's Welcome under the key its handshake opened with; an answer before the
+    // session under the key of the datagram it answers.
+    const KeyRing::Entry* key = s ? s->key : handshake_key_;
+    return key ? key->sealer.Seal(plain, sealed_) : std::span<const uint8_t>();
+  }
   return s->sealer.Seal(plain, sealed_);
 }
 

@@ -7,6 +7,7 @@ add_executable(hapfem_reliability_tests
   authority_test.cc
   bad_input_test.cc
   budget_test.cc
+  credentials_test.cc
   fault_matrix_test.cc
   fault_proxy_test.cc
   flood_test.cc

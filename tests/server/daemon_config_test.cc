@@ -42,5 +42,46 @@ TEST(DaemonConfigTest, AnAddressOthersCanReachNeedsAKey) {
                             ": the key file may be read by others than its owner (chmod 600 it)");
 }
 
+TEST(DaemonConfigTest, EachClientNeedsANameAKeyOfItsOwnAndARole) {
+  const hapfem::testing::TempDir dir;
+  const auto key_file = [&](const std::string& name, char digit) {
+    const std::string path = dir.Write(name, std::string(64, digit) + "\n").string();
+    chmod(path.c_str(), 0600);
+    return path;
+  };
+  const std::string a = key_file("a.key", '1'), b = key_file("b.key", '2');
+  const auto client = [](const std::string& name, const std::string& key, const std::string& rest) {
+    return "[[security.client]]\nname = \"" + name + "\"\nkey_file = \"" + key + "\"\n" + rest;
+  };
+  const std::string viewer = "roles = [\"viewer\"]\n";
+  EXPECT_EQ(Error(client("lab", a, viewer + "commands = [\"Pause\"]\n") + client("rig", b, viewer)),
+            "no error");
+  EXPECT_EQ(Error(client("lab", a, viewer) + client("lab", b, viewer)),
+            "d.toml:6: security.client[1].name: \"lab\" names another client too");
+  EXPECT_EQ(Error(client("lab", a, viewer) + client("rig", a, viewer)),
+            "d.toml:7: security.client[1].key_file: the same key as another client's or "
+            "security.key_file: each client needs a key of its own");
+  EXPECT_EQ(Error(client("lab", a, "")),
+            "d.toml: security.client[0].roles: a client needs at least one role (haptic, "
+            "viewer, observer, load_test)");
+  EXPECT_EQ(Error(client("lab", a, "roles = [\"admin\"]\n")),
+            "d.toml:4: security.client[0].roles = \"admin\": must be a list of haptic, viewer, "
+            "observer, load_test");
+  EXPECT_EQ(Error(client("lab", a, viewer + "commands = [\"Reboot\"]\n")),
+            "d.toml:5: security.client[0].commands = \"Reboot\": must be a list of Reset, "
+            "Pause, Resume, StartRecording, StopRecording, LoadScene, InjectStall, InjectNaN");
+  // With clients only, the daemon is sealed: it may listen beyond loopback.
+  EXPECT_EQ(Error(client("lab", a, viewer) + "[network]\nbind_address = \"0.0.0.0\"\n"),
+            "no error");
+  const DaemonConfig c = ParseDaemonConfig(
+      client("lab", a, viewer + "commands = [\"Pause\"]\n") + testing::kSmallBeamScene, "d.toml",
+      "/tmp");
+  ASSERT_EQ(c.clients.size(), 1u);
+  EXPECT_EQ(c.clients[0].name, "lab");
+  EXPECT_EQ(c.clients[0].roles, 1u << static_cast<unsigned>(wire::Role::Viewer));
+  EXPECT_EQ(c.clients[0].commands, AuthoritySettings::Bit(wire::CommandKind::Pause));
+  EXPECT_TRUE(c.sealed());
+}
+
 }  // namespace
 }  // namespace hapfem::server

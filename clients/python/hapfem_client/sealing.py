@@ -18,7 +18,7 @@ except ImportError:  # pragma: no cover - only the sealed mode needs it
 
 MAGIC = b"HFSL"
 HANDSHAKE, SESSION = 1, 2
-HEADER_BYTES = 13            # magic, kind, session id
+HEADER_BYTES = 13            # magic, kind, id (session id, or a handshake's key id)
 HANDSHAKE_NONCE_BYTES = 24
 SESSION_NONCE_BYTES = 8      # the counter, little-endian; the AEAD's nonce is it + 4 zeros
 TAG_BYTES = 16
@@ -69,18 +69,31 @@ def read_header(data):
     return data[4], struct.unpack_from("<Q", data, 5)[0]
 
 
+def _kdf(pre_shared_key, subkey_id, length):
+    """crypto_kdf_derive_from_key(length, subkey_id, "hapfemHS", pre_shared_key)."""
+    _need_nacl()
+    salt = struct.pack("<Q", subkey_id) + bytes(8)
+    person = _KDF_CONTEXT + bytes(8)
+    return _sodium.crypto_generichash_blake2b_salt_personal(
+        b"", digest_size=length, key=pre_shared_key, salt=salt, person=person)
+
+
+def key_id(pre_shared_key):
+    """The key's id in the sealed handshake header (protocol::KeyId): subkey 2, never 0."""
+    kid = struct.unpack_from("<Q", _kdf(pre_shared_key, 2, 16))[0]
+    return kid or 1
+
+
 class HandshakeSealer:
-    """XChaCha20-Poly1305 under crypto_kdf(pre-shared key, 1, "hapfemHS"), a random nonce."""
+    """XChaCha20-Poly1305 under crypto_kdf(pre-shared key, 1, "hapfemHS"), a random nonce,
+    the key's id in the header."""
 
     def __init__(self, pre_shared_key):
-        _need_nacl()
-        salt = struct.pack("<Q", 1) + bytes(8)
-        person = _KDF_CONTEXT + bytes(8)
-        self._key = _sodium.crypto_generichash_blake2b_salt_personal(
-            b"", digest_size=32, key=pre_shared_key, salt=salt, person=person)
+        self._key = _kdf(pre_shared_key, 1, 32)
+        self._key_id = key_id(pre_shared_key)
 
     def seal(self, plain):
-        ad = _header(HANDSHAKE, 0) + os.urandom(HANDSHAKE_NONCE_BYTES)
+        ad = _header(HANDSHAKE, self._key_id) + os.urandom(HANDSHAKE_NONCE_BYTES)
         return ad + _sodium.crypto_aead_xchacha20poly1305_ietf_encrypt(
             plain, ad, ad[HEADER_BYTES:], self._key)
 
