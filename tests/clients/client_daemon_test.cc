@@ -373,6 +373,7 @@ TEST(ClientDaemonTest, TheForceBeginsWhereTheSameTicksFrameShowsTheSurface) {
   models.reserve(4000);
   auto next = std::chrono::steady_clock::now();
   std::optional<Model> onset;
+  size_t looked_at = 0;  // models already looked at: each is looked at once
   for (int i = 0; i < 3000 && !onset; ++i) {
     protocol::ProbePose pose;
     pose.pose = wire::Pose(
@@ -383,8 +384,8 @@ TEST(ClientDaemonTest, TheForceBeginsWhereTheSameTicksFrameShowsTheSurface) {
     next += std::chrono::milliseconds(1);
     std::this_thread::sleep_until(next);
     std::lock_guard lock(mutex);
-    for (const Model& m : models)
-      if (m.force_n > 0 && !onset) onset = m;
+    for (; looked_at < models.size() && !onset; ++looked_at)
+      if (models[looked_at].force_n > 0) onset = models[looked_at];
   }
   ASSERT_TRUE(onset) << "no force in 3 s of lowering";
   // The same tick's frame (a frame may be lost on the way: then the nearest within 2 ticks,
