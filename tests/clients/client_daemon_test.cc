@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <deque>
@@ -313,7 +314,8 @@ double GapToFrame(const SurfaceMesh& mesh, const std::vector<float>& frame,
 // at x = 0.2 m. The force begins when the sphere touches the surface of the frame of the same
 // tick, within 0.1 mm (a tick's travel is 10 um). The frames come every tick here
 // (frames.max_rate_hz = 1000); a client comparing a contact model with an older frame of a
-// beam still settling (alpha = 2/s) sees it begin up to millimetres off.
+// beam still settling (alpha = 2/s) sees it begin up to millimetres off. The sphere is lowered
+// once the beam has settled, and every model up to the onset is held against its tick's frame.
 TEST(ClientDaemonTest, TheForceBeginsWhereTheSameTicksFrameShowsTheSurface) {
   // The default config, with a free metrics port and a frame every tick.
   std::ifstream in(HAPFEM_DEFAULT_CONFIG);
@@ -328,19 +330,20 @@ TEST(ClientDaemonTest, TheForceBeginsWhereTheSameTicksFrameShowsTheSurface) {
   constexpr double kRadius = 0.02, kX = 0.2, kSpeed = 0.01;  // the default [probe], m, m/s
 
   std::mutex mutex;
-  std::map<uint64_t, std::vector<float>> frames;  // by tick, the newest 200
+  std::map<uint64_t, std::vector<float>> frames;  // by tick, the newest 500
   ClientSettings vs = SettingsFor(daemon, wire::Role::Viewer);
   vs.connection.fetch_mesh = true;
   vs.connection.streams = {wire::StreamRate(wire::Stream::VertexFrames, 1000.0f)};
   vs.events.on_frame = [&](uint32_t, uint64_t tick, std::span<const float> p) {
     std::lock_guard lock(mutex);
     frames[tick].assign(p.begin(), p.end());
-    if (frames.size() > 200) frames.erase(frames.begin());
+    if (frames.size() > 500) frames.erase(frames.begin());
   };
   struct Model {
     uint64_t tick;
     Eigen::Vector3d position_m;
     double force_n;
+    uint32_t flags;
   };
   std::vector<Model> models;
   ClientSettings hs = SettingsFor(daemon, wire::Role::Haptic);
@@ -348,8 +351,8 @@ TEST(ClientDaemonTest, TheForceBeginsWhereTheSameTicksFrameShowsTheSurface) {
     const wire::Vec3& p = m.model.pose.position_m();
     const wire::Vec3& f = m.model.force_n;
     std::lock_guard lock(mutex);
-    models.push_back(
-        {m.model.sim_tick, Eigen::Vector3d(p.x(), p.y(), p.z()), std::hypot(f.x(), f.y(), f.z())});
+    models.push_back({m.model.sim_tick, Eigen::Vector3d(p.x(), p.y(), p.z()),
+                      std::hypot(f.x(), f.y(), f.z()), m.model.flags});
   };
   Client viewer(vs), haptic(hs);
   ASSERT_TRUE(viewer.Connect());
@@ -361,47 +364,95 @@ TEST(ClientDaemonTest, TheForceBeginsWhereTheSameTicksFrameShowsTheSurface) {
     mesh = viewer.mesh();
   }
   ASSERT_TRUE(mesh && !frame.empty());
-  std::this_thread::sleep_for(std::chrono::seconds(2));  // the sag's first swings
-  viewer.CopyFrame(&frame);
-  // From 5 mm above the surface (as the newest frame shows it), one pose per millisecond.
-  const Eigen::Vector3d above(kX, 0.0, 0.0);
-  double start_z = 0.1;
-  for (double z = 0.1; z > -0.05; z -= 1e-4) {
-    if (GapToFrame(*mesh, frame, Eigen::Vector3d(kX, 0, z), kRadius) < 0.005) break;
-    start_z = z;
-  }
-  models.reserve(4000);
+  // One pose per millisecond, as a device sends them: first held 6 cm above the beam (the session
+  // stays alive and the guard arms), then lowered.
   auto next = std::chrono::steady_clock::now();
-  std::optional<Model> onset;
-  size_t looked_at = 0;  // models already looked at: each is looked at once
-  for (int i = 0; i < 3000 && !onset; ++i) {
+  const auto send_pose_and_wait = [&](double z_m, double vz_m_per_s) {
     protocol::ProbePose pose;
-    pose.pose = wire::Pose(
-        wire::Vec3(static_cast<float>(kX), 0.0f, static_cast<float>(start_z - kSpeed * 1e-3 * i)),
-        wire::Quat(1, 0, 0, 0));
-    pose.linear_velocity_m_per_s = wire::Vec3(0, 0, static_cast<float>(-kSpeed));
+    pose.pose = wire::Pose(wire::Vec3(static_cast<float>(kX), 0.0f, static_cast<float>(z_m)),
+                           wire::Quat(1, 0, 0, 0));
+    pose.linear_velocity_m_per_s = wire::Vec3(0, 0, static_cast<float>(vz_m_per_s));
     haptic.SendPose(pose);
     next += std::chrono::milliseconds(1);
     std::this_thread::sleep_until(next);
+  };
+  // The top of the beam under the sphere, as the newest frame shows it, every 50 ms, until the
+  // sag's swings (from 13 mm, period 0.4 s) are below 0.2 mm over half a second: a beam still
+  // swinging by millimetres rises into the sphere faster than it is lowered, deeper than the
+  // guard arms at. About 5 s; longer on a loaded machine, whose loop runs behind the clock.
+  const auto top_of_beam_m = [&] {
+    viewer.CopyFrame(&frame);
+    return 0.1 - kRadius - GapToFrame(*mesh, frame, Eigen::Vector3d(kX, 0, 0.1), kRadius);
+  };
+  std::deque<double> tops;
+  const auto settle_by = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  for (;;) {
+    for (int ms = 0; ms < 50; ++ms) send_pose_and_wait(0.1, 0.0);
+    tops.push_back(top_of_beam_m());
+    if (tops.size() > 10) tops.pop_front();
+    const auto [low, high] = std::minmax_element(tops.begin(), tops.end());
+    if (tops.size() == 10 && *high - *low < 2e-4) break;
+    ASSERT_LT(std::chrono::steady_clock::now(), settle_by)
+        << "the beam still swings by " << (*high - *low) * 1e3 << " mm";
+  }
+  // Lowered at 1 cm/s from 5 mm above the highest of them.
+  const double start_z = *std::max_element(tops.begin(), tops.end()) + kRadius + 0.005;
+  {
+    std::lock_guard lock(mutex);
+    models.clear();
+  }
+  std::optional<size_t> onset;  // index of the first model with a force
+  size_t looked_at = 0;         // models already looked at: each is looked at once
+  for (int i = 0; i < 3000 && !onset; ++i) {
+    send_pose_and_wait(start_z - kSpeed * 1e-3 * i, -kSpeed);
     std::lock_guard lock(mutex);
     for (; looked_at < models.size() && !onset; ++looked_at)
-      if (models[looked_at].force_n > 0) onset = models[looked_at];
+      if (models[looked_at].force_n > 0) onset = looked_at;
   }
-  ASSERT_TRUE(onset) << "no force in 3 s of lowering";
-  // The same tick's frame (a frame may be lost on the way: then the nearest within 2 ticks,
-  // the beam and the sphere moving by micrometres in between).
-  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));  // the onset tick's frame
   std::lock_guard lock(mutex);
-  auto at = frames.find(onset->tick);
-  for (uint64_t off = 1; off <= 2 && at == frames.end(); ++off) {
-    at = frames.find(onset->tick - off);
-    if (at == frames.end()) at = frames.find(onset->tick + off);
+  if (!onset) {
+    std::string flags;  // how many models said each flag
+    for (const wire::ContactFlags f : wire::EnumValuesContactFlags()) {
+      const auto said = std::count_if(models.begin(), models.end(), [&](const Model& m) {
+        return (m.flags & static_cast<uint32_t>(f)) != 0;
+      });
+      flags += std::string(" ") + wire::EnumNameContactFlags(f) + " " + std::to_string(said);
+    }
+    FAIL() << "no force in 3 s of lowering: " << models.size() << " models, the last at "
+           << (models.empty() ? 0.0 : models.back().position_m.z()) << " m, from " << start_z
+           << " m; flags:" << flags;
   }
-  ASSERT_TRUE(at != frames.end()) << "no frame within 2 ticks of tick " << onset->tick;
-  const double gap = GapToFrame(*mesh, at->second, onset->position_m, kRadius);
-  std::cout << "force " << onset->force_n << " N begins at tick " << onset->tick << ", the sphere "
-            << gap * 1e3 << " mm from the surface of tick " << at->first << "\n";
-  EXPECT_LT(std::abs(gap), 1e-4);
+  // Each model against the same tick's frame (a frame may be lost on the way: then the nearest
+  // within 2 ticks, the beam and the sphere moving by micrometres in between). No model before
+  // the onset is more than 0.1 mm inside its surface, and the onset is not more than 0.1 mm
+  // outside it. A loaded machine may deliver a burst of poses at once, so the server's pose can
+  // jump by more than a tick's 10 um; the two bounds hold whatever the jump.
+  const auto gap_at = [&](const Model& m) -> std::optional<double> {
+    auto at = frames.find(m.tick);
+    for (uint64_t off = 1; off <= 2 && at == frames.end(); ++off) {
+      at = frames.find(m.tick - off);
+      if (at == frames.end()) at = frames.find(m.tick + off);
+    }
+    if (at == frames.end()) return std::nullopt;
+    return GapToFrame(*mesh, at->second, m.position_m, kRadius);
+  };
+  const Model& first = models[*onset];
+  const std::optional<double> onset_gap = gap_at(first);
+  ASSERT_TRUE(onset_gap) << "no frame within 2 ticks of tick " << first.tick;
+  std::optional<double> last_free_gap;  // of the force-free model just before the onset
+  for (size_t m = 0; m < *onset; ++m) {
+    const std::optional<double> gap = gap_at(models[m]);
+    if (!gap) continue;  // older than the frames kept
+    EXPECT_GT(*gap, -1e-4) << "no force at tick " << models[m].tick << ", " << *gap * 1e3
+                           << " mm into its surface";
+    last_free_gap = gap;
+  }
+  std::cout << "force " << first.force_n << " N begins at tick " << first.tick << ", the sphere "
+            << *onset_gap * 1e3 << " mm from its surface; the model before it "
+            << (last_free_gap ? *last_free_gap * 1e3 : std::nan("")) << " mm\n";
+  EXPECT_LT(*onset_gap, 1e-4);
+  EXPECT_TRUE(last_free_gap) << "no force-free model with its frame before the onset";
 }
 
 }  // namespace
