@@ -23,6 +23,7 @@ add_library(hapfem_server STATIC
   http_server.cc
   latency_histogram.cc
   logging.cc
+  mesh_transfer.cc
   metrics_page.cc
   process_metrics.cc
   net_counters.cc
@@ -38,6 +39,7 @@ add_library(hapfem_server STATIC
   session_manager.cc
   session_streams.cc
   simulation.cc
+  stream_schedule.cc
   tick_schedule.cc
 )
 add_dependencies(hapfem_server hapfem_recording_generated)

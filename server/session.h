@@ -6,7 +6,6 @@
 #include <array>
 #include <cstdint>
 #include <string>
-#include <vector>
 
 #include <asio/ip/udp.hpp>
 
@@ -17,7 +16,9 @@
 #include "server/cookie_jar.h"
 #include "server/force_guard.h"
 #include "server/key_ring.h"
+#include "server/mesh_transfer.h"
 #include "server/rate_limiter.h"
+#include "server/stream_schedule.h"
 
 namespace hapfem::server {
 
@@ -29,11 +30,6 @@ using protocol::SequenceNewer;
 /// sealed as a handshake, also when it is repeated: the client has no session keys before it
 /// reads the server's public key in it.
 inline constexpr uint32_t kWelcomeSequence = 2;
-
-/// Granted stream rates, Hz (0: not sent).
-struct StreamGrants {
-  float contact_models_hz = 0, proxy_states_hz = 0, vertex_frames_hz = 0, stats_hz = 0;
-};
 
 /// Per-session datagram counts (the /metrics labels them by session).
 struct SessionCounters {
@@ -49,7 +45,6 @@ struct Session {
   Cookie cookie{};
   wire::Role role = wire::Role::Observer;
   std::string name;
-  StreamGrants grants;
   uint32_t commands = 0;     // the commands it may send (AuthoritySettings::Bit), fixed at Connect
   int probe_slot = -1;       // the simulation's probe slot, for sessions that send poses
   ForceGuardSettings guard;  // the server's force limits, clamped to the device's
@@ -78,21 +73,10 @@ struct Session {
   uint32_t newest_answered_pose = 0;  // the newest pose a contact model was sent for
 
   // Streams.
-  int64_t next_proxy_ns = 0, next_frame_ns = 0, next_stats_ns = 0;
+  StreamSchedule streams;  // the granted rates and when each timed stream is next due
   uint32_t frame_id = 0;
   uint64_t body_resets_reported = 0;  // TickOutput::body_resets as of the last contact model
-  // Mesh parts still to send, per part (RestPositions, Triangles): one flag per chunk.
-  uint32_t mesh_version = 0;
-  std::array<std::vector<uint8_t>, 2> chunks_pending;
-  std::array<size_t, 2> chunks_pending_count{};
-  /// Drops the mesh transfer in progress (the scene changed, or a new one starts).
-  void ForgetMeshTransfer(uint32_t new_mesh_version) {
-    for (int p = 0; p < 2; ++p) {
-      chunks_pending[p].clear();
-      chunks_pending_count[p] = 0;
-    }
-    mesh_version = new_mesh_version;
-  }
+  MeshTransfer mesh;                  // the mesh chunks still to send
 
   // Leaving: Goodbye is sent wire::kGoodbyeCount times, kGoodbyeSpacingNs apart, then the
   // session is removed.

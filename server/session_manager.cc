@@ -333,7 +333,6 @@ Session* SessionManager::Open(const asio::ip::udp::endpoint& from, const Cookie&
   s.cookie = cookie;
   s.role = hello.role;
   s.name = std::string(hello.client_name.view());
-  s.grants = grants;
   // Commands: a client's own credential says which; otherwise [authority] by role.
   const ClientCredential* credential = sealing && sealing->key ? sealing->key->credential : nullptr;
   s.commands = credential ? credential->commands : authority_.GrantedTo(hello.role);
@@ -356,7 +355,7 @@ Session* SessionManager::Open(const asio::ip::udp::endpoint& from, const Cookie&
   s.newest_received = in_.envelope;
   s.newest_received_ns = now_ns;
   s.last_received_ns = s.last_sent_ns = s.newest_pose_ns = now_ns;
-  s.next_proxy_ns = s.next_frame_ns = s.next_stats_ns = now_ns;
+  s.streams.Start(grants, now_ns);
   s.body_resets_reported = tick_.body_resets;
   session_of_peer_[from] = id;
   if (slot >= 0) {
@@ -381,34 +380,8 @@ Session* SessionManager::Open(const asio::ip::udp::endpoint& from, const Cookie&
 
 StreamGrants SessionManager::Grant(wire::Role role,
                                    std::span<const wire::StreamRate> wanted) const {
-  const bool haptic = role == wire::Role::Haptic, load = role == wire::Role::LoadTest;
-  const bool viewer = role == wire::Role::Viewer;
-  const auto tick = static_cast<float>(config_.tick_rate_hz);
-  const auto display = static_cast<float>(config_.frames.max_rate_hz);
-  constexpr float kMaxStatsHz = 10;
-  StreamGrants g;
-  if (haptic) g.contact_models_hz = tick;  // the haptic contract: a model every tick
-  for (const wire::StreamRate& r : wanted) {
-    // Not a positive finite rate: not sent; below the slowest rate: at the slowest rate.
-    const float hz = std::isfinite(r.rate_hz()) && r.rate_hz() > 0
-                         ? std::max(r.rate_hz(), wire::kSlowestStreamHz)
-                         : 0.0f;
-    switch (r.stream()) {
-      case wire::Stream::ContactModels:
-        if (load) g.contact_models_hz = hz > 0 ? tick : 0;
-        break;
-      case wire::Stream::ProxyStates:
-        g.proxy_states_hz = std::min(hz, display);
-        break;
-      case wire::Stream::VertexFrames:
-        if (viewer || load) g.vertex_frames_hz = std::min(hz, display);
-        break;
-      case wire::Stream::Stats:
-        g.stats_hz = std::min(hz, kMaxStatsHz);
-        break;
-    }
-  }
-  return g;
+  return GrantStreams(role, wanted, static_cast<float>(config_.tick_rate_hz),
+                      static_cast<float>(config_.frames.max_rate_hz));
 }
 
 void SessionManager::SendWelcome(Session* s, int64_t now_ns) {
@@ -421,7 +394,7 @@ void SessionManager::SendWelcome(Session* s, int64_t now_ns) {
   auto& w = Compose<protocol::Welcome>();
   w.session_id = s->id;
   w.tick_rate_hz = static_cast<float>(config_.tick_rate_hz);
-  const StreamGrants& g = s->grants;
+  const StreamGrants& g = s->streams.grants();
   for (auto [stream, hz] : {std::pair{wire::Stream::ContactModels, g.contact_models_hz},
                             {wire::Stream::ProxyStates, g.proxy_states_hz},
                             {wire::Stream::VertexFrames, g.vertex_frames_hz},
@@ -561,8 +534,9 @@ void SessionManager::OnControl(Session* s, int64_t now_ns) {
   s->control_in.Advance();
   s->ack_owed_since_ns = now_ns;
   if (const auto* m = std::get_if<protocol::Subscribe>(&in_.message)) {
-    s->grants = Grant(s->role, {m->streams.data(), m->streams.size()});
-    if (s->probe_slot < 0) s->grants.contact_models_hz = 0;  // a probe is held from the hello
+    StreamGrants grants = Grant(s->role, {m->streams.data(), m->streams.size()});
+    if (s->probe_slot < 0) grants.contact_models_hz = 0;  // a probe is held from the hello
+    s->streams.Regrant(grants);
   } else if (const auto* r = std::get_if<protocol::MeshRequest>(&in_.message)) {
     if (r->object_id != scene_->summary().object_id) {
       SendError(s, wire::ErrorCode::BadValue, "no object " + std::to_string(r->object_id),
@@ -622,31 +596,19 @@ void SessionManager::OnProbePose(Session* s, const protocol::ProbePose& pose, in
 
 void SessionManager::OnMeshRequest(Session* s, wire::MeshPart part) {
   const protocol::ObjectSummary& o = scene_->summary();
-  const int p = part == wire::MeshPart::RestPositions ? 0 : 1;
-  const int count = p == 0 ? static_cast<int>(o.vertex_count) : static_cast<int>(o.triangle_count);
-  const int per = p == 0 ? protocol::kRestVerticesPerChunk : protocol::kTrianglesPerChunk;
-  if (s->mesh_version != o.mesh_version) s->ForgetMeshTransfer(o.mesh_version);
-  // One transfer of a part at a time: a request while it is on its way changes nothing
-  // (MissingChunks asks for what did not arrive).
-  if (s->chunks_pending_count[p] > 0) return;
-  s->chunks_pending[p].assign(protocol::ChunkCount(count, per), 1);
-  s->chunks_pending_count[p] = s->chunks_pending[p].size();
+  const bool rest = part == wire::MeshPart::RestPositions;
+  const int count = rest ? static_cast<int>(o.vertex_count) : static_cast<int>(o.triangle_count);
+  const int per = rest ? protocol::kRestVerticesPerChunk : protocol::kTrianglesPerChunk;
+  s->mesh.Request(o.mesh_version, part, protocol::ChunkCount(count, per));
 }
 
 void SessionManager::OnMissingChunks(Session* s, const protocol::MissingChunks& m) {
-  if (m.object_id != scene_->summary().object_id || m.mesh_version != s->mesh_version ||
+  // About another mesh: the client will see the newer version in the frames.
+  if (m.object_id != scene_->summary().object_id ||
       m.mesh_version != scene_->summary().mesh_version) {
-    return;  // about another mesh: the client will see the newer version in the frames
+    return;
   }
-  const int p = m.part == wire::MeshPart::RestPositions ? 0 : 1;
-  std::vector<uint8_t>& pending = s->chunks_pending[p];
-  size_t& count = s->chunks_pending_count[p];
-  for (uint16_t index : m.chunk_indices) {
-    if (index < pending.size() && !pending[index]) {
-      pending[index] = 1;
-      ++count;
-    }
-  }
+  s->mesh.Missing(m.mesh_version, m.part, {m.chunk_indices.data(), m.chunk_indices.size()});
 }
 
 void SessionManager::OnCommand(Session* s, const protocol::Command& m, int64_t now_ns) {

@@ -14,15 +14,6 @@ constexpr int64_t kErrorSpacingNs = 2'000'000'000;  // one Error per 2 s per ses
 constexpr int64_t kAckDelayNs = 1'000'000;          // a Pong carries an owed ack after this
 constexpr int64_t kShutdownRampTimeoutNs = 500'000'000;
 
-// A granted rate is positive and at least the slowest (SessionManager::Grant): the period is
-// at most 100 s, far inside int64.
-int64_t PeriodNs(float hz) { return static_cast<int64_t>(1e9 / hz); }
-
-// Advances a stream's schedule by one period, or to now if it fell behind by more than one.
-void Reschedule(int64_t* next_ns, float hz, int64_t now_ns) {
-  *next_ns = std::max(*next_ns + PeriodNs(hz), now_ns);
-}
-
 }  // namespace
 
 std::span<const uint8_t> SessionManager::Sealed(Session* s, std::span<const uint8_t> plain,
@@ -165,27 +156,20 @@ void SessionManager::SendTickStreams(int64_t now_ns) {
   bool frame_taken = false;
   for (auto& [id, s] : sessions_) {
     if (s.closing()) continue;
-    if (s.probe_slot >= 0 && s.grants.contact_models_hz > 0) {
+    if (s.probe_slot >= 0 && s.streams.TakeDue(wire::Stream::ContactModels, now_ns)) {
       const ProbeOutput& p = tick_.probes[s.probe_slot];
       if (p.session_id == s.id && p.pose_sequence != 0) SendContactModel(&s, p, now_ns);
     }
-    if (s.grants.proxy_states_hz > 0 && now_ns >= s.next_proxy_ns) {
-      SendProxyStates(&s, now_ns);
-      Reschedule(&s.next_proxy_ns, s.grants.proxy_states_hz, now_ns);
-    }
-    if (s.grants.vertex_frames_hz > 0 && now_ns >= s.next_frame_ns) {
+    if (s.streams.TakeDue(wire::Stream::ProxyStates, now_ns)) SendProxyStates(&s, now_ns);
+    if (s.streams.TakeDue(wire::Stream::VertexFrames, now_ns)) {
       if (!frame_taken) {
         scene_->frames().Update();  // this thread is the buffer's only reader
         frame_taken = true;
       }
       const SurfaceFrame& frame = scene_->frames().read_slot();
       if (frame.tick >= 0) SendFrame(&s, frame, now_ns);
-      Reschedule(&s.next_frame_ns, s.grants.vertex_frames_hz, now_ns);
     }
-    if (s.grants.stats_hz > 0 && now_ns >= s.next_stats_ns) {
-      SendStats(&s, now_ns);
-      Reschedule(&s.next_stats_ns, s.grants.stats_hz, now_ns);
-    }
+    if (s.streams.TakeDue(wire::Stream::Stats, now_ns)) SendStats(&s, now_ns);
     SendMeshChunks(&s, now_ns);
   }
 }
@@ -282,32 +266,27 @@ void SessionManager::SendStats(Session* s, int64_t now_ns) {
 }
 
 void SessionManager::SendMeshChunks(Session* s, int64_t now_ns) {
-  if (s->chunks_pending_count[0] + s->chunks_pending_count[1] == 0) return;
-  if (s->mesh_version != scene_->summary().mesh_version) {
+  if (s->mesh.pending() == 0) return;
+  if (s->mesh.mesh_version() != scene_->summary().mesh_version) {
     // The scene changed under the transfer: the client asks again for the new mesh.
-    s->ForgetMeshTransfer(scene_->summary().mesh_version);
+    s->mesh.Forget(scene_->summary().mesh_version);
     return;
   }
-  int budget = config_.frames.max_chunks_per_tick;
-  for (int p = 0; p < 2 && budget > 0 && BulkBudgetLeft(s, now_ns); ++p) {
-    std::vector<uint8_t>& pending = s->chunks_pending[p];
-    for (size_t i = 0; i < pending.size() && budget > 0 && BulkBudgetLeft(s, now_ns); ++i) {
-      if (!pending[i]) continue;
-      const uint64_t bytes_before = s->counters.bytes_out;
-      auto& c = Compose<protocol::MeshChunk>();
-      c.object_id = scene_->summary().object_id;
-      c.mesh_version = scene_->summary().mesh_version;
-      if (p == 0) {
-        protocol::FillRestPositionChunk(scene_->rest_positions_m(), static_cast<int>(i), &c);
-      } else {
-        protocol::FillTriangleChunk(scene_->triangles(), static_cast<int>(i), &c);
-      }
-      Transmit(s, wire::Channel::Mesh, now_ns);
-      s->bulk_budget.Spend(s->counters.bytes_out - bytes_before);
-      pending[i] = 0;
-      --s->chunks_pending_count[p];
-      --budget;
+  for (int budget = config_.frames.max_chunks_per_tick; budget > 0 && BulkBudgetLeft(s, now_ns);
+       --budget) {
+    const std::optional<MeshTransfer::Chunk> chunk = s->mesh.Take();
+    if (!chunk) return;
+    const uint64_t bytes_before = s->counters.bytes_out;
+    auto& c = Compose<protocol::MeshChunk>();
+    c.object_id = scene_->summary().object_id;
+    c.mesh_version = scene_->summary().mesh_version;
+    if (chunk->part == wire::MeshPart::RestPositions) {
+      protocol::FillRestPositionChunk(scene_->rest_positions_m(), chunk->index, &c);
+    } else {
+      protocol::FillTriangleChunk(scene_->triangles(), chunk->index, &c);
     }
+    Transmit(s, wire::Channel::Mesh, now_ns);
+    s->bulk_budget.Spend(s->counters.bytes_out - bytes_before);
   }
 }
 

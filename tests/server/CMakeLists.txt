@@ -4,9 +4,11 @@ add_executable(hapfem_server_tests
   daemon_config_test.cc
   force_guard_test.cc
   latency_histogram_test.cc
+  mesh_transfer_test.cc
   replay_test.cc
   replay_cache_test.cc
   simulation_test.cc
+  stream_schedule_test.cc
   tick_schedule_test.cc
   triple_buffer_test.cc
 )
