@@ -38,6 +38,7 @@ add_library(hapfem_server STATIC
   scene_runtime.cc
   session_manager.cc
   session_streams.cc
+  session_table.cc
   simulation.cc
   stream_schedule.cc
   tick_schedule.cc

@@ -19,6 +19,7 @@
 #include "server/mesh_transfer.h"
 #include "server/rate_limiter.h"
 #include "server/stream_schedule.h"
+#include "solver/proxy_contact.h"
 
 namespace hapfem::server {
 

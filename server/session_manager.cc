@@ -53,6 +53,8 @@ SessionManager::SessionManager(const DaemonConfig& config, Simulation* simulatio
       // Cookies are issued at most max_pending_handshakes per lifetime and remembered for two:
       // twice that many, in 4-way buckets at half load at most.
       cookies_used_(std::bit_ceil(static_cast<size_t>(config.sessions.max_pending_handshakes))),
+      sessions_({config.sessions.max_sessions, config.sessions.max_sessions_per_address,
+                 config.sessions.max_haptic_sessions}),
       scene_(simulation->current_scene()),
       loader_(config.scene_directory, config.contact, config.tick_rate_hz) {
   next_mesh_version_ = scene_->summary().mesh_version + 1;
@@ -79,13 +81,12 @@ void SessionManager::OnDatagram(const asio::ip::udp::endpoint& from, std::span<c
   ++counters_.received;
   counters_.bytes_in += bytes.size();
   const size_t received_size = bytes.size();  // what travelled (sealed, in the sealed mode)
-  const auto known = session_of_peer_.find(from);
-  if (known == session_of_peer_.end()) counters_.unvalidated_bytes_in += bytes.size();
+  Session* const peer = sessions_.FindByPeer(from);
+  if (!peer) counters_.unvalidated_bytes_in += bytes.size();
   // Budgets (docs/OPERATIONS.md "Sessions and limits"): a datagram from a session's address
   // and port is charged to that session once it authenticates (its session id, and in the
   // sealed mode its keys), so that no one else's traffic spends it; any other datagram to its
   // source address's budget for unauthenticated traffic, before any work is done on it.
-  Session* const peer = known == session_of_peer_.end() ? nullptr : &sessions_.at(known->second);
   if (!peer && !source_limiter_.Allow(from.address(), now_ns))
     return Drop(DropReason::kRateLimited);
 
@@ -112,7 +113,7 @@ void SessionManager::OnDatagram(const asio::ip::udp::endpoint& from, std::span<c
     }
   }
   if (!decoded.ok()) {
-    if (decoded.gate == wire::GateError::kVersion && known == session_of_peer_.end()) {
+    if (decoded.gate == wire::GateError::kVersion && !peer) {
       // Tell a client of another version which versions this server speaks (if that is
       // smaller than what it sent). The datagram is still counted as dropped.
       in_.envelope = {};
@@ -123,9 +124,9 @@ void SessionManager::OnDatagram(const asio::ip::udp::endpoint& from, std::span<c
     // a reliable Control one is consumed and acknowledged, so that it cannot wedge the stream.
     if (decoded.envelope_read && in_.envelope.session_id != 0 &&
         (keys_.empty() || in_.envelope.session_id == sealed_for)) {
-      const auto it = sessions_.find(in_.envelope.session_id);
-      if (it != sessions_.end() && it->second.peer == from && !it->second.closing()) {
-        RefuseInSession(&it->second, wire::ErrorCode::BadValue,
+      Session* const s = sessions_.Find(in_.envelope.session_id);
+      if (s && s->peer == from && !s->closing()) {
+        RefuseInSession(s, wire::ErrorCode::BadValue,
                         std::string(decoded.bad_field) + ": a value is out of range", now_ns);
       }
     }
@@ -136,14 +137,13 @@ void SessionManager::OnDatagram(const asio::ip::udp::endpoint& from, std::span<c
     return Drop(DropReason::kUnauthenticated);
   if (in_.envelope.session_id == 0) return OnHandshake(from, received_size, now_ns);
 
-  const auto it = sessions_.find(in_.envelope.session_id);
-  if (it == sessions_.end()) return Drop(DropReason::kNoSession);
-  Session& s = it->second;
-  if (s.peer != from) return Drop(DropReason::kWrongSource);
-  if (s.closing()) return Drop(DropReason::kClosing);
-  ++s.counters.received;
-  s.counters.bytes_in += received_size;
-  OnSessionDatagram(&s, now_ns);
+  Session* const s = sessions_.Find(in_.envelope.session_id);
+  if (!s) return Drop(DropReason::kNoSession);
+  if (s->peer != from) return Drop(DropReason::kWrongSource);
+  if (s->closing()) return Drop(DropReason::kClosing);
+  ++s->counters.received;
+  s->counters.bytes_in += received_size;
+  OnSessionDatagram(s, now_ns);
 }
 
 void SessionManager::OnHandshake(const asio::ip::udp::endpoint& from, size_t size, int64_t now_ns) {
@@ -218,12 +218,12 @@ std::optional<DropReason> SessionManager::OpenSealed(const asio::ip::udp::endpoi
     }
     return std::nullopt;
   }
-  const auto it = sessions_.find(header->id);
-  if (it == sessions_.end()) return DropReason::kNoSession;
-  if (it->second.peer != from) return DropReason::kWrongSource;
-  switch (it->second.sealer.Open(*bytes, opened_, bytes)) {
+  Session* const s = sessions_.Find(header->id);
+  if (!s) return DropReason::kNoSession;
+  if (s->peer != from) return DropReason::kWrongSource;
+  switch (s->sealer.Open(*bytes, opened_, bytes)) {
     case protocol::SessionSealer::Opened::kOk:
-      *session_id = it->first;
+      *session_id = s->id;
       return std::nullopt;
     case protocol::SessionSealer::Opened::kReplayed:
       return DropReason::kReplayed;
@@ -240,9 +240,8 @@ void SessionManager::OnConnect(const asio::ip::udp::endpoint& from, size_t size,
   // gets nothing (a repeated Connect of the live session gets its Welcome again, below).
   const std::span<const uint8_t> cookie_mac = CookieMac(cookie);  // random: the cache's key
   if (cookies_used_.Contains(cookie_mac, now_ns)) {
-    const auto known = session_of_peer_.find(from);
-    if (known == session_of_peer_.end() || sessions_.at(known->second).cookie != cookie)
-      return Drop(DropReason::kReplayed);
+    const Session* const known = sessions_.FindByPeer(from);
+    if (!known || known->cookie != cookie) return Drop(DropReason::kReplayed);
   }
   Applied();
   switch (cookies_.Check({connect.cookie.data(), connect.cookie.size()}, from, Ms(now_ns))) {
@@ -255,23 +254,22 @@ void SessionManager::OnConnect(const asio::ip::udp::endpoint& from, size_t size,
   }
   // A repeated Connect: the Welcome was lost. A new cookie from the same address and port:
   // the client started over, and its old session goes.
-  if (const auto known = session_of_peer_.find(from); known != session_of_peer_.end()) {
-    Session& old = sessions_.at(known->second);
-    if (old.cookie == cookie && old.key == handshake_key_ && !old.closing())
-      return SendWelcome(&old, now_ns);
-    Log(spdlog::level::info, "session " + std::to_string(old.id) + " replaced by a new one");
-    Remove(old.id);
+  if (Session* const old = sessions_.FindByPeer(from)) {
+    if (old->cookie == cookie && old->key == handshake_key_ && !old->closing())
+      return SendWelcome(old, now_ns);
+    Log(spdlog::level::info, "session " + std::to_string(old->id) + " replaced by a new one");
+    Remove(old->id);
   }
   if (shutting_down_)
     return Reject(from, size, wire::RejectReason::ShuttingDown, "the server is stopping", now_ns);
-  if (sessions_.size() >= static_cast<size_t>(config_.sessions.max_sessions))
-    return Reject(from, size, wire::RejectReason::ServerFull, "no free session", now_ns);
-  // One address cannot take every session: the others keep a way in.
-  if (std::count_if(sessions_.begin(), sessions_.end(), [&](const auto& entry) {
-        return entry.second.peer.address() == from.address();
-      }) >= config_.sessions.max_sessions_per_address) {
-    return Reject(from, size, wire::RejectReason::ServerFull, "no free session for this address",
-                  now_ns);
+  switch (sessions_.CanOpen(from.address())) {
+    case SessionTable::Refusal::kFull:
+      return Reject(from, size, wire::RejectReason::ServerFull, "no free session", now_ns);
+    case SessionTable::Refusal::kAddressFull:
+      return Reject(from, size, wire::RejectReason::ServerFull, "no free session for this address",
+                    now_ns);
+    case SessionTable::Refusal::kNone:
+      break;
   }
   const protocol::Hello& hello = connect.hello;
   // A client's own key grants the roles its credential names.
@@ -312,31 +310,17 @@ Session* SessionManager::Open(const asio::ip::udp::endpoint& from, const Cookie&
                               const std::optional<SessionSealing>& sealing, int64_t now_ns) {
   const StreamGrants grants = Grant(hello.role, {hello.streams.data(), hello.streams.size()});
   // Sessions that send poses hold a probe slot: haptic ones, and load tests that want forces.
-  int slot = -1;
-  if (grants.contact_models_hz > 0) {
-    int held = 0;
-    for (uint64_t owner : probe_owner_) held += owner != 0;
-    for (int i = 0; i < kMaxProbes && held < config_.sessions.max_haptic_sessions; ++i) {
-      if (probe_owner_[i] == 0) {
-        slot = i;
-        break;
-      }
-    }
-    if (slot < 0) return nullptr;
-  }
-  uint64_t id = 0;
-  while (id == 0 || sessions_.count(id)) randombytes_buf(&id, sizeof id);
-
-  Session& s = sessions_[id];
-  s.id = id;
-  s.peer = from;
+  const bool needs_probe = grants.contact_models_hz > 0;
+  if (needs_probe && !sessions_.probe_free()) return nullptr;
+  Session& s = sessions_.Open(from, needs_probe);
+  const uint64_t id = s.id;
+  const int slot = s.probe_slot;
   s.cookie = cookie;
   s.role = hello.role;
   s.name = std::string(hello.client_name.view());
   // Commands: a client's own credential says which; otherwise [authority] by role.
   const ClientCredential* credential = sealing && sealing->key ? sealing->key->credential : nullptr;
   s.commands = credential ? credential->commands : authority_.GrantedTo(hello.role);
-  s.probe_slot = slot;
   s.guard = config_.force;
   s.guard.max_force_n =
       std::min(s.guard.max_force_n, static_cast<double>(hello.device_limits.max_force_n()));
@@ -357,9 +341,7 @@ Session* SessionManager::Open(const asio::ip::udp::endpoint& from, const Cookie&
   s.last_received_ns = s.last_sent_ns = s.newest_pose_ns = now_ns;
   s.streams.Start(grants, now_ns);
   s.body_resets_reported = tick_.body_resets;
-  session_of_peer_[from] = id;
   if (slot >= 0) {
-    probe_owner_[slot] = id;
     ProbeInput& in = sim_->probe_slot(slot).write_slot();
     in = ProbeInput();
     in.session_id = id;  // holds the slot; no pose yet

@@ -14,7 +14,6 @@
 #include <optional>
 #include <span>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 #include <asio/ip/udp.hpp>
@@ -30,6 +29,7 @@
 #include "server/replay_cache.h"
 #include "server/scene_loader.h"
 #include "server/session.h"
+#include "server/session_table.h"
 #include "server/simulation.h"
 
 namespace hapfem::server {
@@ -79,7 +79,7 @@ class SessionManager {
   /// From a pose's datagram taken to the first contact model computed at it sent: the server's
   /// part of the device's pose -> force latency. Written and read on the network thread.
   const LatencyHistogram& pose_to_force() const { return pose_to_force_; }
-  const std::unordered_map<uint64_t, Session>& sessions() const { return sessions_; }
+  const SessionTable& sessions() const { return sessions_; }
   int64_t newest_tick() const { return tick_.tick; }
   const SceneRuntime* current_scene() const { return scene_; }
   /// Log lines since the last call (the owner logs them off the simulation thread).
@@ -151,7 +151,8 @@ class SessionManager {
   void FinishCommands(int64_t now_ns);
   void StartClosing(Session* s, wire::GoodbyeReason reason, int64_t now_ns);
   void Remove(uint64_t session_id);
-  void FreeProbeSlot(int slot);
+  // Tells the simulation that `slot` is free (-1: nothing to tell).
+  void PublishFreeSlot(int slot);
   void Log(int level, std::string text);
 
   DaemonConfig config_;
@@ -193,9 +194,7 @@ class SessionManager {
   // Seals a plain datagram for the wire: as a handshake, or in `s`'s session. Empty if it
   // cannot be sealed (then it is not sent).
   std::span<const uint8_t> Sealed(Session* s, std::span<const uint8_t> plain, SealWith seal);
-  std::unordered_map<uint64_t, Session> sessions_;
-  std::unordered_map<asio::ip::udp::endpoint, uint64_t> session_of_peer_;
-  std::array<uint64_t, kMaxProbes> probe_owner_{};  // session holding each slot; 0: free
+  SessionTable sessions_;
   NetCounters counters_;
   LatencyHistogram pose_to_force_;
 

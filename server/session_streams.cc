@@ -103,13 +103,13 @@ void SessionManager::SendError(Session* s, wire::ErrorCode code, const std::stri
 
 void SessionManager::SendResult(uint64_t session_id, uint32_t command_id, wire::ErrorCode error,
                                 const std::string& detail, int64_t now_ns) {
-  const auto it = sessions_.find(session_id);
-  if (it == sessions_.end() || it->second.closing()) return;
+  Session* const s = sessions_.Find(session_id);
+  if (!s || s->closing()) return;
   auto& r = Compose<protocol::CommandResult>();
   r.command_id = command_id;
   r.error = error;
   r.detail.Assign(detail.substr(0, protocol::kMaxDetailBytes));
-  TransmitReliable(&it->second, now_ns);
+  TransmitReliable(s, now_ns);
 }
 
 // ------------------------------------------------------------------ every tick
@@ -300,7 +300,7 @@ void SessionManager::Housekeep(int64_t now_ns) {
       StopRecording(0, 0, "stopped at recording.max_bytes");
     } else if (now_ns - recording_started_ns_ > config_.recording.max_duration_s * 1e9) {
       StopRecording(0, 0, "stopped at recording.max_duration_s");
-    } else if (recording_owner_ != 0 && !sessions_.count(recording_owner_)) {
+    } else if (recording_owner_ != 0 && !sessions_.Find(recording_owner_)) {
       StopRecording(0, 0, "stopped: the session that started it left");
     }
   }
@@ -399,20 +399,13 @@ void SessionManager::StartClosing(Session* s, wire::GoodbyeReason reason, int64_
   s->goodbyes_left = wire::kGoodbyeCount;
   s->next_goodbye_ns = now_ns;
   s->goodbye_reason = reason;
-  if (s->probe_slot >= 0) FreeProbeSlot(s->probe_slot);
-  s->probe_slot = -1;
+  PublishFreeSlot(sessions_.ReleaseProbe(s));
 }
 
-void SessionManager::Remove(uint64_t session_id) {
-  const auto it = sessions_.find(session_id);
-  if (it == sessions_.end()) return;
-  if (it->second.probe_slot >= 0) FreeProbeSlot(it->second.probe_slot);
-  session_of_peer_.erase(it->second.peer);
-  sessions_.erase(it);
-}
+void SessionManager::Remove(uint64_t session_id) { PublishFreeSlot(sessions_.Remove(session_id)); }
 
-void SessionManager::FreeProbeSlot(int slot) {
-  probe_owner_[slot] = 0;
+void SessionManager::PublishFreeSlot(int slot) {
+  if (slot < 0) return;
   sim_->probe_slot(slot).write_slot() = ProbeInput();  // session 0: the slot is free
   sim_->probe_slot(slot).Publish();
 }

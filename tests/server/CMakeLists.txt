@@ -7,6 +7,7 @@ add_executable(hapfem_server_tests
   mesh_transfer_test.cc
   replay_test.cc
   replay_cache_test.cc
+  session_table_test.cc
   simulation_test.cc
   stream_schedule_test.cc
   tick_schedule_test.cc
