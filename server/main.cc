@@ -140,9 +140,10 @@ int Run(const Flags& flags) {
     return 2;
   }
   if (!config.recording.record_at_start.empty()) {
-    const auto [code, error] = network->sessions().StartRecording(config.recording.record_at_start,
-                                                                  0, 0, MonotonicNowNs());
-    if (code != wire::ErrorCode::None) {
+    auto [code, error] = network->sessions().StartRecording(config.recording.record_at_start, 0, 0,
+                                                            MonotonicNowNs());
+    if (code != wire::ErrorCode::None ||
+        !network->sessions().AwaitRecordingStart(MonotonicNowNs, &error)) {
       std::cerr << "hapfemd: recording.record_at_start: " << error << "\n";
       return 2;
     }

@@ -6,7 +6,6 @@
 #include <cerrno>
 #include <chrono>
 #include <cstring>
-#include <stdexcept>
 #include <vector>
 
 #include "server/recording_generated.h"
@@ -40,14 +39,16 @@ void WriteRecord(std::ofstream* out, flatbuffers::FlatBufferBuilder* b) {
 }
 
 // Creates the file only if nothing is at the path (not even a dangling link), so that a
-// recording never replaces a file; the stream then opens the empty file that was made.
-std::ofstream CreateNew(const std::filesystem::path& path) {
+// recording never replaces a file; the stream then opens the empty file that was made. Empty
+// with *error set if it cannot.
+std::ofstream CreateNew(const std::filesystem::path& path, std::string* error) {
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
   if (fd < 0) {
-    throw std::runtime_error(path.filename().string() + ": cannot create the recording (" +
-                             (errno == EEXIST ? std::string("a file of that name exists")
-                                              : std::string(std::strerror(errno))) +
-                             ")");
+    *error = path.filename().string() + ": cannot create the recording (" +
+             (errno == EEXIST ? std::string("a file of that name exists")
+                              : std::string(std::strerror(errno))) +
+             ")";
+    return {};
   }
   ::close(fd);
   return std::ofstream(path, std::ios::binary);
@@ -73,12 +74,48 @@ std::string BuildFingerprint() {
 }
 
 Recorder::Recorder(const std::filesystem::path& path, const RecordingHeader& header,
-                   uint64_t max_bytes)
-    : path_(path),
-      out_(CreateNew(path)),
-      queue_(std::make_unique<SpscQueue<TickRecord, 2048>>()),
-      max_bytes_(max_bytes) {
-  if (!out_) throw std::runtime_error(path.filename().string() + ": cannot create the recording");
+                   uint64_t max_bytes, const std::filesystem::path& never_in)
+    : path_(path), queue_(std::make_unique<SpscQueue<TickRecord, 2048>>()), max_bytes_(max_bytes) {
+  writer_ = std::thread([this, header, never_in] {
+    if (!Open(header, never_in)) {
+      state_.store(State::kFailed, std::memory_order_release);
+      return;
+    }
+    state_.store(State::kRecording, std::memory_order_release);
+    WriterLoop();
+    out_.close();
+    state_.store(State::kFinished, std::memory_order_release);
+  });
+}
+
+Recorder::~Recorder() {
+  RequestFinish();
+  writer_.join();
+}
+
+bool Recorder::Open(const RecordingHeader& header, const std::filesystem::path& never_in) {
+  const std::filesystem::path folder = path_.parent_path();
+  std::error_code ec;
+  std::filesystem::create_directories(folder, ec);
+  if (ec) {
+    error_ =
+        path_.filename().string() + ": cannot create the recording folder (" + ec.message() + ")";
+    return false;
+  }
+  std::error_code ignored;
+  if (std::filesystem::weakly_canonical(folder, ignored) ==
+      std::filesystem::weakly_canonical(never_in, ignored)) {
+    refused_folder_ = true;
+    error_ =
+        "recording.directory is the scene directory: recordings are not written where scenes are "
+        "loaded from";
+    return false;
+  }
+  out_ = CreateNew(path_, &error_);
+  if (!out_.is_open()) {
+    if (error_.empty()) error_ = path_.filename().string() + ": cannot create the recording";
+    return false;
+  }
   flatbuffers::FlatBufferBuilder b;
   const auto h = rec::CreateHeaderDirect(b, kRecordingFormat, HAPFEM_VERSION,
                                          BuildFingerprint().c_str(), header.config_source.c_str(),
@@ -87,23 +124,17 @@ Recorder::Recorder(const std::filesystem::path& path, const RecordingHeader& hea
   b.FinishSizePrefixed(rec::CreateRecord(b, rec::Entry::Header, h.Union()),
                        rec::RecordIdentifier());
   WriteRecord(&out_, &b);
-  if (!out_) throw std::runtime_error(path.filename().string() + ": cannot write the recording");
+  if (!out_) {
+    error_ = path_.filename().string() + ": cannot write the recording";
+    return false;
+  }
   bytes_written_ = b.GetSize();
-  writer_ = std::thread([this] { WriterLoop(); });
+  return true;
 }
-
-Recorder::~Recorder() { Finish(); }
 
 void Recorder::AddScene(uint64_t serial, std::string source, std::string text, int group_count) {
   std::lock_guard<std::mutex> lock(scenes_mutex_);
   scenes_[serial] = {std::move(source), std::move(text), group_count};
-}
-
-void Recorder::Finish() {
-  if (!writer_.joinable()) return;
-  finishing_.store(true);
-  writer_.join();
-  out_.close();
 }
 
 void Recorder::WriterLoop() {

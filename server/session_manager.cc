@@ -9,6 +9,8 @@
 #include <chrono>
 #include <cmath>
 #include <optional>
+#include <system_error>
+#include <thread>
 
 #include "protocol/chunking.h"
 #include "server/wire_convert.h"
@@ -642,6 +644,10 @@ void SessionManager::OnCommand(Session* s, const protocol::Command& m, int64_t n
         return SendResult(s->id, m.command_id, wire::ErrorCode::NotAllowed,
                           "the recording belongs to the session that started it", now_ns);
       }
+      if (!recording_started_) {
+        return SendResult(s->id, m.command_id, wire::ErrorCode::Busy,
+                          "the recording's file is still being created", now_ns);
+      }
       if (!StopRecording(s->id, m.command_id, "stopped by its session")) {
         return SendResult(s->id, m.command_id, wire::ErrorCode::Busy, "command queue full", now_ns);
       }
@@ -697,43 +703,78 @@ std::pair<wire::ErrorCode, std::string> SessionManager::StartRecording(const std
   }
   if (std::optional<std::string> problem = FileNameProblem(file_name, "recording"))
     return {wire::ErrorCode::BadValue, *problem};
-  // A recording is never written where LoadScene reads scene files.
-  std::error_code error;
-  if (std::filesystem::weakly_canonical(config_.recording.directory, error) ==
-      std::filesystem::weakly_canonical(config_.scene_directory, error)) {
-    return {wire::ErrorCode::NotAllowed,
-            "recording.directory is the scene directory: recordings are not written where "
-            "scenes are loaded from"};
-  }
-  const std::filesystem::path path = config_.recording.directory / file_name;
+  RecordingHeader header;
+  header.config_source = config_.source;
+  header.config_text = config_.text;
+  header.scene_source = scene_->scene().config.source;
+  header.scene_text = scene_->scene().config.text;
+  header.group_count = scene_->num_groups();
   try {
-    std::filesystem::create_directories(config_.recording.directory);
-    RecordingHeader header;
-    header.config_source = config_.source;
-    header.config_text = config_.text;
-    header.scene_source = scene_->scene().config.source;
-    header.scene_text = scene_->scene().config.text;
-    header.group_count = scene_->num_groups();
-    recorder_ = std::make_unique<Recorder>(path, header, config_.recording.max_bytes);
-  } catch (const std::exception& e) {
-    return {wire::ErrorCode::BadValue, e.what()};
+    recorder_ = std::make_unique<Recorder>(config_.recording.directory / file_name, header,
+                                           config_.recording.max_bytes, config_.scene_directory);
+  } catch (const std::system_error& e) {  // no thread for the writer
+    return {wire::ErrorCode::Busy, std::string("cannot start the recording's writer: ") + e.what()};
   }
   recording_owner_ = session_id;
-  recording_started_ns_ = now_ns;
-  recording_stopping_ = false;
-  SimCommand c;
-  c.kind = SimCommand::Kind::kStartRecording;
-  c.recorder = recorder_.get();
-  if (!PushCommand(c, {0, session_id, command_id})) {
-    recorder_.reset();
-    return {wire::ErrorCode::Busy, "command queue full"};
-  }
-  Log(spdlog::level::info, "recording to " + path.string());
+  recording_command_id_ = command_id;
+  recording_started_ = recording_stopping_ = false;
+  StartRecordingWhenOpen(now_ns);  // usually still being created: the next services see it
   return {wire::ErrorCode::None, ""};
 }
 
+void SessionManager::StartRecordingWhenOpen(int64_t now_ns) {
+  if (!recorder_ || recording_started_) return;
+  switch (recorder_->state()) {
+    case Recorder::State::kOpening:
+      return;
+    case Recorder::State::kRecording:
+      break;
+    case Recorder::State::kFailed:
+    case Recorder::State::kFinished:
+      Log(spdlog::level::err, "recording not started: " + recorder_->error());
+      SendResult(
+          recording_owner_, recording_command_id_,
+          recorder_->refused_folder() ? wire::ErrorCode::NotAllowed : wire::ErrorCode::BadValue,
+          recorder_->error(), now_ns);
+      recorder_.reset();
+      return;
+  }
+  SimCommand c;
+  c.kind = SimCommand::Kind::kStartRecording;
+  c.recorder = recorder_.get();
+  if (!PushCommand(c, {0, recording_owner_, recording_command_id_})) {
+    SendResult(recording_owner_, recording_command_id_, wire::ErrorCode::Busy, "command queue full",
+               now_ns);
+    recorder_.reset();  // nothing was pushed to it: the writer ends at once
+    return;
+  }
+  recording_started_ = true;
+  recording_started_ns_ = now_ns;
+  Log(spdlog::level::info, "recording to " + recorder_->path().string());
+}
+
+bool SessionManager::AwaitRecordingStart(const std::function<int64_t()>& now_ns,
+                                         std::string* error) {
+  while (recorder_ && recorder_->state() == Recorder::State::kOpening)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  if (recorder_ && recorder_->state() != Recorder::State::kRecording) *error = recorder_->error();
+  StartRecordingWhenOpen(now_ns());
+  return recording_started_;
+}
+
+void SessionManager::EndRecordingWhenFinished(int64_t now_ns) {
+  if (!recorder_ || !recording_stopping_ || recorder_->state() != Recorder::State::kFinished)
+    return;
+  const std::string detail = std::to_string(recorder_->ticks_written()) + " ticks in " +
+                             recorder_->path().filename().string();
+  Log(spdlog::level::info, "recording stopped: " + detail);
+  if (stop_session_id_ != 0)
+    SendResult(stop_session_id_, stop_command_id_, wire::ErrorCode::None, detail, now_ns);
+  recorder_.reset();
+}
+
 bool SessionManager::StopRecording(uint64_t session_id, uint32_t command_id, const char* why) {
-  if (!recorder_ || recording_stopping_) return true;
+  if (!recorder_ || !recording_started_ || recording_stopping_) return true;
   if (!PushCommand({.kind = SimCommand::Kind::kStopRecording}, {0, session_id, command_id}))
     return false;
   recording_stopping_ = true;

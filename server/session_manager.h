@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <span>
@@ -61,13 +62,17 @@ class SessionManager {
   /// retransmits, keeps sessions alive or drops them, finishes scene loads and commands.
   void Service(int64_t now_ns);
   /// Starts recording into `file_name` in the recording directory (recording.record_at_start,
-  /// or a StartRecording command of the session, which is answered once it took effect).
-  /// @returns None, or the error code with what is wrong.
-  /// The recording belongs to that session (0: to nobody; record_at_start): it is stopped when
-  /// the session leaves, and at recording.max_bytes or max_duration_s.
+  /// or a StartRecording command of the session, which is answered once it took effect or its
+  /// file could not be created). The recorder's thread creates the file; Service starts the
+  /// recording once it is there. @returns None, or the error code with what is wrong with the
+  /// request itself. The recording belongs to that session (0: to nobody; record_at_start): it
+  /// is stopped when the session leaves, and at recording.max_bytes or max_duration_s.
   std::pair<wire::ErrorCode, std::string> StartRecording(const std::string& file_name,
                                                          uint64_t session_id, uint32_t command_id,
                                                          int64_t now_ns);
+  /// Before the network thread runs (recording.record_at_start): waits until the recording's
+  /// file is created, and starts the recording. @returns false with *error set if it could not.
+  bool AwaitRecordingStart(const std::function<int64_t()>& now_ns, std::string* error);
   /// SIGTERM: ramps every force to zero, then says goodbye to every client.
   void BeginShutdown(int64_t now_ns);
   /// When BeginShutdown was called; 0 before.
@@ -221,10 +226,21 @@ class SessionManager {
   uint64_t load_session_id_ = 0;
   uint32_t load_command_id_ = 0;
 
-  std::unique_ptr<Recorder> recorder_;  // while recording (and until the stop is applied)
-  uint64_t recording_owner_ = 0;        // the session that started it; 0: record_at_start
+  // A recording, from its StartRecording until its file is closed: first its file is being
+  // created (recording_started_ false), then the simulation records, then (stopping) the stop
+  // is queued and applied and the writer finishes, and the stop is answered.
+  std::unique_ptr<Recorder> recorder_;
+  uint64_t recording_owner_ = 0;       // the session that started it; 0: record_at_start
+  uint32_t recording_command_id_ = 0;  // its StartRecording, answered once it starts
+  bool recording_started_ = false;     // its kStartRecording is queued
   int64_t recording_started_ns_ = 0;
   bool recording_stopping_ = false;  // its kStopRecording is queued
+  uint64_t stop_session_id_ = 0;     // whom to answer once the file is closed (0: nobody)
+  uint32_t stop_command_id_ = 0;
+  // The recording's file was created: queue its start (or answer why not).
+  void StartRecordingWhenOpen(int64_t now_ns);
+  // The writer closed the file after a stop: answer the stop.
+  void EndRecordingWhenFinished(int64_t now_ns);
   // Queues the stop (answered to session_id's command_id when applied; 0: nobody). False if the
   // command queue is full (then it is tried again on the next housekeeping).
   bool StopRecording(uint64_t session_id, uint32_t command_id, const char* why);

@@ -139,16 +139,16 @@ void SessionManager::FinishCommands(int64_t now_ns) {
   while (!pending_commands_.empty() && pending_commands_.front().serial <= tick_.commands_applied) {
     const PendingCommand c = pending_commands_.front();
     pending_commands_.pop_front();
-    std::string detail;
     if (c.kind == SimCommand::Kind::kStopRecording && recorder_) {
-      recorder_->Finish();
-      detail = std::to_string(recorder_->ticks_written()) + " ticks in " +
-               recorder_->path().filename().string();
-      Log(spdlog::level::info, "recording stopped: " + detail);
-      recorder_.reset();
+      // The simulation no longer pushes: the writer closes the file on its own thread, and
+      // the stop is answered when it has (EndRecordingWhenFinished).
+      recorder_->RequestFinish();
+      stop_session_id_ = c.session_id;
+      stop_command_id_ = c.command_id;
+      continue;
     }
     if (c.session_id != 0)
-      SendResult(c.session_id, c.command_id, wire::ErrorCode::None, detail, now_ns);
+      SendResult(c.session_id, c.command_id, wire::ErrorCode::None, "", now_ns);
   }
 }
 
@@ -295,7 +295,9 @@ void SessionManager::SendMeshChunks(Session* s, int64_t now_ns) {
 void SessionManager::Housekeep(int64_t now_ns) {
   // The one place a recording's limits and its session's leaving stop it (a stop the command
   // queue refuses is tried again on the next pass).
-  if (recorder_ && !recording_stopping_) {
+  StartRecordingWhenOpen(now_ns);
+  EndRecordingWhenFinished(now_ns);
+  if (recorder_ && recording_started_ && !recording_stopping_) {
     if (recorder_->full()) {
       StopRecording(0, 0, "stopped at recording.max_bytes");
     } else if (now_ns - recording_started_ns_ > config_.recording.max_duration_s * 1e9) {

@@ -5,6 +5,7 @@ add_executable(hapfem_server_tests
   force_guard_test.cc
   latency_histogram_test.cc
   mesh_transfer_test.cc
+  recorder_test.cc
   replay_test.cc
   replay_cache_test.cc
   session_table_test.cc

@@ -1,8 +1,10 @@
 #include "server/replay.h"
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -68,7 +70,10 @@ TEST(ReplayTest, RecordingThenReplayingIsBitExact) {
                    &metrics);
     RecordingHeader header{config.source, config.text, config.scene.source, config.scene.text,
                            sim.current_scene()->num_groups()};
-    Recorder recorder(file, header, 1ull << 30);
+    Recorder recorder(file, header, 1ull << 30, dir / "scenes");
+    while (recorder.state() == Recorder::State::kOpening)
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    ASSERT_EQ(recorder.state(), Recorder::State::kRecording) << recorder.error();
     ASSERT_TRUE(sim.commands().TryPush(
         {.kind = SimCommand::Kind::kStartRecording, .serial = 1, .recorder = &recorder}));
     int64_t t_ns = 1'000'000'000, index = 0;
@@ -95,7 +100,9 @@ TEST(ReplayTest, RecordingThenReplayingIsBitExact) {
     }
     ASSERT_TRUE(sim.commands().TryPush({.kind = SimCommand::Kind::kStopRecording, .serial = 5}));
     sim.RunTick({index, 0, 0, false}, t_ns);
-    recorder.Finish();
+    recorder.RequestFinish();
+    while (recorder.state() != Recorder::State::kFinished)
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
     EXPECT_EQ(recorder.ticks_written(), 600);
   }
   ASSERT_GT(forces_sent, 100);
