@@ -156,20 +156,18 @@ ReplayReport Replay(const ReplayOptions& options) {
     if (tick->commands()) {
       for (const rec::Command* c : *tick->commands()) {
         SimCommand command{.kind = FromRecord(c->kind())};
-        std::unique_ptr<SceneRuntime> swapped_in;
         if (command.kind == SimCommand::Kind::kSwapScene) {
           const rec::Scene* scene = c->scene();
           if (!scene || !scene->text()) reader.Fail("a scene swap without its scene");
           const std::string scene_source = scene->source() ? scene->source()->str() : "";
-          swapped_in = BuildRecordedScene(
+          command.scene = BuildRecordedScene(
               io::ParseSceneConfig(scene->text()->str(), scene_source, FolderOf(scene_source)),
               scene->group_count(), config, mesh_version++);
-          command.scene = swapped_in.get();
         }
         if (command.kind == SimCommand::Kind::kPause) paused = true;
         if (command.kind == SimCommand::Kind::kResume) paused = false;
-        if (!sim.commands().TryPush(command)) reader.Fail("more commands in a tick than queued");
-        swapped_in.release();  // the simulation owns it now
+        if (!sim.commands().TryPush(std::move(command)))
+          reader.Fail("more commands in a tick than queued");
       }
     }
     ProbeInput inputs[kMaxProbes];
@@ -197,7 +195,7 @@ ReplayReport Replay(const ReplayOptions& options) {
 
     sim.RunTick({tick->tick(), tick->missed(), 0, false}, tick->start_ns());
     ++report.ticks;
-    while (std::optional<SceneRuntime*> old = sim.retired().TryPop()) delete *old;
+    while (sim.retired().TryPop()) continue;  // the replaced scenes, freed here
     sim.outputs().Update();
     const TickOutput& out = sim.outputs().read_slot();
     if (tick->probes()) {

@@ -62,9 +62,7 @@ SessionManager::SessionManager(const DaemonConfig& config, Simulation* simulatio
   next_mesh_version_ = scene_->summary().mesh_version + 1;
 }
 
-SessionManager::~SessionManager() {
-  for (SceneRuntime* s : retired_) delete s;
-}
+SessionManager::~SessionManager() = default;
 
 std::vector<LogLine> SessionManager::TakeLog() {
   std::vector<LogLine> lines;
@@ -673,16 +671,16 @@ void SessionManager::OnCommand(Session* s, const protocol::Command& m, int64_t n
   }
   Log(spdlog::level::info, std::string("command ") + wire::EnumNameCommandKind(m.kind) +
                                " from session " + std::to_string(s->id));
-  if (!PushCommand(c, {0, s->id, m.command_id}))
+  if (!PushCommand(std::move(c), {0, s->id, m.command_id}))
     SendResult(s->id, m.command_id, wire::ErrorCode::Busy, "command queue full", now_ns);
 }
 
 bool SessionManager::PushCommand(SimCommand command, PendingCommand pending) {
   command.serial = next_command_serial_;
-  if (!sim_->commands().TryPush(command)) return false;
-  ++next_command_serial_;
   pending.serial = command.serial;
   pending.kind = command.kind;
+  if (!sim_->commands().TryPush(std::move(command))) return false;
+  ++next_command_serial_;
   pending_commands_.push_back(pending);
   return true;
 }
@@ -742,7 +740,7 @@ void SessionManager::StartRecordingWhenOpen(int64_t now_ns) {
   SimCommand c;
   c.kind = SimCommand::Kind::kStartRecording;
   c.recorder = recorder_.get();
-  if (!PushCommand(c, {0, recording_owner_, recording_command_id_})) {
+  if (!PushCommand(std::move(c), {0, recording_owner_, recording_command_id_})) {
     SendResult(recording_owner_, recording_command_id_, wire::ErrorCode::Busy, "command queue full",
                now_ns);
     recorder_.reset();  // nothing was pushed to it: the writer ends at once

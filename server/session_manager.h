@@ -203,9 +203,10 @@ class SessionManager {
   NetCounters counters_;
   LatencyHistogram pose_to_force_;
 
-  TickOutput tick_;                     // the newest tick output taken
-  SceneRuntime* scene_;                 // the scene of the newest tick
-  std::vector<SceneRuntime*> retired_;  // replaced scenes, deleted once no longer current
+  TickOutput tick_;      // the newest tick output taken
+  SceneRuntime* scene_;  // the scene of the newest tick
+  // Replaced scenes, freed once no output names them.
+  std::vector<std::unique_ptr<SceneRuntime>> retired_;
   uint32_t next_mesh_version_ = 2;
 
   // Commands waiting for the simulation (or the loader).

@@ -123,12 +123,10 @@ void SessionManager::Service(int64_t now_ns) {
     }
     // Replaced scenes come back from the simulation; delete them once no output refers to
     // them (the newest output names the current scene, and outputs only move forward).
-    while (std::optional<SceneRuntime*> old = sim_->retired().TryPop()) retired_.push_back(*old);
-    std::erase_if(retired_, [&](SceneRuntime* r) {
-      if (r == scene_) return false;
-      delete r;
-      return true;
-    });
+    while (std::optional<std::unique_ptr<SceneRuntime>> old = sim_->retired().TryPop())
+      retired_.push_back(std::move(*old));
+    std::erase_if(retired_,
+                  [&](const std::unique_ptr<SceneRuntime>& r) { return r.get() != scene_; });
     FinishCommands(now_ns);
     SendTickStreams(now_ns);
   }
@@ -378,10 +376,8 @@ void SessionManager::Housekeep(int64_t now_ns) {
       }
       SimCommand c;
       c.kind = SimCommand::Kind::kSwapScene;
-      c.scene = loaded.get();
-      if (PushCommand(c, {0, load_session_id_, load_command_id_})) {
-        loaded.release();  // the simulation owns it now
-      } else {
+      c.scene = std::move(loaded);
+      if (!PushCommand(std::move(c), {0, load_session_id_, load_command_id_})) {
         SendResult(load_session_id_, load_command_id_, wire::ErrorCode::Busy, "command queue full",
                    now_ns);
       }

@@ -6,11 +6,13 @@
 
 #include <atomic>
 #include <cstdint>
+#include <memory>
 
 #include <Eigen/Geometry>
 
 #include "server/force_guard.h"
 #include "server/latency_histogram.h"
+#include "server/scene_runtime.h"
 #include "solver/proxy_contact.h"
 
 namespace hapfem::server {
@@ -18,7 +20,6 @@ namespace hapfem::server {
 /// Probe slots of the simulation: the most haptic sessions a server can hold.
 inline constexpr int kMaxProbes = 8;
 
-class SceneRuntime;
 class Recorder;
 
 /// The newest pose of one probe (network thread -> simulation thread).
@@ -50,9 +51,9 @@ struct SimCommand {
   };
   Kind kind = Kind::kReset;
   uint64_t serial = 0;  // the caller's count; TickOutput.commands_applied reports progress
-  SceneRuntime* scene = nullptr;  // kSwapScene: the scene (ownership passes)
-  Recorder* recorder = nullptr;   // kStartRecording: where to record (the caller owns it)
-  int64_t stall_ns = 0;           // kInjectStall
+  std::unique_ptr<SceneRuntime> scene = nullptr;  // kSwapScene: the scene (ownership passes)
+  Recorder* recorder = nullptr;  // kStartRecording: where to record (the caller owns it)
+  int64_t stall_ns = 0;          // kInjectStall
 };
 
 /// One probe slot in a recorded tick.
@@ -70,7 +71,11 @@ struct TickRecord {
   bool paused = false;  // before this tick's commands
   static constexpr int kMaxCommands = 16;
   int command_count = 0;
-  SimCommand commands[kMaxCommands];  // applied at the start of the tick, in order
+  struct Command {
+    SimCommand::Kind kind = SimCommand::Kind::kReset;
+    uint64_t serial = 0;
+  };
+  Command commands[kMaxCommands];  // applied at the start of the tick, in order
   int probe_count = 0;
   ProbeRecord probes[kMaxProbes];  // the slots held by a session
 };

@@ -32,7 +32,7 @@ Simulation::Simulation(const SimulationSettings& settings, std::unique_ptr<Scene
                        LoopMetrics* metrics)
     : settings_(settings), metrics_(metrics), scene_(std::move(scene)) {}
 
-Simulation::~Simulation() { delete retiring_; }
+Simulation::~Simulation() = default;
 
 void Simulation::ApplyCommands(bool* reset_happened) noexcept {
   while (std::optional<SimCommand> c = commands_.TryPop()) {
@@ -51,8 +51,8 @@ void Simulation::ApplyCommands(bool* reset_happened) noexcept {
       case SimCommand::Kind::kSwapScene:
         // The old scene goes back to the network thread, which deletes it (no free here).
         // With one swap at a time the queue has room; if not, it is handed back next tick.
-        retiring_ = scene_.release();
-        scene_.reset(c->scene);
+        retiring_ = std::move(scene_);
+        scene_ = std::move(c->scene);
         *reset_happened = true;
         break;
       case SimCommand::Kind::kShutDown:
@@ -91,7 +91,7 @@ void Simulation::ApplyCommands(bool* reset_happened) noexcept {
                             c->kind != SimCommand::Kind::kInjectStall;
     if (recorder_ && recordable) {
       if (record_.command_count < TickRecord::kMaxCommands) {
-        record_.commands[record_.command_count++] = *c;
+        record_.commands[record_.command_count++] = {c->kind, c->serial};
       } else {
         metrics_->record_dropped.fetch_add(1, std::memory_order_relaxed);
       }
@@ -105,7 +105,7 @@ void Simulation::RunTick(const TickSchedule::Tick& tick, int64_t start_ns) noexc
   record_.command_count = 0;
   record_.paused = paused_;
   ApplyCommands(&reset_happened);
-  if (retiring_ && retired_.TryPush(retiring_)) retiring_ = nullptr;
+  if (retiring_) retired_.TryPush(std::move(retiring_));  // or kept for the next tick
 
   // The newest pose of every probe slot.
   for (int i = 0; i < kMaxProbes; ++i) {

@@ -36,7 +36,7 @@ class Simulation final : public TickBody {
   /// Takes ownership of the first scene.
   Simulation(const SimulationSettings& settings, std::unique_ptr<SceneRuntime> scene,
              LoopMetrics* metrics);
-  ~Simulation() override;  // deletes a scene still waiting to be retired
+  ~Simulation() override;
 
   void RunTick(const TickSchedule::Tick& tick, int64_t start_ns) noexcept override;
   bool finished() const override { return finished_; }
@@ -49,7 +49,7 @@ class Simulation final : public TickBody {
   TripleBuffer<TickOutput>& outputs() { return outputs_; }
   /// Scenes replaced by kSwapScene, for the network thread to delete once no output it still
   /// reads refers to them. Simulation thread pushes, network thread pops.
-  SpscQueue<SceneRuntime*, 8>& retired() { return retired_; }
+  SpscQueue<std::unique_ptr<SceneRuntime>, 8>& retired() { return retired_; }
   /// The scene at construction; afterwards only the simulation thread may use current_scene.
   SceneRuntime* current_scene() const { return scene_.get(); }
   /// The loop's counters and histograms (any thread reads).
@@ -67,7 +67,7 @@ class Simulation final : public TickBody {
   TripleBuffer<ProbeInput> slots_[kMaxProbes];
   SpscQueue<SimCommand, 64> commands_;
   TripleBuffer<TickOutput> outputs_;
-  SpscQueue<SceneRuntime*, 8> retired_;
+  SpscQueue<std::unique_ptr<SceneRuntime>, 8> retired_;
 
   // Simulation thread state.
   ProbeInput inputs_[kMaxProbes];
@@ -80,9 +80,10 @@ class Simulation final : public TickBody {
   bool paused_ = false;
   bool shutting_down_ = false;
   bool finished_ = false;
-  SceneRuntime* retiring_ = nullptr;  // a replaced scene the retired() queue had no room for
-  Recorder* recorder_ = nullptr;      // while recording
-  TickRecord record_;                 // the tick being recorded
+  // A replaced scene the retired() queue had no room for (freed here only at destruction).
+  std::unique_ptr<SceneRuntime> retiring_;
+  Recorder* recorder_ = nullptr;  // while recording
+  TickRecord record_;             // the tick being recorded
 };
 
 }  // namespace hapfem::server

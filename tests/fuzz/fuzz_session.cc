@@ -71,8 +71,8 @@ struct World {
             server::testing::kSmallBeamScene,
         "fuzz.toml", "/nonexistent/hapfem-fuzz");
     auto scene = server::SceneLoader::Build(config.scene, config.contact, config.tick_rate_hz, 1);
-    simulation = std::make_unique<server::Simulation>(
-        server::SimulationSettingsFrom(config, -1), std::move(scene), &metrics);
+    simulation = std::make_unique<server::Simulation>(server::SimulationSettingsFrom(config, -1),
+                                                      std::move(scene), &metrics);
   }
 };
 
@@ -108,9 +108,8 @@ void Check(const SessionManager& m, const server::DaemonConfig& c) {
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static World world;
-  while (std::optional<server::SimCommand> c = world.simulation->commands().TryPop()) {
-    if (c->kind == server::SimCommand::Kind::kSwapScene) delete c->scene;
-  }
+  // The commands of the last input, and any scene they carried, freed.
+  while (world.simulation->commands().TryPop()) continue;
   CapturingSink sink;
   int64_t now_ns = 1'000'000'000;
   SessionManager manager(world.config, world.simulation.get(), &sink, now_ns);

@@ -1,6 +1,7 @@
 #include "server/triple_buffer.h"
 
 #include <array>
+#include <memory>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -73,6 +74,25 @@ TEST(SpscQueueTest, EveryValueArrivesOnceAcrossThreads) {
     }
   }
   producer.join();
+}
+
+TEST(SpscQueueTest, OwnershipMovesThroughAndARefusedValueStaysWithTheProducer) {
+  SpscQueue<std::unique_ptr<int>, 2> queue;
+  auto first = std::make_unique<int>(1), second = std::make_unique<int>(2);
+  auto third = std::make_unique<int>(3);
+  EXPECT_TRUE(queue.TryPush(std::move(first)));
+  EXPECT_TRUE(queue.TryPush(std::move(second)));
+  EXPECT_FALSE(first);
+  EXPECT_FALSE(queue.TryPush(std::move(third)));  // full
+  ASSERT_TRUE(third);
+  EXPECT_EQ(*third, 3);
+  std::optional<std::unique_ptr<int>> out = queue.TryPop();
+  ASSERT_TRUE(out && *out);
+  EXPECT_EQ(**out, 1);
+  EXPECT_TRUE(queue.TryPush(std::move(third)));
+  EXPECT_EQ(*queue.TryPop().value(), 2);
+  EXPECT_EQ(*queue.TryPop().value(), 3);
+  EXPECT_EQ(queue.TryPop(), std::nullopt);
 }
 
 }  // namespace
