@@ -20,6 +20,7 @@ add_library(hapfem_server STATIC
   daemon_config.cc
   fixed_rate_loop.cc
   force_guard.cc
+  handshake_gate.cc
   http_server.cc
   latency_histogram.cc
   logging.cc

@@ -4,7 +4,6 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
-#include <bit>
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -17,8 +16,6 @@
 
 namespace hapfem::server {
 namespace {
-
-int64_t Ms(int64_t ns) { return ns / 1'000'000; }
 
 // An InjectStall argument: milliseconds in [1, 10000].
 std::optional<int> StallMs(std::string_view text) {
@@ -40,21 +37,12 @@ SessionManager::SessionManager(const DaemonConfig& config, Simulation* simulatio
     : config_(config),
       sim_(simulation),
       sink_(sink),
-      cookies_(config.sessions.cookie_lifetime_ms, Ms(now_ns)),
+      gate_(config.sessions, config.hello_freshness_s, now_ns),
       authority_(config.authority),
       session_packet_burst_(std::max(8.0, config.sessions.session_packets_per_s / 4)),
       source_limiter_(config.sessions.source_packets_per_s,
                       std::max(8.0, config.sessions.source_packets_per_s / 4)),
-      source_handshake_limiter_(config.sessions.source_handshakes_per_s,
-                                std::max(2.0, 2 * config.sessions.source_handshakes_per_s)),
-      // About max_pending_handshakes challenges per cookie lifetime, at most.
-      handshake_limiter_(
-          config.sessions.max_pending_handshakes * 1000.0 / config.sessions.cookie_lifetime_ms,
-          config.sessions.max_pending_handshakes),
       keys_(config_.key, config_.clients),
-      // Cookies are issued at most max_pending_handshakes per lifetime and remembered for two:
-      // twice that many, in 4-way buckets at half load at most.
-      cookies_used_(std::bit_ceil(static_cast<size_t>(config.sessions.max_pending_handshakes))),
       sessions_({config.sessions.max_sessions, config.sessions.max_sessions_per_address,
                  config.sessions.max_haptic_sessions}),
       scene_(simulation->current_scene()),
@@ -153,34 +141,14 @@ void SessionManager::OnHandshake(const asio::ip::udp::endpoint& from, size_t siz
   Drop(DropReason::kNoSession);
 }
 
-std::optional<DropReason> SessionManager::StaleOrReplayedHello(const protocol::Hello& hello,
-                                                               int64_t now_ns) {
-  const uint64_t unix_ms = protocol::UnixNowMs();
-  const double freshness_ms = 1e3 * config_.hello_freshness_s;
-  if (!(std::abs(static_cast<double>(unix_ms) - static_cast<double>(hello.sent_unix_ms)) <=
-        freshness_ms)) {
-    return DropReason::kHandshakeStale;
-  }
-  // Remembered for as long as its clock could still pass: twice the window.
-  const auto remember_ns = static_cast<int64_t>(2e6 * freshness_ms);
-  switch (hellos_seen_.Insert(handshake_nonce_, now_ns, now_ns + remember_ns)) {
-    case ReplayCache::Seen::kNew:
-      return std::nullopt;
-    case ReplayCache::Seen::kSeen:
-      return DropReason::kReplayed;
-    case ReplayCache::Seen::kNoRoom:
-      break;
-  }
-  return DropReason::kHandshakeLimited;  // the client sends another Hello, another nonce
-}
-
 void SessionManager::OnHello(const asio::ip::udp::endpoint& from, size_t size, int64_t now_ns) {
   if (size < wire::kMinHelloBytes) return Drop(DropReason::kHelloTooSmall);
   // The sealed mode: a Hello is answered once, and only while its clock is fresh; a replayed
   // one gets nothing (and spends no budget).
   if (!keys_.empty()) {
     if (const std::optional<DropReason> refused =
-            StaleOrReplayedHello(std::get<protocol::Hello>(in_.message), now_ns)) {
+            gate_.AdmitSealedHello(std::get<protocol::Hello>(in_.message).sent_unix_ms,
+                                   protocol::UnixNowMs(), handshake_nonce_, now_ns)) {
       return Drop(*refused);
     }
   }
@@ -188,13 +156,10 @@ void SessionManager::OnHello(const asio::ip::udp::endpoint& from, size_t size, i
     Applied();
     return Reject(from, size, wire::RejectReason::ShuttingDown, "the server is stopping", now_ns);
   }
-  // Each source its share first, so that a flood from some addresses cannot take every
-  // challenge from the others; then the total.
-  if (!TakeHandshakeBudget(from, now_ns)) return Drop(DropReason::kHandshakeLimited);
+  if (!gate_.TakeReplyBudget(from, now_ns)) return Drop(DropReason::kHandshakeLimited);
   auto& challenge = Compose<protocol::Challenge>();
-  const Cookie cookie = cookies_.Make(from, Ms(now_ns));
-  challenge.cookie.Assign(cookie);
-  challenge.cookie_lifetime_ms = static_cast<uint32_t>(cookies_.lifetime_ms());
+  challenge.cookie.Assign(gate_.IssueCookie(from, now_ns));
+  challenge.cookie_lifetime_ms = static_cast<uint32_t>(gate_.cookie_lifetime_ms());
   if (ReplyUnvalidated(from, size, now_ns)) ++counters_.challenges;
   Applied();
 }
@@ -238,13 +203,12 @@ void SessionManager::OnConnect(const asio::ip::udp::endpoint& from, size_t size,
   std::copy(connect.cookie.begin(), connect.cookie.end(), cookie.begin());
   // A cookie opens one session: a Connect replayed after its session left opens nothing and
   // gets nothing (a repeated Connect of the live session gets its Welcome again, below).
-  const std::span<const uint8_t> cookie_mac = CookieMac(cookie);  // random: the cache's key
-  if (cookies_used_.Contains(cookie_mac, now_ns)) {
+  if (gate_.CookieUsed(cookie, now_ns)) {
     const Session* const known = sessions_.FindByPeer(from);
     if (!known || known->cookie != cookie) return Drop(DropReason::kReplayed);
   }
   Applied();
-  switch (cookies_.Check({connect.cookie.data(), connect.cookie.size()}, from, Ms(now_ns))) {
+  switch (gate_.CheckCookie(cookie, from, now_ns)) {
     case CookieJar::Verdict::kInvalid:
       return Reject(from, size, wire::RejectReason::CookieInvalid, "cookie not valid", now_ns);
     case CookieJar::Verdict::kExpired:
@@ -301,8 +265,7 @@ void SessionManager::OnConnect(const asio::ip::udp::endpoint& from, size_t size,
   if (Open(from, cookie, hello, sealing, now_ns) == nullptr) {
     return Reject(from, size, wire::RejectReason::RoleUnavailable, "no free probe", now_ns);
   }
-  cookies_used_.Insert(cookie_mac, now_ns,
-                       now_ns + 2 * int64_t{config_.sessions.cookie_lifetime_ms} * 1'000'000);
+  gate_.MarkCookieUsed(cookie, now_ns);
 }
 
 Session* SessionManager::Open(const asio::ip::udp::endpoint& from, const Cookie& cookie,
@@ -396,18 +359,11 @@ void SessionManager::SendWelcome(Session* s, int64_t now_ns) {
   TransmitReliable(s, now_ns);
 }
 
-bool SessionManager::TakeHandshakeBudget(const asio::ip::udp::endpoint& from, int64_t now_ns) {
-  // Each source address and port its share first, so that a flood from some cannot take
-  // every answer from the others (another client on the same address included); then the
-  // total.
-  return source_handshake_limiter_.Allow(from, now_ns) && handshake_limiter_.TryTake(now_ns);
-}
-
 void SessionManager::Reject(const asio::ip::udp::endpoint& to, size_t request_size,
                             wire::RejectReason reason, const std::string& detail, int64_t now_ns) {
   // A Reject answers an address that has not proven it receives there: inside the handshake's
   // budget, as a Challenge is (docs/PROTOCOL.md section 5).
-  if (!TakeHandshakeBudget(to, now_ns)) {
+  if (!gate_.TakeReplyBudget(to, now_ns)) {
     ++counters_.replies_withheld;
     return;
   }
@@ -432,7 +388,7 @@ bool SessionManager::ReplyUnvalidated(const asio::ip::udp::endpoint& to, size_t 
   const std::span<const uint8_t> bytes =
       Sealed(nullptr, encoder_.Encode(out_), SealWith::kHandshakeKey);
   // Anti-amplification: fewer bytes than the request to an address not yet validated.
-  if (bytes.empty() || bytes.size() >= request_size) {
+  if (bytes.empty() || !HandshakeGate::ReplySmallEnough(bytes.size(), request_size)) {
     ++counters_.replies_withheld;
     return false;
   }

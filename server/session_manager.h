@@ -23,11 +23,11 @@
 #include "server/command_authority.h"
 #include "server/cookie_jar.h"
 #include "server/daemon_config.h"
+#include "server/handshake_gate.h"
 #include "server/latency_histogram.h"
 #include "server/net_counters.h"
 #include "server/rate_limiter.h"
 #include "server/recorder.h"
-#include "server/replay_cache.h"
 #include "server/scene_loader.h"
 #include "server/session.h"
 #include "server/session_table.h"
@@ -107,8 +107,6 @@ class SessionManager {
   void OnMeshRequest(Session* s, wire::MeshPart part);
   void OnMissingChunks(Session* s, const protocol::MissingChunks& m);
   void OnCommand(Session* s, const protocol::Command& m, int64_t now_ns);
-  // A Hello's answer or a Reject: the source's (address and port) share, then the total.
-  bool TakeHandshakeBudget(const asio::ip::udp::endpoint& from, int64_t now_ns);
   // Answers the datagram in in_ with the message composed in out_, if it is smaller.
   bool ReplyUnvalidated(const asio::ip::udp::endpoint& to, size_t request_size, int64_t now_ns);
   void Reject(const asio::ip::udp::endpoint& to, size_t request_size, wire::RejectReason reason,
@@ -163,12 +161,10 @@ class SessionManager {
   DaemonConfig config_;
   Simulation* sim_;
   DatagramSink* sink_;
-  CookieJar cookies_;
+  HandshakeGate gate_;
   CommandAuthority authority_;
-  double session_packet_burst_;  // a quarter second of sessions.session_packets_per_s
-  SourceRateLimiter source_limiter_;
-  SourceRateLimiter source_handshake_limiter_;
-  TokenBucket handshake_limiter_;
+  double session_packet_burst_;       // a quarter second of sessions.session_packets_per_s
+  SourceRateLimiter source_limiter_;  // datagrams not (yet) of a session, per source address
   protocol::Encoder encoder_;
   protocol::Datagram in_;   // the datagram being handled
   protocol::Datagram out_;  // scratch for the one being sent
@@ -179,16 +175,8 @@ class SessionManager {
   // as a receive buffer is.
   KeyRing keys_;
   const KeyRing::Entry* handshake_key_ = nullptr;
-  // The nonce of the sealed handshake datagram being handled (OpenSealed), and the nonces of
-  // the sealed Hellos answered within the freshness window: each is answered once.
+  // The nonce of the sealed handshake datagram being handled (OpenSealed).
   std::array<uint8_t, protocol::kHandshakeNonceBytes> handshake_nonce_{};
-  ReplayCache hellos_seen_;
-  // The cookies sessions were opened with, until they expire: a Connect replayed after its
-  // session left opens nothing. (The sealed Hellos' table: ReplayCache's default size; a
-  // full bucket drops the Hello, whose sender tries again.)
-  ReplayCache cookies_used_;
-  // A sealed Hello's freshness and uniqueness: why it is dropped, or nothing.
-  std::optional<DropReason> StaleOrReplayedHello(const protocol::Hello& hello, int64_t now_ns);
   alignas(8) std::array<uint8_t, protocol::kMaxSealedBytes> opened_{};
   std::array<uint8_t, protocol::kMaxSealedBytes> sealed_{};
   // Opens a sealed datagram in place (*bytes: then the plain one, in opened_) with the

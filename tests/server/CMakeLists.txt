@@ -3,6 +3,7 @@ add_executable(hapfem_server_tests
   cookie_jar_test.cc
   daemon_config_test.cc
   force_guard_test.cc
+  handshake_gate_test.cc
   latency_histogram_test.cc
   mesh_transfer_test.cc
   recorder_test.cc
