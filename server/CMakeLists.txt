@@ -15,6 +15,7 @@ add_custom_target(hapfem_recording_generated
 add_library(hapfem_server STATIC
   clock.cc
   command_authority.cc
+  command_broker.cc
   key_ring.cc
   cookie_jar.cc
   daemon_config.cc

@@ -140,10 +140,11 @@ int Run(const Flags& flags) {
     return 2;
   }
   if (!config.recording.record_at_start.empty()) {
-    auto [code, error] = network->sessions().StartRecording(config.recording.record_at_start, 0, 0,
-                                                            MonotonicNowNs());
+    SessionManager& sessions = network->sessions();
+    auto [code, error] = sessions.commands().StartRecording(
+        config.recording.record_at_start, 0, 0, *sessions.current_scene(), MonotonicNowNs());
     if (code != wire::ErrorCode::None ||
-        !network->sessions().AwaitRecordingStart(MonotonicNowNs, &error)) {
+        !sessions.commands().AwaitRecordingStart(MonotonicNowNs, &error)) {
       std::cerr << "hapfemd: recording.record_at_start: " << error << "\n";
       return 2;
     }

@@ -4,7 +4,6 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
-#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <optional>
@@ -16,15 +15,6 @@
 
 namespace hapfem::server {
 namespace {
-
-// An InjectStall argument: milliseconds in [1, 10000].
-std::optional<int> StallMs(std::string_view text) {
-  int ms = 0;
-  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), ms);
-  if (error != std::errc() || end != text.data() + text.size() || ms < 1 || ms > 10'000)
-    return std::nullopt;
-  return ms;
-}
 
 std::string Describe(const asio::ip::udp::endpoint& peer) {
   return peer.address().to_string() + ":" + std::to_string(peer.port());
@@ -38,7 +28,6 @@ SessionManager::SessionManager(const DaemonConfig& config, Simulation* simulatio
       sim_(simulation),
       sink_(sink),
       gate_(config.sessions, config.hello_freshness_s, now_ns),
-      authority_(config.authority),
       session_packet_burst_(std::max(8.0, config.sessions.session_packets_per_s / 4)),
       source_limiter_(config.sessions.source_packets_per_s,
                       std::max(8.0, config.sessions.source_packets_per_s / 4)),
@@ -46,9 +35,12 @@ SessionManager::SessionManager(const DaemonConfig& config, Simulation* simulatio
       sessions_({config.sessions.max_sessions, config.sessions.max_sessions_per_address,
                  config.sessions.max_haptic_sessions}),
       scene_(simulation->current_scene()),
-      loader_(config.scene_directory, config.contact, config.tick_rate_hz) {
-  next_mesh_version_ = scene_->summary().mesh_version + 1;
-}
+      broker_(
+          config_, &simulation->commands(), scene_->summary().mesh_version + 1,
+          [this](uint64_t session_id, uint32_t command_id, wire::ErrorCode error,
+                 const std::string& detail,
+                 int64_t when_ns) { SendResult(session_id, command_id, error, detail, when_ns); },
+          [this](int level, std::string text) { Log(level, std::move(text)); }, &counters_) {}
 
 SessionManager::~SessionManager() = default;
 
@@ -283,7 +275,7 @@ Session* SessionManager::Open(const asio::ip::udp::endpoint& from, const Cookie&
   s.name = std::string(hello.client_name.view());
   // Commands: a client's own credential says which; otherwise [authority] by role.
   const ClientCredential* credential = sealing && sealing->key ? sealing->key->credential : nullptr;
-  s.commands = credential ? credential->commands : authority_.GrantedTo(hello.role);
+  s.commands = credential ? credential->commands : broker_.GrantedTo(hello.role);
   s.guard = config_.force;
   s.guard.max_force_n =
       std::min(s.guard.max_force_n, static_cast<double>(hello.device_limits.max_force_n()));
@@ -550,190 +542,7 @@ void SessionManager::OnMissingChunks(Session* s, const protocol::MissingChunks& 
 }
 
 void SessionManager::OnCommand(Session* s, const protocol::Command& m, int64_t now_ns) {
-  if (const std::optional<CommandRefusal> refused =
-          authority_.Check(s->commands, m.kind, &s->command_rate, now_ns)) {
-    ++(refused->code == wire::ErrorCode::NotAllowed ? counters_.commands_not_allowed
-                                                    : counters_.commands_rate_limited);
-    return SendResult(s->id, m.command_id, refused->code,
-                      std::string(wire::EnumNameCommandKind(m.kind)) + ": " + refused->detail,
-                      now_ns);
-  }
-  SimCommand c;
-  switch (m.kind) {
-    case wire::CommandKind::Reset:
-      c.kind = SimCommand::Kind::kReset;
-      break;
-    case wire::CommandKind::Pause:
-      c.kind = SimCommand::Kind::kPause;
-      break;
-    case wire::CommandKind::Resume:
-      c.kind = SimCommand::Kind::kResume;
-      break;
-    case wire::CommandKind::LoadScene: {
-      if (loader_.busy() || SwapPending()) {
-        return SendResult(s->id, m.command_id, wire::ErrorCode::Busy,
-                          "another scene is being loaded", now_ns);
-      }
-      std::string error;
-      if (!loader_.Start(std::string(m.argument.view()), next_mesh_version_, &error))
-        return SendResult(s->id, m.command_id, wire::ErrorCode::BadValue, error, now_ns);
-      ++next_mesh_version_;
-      load_session_id_ = s->id;
-      load_command_id_ = m.command_id;
-      Log(spdlog::level::info, "loading scene " + std::string(m.argument.view()) + " for session " +
-                                   std::to_string(s->id));
-      return;
-    }
-    case wire::CommandKind::StartRecording: {
-      const auto [code, error] =
-          StartRecording(std::string(m.argument.view()), s->id, m.command_id, now_ns);
-      if (code != wire::ErrorCode::None) SendResult(s->id, m.command_id, code, error, now_ns);
-      return;
-    }
-    case wire::CommandKind::StopRecording:
-      if (!recorder_) {
-        return SendResult(s->id, m.command_id, wire::ErrorCode::BadValue, "not recording", now_ns);
-      }
-      if (recording_owner_ != s->id) {
-        return SendResult(s->id, m.command_id, wire::ErrorCode::NotAllowed,
-                          "the recording belongs to the session that started it", now_ns);
-      }
-      if (!recording_started_) {
-        return SendResult(s->id, m.command_id, wire::ErrorCode::Busy,
-                          "the recording's file is still being created", now_ns);
-      }
-      if (!StopRecording(s->id, m.command_id, "stopped by its session")) {
-        return SendResult(s->id, m.command_id, wire::ErrorCode::Busy, "command queue full", now_ns);
-      }
-      return;
-    case wire::CommandKind::InjectStall:
-    case wire::CommandKind::InjectNaN: {
-      if (!config_.fault_injection) {
-        return SendResult(s->id, m.command_id, wire::ErrorCode::NotAllowed,
-                          "fault injection is off (testing.fault_injection)", now_ns);
-      }
-      c.kind = SimCommand::Kind::kInjectNaN;
-      if (m.kind == wire::CommandKind::InjectStall) {
-        const std::optional<int> ms = StallMs(m.argument.view());
-        if (!ms) {
-          return SendResult(s->id, m.command_id, wire::ErrorCode::BadValue,
-                            "InjectStall: give the stall in ms, an integer in [1, 10000]", now_ns);
-        }
-        c.kind = SimCommand::Kind::kInjectStall;
-        c.stall_ns = *ms * 1'000'000LL;
-      }
-      break;
-    }
-  }
-  Log(spdlog::level::info, std::string("command ") + wire::EnumNameCommandKind(m.kind) +
-                               " from session " + std::to_string(s->id));
-  if (!PushCommand(std::move(c), {0, s->id, m.command_id}))
-    SendResult(s->id, m.command_id, wire::ErrorCode::Busy, "command queue full", now_ns);
-}
-
-bool SessionManager::PushCommand(SimCommand command, PendingCommand pending) {
-  command.serial = next_command_serial_;
-  pending.serial = command.serial;
-  pending.kind = command.kind;
-  if (!sim_->commands().TryPush(std::move(command))) return false;
-  ++next_command_serial_;
-  pending_commands_.push_back(pending);
-  return true;
-}
-
-bool SessionManager::SwapPending() const {
-  return std::any_of(
-      pending_commands_.begin(), pending_commands_.end(),
-      [](const PendingCommand& p) { return p.kind == SimCommand::Kind::kSwapScene; });
-}
-
-std::pair<wire::ErrorCode, std::string> SessionManager::StartRecording(const std::string& file_name,
-                                                                       uint64_t session_id,
-                                                                       uint32_t command_id,
-                                                                       int64_t now_ns) {
-  if (recorder_) {
-    return {wire::ErrorCode::BadValue,
-            "already recording to " + recorder_->path().filename().string()};
-  }
-  if (std::optional<std::string> problem = FileNameProblem(file_name, "recording"))
-    return {wire::ErrorCode::BadValue, *problem};
-  RecordingHeader header;
-  header.config_source = config_.source;
-  header.config_text = config_.text;
-  header.scene_source = scene_->scene().config.source;
-  header.scene_text = scene_->scene().config.text;
-  header.group_count = scene_->num_groups();
-  try {
-    recorder_ = std::make_unique<Recorder>(config_.recording.directory / file_name, header,
-                                           config_.recording.max_bytes, config_.scene_directory);
-  } catch (const std::system_error& e) {  // no thread for the writer
-    return {wire::ErrorCode::Busy, std::string("cannot start the recording's writer: ") + e.what()};
-  }
-  recording_owner_ = session_id;
-  recording_command_id_ = command_id;
-  recording_started_ = recording_stopping_ = false;
-  StartRecordingWhenOpen(now_ns);  // usually still being created: the next services see it
-  return {wire::ErrorCode::None, ""};
-}
-
-void SessionManager::StartRecordingWhenOpen(int64_t now_ns) {
-  if (!recorder_ || recording_started_) return;
-  switch (recorder_->state()) {
-    case Recorder::State::kOpening:
-      return;
-    case Recorder::State::kRecording:
-      break;
-    case Recorder::State::kFailed:
-    case Recorder::State::kFinished:
-      Log(spdlog::level::err, "recording not started: " + recorder_->error());
-      SendResult(
-          recording_owner_, recording_command_id_,
-          recorder_->refused_folder() ? wire::ErrorCode::NotAllowed : wire::ErrorCode::BadValue,
-          recorder_->error(), now_ns);
-      recorder_.reset();
-      return;
-  }
-  SimCommand c;
-  c.kind = SimCommand::Kind::kStartRecording;
-  c.recorder = recorder_.get();
-  if (!PushCommand(std::move(c), {0, recording_owner_, recording_command_id_})) {
-    SendResult(recording_owner_, recording_command_id_, wire::ErrorCode::Busy, "command queue full",
-               now_ns);
-    recorder_.reset();  // nothing was pushed to it: the writer ends at once
-    return;
-  }
-  recording_started_ = true;
-  recording_started_ns_ = now_ns;
-  Log(spdlog::level::info, "recording to " + recorder_->path().string());
-}
-
-bool SessionManager::AwaitRecordingStart(const std::function<int64_t()>& now_ns,
-                                         std::string* error) {
-  while (recorder_ && recorder_->state() == Recorder::State::kOpening)
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  if (recorder_ && recorder_->state() != Recorder::State::kRecording) *error = recorder_->error();
-  StartRecordingWhenOpen(now_ns());
-  return recording_started_;
-}
-
-void SessionManager::EndRecordingWhenFinished(int64_t now_ns) {
-  if (!recorder_ || !recording_stopping_ || recorder_->state() != Recorder::State::kFinished)
-    return;
-  const std::string detail = std::to_string(recorder_->ticks_written()) + " ticks in " +
-                             recorder_->path().filename().string();
-  Log(spdlog::level::info, "recording stopped: " + detail);
-  if (stop_session_id_ != 0)
-    SendResult(stop_session_id_, stop_command_id_, wire::ErrorCode::None, detail, now_ns);
-  recorder_.reset();
-}
-
-bool SessionManager::StopRecording(uint64_t session_id, uint32_t command_id, const char* why) {
-  if (!recorder_ || !recording_started_ || recording_stopping_) return true;
-  if (!PushCommand({.kind = SimCommand::Kind::kStopRecording}, {0, session_id, command_id}))
-    return false;
-  recording_stopping_ = true;
-  Log(spdlog::level::info, std::string("recording ") + why);
-  return true;
+  broker_.OnCommand(s->id, s->commands, &s->command_rate, m, *scene_, now_ns);
 }
 
 }  // namespace hapfem::server

@@ -9,8 +9,6 @@
 // through the Simulation's lock-free buffers.
 
 #include <cstdint>
-#include <deque>
-#include <functional>
 #include <memory>
 #include <optional>
 #include <span>
@@ -20,15 +18,13 @@
 #include <asio/ip/udp.hpp>
 
 #include "protocol/codec.h"
-#include "server/command_authority.h"
+#include "server/command_broker.h"
 #include "server/cookie_jar.h"
 #include "server/daemon_config.h"
 #include "server/handshake_gate.h"
 #include "server/latency_histogram.h"
 #include "server/net_counters.h"
 #include "server/rate_limiter.h"
-#include "server/recorder.h"
-#include "server/scene_loader.h"
 #include "server/session.h"
 #include "server/session_table.h"
 #include "server/simulation.h"
@@ -61,18 +57,9 @@ class SessionManager {
   /// After the simulation published a tick (and on a timer): sends the streams that are due,
   /// retransmits, keeps sessions alive or drops them, finishes scene loads and commands.
   void Service(int64_t now_ns);
-  /// Starts recording into `file_name` in the recording directory (recording.record_at_start,
-  /// or a StartRecording command of the session, which is answered once it took effect or its
-  /// file could not be created). The recorder's thread creates the file; Service starts the
-  /// recording once it is there. @returns None, or the error code with what is wrong with the
-  /// request itself. The recording belongs to that session (0: to nobody; record_at_start): it
-  /// is stopped when the session leaves, and at recording.max_bytes or max_duration_s.
-  std::pair<wire::ErrorCode, std::string> StartRecording(const std::string& file_name,
-                                                         uint64_t session_id, uint32_t command_id,
-                                                         int64_t now_ns);
-  /// Before the network thread runs (recording.record_at_start): waits until the recording's
-  /// file is created, and starts the recording. @returns false with *error set if it could not.
-  bool AwaitRecordingStart(const std::function<int64_t()>& now_ns, std::string* error);
+  /// The commands, scene loads and recording (CommandBroker: StartRecording and
+  /// AwaitRecordingStart for recording.record_at_start, before the network thread runs).
+  CommandBroker& commands() { return broker_; }
   /// SIGTERM: ramps every force to zero, then says goodbye to every client.
   void BeginShutdown(int64_t now_ns);
   /// When BeginShutdown was called; 0 before.
@@ -151,7 +138,6 @@ class SessionManager {
   // sessions.session_bytes_per_s) has room for another datagram.
   bool BulkBudgetLeft(Session* s, int64_t now_ns);
   void Housekeep(int64_t now_ns);
-  void FinishCommands(int64_t now_ns);
   void StartClosing(Session* s, wire::GoodbyeReason reason, int64_t now_ns);
   void Remove(uint64_t session_id);
   // Tells the simulation that `slot` is free (-1: nothing to tell).
@@ -162,7 +148,6 @@ class SessionManager {
   Simulation* sim_;
   DatagramSink* sink_;
   HandshakeGate gate_;
-  CommandAuthority authority_;
   double session_packet_burst_;       // a quarter second of sessions.session_packets_per_s
   SourceRateLimiter source_limiter_;  // datagrams not (yet) of a session, per source address
   protocol::Encoder encoder_;
@@ -195,44 +180,8 @@ class SessionManager {
   SceneRuntime* scene_;  // the scene of the newest tick
   // Replaced scenes, freed once no output names them.
   std::vector<std::unique_ptr<SceneRuntime>> retired_;
-  uint32_t next_mesh_version_ = 2;
-
-  // Commands waiting for the simulation (or the loader).
-  struct PendingCommand {
-    uint64_t serial = 0;      // set by PushCommand
-    uint64_t session_id = 0;  // 0: no session to answer
-    uint32_t command_id = 0;
-    SimCommand::Kind kind = SimCommand::Kind::kReset;  // set by PushCommand
-  };
-  // The one way commands reach the simulation: numbered, queued, and remembered until the
-  // simulation reports them applied. False if the queue is full (nothing is remembered).
-  bool PushCommand(SimCommand command, PendingCommand pending);
-  // A scene swap waits for the simulation: one scene is loaded and swapped in at a time.
-  bool SwapPending() const;
-  std::deque<PendingCommand> pending_commands_;
-  uint64_t next_command_serial_ = 1;
-  SceneLoader loader_;
-  uint64_t load_session_id_ = 0;
-  uint32_t load_command_id_ = 0;
-
-  // A recording, from its StartRecording until its file is closed: first its file is being
-  // created (recording_started_ false), then the simulation records, then (stopping) the stop
-  // is queued and applied and the writer finishes, and the stop is answered.
-  std::unique_ptr<Recorder> recorder_;
-  uint64_t recording_owner_ = 0;       // the session that started it; 0: record_at_start
-  uint32_t recording_command_id_ = 0;  // its StartRecording, answered once it starts
-  bool recording_started_ = false;     // its kStartRecording is queued
-  int64_t recording_started_ns_ = 0;
-  bool recording_stopping_ = false;  // its kStopRecording is queued
-  uint64_t stop_session_id_ = 0;     // whom to answer once the file is closed (0: nobody)
-  uint32_t stop_command_id_ = 0;
-  // The recording's file was created: queue its start (or answer why not).
-  void StartRecordingWhenOpen(int64_t now_ns);
-  // The writer closed the file after a stop: answer the stop.
-  void EndRecordingWhenFinished(int64_t now_ns);
-  // Queues the stop (answered to session_id's command_id when applied; 0: nobody). False if the
-  // command queue is full (then it is tried again on the next housekeeping).
-  bool StopRecording(uint64_t session_id, uint32_t command_id, const char* why);
+  // Commands, scene loads and the recording (after counters_ and scene_: it uses them).
+  CommandBroker broker_;
 
   bool shutting_down_ = false;
   int64_t shutdown_started_ns_ = 0;  // (shutting_down_ from then on)

@@ -127,27 +127,10 @@ void SessionManager::Service(int64_t now_ns) {
       retired_.push_back(std::move(*old));
     std::erase_if(retired_,
                   [&](const std::unique_ptr<SceneRuntime>& r) { return r.get() != scene_; });
-    FinishCommands(now_ns);
+    broker_.Applied(tick_.commands_applied, now_ns);
     SendTickStreams(now_ns);
   }
   Housekeep(now_ns);
-}
-
-void SessionManager::FinishCommands(int64_t now_ns) {
-  while (!pending_commands_.empty() && pending_commands_.front().serial <= tick_.commands_applied) {
-    const PendingCommand c = pending_commands_.front();
-    pending_commands_.pop_front();
-    if (c.kind == SimCommand::Kind::kStopRecording && recorder_) {
-      // The simulation no longer pushes: the writer closes the file on its own thread, and
-      // the stop is answered when it has (EndRecordingWhenFinished).
-      recorder_->RequestFinish();
-      stop_session_id_ = c.session_id;
-      stop_command_id_ = c.command_id;
-      continue;
-    }
-    if (c.session_id != 0)
-      SendResult(c.session_id, c.command_id, wire::ErrorCode::None, "", now_ns);
-  }
 }
 
 void SessionManager::SendTickStreams(int64_t now_ns) {
@@ -293,17 +276,7 @@ void SessionManager::SendMeshChunks(Session* s, int64_t now_ns) {
 void SessionManager::Housekeep(int64_t now_ns) {
   // The one place a recording's limits and its session's leaving stop it (a stop the command
   // queue refuses is tried again on the next pass).
-  StartRecordingWhenOpen(now_ns);
-  EndRecordingWhenFinished(now_ns);
-  if (recorder_ && recording_started_ && !recording_stopping_) {
-    if (recorder_->full()) {
-      StopRecording(0, 0, "stopped at recording.max_bytes");
-    } else if (now_ns - recording_started_ns_ > config_.recording.max_duration_s * 1e9) {
-      StopRecording(0, 0, "stopped at recording.max_duration_s");
-    } else if (recording_owner_ != 0 && !sessions_.Find(recording_owner_)) {
-      StopRecording(0, 0, "stopped: the session that started it left");
-    }
-  }
+  broker_.Service(now_ns, [this](uint64_t id) { return sessions_.Find(id) != nullptr; });
   const SessionSettings& cfg = config_.sessions;
   std::vector<uint64_t> finished;
   for (auto& entry : sessions_) {
@@ -361,29 +334,6 @@ void SessionManager::Housekeep(int64_t now_ns) {
   }
   for (uint64_t id : finished) Remove(id);
 
-  // A scene load that finished: hand the scene to the simulation, or report the error.
-  std::unique_ptr<SceneRuntime> loaded;
-  std::string error;
-  if (loader_.Poll(&loaded, &error)) {
-    if (!loaded) {
-      Log(spdlog::level::err, "scene load failed: " + error);
-      SendResult(load_session_id_, load_command_id_, wire::ErrorCode::BadValue, error, now_ns);
-    } else {
-      Log(spdlog::level::info, "scene loaded: " + loaded->description());
-      if (recorder_) {  // the recording keeps the scene's text for its replay
-        recorder_->AddScene(next_command_serial_, loaded->scene().config.source,
-                            loaded->scene().config.text, loaded->num_groups());
-      }
-      SimCommand c;
-      c.kind = SimCommand::Kind::kSwapScene;
-      c.scene = std::move(loaded);
-      if (!PushCommand(std::move(c), {0, load_session_id_, load_command_id_})) {
-        SendResult(load_session_id_, load_command_id_, wire::ErrorCode::Busy, "command queue full",
-                   now_ns);
-      }
-    }
-  }
-
   // Shutting down: once the forces are at zero (or the ramp took too long), say goodbye.
   if (shutting_down_ && !goodbyes_started_ &&
       (tick_.shut_down || now_ns - shutdown_started_ns_ > kShutdownRampTimeoutNs)) {
@@ -412,7 +362,7 @@ void SessionManager::BeginShutdown(int64_t now_ns) {
   if (shutting_down_) return;
   shutting_down_ = true;
   shutdown_started_ns_ = now_ns;
-  if (!PushCommand({.kind = SimCommand::Kind::kShutDown}, {}))
+  if (!broker_.BeginShutdown())
     Log(spdlog::level::warn, "shutdown: command queue full; goodbyes after the ramp timeout");
   Log(spdlog::level::info, "shutting down: ramping forces to zero");
 }

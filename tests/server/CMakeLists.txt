@@ -1,5 +1,6 @@
 add_executable(hapfem_server_tests
   ../solver/allocation_counter.cc
+  command_broker_test.cc
   cookie_jar_test.cc
   daemon_config_test.cc
   force_guard_test.cc
