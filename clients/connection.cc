@@ -211,7 +211,7 @@ void Connection::Receive(std::span<const uint8_t> bytes, int64_t now_ns) {
   if (state_ == ConnectionState::kIdle || state_ == ConnectionState::kClosed) return;
   newest_received_ = e;
   newest_received_ns_ = last_received_ns_ = now_ns;
-  clock_.Add(e, now_ns);
+  if (!protocol::IsReliableControl(in_)) clock_.Add(e, now_ns);
   if (state_ != ConnectionState::kConnected) return OnHandshake(in_, now_ns);
   control_.Acknowledge(e.control_ack);
   if (e.channel == wire::Channel::Control) return OnControl(in_, now_ns);

@@ -235,4 +235,15 @@ struct Datagram {
   Message message;
 };
 
+/// Whether `d` is a reliable Control datagram, kept and retransmitted as first sent until
+/// acknowledged (docs/PROTOCOL.md section 4): every Control message but Challenge, Ping, Pong
+/// and Goodbye. A retransmission's echo fields describe its first sending, so round trips are
+/// not measured from these (Karn's rule).
+inline bool IsReliableControl(const Datagram& d) {
+  return d.envelope.channel == wire::Channel::Control &&
+         !std::holds_alternative<Challenge>(d.message) &&
+         !std::holds_alternative<Ping>(d.message) && !std::holds_alternative<Pong>(d.message) &&
+         !std::holds_alternative<Goodbye>(d.message);
+}
+
 }  // namespace hapfem::protocol

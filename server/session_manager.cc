@@ -398,7 +398,7 @@ void SessionManager::OnSessionDatagram(Session* s, int64_t now_ns) {
   const protocol::Envelope& e = in_.envelope;
   s->last_received_ns = now_ns;
   s->warned_silent = false;
-  s->clock.Add(e, now_ns);
+  if (!protocol::IsReliableControl(in_)) s->clock.Add(e, now_ns);
   s->newest_received = e;
   s->newest_received_ns = now_ns;
   s->control.Acknowledge(e.control_ack);

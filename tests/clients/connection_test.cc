@@ -186,6 +186,30 @@ TEST(ConnectionTest, AReliableRequestIsRetransmittedUntilAcknowledged) {
   EXPECT_EQ(server.Count<protocol::Command>(), 3);
 }
 
+// Karn's rule: a reliable Control datagram may be a retransmission whose echo describes its
+// first sending; the round trip is measured from the others only.
+TEST(ConnectionTest, TheRoundTripIsNotMeasuredFromReliableControlDatagrams) {
+  ScriptedServer server;
+  Connection c({}, {}, server.Sink());
+  Handshake(&c, &server);  // the Challenge's echo: 1 ms
+  ASSERT_TRUE(c.clock().valid());
+  const int64_t rtt_ns = c.clock().smoothed_rtt_ns();
+  ASSERT_LE(rtt_ns, 1 * kMs);
+  // A CommandResult the server first sent at 3 ms, echoing the Connect, arriving at 400 ms
+  // (its first copy lost): no sample.
+  const uint32_t id = c.SendCommand(wire::CommandKind::Pause, "", 3 * kMs);
+  protocol::CommandResult result;
+  result.command_id = id;
+  server.received.pop_back();  // the echo is of the Connect, as first sent
+  c.Receive(server.Make(wire::Channel::Control, 3, result, 3 * kMs, 3), 400 * kMs);
+  EXPECT_EQ(c.clock().smoothed_rtt_ns(), rtt_ns);
+  // A Pong at 402 ms echoing the datagram the client sent at 400 ms: a sample of 2 ms.
+  c.Poll(400 * kMs);
+  c.Receive(server.Make(wire::Channel::Control, 3, protocol::Pong{0}, 401 * kMs, 3), 402 * kMs);
+  EXPECT_GT(c.clock().smoothed_rtt_ns(), rtt_ns);
+  EXPECT_LT(c.clock().smoothed_rtt_ns(), 3 * kMs);
+}
+
 TEST(ConnectionTest, AStreamCountsLossAndReorderingAndKeepsTheNewest) {
   ScriptedServer server;
   Connection c({}, {}, server.Sink());

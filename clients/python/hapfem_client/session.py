@@ -11,6 +11,8 @@ import numpy as np
 from . import sealing, wire
 
 MS = 1_000_000
+# The Control messages that are not kept and retransmitted (docs/PROTOCOL.md section 4).
+UNRELIABLE_CONTROL = ("Challenge", "Ping", "Pong", "Goodbye")
 
 
 def now_ns():
@@ -255,7 +257,10 @@ class Session:
         e = r.envelope
         if self.connected and e.session_id != self.session_id:
             return None
-        if e.echo_sequence and e.echo_send_time_ns:
+        # Round trips from datagrams that are never retransmitted (docs/PROTOCOL.md section 4:
+        # a reliable Control datagram's echo may be of its first sending).
+        reliable = e.channel == wire.CONTROL and r.kind not in UNRELIABLE_CONTROL
+        if e.echo_sequence and e.echo_send_time_ns and not reliable:
             self._rtt_ns = max(0, now - e.echo_send_time_ns - e.echo_hold_ns)
         self._newest, self._newest_ns, self._last_received_ns = e, now, now
         return r
