@@ -1,9 +1,12 @@
 #pragma once
-// The network thread's logic, without the sockets (docs/PROTOCOL.md, docs/OPERATIONS.md): the
-// stateless handshake, the sessions and their limits, the control messages and commands, and
-// the streams sent after every tick (contact models, proxy states, vertex frames, stats, mesh
-// chunks). Datagrams come in through OnDatagram and go out through a DatagramSink, so the logic
-// is tested without a network; the daemon's Network class feeds it from an Asio socket.
+// The network thread's logic, without the sockets (docs/PROTOCOL.md, docs/OPERATIONS.md): it
+// opens and authenticates each datagram, charges it to a budget, decodes it and dispatches it
+// — the handshake through the HandshakeGate, sessions kept in the SessionTable, commands to the
+// CommandBroker — and after every tick sends the streams each session's StreamSchedule and
+// MeshTransfer say are due (contact models, proxy states, vertex frames, stats, mesh chunks),
+// composing, sealing and counting what it sends. Datagrams come in through OnDatagram and go
+// out through a DatagramSink, so the logic is tested without a network; the daemon's Network
+// class feeds it from an Asio socket.
 //
 // Threads: every method runs on the network thread. It talks to the simulation thread only
 // through the Simulation's lock-free buffers.
