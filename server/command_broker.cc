@@ -36,8 +36,7 @@ CommandBroker::CommandBroker(const DaemonConfig& config, SpscQueue<SimCommand, 6
       next_mesh_version_(first_mesh_version) {}
 
 void CommandBroker::OnCommand(uint64_t session_id, uint32_t granted, BucketLevel* rate,
-                              const protocol::Command& m, const SceneRuntime& scene,
-                              int64_t now_ns) {
+                              const protocol::Command& m, const SceneModel& scene, int64_t now_ns) {
   if (const std::optional<CommandRefusal> refused =
           authority_.Check(granted, m.kind, rate, now_ns)) {
     ++(refused->code == wire::ErrorCode::NotAllowed ? counters_->commands_not_allowed
@@ -139,7 +138,7 @@ bool CommandBroker::SwapPending() const {
 std::pair<wire::ErrorCode, std::string> CommandBroker::StartRecording(const std::string& file_name,
                                                                       uint64_t session_id,
                                                                       uint32_t command_id,
-                                                                      const SceneRuntime& scene,
+                                                                      const SceneModel& scene,
                                                                       int64_t now_ns) {
   if (recorder_) {
     return {wire::ErrorCode::BadValue,
@@ -265,10 +264,10 @@ void CommandBroker::PollSceneLoad(int64_t now_ns) {
       log_(spdlog::level::err, "scene load failed: " + error);
       answer_(load_session_id_, load_command_id_, wire::ErrorCode::BadValue, error, now_ns);
     } else {
-      log_(spdlog::level::info, "scene loaded: " + loaded->description());
+      log_(spdlog::level::info, "scene loaded: " + loaded->model().description());
       if (recorder_) {  // the recording keeps the scene's text for its replay
-        recorder_->AddScene(next_serial_, loaded->scene().config.source,
-                            loaded->scene().config.text, loaded->num_groups());
+        recorder_->AddScene(next_serial_, loaded->model().scene().config.source,
+                            loaded->model().scene().config.text, loaded->model().num_groups());
       }
       SimCommand c;
       c.kind = SimCommand::Kind::kSwapScene;

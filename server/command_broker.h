@@ -44,13 +44,13 @@ class CommandBroker {
   /// bits) at its rate `rate`; `scene` is the one being simulated. Answered now if refused,
   /// otherwise once it took effect.
   void OnCommand(uint64_t session_id, uint32_t granted, BucketLevel* rate,
-                 const protocol::Command& m, const SceneRuntime& scene, int64_t now_ns);
+                 const protocol::Command& m, const SceneModel& scene, int64_t now_ns);
   /// Starts recording into `file_name` in the recording directory, for session `session_id`
   /// (0: nobody; record_at_start), answering its `command_id` once it started or its file
   /// could not be created. @returns None, or what is wrong with the request itself.
   std::pair<wire::ErrorCode, std::string> StartRecording(const std::string& file_name,
                                                          uint64_t session_id, uint32_t command_id,
-                                                         const SceneRuntime& scene, int64_t now_ns);
+                                                         const SceneModel& scene, int64_t now_ns);
   /// Before the network thread runs (recording.record_at_start): waits until the recording's
   /// file is created and starts the recording. @returns false with *error set if it could not.
   bool AwaitRecordingStart(const std::function<int64_t()>& now_ns, std::string* error);

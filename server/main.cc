@@ -88,7 +88,7 @@ int Run(const Flags& flags) {
   // --check-config: everything but the sockets, so that a config can be checked beside the
   // daemon that runs it (its ports are taken).
   if (flags.check_config) {
-    std::cout << "hapfemd: " << config.source << ": ok; " << scene->description()
+    std::cout << "hapfemd: " << config.source << ": ok; " << scene->model().description()
               << "; ports not bound (udp " << config.network.bind_address << ":"
               << config.network.port;
     if (config.metrics.http) std::cout << ", metrics http 127.0.0.1:" << config.metrics.http_port;
@@ -156,7 +156,7 @@ int Run(const Flags& flags) {
     return 2;
   }
   spdlog::info("hapfemd {} starting: {}", HAPFEM_VERSION,
-               simulation.current_scene()->description());
+               simulation.current_scene()->model().description());
 
   std::thread sim_thread([&] {
     SteadyClock clock;

@@ -218,7 +218,8 @@ ReplayReport Replay(const ReplayOptions& options) {
       char name[64];
       std::snprintf(name, sizeof name, "tick_%09lld.vtu", static_cast<long long>(tick->tick()));
       SceneRuntime* scene = sim.current_scene();
-      io::WriteVtu(options.frames_dir / name, scene->model().mesh(), scene->state().positions_m);
+      io::WriteVtu(options.frames_dir / name, scene->model().fem().mesh(),
+                   scene->state().positions_m);
     }
   }
   return report;

@@ -34,7 +34,8 @@ SessionManager::SessionManager(const DaemonConfig& config, Simulation* simulatio
       keys_(config_.key, config_.clients),
       sessions_({config.sessions.max_sessions, config.sessions.max_sessions_per_address,
                  config.sessions.max_haptic_sessions}),
-      scene_(simulation->current_scene()),
+      scene_(&simulation->current_scene()->model()),
+      frames_(&simulation->current_scene()->frames()),
       broker_(
           config_, &simulation->commands(), scene_->summary().mesh_version + 1,
           [this](uint64_t session_id, uint32_t command_id, wire::ErrorCode error,

@@ -76,7 +76,7 @@ class SessionManager {
   const LatencyHistogram& pose_to_force() const { return pose_to_force_; }
   const SessionTable& sessions() const { return sessions_; }
   int64_t newest_tick() const { return tick_.tick; }
-  const SceneRuntime* current_scene() const { return scene_; }
+  const SceneModel* current_scene() const { return scene_; }
   /// Log lines since the last call (the owner logs them off the simulation thread).
   std::vector<LogLine> TakeLog();
 
@@ -179,8 +179,10 @@ class SessionManager {
   NetCounters counters_;
   LatencyHistogram pose_to_force_;
 
-  TickOutput tick_;      // the newest tick output taken
-  SceneRuntime* scene_;  // the scene of the newest tick
+  TickOutput tick_;  // the newest tick output taken
+  // The scene of the newest tick: its model, and its frames (this thread is their reader).
+  const SceneModel* scene_;
+  TripleBuffer<SurfaceFrame>* frames_;
   // Replaced scenes, freed once no output names them.
   std::vector<std::unique_ptr<SceneRuntime>> retired_;
   // Commands, scene loads and the recording (after counters_ and scene_: it uses them).

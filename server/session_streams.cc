@@ -119,6 +119,7 @@ void SessionManager::Service(int64_t now_ns) {
     tick_ = sim_->outputs().read_slot();
     if (tick_.scene != scene_) {
       scene_ = tick_.scene;
+      frames_ = tick_.frames;
       Log(spdlog::level::info, "now simulating " + scene_->description());
     }
     // Replaced scenes come back from the simulation; delete them once no output refers to
@@ -126,7 +127,7 @@ void SessionManager::Service(int64_t now_ns) {
     while (std::optional<std::unique_ptr<SceneRuntime>> old = sim_->retired().TryPop())
       retired_.push_back(std::move(*old));
     std::erase_if(retired_,
-                  [&](const std::unique_ptr<SceneRuntime>& r) { return r.get() != scene_; });
+                  [&](const std::unique_ptr<SceneRuntime>& r) { return &r->model() != scene_; });
     broker_.Applied(tick_.commands_applied, now_ns);
     SendTickStreams(now_ns);
   }
@@ -144,10 +145,10 @@ void SessionManager::SendTickStreams(int64_t now_ns) {
     if (s.streams.TakeDue(wire::Stream::ProxyStates, now_ns)) SendProxyStates(&s, now_ns);
     if (s.streams.TakeDue(wire::Stream::VertexFrames, now_ns)) {
       if (!frame_taken) {
-        scene_->frames().Update();  // this thread is the buffer's only reader
+        frames_->Update();  // this thread is the buffer's only reader
         frame_taken = true;
       }
-      const SurfaceFrame& frame = scene_->frames().read_slot();
+      const SurfaceFrame& frame = frames_->read_slot();
       if (frame.tick >= 0) SendFrame(&s, frame, now_ns);
     }
     if (s.streams.TakeDue(wire::Stream::Stats, now_ns)) SendStats(&s, now_ns);

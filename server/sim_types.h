@@ -99,7 +99,10 @@ struct ProbeOutput {
 /// Everything a tick produced (simulation thread -> network thread).
 struct TickOutput {
   int64_t tick = -1;
-  SceneRuntime* scene = nullptr;  // the network thread reads its frames() and immutable parts
+  // The scene the tick ran: what the network thread may read of it, its immutable model and
+  // the reader side of its frames (the scene is freed only once no output names it).
+  const SceneModel* scene = nullptr;
+  TripleBuffer<SurfaceFrame>* frames = nullptr;
   uint64_t commands_applied = 0;  // serial of the newest command applied
   bool paused = false;
   bool shut_down = false;  // every force has ramped to zero after kShutDown

@@ -142,7 +142,8 @@ void Simulation::RunTick(const TickSchedule::Tick& tick, int64_t start_ns) noexc
 
   TickOutput& out = outputs_.write_slot();
   out.tick = tick.index;
-  out.scene = scene_.get();
+  out.scene = &scene_->model();
+  out.frames = &scene_->frames();
   out.commands_applied = commands_applied_;
   out.paused = paused_;
   ++ticks_run_;

@@ -54,7 +54,8 @@ class CommandBrokerTest : public ::testing::Test {
     m.command_id = id;
     m.kind = kind;
     m.argument.Assign(argument);
-    broker_->OnCommand(session, broker_->GrantedTo(role), &rates_[session], m, *scene_, now_ns_);
+    broker_->OnCommand(session, broker_->GrantedTo(role), &rates_[session], m, scene_->model(),
+                       now_ns_);
   }
   // The simulation: takes every queued command and reports them applied.
   std::vector<SimCommand> Simulate() {
@@ -150,7 +151,7 @@ TEST_F(CommandBrokerTest, AFullQueueIsAnsweredBusy) {
   BucketLevel rate;
   for (uint32_t id = 1; id <= 65; ++id) {
     m.command_id = id;
-    broker.OnCommand(7, broker.GrantedTo(wire::Role::Haptic), &rate, m, *scene_, now_ns_);
+    broker.OnCommand(7, broker.GrantedTo(wire::Role::Haptic), &rate, m, scene_->model(), now_ns_);
   }
   ASSERT_EQ(answers_.size(), 1u);
   EXPECT_EQ(answers_[0].command_id, 65u);
@@ -178,7 +179,7 @@ TEST_F(CommandBrokerTest, ASceneLoadsOffThisThreadOneAtATimeAndErrorsNameNoFolde
   ASSERT_EQ(taken.size(), 1u);
   EXPECT_EQ(taken[0].kind, SimCommand::Kind::kSwapScene);
   ASSERT_TRUE(taken[0].scene);
-  EXPECT_EQ(taken[0].scene->summary().mesh_version, 3u);  // each load started takes one
+  EXPECT_EQ(taken[0].scene->model().summary().mesh_version, 3u);  // each load started takes one
   ASSERT_EQ(answers_.size(), 4u);
   EXPECT_EQ(answers_[3].command_id, 3u);
   EXPECT_EQ(answers_[3].error, wire::ErrorCode::None);

@@ -69,7 +69,7 @@ TEST(ReplayTest, RecordingThenReplayingIsBitExact) {
                    std::make_unique<SceneRuntime>(io::BuildScene(config.scene), config.contact, 1),
                    &metrics);
     RecordingHeader header{config.source, config.text, config.scene.source, config.scene.text,
-                           sim.current_scene()->num_groups()};
+                           sim.current_scene()->model().num_groups()};
     Recorder recorder(file, header, 1ull << 30, dir / "scenes");
     while (recorder.state() == Recorder::State::kOpening)
       std::this_thread::sleep_for(std::chrono::milliseconds(1));

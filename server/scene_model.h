@@ -1,0 +1,46 @@
+#pragma once
+// What a loaded scene is, fixed when it is built: its config and FEM model, the surface viewers
+// are sent (the surface vertices' nodes and rest positions, the triangles, the object summary),
+// its group count and a line for the log. Immutable: any thread reads it; the network thread
+// does while the simulation thread steps the scene's state (SceneRuntime).
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "protocol/messages.h"
+#include "solver/fem_model.h"
+#include "solver/io/scene.h"
+
+namespace hapfem::server {
+
+class SceneModel {
+ public:
+  /// @param num_groups the group count its solver was built with (`groups_timed`: chosen by
+  /// timing). @param mesh_version distinguishes this scene's mesh from earlier ones.
+  SceneModel(io::Scene scene, int num_groups, bool groups_timed, uint32_t mesh_version);
+
+  const io::Scene& scene() const { return scene_; }
+  const FemModel& fem() const { return *scene_.model; }
+  const protocol::ObjectSummary& summary() const { return summary_; }
+  /// The node of each surface vertex.
+  const std::vector<int>& surface_nodes() const { return surface_nodes_; }
+  /// Surface vertices (the nodes on the boundary) at rest, 3 floats each, m.
+  const std::vector<float>& rest_positions_m() const { return rest_positions_; }
+  /// Surface triangles in surface-vertex indices, 3 each, counter-clockwise seen from outside.
+  const std::vector<uint32_t>& triangles() const { return triangles_; }
+  int num_groups() const { return num_groups_; }
+  /// A line for the log: size, groups, and how the group count was chosen.
+  const std::string& description() const { return description_; }
+
+ private:
+  io::Scene scene_;
+  int num_groups_;
+  std::vector<int> surface_nodes_;
+  std::vector<float> rest_positions_;
+  std::vector<uint32_t> triangles_;
+  protocol::ObjectSummary summary_;
+  std::string description_;
+};
+
+}  // namespace hapfem::server
