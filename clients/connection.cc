@@ -11,13 +11,6 @@ constexpr int64_t kMaxPollGapNs = 5 * kMs;
 constexpr int64_t kMeshRequestAgainNs = 1000 * kMs;  // no chunk at all of a requested part
 constexpr uint32_t kMaxMeshElements = 10'000'000;
 
-bool IsReliable(const protocol::Message& m) {
-  return !std::holds_alternative<protocol::Ping>(m) && !std::holds_alternative<protocol::Pong>(m) &&
-         !std::holds_alternative<protocol::Goodbye>(m) &&
-         !std::holds_alternative<protocol::Challenge>(m) &&
-         !std::holds_alternative<protocol::Reject>(m);
-}
-
 }  // namespace
 
 const char* ToString(ConnectionState state) {
@@ -279,7 +272,7 @@ void Connection::OnControl(const protocol::Datagram& d, int64_t now_ns) {
     server_goodbye_ = bye->reason;
     return SetState(ConnectionState::kClosed, CloseReason::kServerGoodbye);
   }
-  if (!IsReliable(d.message)) return;
+  if (!protocol::IsReliableControl(d.message)) return;
   switch (control_in_.Classify(e.sequence)) {
     case protocol::ControlReceiver::Order::kDuplicate:
       ack_owed_ = true;  // our acknowledgement was lost

@@ -235,15 +235,19 @@ struct Datagram {
   Message message;
 };
 
-/// Whether `d` is a reliable Control datagram, kept and retransmitted as first sent until
-/// acknowledged (docs/PROTOCOL.md section 4): every Control message but Challenge, Ping, Pong
-/// and Goodbye. A retransmission's echo fields describe its first sending, so round trips are
-/// not measured from these (Karn's rule).
+/// Whether a Control message is reliable: it takes a sequence of its own and is kept and
+/// retransmitted as first sent until acknowledged (docs/PROTOCOL.md section 4). Every one but
+/// Ping, Pong and Goodbye, and the stateless answers before a session, Challenge and Reject.
+inline bool IsReliableControl(const Message& m) {
+  return !std::holds_alternative<Ping>(m) && !std::holds_alternative<Pong>(m) &&
+         !std::holds_alternative<Goodbye>(m) && !std::holds_alternative<Challenge>(m) &&
+         !std::holds_alternative<Reject>(m);
+}
+
+/// Whether `d` is a reliable Control datagram. A retransmission's echo fields describe its first
+/// sending, so round trips are not measured from these (Karn's rule).
 inline bool IsReliableControl(const Datagram& d) {
-  return d.envelope.channel == wire::Channel::Control &&
-         !std::holds_alternative<Challenge>(d.message) &&
-         !std::holds_alternative<Ping>(d.message) && !std::holds_alternative<Pong>(d.message) &&
-         !std::holds_alternative<Goodbye>(d.message);
+  return d.envelope.channel == wire::Channel::Control && IsReliableControl(d.message);
 }
 
 }  // namespace hapfem::protocol

@@ -12,7 +12,7 @@ from . import sealing, wire
 
 MS = 1_000_000
 # The Control messages that are not kept and retransmitted (docs/PROTOCOL.md section 4).
-UNRELIABLE_CONTROL = ("Challenge", "Ping", "Pong", "Goodbye")
+UNRELIABLE_CONTROL = ("Ping", "Pong", "Goodbye", "Challenge", "Reject")
 
 
 def now_ns():
@@ -299,7 +299,7 @@ class Session:
             elif r.kind == "Goodbye":
                 self.connected = False
                 self.closed_reason = f"server goodbye (reason {r.message.Reason()})"
-            elif r.kind not in ("Pong", "Challenge", "Reject"):
+            elif r.kind not in UNRELIABLE_CONTROL:
                 if e.sequence != self._control_expected:
                     self._ack_owed = not _newer(e.sequence, self._control_expected)
                     return
