@@ -89,12 +89,7 @@ TEST(CredentialsTest, EachClientsKeyGrantsItsOwnRolesAndCommands) {
 
   // A Hello whose header names the viewer's key id, sealed with another key: no reply.
   UdpTestClient stranger(port);
-  protocol::Datagram d;
-  d.envelope.channel = wire::Channel::Control;
-  d.envelope.sequence = 1;
-  d.message = stranger.MakeHello(wire::Role::Viewer, {});
-  protocol::Encoder encoder;
-  const std::span<const uint8_t> hello = encoder.Encode(d);
+  const std::vector<uint8_t> hello = stranger.EncodedHello(wire::Role::Viewer);
   protocol::Key other = viewer_key.key();
   other[0] ^= 1;
   std::vector<uint8_t> box(hello.size() + protocol::kHandshakeOverhead);

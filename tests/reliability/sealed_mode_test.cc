@@ -30,16 +30,6 @@ using server::testing::Received;
 using server::testing::UdpTestClient;
 using server::testing::Welcomed;
 
-std::vector<uint8_t> EncodedHello(const UdpTestClient& c) {
-  protocol::Datagram d;
-  d.envelope.channel = wire::Channel::Control;
-  d.envelope.sequence = 1;
-  d.message = c.MakeHello(wire::Role::Haptic, {});
-  protocol::Encoder encoder;
-  const std::span<const uint8_t> bytes = encoder.Encode(d);
-  return {bytes.begin(), bytes.end()};
-}
-
 TEST(SealedModeTest, StrangersGetNoReplyAndTheKeyHolderFeelsTheForce) {
   const TestKeyFile key;
   DaemonProcess daemon(DaemonConfigText(key.ConfigSection()));
@@ -47,7 +37,7 @@ TEST(SealedModeTest, StrangersGetNoReplyAndTheKeyHolderFeelsTheForce) {
 
   // Three strangers: a plain Hello, one sealed with another key, and "HFSL" and noise.
   UdpTestClient stranger(daemon.udp_port());
-  const std::vector<uint8_t> hello = EncodedHello(stranger);
+  const std::vector<uint8_t> hello = stranger.EncodedHello(wire::Role::Haptic);
   stranger.SendRaw(hello);
   protocol::Key other = key.key();
   other[0] ^= 1;

@@ -147,6 +147,16 @@ protocol::Hello UdpTestClient::MakeHello(wire::Role role,
   return h;
 }
 
+std::vector<uint8_t> UdpTestClient::EncodedHello(wire::Role role) const {
+  protocol::Datagram d;
+  d.envelope.channel = wire::Channel::Control;
+  d.envelope.sequence = 1;
+  d.message = MakeHello(role, {});
+  protocol::Encoder encoder;
+  const std::span<const uint8_t> bytes = encoder.Encode(d);
+  return {bytes.begin(), bytes.end()};
+}
+
 std::optional<Received> UdpTestClient::Handshake(const protocol::Hello& hello, int timeout_ms) {
   Send(wire::Channel::Control, hello);
   std::optional<Received> challenge = ReceiveUntil(

@@ -61,6 +61,8 @@ class UdpTestClient {
 
   /// A Hello of `role` padded to 256 bytes.
   protocol::Hello MakeHello(wire::Role role, std::vector<wire::StreamRate> streams) const;
+  /// MakeHello(role, {}) as a whole datagram (Control 1, no session), to seal or send raw.
+  std::vector<uint8_t> EncodedHello(wire::Role role) const;
   /// Hello -> Challenge -> Connect -> Welcome or Reject (returned as received).
   std::optional<Received> Handshake(const protocol::Hello& hello, int timeout_ms = 3000);
 
