@@ -85,7 +85,7 @@ void CommandBroker::OnCommand(uint64_t session_id, uint32_t granted, BucketLevel
         return answer_(session_id, m.command_id, wire::ErrorCode::NotAllowed,
                        "the recording belongs to the session that started it", now_ns);
       }
-      if (!recording_started_) {
+      if (phase_ == Phase::kCreatingFile) {
         return answer_(session_id, m.command_id, wire::ErrorCode::Busy,
                        "the recording's file is still being created", now_ns);
       }
@@ -160,13 +160,13 @@ std::pair<wire::ErrorCode, std::string> CommandBroker::StartRecording(const std:
   }
   recording_owner_ = session_id;
   recording_command_id_ = command_id;
-  recording_started_ = recording_stopping_ = false;
+  phase_ = Phase::kCreatingFile;
   StartRecordingWhenOpen(now_ns);  // usually still being created: the next services see it
   return {wire::ErrorCode::None, ""};
 }
 
 void CommandBroker::StartRecordingWhenOpen(int64_t now_ns) {
-  if (!recorder_ || recording_started_) return;
+  if (!recorder_ || phase_ != Phase::kCreatingFile) return;
   switch (recorder_->state()) {
     case Recorder::State::kOpening:
       return;
@@ -190,7 +190,7 @@ void CommandBroker::StartRecordingWhenOpen(int64_t now_ns) {
     recorder_.reset();  // nothing was pushed to it: the writer ends at once
     return;
   }
-  recording_started_ = true;
+  phase_ = Phase::kRecording;
   recording_started_ns_ = now_ns;
   log_(spdlog::level::info, "recording to " + recorder_->path().string());
 }
@@ -201,11 +201,11 @@ bool CommandBroker::AwaitRecordingStart(const std::function<int64_t()>& now_ns,
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   if (recorder_ && recorder_->state() != Recorder::State::kRecording) *error = recorder_->error();
   StartRecordingWhenOpen(now_ns());
-  return recording_started_;
+  return recorder_ && phase_ == Phase::kRecording;
 }
 
 void CommandBroker::EndRecordingWhenFinished(int64_t now_ns) {
-  if (!recorder_ || !recording_stopping_ || recorder_->state() != Recorder::State::kFinished)
+  if (!recorder_ || phase_ != Phase::kStopping || recorder_->state() != Recorder::State::kFinished)
     return;
   const std::string detail = std::to_string(recorder_->ticks_written()) + " ticks in " +
                              recorder_->path().filename().string();
@@ -216,10 +216,10 @@ void CommandBroker::EndRecordingWhenFinished(int64_t now_ns) {
 }
 
 bool CommandBroker::StopRecording(uint64_t session_id, uint32_t command_id, const char* why) {
-  if (!recorder_ || !recording_started_ || recording_stopping_) return true;
+  if (!recorder_ || phase_ != Phase::kRecording) return true;
   if (!PushCommand({.kind = SimCommand::Kind::kStopRecording}, {0, session_id, command_id}))
     return false;
-  recording_stopping_ = true;
+  phase_ = Phase::kStopping;
   log_(spdlog::level::info, std::string("recording ") + why);
   return true;
 }
@@ -243,7 +243,7 @@ void CommandBroker::Applied(uint64_t commands_applied, int64_t now_ns) {
 void CommandBroker::Service(int64_t now_ns, const std::function<bool(uint64_t)>& session_open) {
   StartRecordingWhenOpen(now_ns);
   EndRecordingWhenFinished(now_ns);
-  if (recorder_ && recording_started_ && !recording_stopping_) {
+  if (recorder_ && phase_ == Phase::kRecording) {
     if (recorder_->full()) {
       StopRecording(0, 0, "stopped at recording.max_bytes");
     } else if (now_ns - recording_started_ns_ > config_.recording.max_duration_s * 1e9) {

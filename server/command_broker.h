@@ -101,16 +101,18 @@ class CommandBroker {
   uint64_t load_session_id_ = 0;
   uint32_t load_command_id_ = 0;
 
-  // A recording, from its StartRecording until its file is closed: first its file is being
-  // created (recording_started_ false), then the simulation records, then (stopping) the stop
-  // is queued and applied and the writer finishes, and the stop is answered.
+  // A recording, from its StartRecording until its file is closed (recorder_ set).
+  enum class Phase {
+    kCreatingFile,  // the recorder's thread creates the file
+    kRecording,     // its kStartRecording is queued: the simulation records
+    kStopping,      // its kStopRecording is queued; then the writer closes the file
+  };
   std::unique_ptr<Recorder> recorder_;
+  Phase phase_ = Phase::kCreatingFile;
   uint64_t recording_owner_ = 0;       // the session that started it; 0: record_at_start
   uint32_t recording_command_id_ = 0;  // its StartRecording, answered once it starts
-  bool recording_started_ = false;     // its kStartRecording is queued
   int64_t recording_started_ns_ = 0;
-  bool recording_stopping_ = false;  // its kStopRecording is queued
-  uint64_t stop_session_id_ = 0;     // whom to answer once the file is closed (0: nobody)
+  uint64_t stop_session_id_ = 0;  // whom to answer once the file is closed (0: nobody)
   uint32_t stop_command_id_ = 0;
 };
 
