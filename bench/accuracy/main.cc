@@ -30,12 +30,6 @@ using namespace hapfem;
 using experiments::BeamSpec;
 using experiments::CubeSpec;
 
-// At rest: every node slower than this, m/s. The robust bind leaves gaps up to its tolerance
-// (2e-7 of the object size, ~8e-8 m here) and the mean of the copies then moves shared nodes
-// by a part of that each step: at rest they jitter at 1e-5 to 2e-5 m/s (docs/SOLVER.md).
-// Creeping at 5e-5 m/s with the damping used leaves ~5e-6 m (1e-4 of the deflection) to go.
-constexpr double kRestSpeed = 5e-5;
-constexpr int kMaxRestSteps = 20000;
 // Faithful mode settings used where no sweep is done: the paper gives neither k nor the
 // iteration count; half the sufficient bound and 10 iterations converge on every scene here.
 constexpr double kFaithfulFractionOfBound = 0.5;
@@ -101,12 +95,11 @@ std::vector<Fig2Row> RunFig2(const BeamSpec& spec, BodyState* reference_out) {
       settings.factor_precision = precision;
       GroupedSolver solver(&model, settings);
       BodyState state = RestState(model);
-      bool settled = false;
-      const int steps = experiments::RunToRest([&](BodyState* s) { solver.Step(s); }, &state,
-                                               kRestSpeed, 100, kMaxRestSteps, &settled);
+      const experiments::RestRun run =
+          experiments::RunToRest([&](BodyState* s) { solver.Step(s); }, &state);
       add(std::string(ModeName(mode)) +
               (precision == FactorPrecision::kSingle ? "-single-factors" : ""),
-          groups, state, steps, settled);
+          groups, state, run.steps, run.settled);
     }
   }
   *reference_out = reference;
@@ -317,6 +310,7 @@ std::string Json(const BeamSpec& beam, const std::vector<Fig2Row>& fig2,
 std::string Markdown(const BeamSpec& beam, const CubeSpec& cube, const std::vector<Fig2Row>& fig2,
                      const std::vector<Fig3Result>& fig3, const std::vector<SweepRow>& sweep,
                      const std::vector<CostRow>& cost, const std::vector<SceneGapRow>& scenes) {
+  const experiments::RestCriterion rest;
   std::ostringstream m;
   char line[512];
   m << "# Accuracy: the paper's experiments as numbers\n\n"
@@ -329,10 +323,11 @@ std::string Markdown(const BeamSpec& beam, const CubeSpec& cube, const std::vect
     << " cells x 5 tets, E = " << beam.material.youngs_modulus_pa
     << " Pa, nu = " << beam.material.poisson_ratio << ", rho = " << beam.material.density_kg_per_m3
     << " kg/m^3, clamped at x = 0. Errors are relative to the reference "
-    << "tip deflection. Grouped runs are damped dynamics brought to rest (every node below "
-    << kRestSpeed << " m/s); the reference and linear FEM are static solves.\n\n"
+    << "tip deflection. Grouped runs are damped dynamics brought to rest (every node within "
+    << rest.drift_m << " m of where it was " << rest.window_steps
+    << " steps before); the reference and linear FEM are static solves.\n\n"
     << "| method | groups | tip displacement, m | tip error | max node error | RMS node error | "
-       "steps to rest |\n"
+       "steps to rest (window included) |\n"
     << "|---|---|---|---|---|---|---|\n";
   for (const Fig2Row& r : fig2) {
     std::snprintf(

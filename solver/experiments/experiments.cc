@@ -40,25 +40,28 @@ FemModel MakeCube(const CubeSpec& spec) {
   return FemModel(std::move(mesh), spec.material, {spec.alpha_per_s, 0.0}, bc);
 }
 
-int RunToRest(const std::function<void(BodyState*)>& step, BodyState* state, double speed_m_per_s,
-              int min_steps, int max_steps, bool* settled) {
-  *settled = false;
-  int steps = 0;
-  while (steps < max_steps) {
+RestRun RunToRest(const std::function<void(BodyState*)>& step, BodyState* state,
+                  const RestCriterion& criterion) {
+  RestRun run;
+  Eigen::VectorXd window_start = state->positions_m;
+  int window_steps = 0;
+  while (run.steps < criterion.max_steps) {
     step(state);
-    ++steps;
-    if (steps >= min_steps) {
-      double fastest = 0.0;
-      for (Eigen::Index i = 0; i < state->velocities_m_per_s.size(); i += 3) {
-        fastest = std::max(fastest, state->velocities_m_per_s.segment<3>(i).norm());
-      }
-      if (fastest < speed_m_per_s) {
-        *settled = true;
-        break;
-      }
+    ++run.steps;
+    double moved = 0.0;
+    for (Eigen::Index i = 0; i < state->positions_m.size(); i += 3) {
+      moved =
+          std::max(moved, (state->positions_m.segment<3>(i) - window_start.segment<3>(i)).norm());
+    }
+    if (moved > criterion.drift_m) {
+      window_start = state->positions_m;
+      window_steps = 0;
+    } else if (++window_steps >= criterion.window_steps) {
+      run.settled = true;
+      break;
     }
   }
-  return steps;
+  return run;
 }
 
 std::vector<int> TipNodes(const TetMesh& mesh) {

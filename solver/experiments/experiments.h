@@ -41,10 +41,31 @@ struct CubeSpec {
 /// The model carries load_factor x gravity; scale it to 0 to release.
 FemModel MakeCube(const CubeSpec& spec);
 
-/// Steps until every node is slower than speed_m_per_s (after at least min_steps) or
-/// max_steps. @return the steps taken; *settled tells which.
-int RunToRest(const std::function<void(BodyState*)>& step, BodyState* state, double speed_m_per_s,
-              int min_steps, int max_steps, bool* settled);
+/// When a damped dynamic run counts as at rest. A slow step is not enough: at the turning point
+/// of a swing every node is momentarily slow (the Fig. 2 beam's tip at the top of its swing, 0.7 %
+/// off its equilibrium), and the robust bind's jitter keeps nodes moving at up to 6e-5 m/s at rest
+/// (the mean of the copies moves shared nodes by part of the gap left at the tolerance each step,
+/// docs/SOLVER.md). Rest is every node staying within drift_m of where it was at the start of a
+/// window longer than half the slowest swing: a swing wider than that, or a creep, starts a new
+/// window; the jitter (about 1e-7 m) does not.
+struct RestCriterion {
+  /// 1/30,000 of the Fig. 2 tip deflection: the error left is about this much (a damped
+  /// approach at alpha / 2 = 15/s closes all but e^-15 of the rest in one window).
+  double drift_m = 2e-6;
+  /// 1 s at the 1 ms step: longer than half the period of the slowest beam here (the 1 m
+  /// cantilever's first mode, about 1.8 s).
+  int window_steps = 1000;
+  int max_steps = 40000;
+};
+
+struct RestRun {
+  int steps = 0;         // steps taken
+  bool settled = false;  // the criterion held (else max_steps ran out)
+};
+
+/// Steps until `criterion` holds or its max_steps have run.
+RestRun RunToRest(const std::function<void(BodyState*)>& step, BodyState* state,
+                  const RestCriterion& criterion = {});
 
 /// The nodes on the mesh's +x face (where a beam clamped at its -x end is free).
 std::vector<int> TipNodes(const TetMesh& mesh);

@@ -2,6 +2,7 @@
 
 #include "solver/experiments/experiments.h"
 
+#include <cmath>
 #include <cstdio>
 
 #include <gtest/gtest.h>
@@ -12,11 +13,34 @@
 namespace hapfem {
 namespace {
 
-// At rest: every node slower than this, m/s. The robust bind leaves gaps up to its tolerance
-// (2e-7 of the object size, ~8e-8 m here) and the mean of the copies then moves shared nodes
-// by a part of that each step: at rest they jitter at 1e-5 to 2e-5 m/s (docs/SOLVER.md).
-// Creeping at 5e-5 m/s with the damping used leaves ~5e-6 m (1e-4 of the deflection) to go.
-constexpr double kRestSpeed = 5e-5;
+// A lightly damped oscillator (one node, 10 rad/s, 0.5/s) let go 0.3 mm from its equilibrium:
+// at its first turning point it is almost as far out and, sampled every ms, slower than 5e-5 m/s
+// (the one-step test that measured a swinging beam as at rest). Rest must wait for the swing to
+// die.
+TEST(ExperimentsTest, RestIsNotATurningPoint) {
+  constexpr double kOmega = 10.0, kDamping = 0.5, kDt = 1e-3, kStart = 3e-4;
+  const auto step = [&](BodyState* s) {
+    double& x = s->positions_m[0];
+    double& v = s->velocities_m_per_s[0];
+    v += kDt * (-kOmega * kOmega * x - kDamping * v);
+    x += kDt * v;
+  };
+  BodyState state{Eigen::Vector3d(kStart, 0, 0), Eigen::Vector3d::Zero()};
+  double slow_but_far = 0.0;  // farthest out while slower than 5e-5 m/s
+  BodyState probe = state;
+  for (int i = 0; i < 700; ++i) {
+    step(&probe);
+    if (std::abs(probe.velocities_m_per_s[0]) < 5e-5)
+      slow_but_far = std::max(slow_but_far, std::abs(probe.positions_m[0]));
+  }
+  ASSERT_GT(slow_but_far, 0.5 * kStart);  // the old one-step test would have stopped there
+
+  const experiments::RestCriterion criterion;
+  const experiments::RestRun run = experiments::RunToRest(step, &state, criterion);
+  ASSERT_TRUE(run.settled);
+  // A swing that stays within drift_m of one point for a window has an amplitude below drift_m.
+  EXPECT_LT(std::abs(state.positions_m[0]), criterion.drift_m);
+}
 
 TEST(ExperimentsTest, GroupedSolverApproachesTheReferenceAsGroupsGrow) {
   // The Fig. 2 beam as hapfem-accuracy runs it (16 x 4 x 4 cells). On a beam 2 cells across,
@@ -39,10 +63,8 @@ TEST(ExperimentsTest, GroupedSolverApproachesTheReferenceAsGroupsGrow) {
     settings.partition.groups = groups;
     GroupedSolver solver(&model, settings);
     BodyState state = RestState(model);
-    bool settled = false;
-    experiments::RunToRest([&](BodyState* s) { solver.Step(s); }, &state, kRestSpeed, 100, 10000,
-                           &settled);
-    ASSERT_TRUE(settled) << groups << " groups";
+    ASSERT_TRUE(experiments::RunToRest([&](BodyState* s) { solver.Step(s); }, &state).settled)
+        << groups << " groups";
     const double error = experiments::CompareNodes(state, reference).max_m / deflection;
     std::printf("  %d groups: max node error %.4f of the tip deflection (linear FEM: %.4f)\n",
                 groups, error, linear_error);
