@@ -17,6 +17,7 @@ add_library(hapfem_solver STATIC
   validation.cc
   worker_pool.cc
   reference_solver.cc
+  reference_solver_static.cc
   sparse_cholesky.cc
   probe_tool.cc
   dense_solve.cc

@@ -23,10 +23,11 @@ Vec12 CorotatedDisplacement(const Mat3& r, const Vec12& x_e, const Vec12& rest_e
 }
 
 Vec12 CorotatedElementForce(const TetElement& element, const Mat3& r, const Vec12& x_e,
-                            const Vec12& rest_e) {
+                            const Vec12& rest_e, double* energy_j) {
   const Vec12 u = CorotatedDisplacement(r, x_e, rest_e);
   Vec12 local_force;
   local_force.noalias() = -(element.stiffness * u);
+  *energy_j = -0.5 * u.dot(local_force);
   Vec12 f;
   for (int a = 0; a < 4; ++a) f.segment<3>(3 * a).noalias() = r * local_force.segment<3>(3 * a);
   return f;

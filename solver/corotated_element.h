@@ -20,9 +20,11 @@ Mat3 ElementRotation(Formulation formulation, const TetElement& element, const E
 Vec12 CorotatedDisplacement(const Mat3& r, const Vec12& x_e, const Vec12& rest_e);
 
 /// Elastic force on the element's nodes, f = -R K_e (R^T x_e - X_e), N
-/// ([Mueller & Gross 2004] eq. 7). Realtime-safe.
+/// ([Mueller & Gross 2004] eq. 7), and the element's energy 1/2 u^T K_e u into *energy_j. With
+/// the polar rotation f is the exact negative gradient of that energy: for an isotropic
+/// material the rotation's variation does no work. Realtime-safe.
 Vec12 CorotatedElementForce(const TetElement& element, const Mat3& r, const Vec12& x_e,
-                            const Vec12& rest_e);
+                            const Vec12& rest_e, double* energy_j);
 
 /// Warped stiffness R K_e R^T (R applied to every 3x3 block), N/m. Realtime-safe.
 Mat12 WarpedStiffness(const TetElement& element, const Mat3& r);

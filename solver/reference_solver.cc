@@ -3,17 +3,10 @@
 #include <cmath>
 #include <string>
 
-#include <Eigen/SparseLU>
-
+#include "solver/energy.h"
 #include "solver/validation.h"
 
 namespace hapfem {
-namespace {
-
-// Backtracking halvings allowed per static iteration before the step is taken anyway.
-constexpr int kMaxStaticBacktracks = 8;
-
-}  // namespace
 
 void ValidateReferenceSolverSettings(const ReferenceSolverSettings& s) {
   RequireValue(s.timestep_s > 0, "time.timestep_s", s.timestep_s, "> 0");
@@ -49,24 +42,30 @@ void ReferenceSolver::UpdateRotations(const Eigen::VectorXd& x) {
   }
 }
 
-void ReferenceSolver::ComputeElasticForces(const Eigen::VectorXd& x,
-                                           Eigen::VectorXd* force_n) noexcept {
+double ReferenceSolver::ComputeElasticForces(const Eigen::VectorXd& x,
+                                             Eigen::VectorXd* force_n) noexcept {
   UpdateRotations(x);
   force_n->setZero();
+  double energy_j = 0.0;
   const auto& elements = model_->elements();
   for (size_t e = 0; e < elements.size(); ++e) {
     const TetElement& el = elements[e];
-    const Vec12 f = CorotatedElementForce(el, rotations_[e], GatherElement(el, x),
-                                          GatherElement(el, model_->rest_positions_m()));
+    double element_energy_j = 0.0;
+    const Vec12 f =
+        CorotatedElementForce(el, rotations_[e], GatherElement(el, x),
+                              GatherElement(el, model_->rest_positions_m()), &element_energy_j);
+    energy_j += element_energy_j;
     for (int a = 0; a < 4; ++a) NodeOf(*force_n, el.nodes[a]) += f.segment<3>(3 * a);
   }
+  return energy_j;
 }
 
-void ReferenceSolver::ComputeResidualForce(const Eigen::VectorXd& x, Eigen::VectorXd* force_n) {
-  ComputeElasticForces(x, force_n);
+double ReferenceSolver::ComputeResidualForce(const Eigen::VectorXd& x, Eigen::VectorXd* force_n) {
+  const double elastic_energy_j = ComputeElasticForces(x, force_n);
   *force_n += model_->external_force_n();
   for (int i = 0; i < model_->num_nodes(); ++i)
     if (model_->is_fixed()[i]) NodeOf(*force_n, i).setZero();
+  return elastic_energy_j + LoadPotential(*model_, x);
 }
 
 void ReferenceSolver::AssembleSystem(double mass_coefficient, double stiffness_coefficient) {
@@ -127,66 +126,6 @@ StepReport ReferenceSolver::Step(BodyState* state) noexcept {
   state->velocities_m_per_s = next_velocity_;
   state->positions_m = next_position_;
   report.outcome = report.pcg.converged ? StepOutcome::kOk : StepOutcome::kNotConverged;
-  return report;
-}
-
-StaticReport ReferenceSolver::SolveStatic(BodyState* state) noexcept {
-  StaticReport report;
-  if (!model_->has_fixed_nodes()) return report;  // K' is singular without supports
-
-  Eigen::VectorXd& x = state->positions_m;
-  for (int i = 0; i < model_->num_nodes(); ++i)
-    if (model_->is_fixed()[i]) NodeOf(x, i) = NodeOf(model_->rest_positions_m(), i);
-  state->velocities_m_per_s.setZero();
-
-  ComputeResidualForce(x, &force_);
-  double residual = FreeNorm(force_);
-  const double scale = std::max(FreeNorm(model_->external_force_n()), residual);
-  if (scale == 0.0) {
-    report.converged = true;
-    return report;
-  }
-
-  // Newton on the equilibrium f_ext + f_el(x) = 0: solve K_T(x) dx = residual with the
-  // consistent tangent (rotation derivative included, see CorotatedTangentStiffness), then
-  // backtrack if the residual grew. The solve is a sparse LU factorisation: K_T is not
-  // symmetric, and static problems are ill-conditioned (slender bodies), where an iterative
-  // solver's true residual stalls at about machine epsilon times the condition number.
-  const std::vector<uint8_t>& fixed = model_->is_fixed();
-  Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
-  Eigen::VectorXd free_rhs;
-  while (report.iterations < settings_.static_max_iterations) {
-    if (residual <= settings_.static_relative_tolerance * scale) {
-      report.converged = true;
-      break;
-    }
-    ++report.iterations;
-    AssembleTangent(x);
-    const Eigen::SparseMatrix<double> tangent = system_.ToSparse(fixed);
-    if (report.iterations == 1) lu.analyzePattern(tangent);
-    lu.factorize(tangent);
-    if (lu.info() != Eigen::Success) break;
-    free_rhs.resize(tangent.rows());
-    for (int i = 0, k = 0; i < model_->num_nodes(); ++i)
-      if (!fixed[i]) free_rhs.segment<3>(3 * k++) = NodeOf(force_, i);
-    const Eigen::VectorXd free_step = lu.solve(free_rhs);
-    for (int i = 0, k = 0; i < model_->num_nodes(); ++i)
-      NodeOf(step_, i) = fixed[i] ? Vec3::Zero() : Vec3(free_step.segment<3>(3 * k++));
-    double step_scale = 1.0;
-    for (int k = 0; k <= kMaxStaticBacktracks; ++k) {
-      next_position_ = x + step_scale * step_;
-      ComputeResidualForce(next_position_, &force_);
-      const double next_residual = FreeNorm(force_);
-      if (next_residual < residual || k == kMaxStaticBacktracks) {
-        residual = next_residual;
-        break;
-      }
-      step_scale *= 0.5;
-    }
-    if (!std::isfinite(residual)) break;  // keep the last finite positions
-    x = next_position_;
-  }
-  report.relative_residual = residual / scale;
   return report;
 }
 

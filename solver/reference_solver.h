@@ -1,9 +1,10 @@
 #pragma once
 // The reference solver: ordinary corotated linear FEM with one rotation per element
 // ([Mueller & Gross 2004], see corotated_element.h), implicit Euler, solved every step by
-// block-Jacobi preconditioned conjugate gradients; plus a static mode that iterates to
-// equilibrium (Newton with the consistent tangent, each iteration solved by sparse LU). It is
-// the accuracy reference and the speed baseline for the grouped solver.
+// block-Jacobi preconditioned conjugate gradients; plus a static mode that finds the equilibrium
+// (reference_solver_static.cc: Newton with the consistent tangent and a line search on the
+// energy). It is the accuracy reference and the speed baseline for the grouped
+// solver.
 //
 // Implicit Euler in velocity form, with the elastic force linearised about x^i through the
 // warped stiffness K' = sum_e R_e K_e R_e^T and Rayleigh damping C = alpha M + beta K':
@@ -11,6 +12,8 @@
 // Fixed nodes keep v = 0 and x = X.
 
 #include <vector>
+
+#include <Eigen/SparseLU>
 
 #include "solver/block_sparse_matrix.h"
 #include "solver/body_state.h"
@@ -57,20 +60,26 @@ class ReferenceSolver {
   /// Advances the state by one time step. Realtime-safe: allocates nothing.
   StepReport Step(BodyState* state) noexcept;
 
-  /// Iterates to static equilibrium under the external loads, starting from `state`'s
-  /// positions; velocities are zeroed. Needs fixed nodes (returns unconverged otherwise).
+  /// Finds the static equilibrium under the external loads, starting from `state`'s positions;
+  /// velocities are zeroed. Needs fixed nodes (returns unconverged otherwise). Not realtime:
+  /// factorises and allocates. Unconverged, `state` holds the lowest-energy shape found.
   StaticReport SolveStatic(BodyState* state) noexcept;
 
   /// Elastic force on every node at positions x, N, (3 * num_nodes). Realtime-safe.
-  void ComputeElasticForces(const Eigen::VectorXd& x, Eigen::VectorXd* force_n) noexcept;
+  /// @return the elastic energy at x, J (its negative gradient is the force).
+  double ComputeElasticForces(const Eigen::VectorXd& x, Eigen::VectorXd* force_n) noexcept;
 
   const ReferenceSolverSettings& settings() const { return settings_; }
   const FemModel& model() const { return *model_; }
 
  private:
   void UpdateRotations(const Eigen::VectorXd& x);
-  // Elastic force at x with the current rotations, plus external force, fixed DOFs zeroed.
-  void ComputeResidualForce(const Eigen::VectorXd& x, Eigen::VectorXd* force_n);
+  // Elastic plus external force at x (rotations updated to x's), fixed DOFs zeroed. @return the
+  // potential energy at x, elastic energy plus load potential, J.
+  double ComputeResidualForce(const Eigen::VectorXd& x, Eigen::VectorXd* force_n);
+  // Solves system_ step_ = force_ on the free DOFs by sparse LU (static mode). @return false if
+  // the factorisation failed or the step is not finite.
+  bool SolveAssembled(bool first_factorisation);
   // A = mass_coefficient M + stiffness_coefficient K' with the current rotations.
   void AssembleSystem(double mass_coefficient, double stiffness_coefficient);
   // A = consistent tangent stiffness at x (rotations must be those of x).
@@ -84,6 +93,8 @@ class ReferenceSolver {
   // Scratch, sized at construction.
   std::vector<Mat3> rotations_;
   Eigen::VectorXd force_, rhs_, next_velocity_, next_position_, step_;
+  // Static mode only.
+  Eigen::SparseLU<Eigen::SparseMatrix<double>> static_lu_;
 };
 
 }  // namespace hapfem

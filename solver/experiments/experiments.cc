@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "solver/box_mesh.h"
+#include "solver/experiments/elastica.h"
 
 namespace hapfem::experiments {
 namespace {
@@ -28,6 +29,30 @@ BeamSpec PerformanceBeam(int k) {
   spec.alpha_per_s = 2.0;
   spec.tets_per_cell = 6;
   return spec;
+}
+
+BeamSpec SlenderBeam(double load_parameter, const std::array<int, 3>& cells) {
+  BeamSpec spec;
+  spec.cells = cells;
+  spec.size_m = Vec3(1.0, 0.05, 0.05);
+  spec.load_factor = 1.0;
+  const double length = spec.size_m.x(), h = spec.size_m.z();
+  const double weight_per_length = spec.material.density_kg_per_m3 * kGravity * h * h;  // N/m
+  const double second_moment = std::pow(h, 4) / 12.0;                                   // m^4
+  spec.material.youngs_modulus_pa =
+      weight_per_length * std::pow(length, 3) / (load_parameter * second_moment);
+  return spec;
+}
+
+SlenderBeamStatic SolveSlenderBeamStatic(double load_parameter, const std::array<int, 3>& cells) {
+  const BeamSpec spec = SlenderBeam(load_parameter, cells);
+  const FemModel model = MakeBeam(spec);
+  BodyState state = RestState(model);
+  SlenderBeamStatic result;
+  result.report = ReferenceSolver(&model, {}).SolveStatic(&state);
+  result.tip_deflection_m = -TipDisplacement(model, state).z();
+  result.elastica_m = SolveCantileverElastica(load_parameter).across * spec.size_m.x();
+  return result;
 }
 
 FemModel MakeCube(const CubeSpec& spec) {

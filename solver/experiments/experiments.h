@@ -8,6 +8,7 @@
 
 #include "solver/body_state.h"
 #include "solver/fem_model.h"
+#include "solver/reference_solver.h"
 
 namespace hapfem::experiments {
 
@@ -28,6 +29,21 @@ FemModel MakeBeam(const BeamSpec& spec);
 /// resolution k (4k x k x k cells of 6 tets, 24 k^3 tets), E = 0.5 MPa, under its own weight,
 /// alpha = 2/s.
 BeamSpec PerformanceBeam(int k);
+
+/// The large-deflection cantilever (docs/ACCURACY.md "Static mode"): 1 x 0.05 x 0.05 m, clamped at
+/// x = 0, under its own weight, E chosen so that q L^3 / (E I) = load_parameter (q = rho g A, the
+/// weight per length; 10 drops the tip by about 0.7 L). cells along x, y, z; 5 tets per cell.
+BeamSpec SlenderBeam(double load_parameter, const std::array<int, 3>& cells);
+
+/// The SlenderBeam's static equilibrium by the reference solver (default settings) against the
+/// elastica (elastica.h).
+struct SlenderBeamStatic {
+  StaticReport report;
+  double tip_deflection_m = 0.0;  // mean tip node displacement along the load
+  double elastica_m = 0.0;        // the inextensible elastica's, L = 1 m
+  double ratio() const { return tip_deflection_m / elastica_m; }
+};
+SlenderBeamStatic SolveSlenderBeamStatic(double load_parameter, const std::array<int, 3>& cells);
 
 /// Fig. 3: a cube hanging from its clamped top face, to be loaded by load_factor times its
 /// weight (downwards, stretching it) and then released with no load at all.

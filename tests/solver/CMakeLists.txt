@@ -12,6 +12,7 @@ add_executable(hapfem_solver_tests
   polar_decomposition_test.cc
   reference_solver_test.cc
   sparse_cholesky_test.cc
+  static_mode_test.cc
   proxy_contact_test.cc
   tet_element_test.cc
   tet_mesh_test.cc
