@@ -3,11 +3,13 @@
 //           the corotated reference and linear FEM, errors relative to the reference.
 //   Fig. 3  cube hanging under 200x its weight, released: recovery to rest.
 //   bind_sweep  faithful k from below to above its stability bound, and robust on the same scene.
+//   static_convergence  the static mode on a slender cantilever against the elastica.
 // Writes JSON (stdout, or --json FILE) and a Markdown report (--markdown FILE).
 //
 //   build/release/bench/accuracy/hapfem-accuracy --json accuracy.json --markdown docs/ACCURACY.md
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -221,6 +223,29 @@ std::vector<CostRow> RunBindCost(const BeamSpec& spec) {
   return rows;
 }
 
+// The static mode on the slender cantilever against the elastica, per load and mesh.
+struct StaticRow {
+  double load_parameter;
+  std::array<int, 3> cells;
+  experiments::SlenderBeamStatic run;
+  double seconds;
+};
+
+std::vector<StaticRow> RunStaticConvergence() {
+  std::vector<StaticRow> rows;
+  for (double k : {0.5, 2.0, 10.0}) {
+    for (int n : {2, 4, 6, 8}) {
+      const std::array<int, 3> cells = {20 * n, n, n};
+      const auto start = std::chrono::steady_clock::now();
+      const experiments::SlenderBeamStatic run = experiments::SolveSlenderBeamStatic(k, cells);
+      rows.push_back(
+          {k, cells, run,
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
+    }
+  }
+  return rows;
+}
+
 // The robust bind's gap on every shipped scene, in motion and at rest.
 struct SceneGapRow {
   std::string scene;
@@ -249,9 +274,19 @@ std::vector<SceneGapRow> RunSceneGaps(const std::string& configs_dir) {
   return rows;
 }
 
-std::string Json(const BeamSpec& beam, const std::vector<Fig2Row>& fig2,
-                 const std::vector<Fig3Result>& fig3, const std::vector<SweepRow>& sweep,
-                 const std::vector<CostRow>& cost, const std::vector<SceneGapRow>& scenes) {
+struct Results {
+  BeamSpec beam;
+  CubeSpec cube;
+  std::vector<Fig2Row> fig2;
+  std::vector<Fig3Result> fig3;
+  std::vector<SweepRow> sweep;
+  std::vector<CostRow> cost;
+  std::vector<SceneGapRow> scenes;
+  std::vector<StaticRow> statics;
+};
+
+std::string Json(const Results& results) {
+  const auto& [beam, cube, fig2, fig3, sweep, cost, scenes, statics] = results;
   std::ostringstream j;
   j.precision(6);
   j << "{\n  \"fig2_beam\": {\"size_m\": [" << beam.size_m.x() << ", " << beam.size_m.y() << ", "
@@ -303,13 +338,24 @@ std::string Json(const BeamSpec& beam, const std::vector<Fig2Row>& fig2,
       << ", \"step_ms_median\": " << scenes[i].median_step_ms << "}"
       << (i + 1 < scenes.size() ? "," : "") << "\n";
   }
+  j << "  ],\n  \"static_convergence\": [\n";
+  for (size_t i = 0; i < statics.size(); ++i) {
+    const StaticRow& r = statics[i];
+    j << "    {\"load_parameter\": " << r.load_parameter << ", \"cells\": [" << r.cells[0] << ", "
+      << r.cells[1] << ", " << r.cells[2]
+      << "], \"converged\": " << (r.run.report.converged ? "true" : "false")
+      << ", \"iterations\": " << r.run.report.iterations
+      << ", \"relative_residual\": " << r.run.report.relative_residual
+      << ", \"seconds\": " << r.seconds << ", \"tip_deflection_m\": " << r.run.tip_deflection_m
+      << ", \"elastica_m\": " << r.run.elastica_m << ", \"ratio_to_elastica\": " << r.run.ratio()
+      << "}" << (i + 1 < statics.size() ? "," : "") << "\n";
+  }
   j << "  ]\n}\n";
   return j.str();
 }
 
-std::string Markdown(const BeamSpec& beam, const CubeSpec& cube, const std::vector<Fig2Row>& fig2,
-                     const std::vector<Fig3Result>& fig3, const std::vector<SweepRow>& sweep,
-                     const std::vector<CostRow>& cost, const std::vector<SceneGapRow>& scenes) {
+std::string Markdown(const Results& results) {
+  const auto& [beam, cube, fig2, fig3, sweep, cost, scenes, statics] = results;
   const experiments::RestCriterion rest;
   std::ostringstream m;
   char line[512];
@@ -384,6 +430,24 @@ std::string Markdown(const BeamSpec& beam, const CubeSpec& cube, const std::vect
                   r.motion_gap_rel, r.rest_gap_rel, r.median_step_ms);
     m << line;
   }
+  m << "\n## Static mode: the slender cantilever against the elastica\n\n"
+    << "Beam 1 x 0.05 x 0.05 m clamped at x = 0 under its own weight, nu = 0.3, rho = 1000 "
+       "kg/m^3, E set by the load parameter q L^3 / (E I) (q = rho g A); 5 tets per cell. The "
+       "reference solver's static mode from rest under the full load (relative residual 1e-6), "
+       "against the inextensible Euler elastica solved by shooting "
+       "(solver/experiments/elastica.h). Linear tets lock in bending: the coarse meshes are "
+       "stiff. Wall-clock seconds of one run on this machine.\n\n"
+    << "| q L^3 / (E I) | cells | tets | converged | iterations | relative residual | seconds | "
+       "tip deflection, m | elastica, m | ratio |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const StaticRow& r : statics) {
+    std::snprintf(line, sizeof line,
+                  "| %.1f | %d x %d x %d | %d | %s | %d | %.1e | %.2f | %.5f | %.5f | %.4f |\n",
+                  r.load_parameter, r.cells[0], r.cells[1], r.cells[2],
+                  5 * r.cells[0] * r.cells[1] * r.cells[2], r.run.report.converged ? "yes" : "no",
+                  r.run.report.iterations, r.run.report.relative_residual, r.seconds,
+                  r.run.tip_deflection_m, r.run.elastica_m, r.run.ratio());
+    m << line;
+  }
   return m.str();
 }
 
@@ -398,25 +462,23 @@ int main(int argc, char** argv) {
   app.add_option("--configs", configs_dir, "folder of the shipped scenes")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   try {
-    const BeamSpec beam;
-    const CubeSpec cube;
+    Results results;
     BodyState reference;
     const auto start = std::chrono::steady_clock::now();
-    const std::vector<Fig2Row> fig2 = RunFig2(beam, &reference);
-    std::vector<Fig3Result> fig3;
+    results.fig2 = RunFig2(results.beam, &reference);
     for (BindMode mode : {BindMode::kRobust, BindMode::kFaithful})
-      fig3.push_back(RunFig3(cube, mode, 4));
-    const std::vector<SweepRow> sweep = RunBindSweep(beam, 4);
-    const std::vector<CostRow> cost = RunBindCost(beam);
-    const std::vector<SceneGapRow> scenes = RunSceneGaps(configs_dir);
-    const std::string json = Json(beam, fig2, fig3, sweep, cost, scenes);
+      results.fig3.push_back(RunFig3(results.cube, mode, 4));
+    results.sweep = RunBindSweep(results.beam, 4);
+    results.cost = RunBindCost(results.beam);
+    results.scenes = RunSceneGaps(configs_dir);
+    results.statics = RunStaticConvergence();
+    const std::string json = Json(results);
     if (json_path.empty()) {
       std::fputs(json.c_str(), stdout);
     } else {
       std::ofstream(json_path) << json;
     }
-    if (!markdown_path.empty())
-      std::ofstream(markdown_path) << Markdown(beam, cube, fig2, fig3, sweep, cost, scenes);
+    if (!markdown_path.empty()) std::ofstream(markdown_path) << Markdown(results);
     std::fprintf(stderr, "hapfem-accuracy: done in %.1f s\n",
                  std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     return 0;
