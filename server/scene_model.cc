@@ -6,7 +6,8 @@
 
 namespace hapfem::server {
 
-SceneModel::SceneModel(io::Scene scene, int num_groups, bool groups_timed, uint32_t mesh_version)
+SceneModel::SceneModel(io::Scene scene, int num_groups, const GroupCountChoice& group_choice,
+                       uint32_t mesh_version)
     : scene_(std::move(scene)),
       num_groups_(num_groups),
       surface_nodes_(SurfaceNodes(scene_.model->mesh())) {
@@ -31,7 +32,11 @@ SceneModel::SceneModel(io::Scene scene, int num_groups, bool groups_timed, uint3
                  std::to_string(mesh.num_nodes()) + " nodes, " +
                  std::to_string(surface_nodes_.size()) + " surface vertices, " +
                  std::to_string(num_groups) + " groups";
-  if (groups_timed) description_ += " (chosen by timing)";
+  if (!group_choice.candidates.empty()) {
+    description_ +=
+        " (" + DescribeGroupCountChoice(group_choice, scene_.config.group_rotation_tolerance_rad) +
+        ")";
+  }
 }
 
 }  // namespace hapfem::server

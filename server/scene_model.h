@@ -16,9 +16,11 @@ namespace hapfem::server {
 
 class SceneModel {
  public:
-  /// @param num_groups the group count its solver was built with (`groups_timed`: chosen by
-  /// timing). @param mesh_version distinguishes this scene's mesh from earlier ones.
-  SceneModel(io::Scene scene, int num_groups, bool groups_timed, uint32_t mesh_version);
+  /// @param num_groups the group count its solver was built with; @param group_choice how
+  /// "auto" chose it (empty for a count set in the config). @param mesh_version distinguishes
+  /// this scene's mesh from earlier ones.
+  SceneModel(io::Scene scene, int num_groups, const GroupCountChoice& group_choice,
+             uint32_t mesh_version);
 
   const io::Scene& scene() const { return scene_; }
   const FemModel& fem() const { return *scene_.model; }

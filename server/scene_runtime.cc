@@ -35,8 +35,7 @@ SceneRuntime::SceneRuntime(Built built, io::Scene&& scene, const ContactSettings
                            uint32_t mesh_version)
     // The FEM model moves into model_ with the scene; the solver's references to it stay good
     // (the model is held by a unique_ptr, its address unchanged).
-    : model_(std::move(scene), built.solver->num_groups(), !built.choice.trials.empty(),
-             mesh_version),
+    : model_(std::move(scene), built.solver->num_groups(), built.choice, mesh_version),
       solver_(std::move(built.solver)),
       state_(RestState(model_.fem())),
       frames_(EmptyFrame(model_.surface_nodes().size())) {

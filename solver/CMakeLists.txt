@@ -28,6 +28,7 @@ add_library(hapfem_solver STATIC
   proxy_contact_search.cc
   proxy_contact_solve.cc
   response_cache.cc
+  rotation_spread.cc
   tet_element.cc
   tet_mesh.cc
 )

@@ -1,54 +1,65 @@
 #include "solver/group_count.h"
 
-#include <algorithm>
-#include <chrono>
+#include <cstdio>
 
+#include "solver/reference_solver.h"
+#include "solver/rotation_spread.h"
 #include "solver/validation.h"
 
 namespace hapfem {
 
 std::vector<int> GroupCountCandidates(int num_tets, int min_tets_per_group) {
   std::vector<int> counts;
-  for (int g : {2, 3, 4, 6, 8, 12, 16})
+  for (int g : {2, 4, 6, 8, 12, 16, 24, 32})
     if (g * min_tets_per_group <= num_tets) counts.push_back(g);
   return counts;
 }
 
-GroupCountChoice ChooseGroupCount(const FemModel& model, const GroupedSolverSettings& settings,
-                                  int trial_steps) {
-  constexpr int kWarmupSteps = 10;
-  using Clock = std::chrono::steady_clock;
+std::string DescribeGroupCountChoice(const GroupCountChoice& choice, double tolerance_rad) {
+  char line[256];
+  const double spread =
+      choice.candidates.empty() ? 0.0 : choice.candidates.back().rotation_spread_rad;
+  std::snprintf(line, sizeof line,
+                "groups.count = \"auto\": %d groups, rotation spread %.3g rad at the %s (tolerance "
+                "%.3g rad%s)",
+                choice.groups, spread,
+                choice.equilibrium_converged ? "equilibrium" : "best unconverged static shape",
+                tolerance_rad,
+                choice.within_tolerance ? "" : "; no candidate met it, the largest was taken");
+  return line;
+}
+
+GroupCountChoice ChooseGroupCount(const FemModel& model, const PartitionSettings& partition,
+                                  double tolerance_rad) {
   GroupCountChoice choice;
-  double best_ms = 0.0;
+  BodyState equilibrium = RestState(model);
+  if (model.has_fixed_nodes()) {
+    choice.equilibrium_converged = ReferenceSolver(&model, {}).SolveStatic(&equilibrium).converged;
+  }
   for (int groups : GroupCountCandidates(model.mesh().num_tets())) {
-    GroupedSolverSettings s = settings;
-    s.partition.groups = groups;
-    std::unique_ptr<GroupedSolver> solver;
+    PartitionSettings settings = partition;
+    settings.groups = groups;
+    std::vector<int> group_of_tet;
     try {
-      solver = std::make_unique<GroupedSolver>(&model, s);
+      group_of_tet = PartitionTets(model.mesh(), settings);
     } catch (const ValidationError&) {
       continue;  // this count cannot be partitioned (e.g. more slabs than cells)
     }
-    BodyState state = RestState(model);
-    for (int i = 0; i < kWarmupSteps; ++i) solver->Step(&state);
-    std::vector<double> ms;
-    for (int i = 0; i < trial_steps; ++i) {
-      const auto start = Clock::now();
-      solver->Step(&state);
-      ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
-    }
-    std::nth_element(ms.begin(), ms.begin() + ms.size() / 2, ms.end());
-    const double median = ms[ms.size() / 2];
-    choice.trials.push_back({groups, median});
-    if (choice.groups == 0 || median < best_ms) {
-      choice.groups = groups;
-      best_ms = median;
+    const double spread = MaxRotationSpread(
+        model, group_of_tet,
+        ShapeMatchedGroupRotations(model, group_of_tet, groups, equilibrium.positions_m),
+        equilibrium.positions_m);
+    choice.candidates.push_back({groups, spread});
+    choice.groups = groups;
+    if (spread <= tolerance_rad) {
+      choice.within_tolerance = true;
+      break;
     }
   }
   if (choice.groups == 0) {
     throw ValidationError("groups.count",
                           "groups.count = \"auto\": no count of 2 or more groups can partition "
-                          "this mesh (it needs at least 200 tets); set a count");
+                          "this mesh (it needs at least 40 tets); set a count");
   }
   return choice;
 }

@@ -4,6 +4,7 @@
 //   Fig. 3  cube hanging under 200x its weight, released: recovery to rest.
 //   bind_sweep  faithful k from below to above its stability bound, and robust on the same scene.
 //   static_convergence  the static mode on a slender cantilever against the elastica.
+//   large_deflection  fixed and automatic group counts on the Fig. 2 beam and slender cantilevers.
 // Writes JSON (stdout, or --json FILE) and a Markdown report (--markdown FILE).
 //
 //   build/release/bench/accuracy/hapfem-accuracy --json accuracy.json --markdown docs/ACCURACY.md
@@ -21,7 +22,9 @@
 
 #include <CLI/CLI.hpp>
 
+#include "solver/energy.h"
 #include "solver/experiments/experiments.h"
+#include "solver/group_count.h"
 #include "solver/grouped_solver.h"
 #include "solver/io/scene.h"
 #include "solver/reference_solver.h"
@@ -176,6 +179,12 @@ std::vector<SweepRow> RunBindSweep(const BeamSpec& spec, int groups) {
   return rows;
 }
 
+std::string Fixed(double value, int decimals) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.*f", decimals, value);
+  return text;
+}
+
 double Median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.empty() ? 0.0 : v[v.size() / 2];
@@ -219,6 +228,53 @@ std::vector<CostRow> RunBindCost(const BeamSpec& spec) {
     auto [ms, gap] = run(faithful, &iterations);
     rows.push_back({"grouped-faithful", n, ms, gap});
     if (gap <= robust_gap) break;
+  }
+  return rows;
+}
+
+// Large deflection: the grouped solver brought to rest against the reference's equilibrium, for
+// fixed group counts and the automatic one, on the Fig. 2 beam and the slender cantilever.
+struct LargeDeflectionRow {
+  std::string scene;
+  int groups;
+  bool automatic;
+  double rotation_spread_rad;  // automatic only: the chosen count's, at the equilibrium
+  double tip_error_rel, energy_ratio;
+  int steps;
+  bool settled;
+};
+
+std::vector<LargeDeflectionRow> RunLargeDeflection() {
+  const std::vector<std::pair<std::string, BeamSpec>> scenes = {
+      {"fig2 beam", BeamSpec{}},
+      {"slender qL^3/EI = 2", experiments::SlenderBeam(2.0, {40, 2, 2})},
+      {"slender qL^3/EI = 10", experiments::SlenderBeam(10.0, {40, 2, 2})}};
+  std::vector<LargeDeflectionRow> rows;
+  for (const auto& [name, spec] : scenes) {
+    const FemModel model = experiments::MakeBeam(spec);
+    BodyState reference = RestState(model);
+    ReferenceSolver(&model, {}).SolveStatic(&reference);
+    const Vec3 ref_tip = experiments::TipDisplacement(model, reference);
+    const double ref_energy = ElasticEnergy(model, Formulation::kCorotated, reference.positions_m);
+    // The 1 m beam at rest wanders by up to 1e-5 m per second under the bind's jitter: rest is
+    // judged relative to the deflection (3e-5 of it, 2e-6 m on the Fig. 2 beam).
+    experiments::RestCriterion rest;
+    rest.drift_m = 3e-5 * ref_tip.norm();
+    const GroupCountChoice choice = ChooseGroupCount(model, {});
+    std::vector<std::pair<int, bool>> counts = {{1, false}, {2, false},  {4, false},
+                                                {8, false}, {16, false}, {choice.groups, true}};
+    for (const auto& [groups, automatic] : counts) {
+      GroupedSolverSettings settings = Grouped(groups, BindMode::kRobust, model);
+      GroupedSolver solver(&model, settings);
+      BodyState state = RestState(model);
+      const experiments::RestRun run =
+          experiments::RunToRest([&](BodyState* s) { solver.Step(s); }, &state, rest);
+      rows.push_back(
+          {name, groups, automatic, automatic ? choice.candidates.back().rotation_spread_rad : 0.0,
+           (experiments::TipDisplacement(model, state) - ref_tip).norm() / ref_tip.norm(),
+           ElasticEnergy(model, Formulation::kCorotated, state.positions_m) / ref_energy, run.steps,
+           run.settled});
+    }
   }
   return rows;
 }
@@ -283,10 +339,11 @@ struct Results {
   std::vector<CostRow> cost;
   std::vector<SceneGapRow> scenes;
   std::vector<StaticRow> statics;
+  std::vector<LargeDeflectionRow> large;
 };
 
 std::string Json(const Results& results) {
-  const auto& [beam, cube, fig2, fig3, sweep, cost, scenes, statics] = results;
+  const auto& [beam, cube, fig2, fig3, sweep, cost, scenes, statics, large] = results;
   std::ostringstream j;
   j.precision(6);
   j << "{\n  \"fig2_beam\": {\"size_m\": [" << beam.size_m.x() << ", " << beam.size_m.y() << ", "
@@ -350,12 +407,22 @@ std::string Json(const Results& results) {
       << ", \"elastica_m\": " << r.run.elastica_m << ", \"ratio_to_elastica\": " << r.run.ratio()
       << "}" << (i + 1 < statics.size() ? "," : "") << "\n";
   }
+  j << "  ],\n  \"large_deflection\": [\n";
+  for (size_t i = 0; i < large.size(); ++i) {
+    const LargeDeflectionRow& r = large[i];
+    j << "    {\"scene\": \"" << r.scene << "\", \"groups\": " << r.groups
+      << ", \"automatic\": " << (r.automatic ? "true" : "false");
+    if (r.automatic) j << ", \"rotation_spread_rad\": " << r.rotation_spread_rad;
+    j << ", \"tip_error_rel\": " << r.tip_error_rel << ", \"energy_ratio\": " << r.energy_ratio
+      << ", \"steps_to_rest\": " << r.steps << ", \"settled\": " << (r.settled ? "true" : "false")
+      << "}" << (i + 1 < large.size() ? "," : "") << "\n";
+  }
   j << "  ]\n}\n";
   return j.str();
 }
 
 std::string Markdown(const Results& results) {
-  const auto& [beam, cube, fig2, fig3, sweep, cost, scenes, statics] = results;
+  const auto& [beam, cube, fig2, fig3, sweep, cost, scenes, statics, large] = results;
   const experiments::RestCriterion rest;
   std::ostringstream m;
   char line[512];
@@ -430,6 +497,26 @@ std::string Markdown(const Results& results) {
                   r.motion_gap_rel, r.rest_gap_rel, r.median_step_ms);
     m << line;
   }
+  m << "\n## Large deflection: group counts, fixed and automatic\n\n"
+    << "The robust grouped solver from rest, brought to rest (every node within 3e-5 of the "
+       "reference tip deflection of where it was "
+    << rest.window_steps
+    << " steps before), against the reference's static equilibrium: tip error relative to the "
+       "reference tip deflection, and the elastic energy (corotated, element by element) over "
+       "the reference's. \"auto\" is groups.count = \"auto\" (docs/SOLVER.md, \"Group count\"): "
+       "the smallest count whose rotation spread at the equilibrium is within 0.1 rad. The "
+       "slender beams are 1 x 0.05 x 0.05 m, 40 x 2 x 2 cells (800 tets), under their own "
+       "weight.\n\n"
+    << "| scene | groups | tip error | energy / reference | steps to rest |\n"
+    << "|---|---|---|---|---|\n";
+  for (const LargeDeflectionRow& r : large) {
+    std::snprintf(
+        line, sizeof line, "| %s | %s%d%s | %.4f | %.3f | %d%s |\n", r.scene.c_str(),
+        r.automatic ? "auto: " : "", r.groups,
+        r.automatic ? (" (spread " + Fixed(r.rotation_spread_rad, 3) + " rad)").c_str() : "",
+        r.tip_error_rel, r.energy_ratio, r.steps, r.settled ? "" : " (not settled)");
+    m << line;
+  }
   m << "\n## Static mode: the slender cantilever against the elastica\n\n"
     << "Beam 1 x 0.05 x 0.05 m clamped at x = 0 under its own weight, nu = 0.3, rho = 1000 "
        "kg/m^3, E set by the load parameter q L^3 / (E I) (q = rho g A); 5 tets per cell. The "
@@ -472,6 +559,7 @@ int main(int argc, char** argv) {
     results.cost = RunBindCost(results.beam);
     results.scenes = RunSceneGaps(configs_dir);
     results.statics = RunStaticConvergence();
+    results.large = RunLargeDeflection();
     const std::string json = Json(results);
     if (json_path.empty()) {
       std::fputs(json.c_str(), stdout);

@@ -132,7 +132,7 @@ Row RunGrouped(const Options& o, const FemModel& model, int k, int groups, BindM
                int threads) {
   GroupedSolverSettings s = Settings(o, model, groups, mode, threads);
   const bool automatic = groups == 0;
-  if (automatic) s.partition.groups = groups = ChooseGroupCount(model, s).groups;
+  if (automatic) s.partition.groups = groups = ChooseGroupCount(model, s.partition).groups;
   GroupedSolver solver(&model, s);
   BodyState state = RestState(model);
   for (int i = 0; i < o.warmup; ++i) solver.Step(&state);
@@ -283,7 +283,7 @@ int main(int argc, char** argv) {
     Print(rows.back());
     if (k == 10) reference_24k = &rows.back();
     for (int threads : thread_counts) {
-      if (!GroupCountCandidates(model.mesh().num_tets()).empty()) {  // auto needs 200 tets
+      if (!GroupCountCandidates(model.mesh().num_tets()).empty()) {  // auto needs 40 tets
         rows.push_back(RunGrouped(o, model, k, 0, BindMode::kRobust, threads));
         Print(rows.back());
         if (k == 10 && threads == 1) auto_24k = &rows.back();

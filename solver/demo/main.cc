@@ -131,11 +131,12 @@ int Run(const Options& options) {
   if (grouped) {
     hapfem::GroupCountChoice choice;
     grouped_solver = hapfem::io::MakeGroupedSolver(scene, &choice);
-    if (!choice.trials.empty()) {
-      std::printf("groups.count = \"auto\": chose %d groups; median step of the trials:",
-                  choice.groups);
-      for (const hapfem::GroupCountTrial& t : choice.trials)
-        std::printf(" %d: %.3f ms", t.groups, t.step_ms_median);
+    if (!choice.candidates.empty()) {
+      std::printf("%s; spread per count:", hapfem::DescribeGroupCountChoice(
+                                               choice, scene.config.group_rotation_tolerance_rad)
+                                               .c_str());
+      for (const hapfem::GroupCountCandidate& c : choice.candidates)
+        std::printf(" %d: %.3f rad", c.groups, c.rotation_spread_rad);
       std::printf("\n");
     }
     PrintGroupedSetup(*grouped_solver);

@@ -7,7 +7,6 @@ namespace {
 
 // RK4 steps over the length: the error of a shot is ~1e-14 at 2000 steps for k <= 10.
 constexpr int kSteps = 2000;
-constexpr double kHalfPi = 1.57079632679489661923;
 // Bisection halvings of the interval [-k/2, 0]: 2^-60 of it, below double round-off.
 constexpr int kBisections = 60;
 
@@ -44,7 +43,7 @@ Shot Shoot(double k, double start_rate) {
     // The true shape bends only toward the load and never past its direction (-pi/2 < theta
     // <= 0 everywhere); a shot that leaves that band started too steep or too shallow, whatever
     // theta'(1) its wrapped-around path ends with.
-    if (y.theta < -kHalfPi) return {-INFINITY, {}};
+    if (y.theta < -M_PI / 2) return {-INFINITY, {}};
     if (y.theta > 0) return {INFINITY, {}};
   }
   // theta decreases from 0: the load bends the beam toward -theta, so across = -z.

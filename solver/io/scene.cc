@@ -108,6 +108,8 @@ void ReadGrouped(ConfigSection& root, SceneConfig* scene) {
                {{"slabs", PartitionMethod::kSlabs}, {"metis", PartitionMethod::kMetis}});
     g.partition.slab_axis =
         Choice(*groups, "slab_axis", g.partition.slab_axis, {{"x", 0}, {"y", 1}, {"z", 2}});
+    if (auto tol = groups->Real("rotation_tolerance_rad"))
+      scene->group_rotation_tolerance_rad = *tol;
     groups->Finish();
   }
   std::optional<ConfigSection> s = root.Section("grouped_solver");
@@ -193,6 +195,10 @@ void FinishSceneConfig(const ConfigDocument& document, SceneConfig* scene) {
   AtKeyLine(*scene, [&] {
     RequireValue(scene->length_unit_m > 0, "mesh.length_unit_m", scene->length_unit_m, "> 0");
   });
+  AtKeyLine(*scene, [&] {
+    const double tol = scene->group_rotation_tolerance_rad;
+    RequireValue(tol > 0 && tol <= M_PI / 2, "groups.rotation_tolerance_rad", tol, "in (0, pi/2]");
+  });
 }
 
 SceneConfig ParseSceneConfig(std::string_view toml_text, const std::string& source,
@@ -207,7 +213,8 @@ SceneConfig ParseSceneConfig(std::string_view toml_text, const std::string& sour
 }
 
 SceneConfig ReadSceneConfig(const std::filesystem::path& path) {
-  return ParseSceneConfig(ReadWholeFile(path, "scene file", kMaxConfigFileBytes), path.string(), path.parent_path());
+  return ParseSceneConfig(ReadWholeFile(path, "scene file", kMaxConfigFileBytes), path.string(),
+                          path.parent_path());
 }
 
 Scene BuildScene(SceneConfig config) {
@@ -250,7 +257,8 @@ std::unique_ptr<GroupedSolver> MakeGroupedSolver(const Scene& scene, GroupCountC
   AtKeyLine(scene.config, [&] {
     GroupedSolverSettings settings = scene.config.grouped;
     if (scene.config.auto_group_count) {
-      const GroupCountChoice chosen = ChooseGroupCount(*scene.model, settings);
+      const GroupCountChoice chosen = ChooseGroupCount(*scene.model, settings.partition,
+                                                       scene.config.group_rotation_tolerance_rad);
       settings.partition.groups = chosen.groups;
       if (choice) *choice = chosen;
     }

@@ -37,7 +37,10 @@ struct SceneConfig {
   ReferenceSolverSettings reference;             // [time] and [reference_solver]
   GroupedSolverSettings grouped;                 // [time], [groups] and [grouped_solver]
   bool auto_group_count = false;                 // [groups] count = "auto": chosen at load
-  KeyLines key_lines;                            // where each key was set
+  // [groups] rotation_tolerance_rad: the rotation spread "auto" chooses for and the daemon warns
+  // above (group_count.h), rad.
+  double group_rotation_tolerance_rad = kDefaultRotationToleranceRad;
+  KeyLines key_lines;  // where each key was set
 };
 
 /// Parses a scene. @param source names the text in errors; @param base_dir resolves a
@@ -69,8 +72,8 @@ Scene BuildScene(SceneConfig config);
 Scene LoadScene(const std::filesystem::path& path);
 
 /// The scene's solvers, with settings errors (an impossible partition, say) reported at the
-/// line of the key. With groups.count = "auto" the count is chosen by timing the candidates
-/// (ChooseGroupCount), reported in *choice when given. @throws InputError.
+/// line of the key. With groups.count = "auto" the count is chosen by the rotation spread at the
+/// equilibrium (ChooseGroupCount), reported in *choice when given. @throws InputError.
 std::unique_ptr<GroupedSolver> MakeGroupedSolver(const Scene& scene,
                                                  GroupCountChoice* choice = nullptr);
 std::unique_ptr<ReferenceSolver> MakeReferenceSolver(const Scene& scene);

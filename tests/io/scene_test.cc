@@ -174,6 +174,8 @@ INSTANTIATE_TEST_SUITE_P(
                   "scene.toml:25: groups.count: expected an integer or \"auto\", got \"many\""},
         ErrorCase{25, "count = 2.5",
                   "scene.toml:25: groups.count: expected an integer or \"auto\", got a number"},
+        ErrorCase{25, "rotation_tolerance_rad = 0.0",
+                  "scene.toml:25: groups.rotation_tolerance_rad = 0: must be in (0, pi/2]"},
         ErrorCase{25, "partition = \"kway\"",
                   "scene.toml:25: groups.partition: 'kway': must be \"slabs\" or \"metis\""},
         ErrorCase{27, "bind_mode = \"faithful\"",
@@ -202,7 +204,7 @@ TEST(SceneTest, ImpossiblePartitionsNameTheirLine) {
               HasSubstr("would be empty (use fewer groups)"));
   EXPECT_EQ(SolverError(WithLine(25, "count = \"auto\"")),
             "scene.toml:25: groups.count = \"auto\": no count of 2 or more groups can partition "
-            "this mesh (it needs at least 200 tets); set a count");
+            "this mesh (it needs at least 40 tets); set a count");
 }
 
 TEST(SceneTest, MissingSectionsAndFilesAreNamed) {
@@ -215,7 +217,8 @@ TEST(SceneTest, MissingSectionsAndFilesAreNamed) {
       with_file.substr(0, with_file.find("cells")) + with_file.substr(with_file.find("[material]"));
   EXPECT_EQ(LoadError(with_file), "scene.toml:3: mesh.length_unit_m = 0: must be > 0");
   with_file.replace(with_file.find("0.0"), 3, "1.0");
-  EXPECT_EQ(LoadError(with_file), "./no/such.msh: cannot open mesh file (No such file or directory)");
+  EXPECT_EQ(LoadError(with_file),
+            "./no/such.msh: cannot open mesh file (No such file or directory)");
   EXPECT_THAT(
       [] {
         try {

@@ -1,0 +1,32 @@
+#pragma once
+// The grouped solver's accuracy indicator (docs/SOLVER.md, "Group count"): how far the elements'
+// own rotations stray from their group's one rotation. A group is a linear model in one rotated
+// frame, so an element turned by theta against it carries a false stretch of about theta^2 / 2,
+// and the forces of that stretch; the largest such angle over the body says how well its groups
+// represent its deformation.
+
+#include <vector>
+
+#include "solver/fem_model.h"
+
+namespace hapfem {
+
+/// Angle between two rotations, rad, in [0, pi].
+double RotationAngle(const Mat3& a, const Mat3& b);
+
+/// Each group's rotation at positions x by shape matching with the masses of its copies (the
+/// rotation the grouped solver would give a body resting in that shape). Not realtime.
+std::vector<Mat3> ShapeMatchedGroupRotations(const FemModel& model,
+                                             const std::vector<int>& group_of_tet, int groups,
+                                             const Eigen::VectorXd& x);
+
+/// The angle between an element's polar rotation at x and its group's rotation, rad.
+/// Realtime-safe.
+double ElementRotationSpread(const TetElement& element, const Mat3& group_rotation,
+                             const Eigen::VectorXd& x);
+
+/// The largest ElementRotationSpread over the body, rad. Realtime-safe (allocates nothing).
+double MaxRotationSpread(const FemModel& model, const std::vector<int>& group_of_tet,
+                         const std::vector<Mat3>& group_rotations, const Eigen::VectorXd& x);
+
+}  // namespace hapfem
