@@ -50,7 +50,7 @@ void ValidateGroupedSolverSettings(const GroupedSolverSettings& s, const FemMode
 }
 
 GroupedSolver::GroupedSolver(const FemModel* model, const GroupedSolverSettings& settings)
-    : model_(model), settings_(settings) {
+    : model_(model), settings_(settings), spread_passes_(model->mesh().num_tets()) {
   ValidateGroupedSolverSettings(settings, *model);
   const TetMesh& mesh = model->mesh();
   group_of_tet_ = PartitionTets(mesh, settings.partition);
@@ -369,6 +369,15 @@ void GroupedSolver::ResetToRest(BodyState* state) {
     w.rotation = Eigen::Quaterniond::Identity();
   }
   std::fill(predicted_.begin(), predicted_.end(), Vec3::Zero());
+  spread_passes_.Reset();
+}
+
+void GroupedSolver::MeasureRotationSpread(const Eigen::VectorXd& x) {
+  for (int k = 0; k < kSpreadTetsPerStep; ++k) {
+    const int e = spread_passes_.next_tet();
+    const Mat3 group_rotation = work_[group_of_tet_[e]].rotation.toRotationMatrix();
+    spread_passes_.Record(ElementRotationSpread(model_->elements()[e], group_rotation, x));
+  }
 }
 
 GroupedStepReport GroupedSolver::Step(BodyState* state) noexcept {
@@ -392,6 +401,8 @@ GroupedStepReport GroupedSolver::Step(BodyState* state) noexcept {
     ResetToRest(state);
     ++resets_;
     report.outcome = GroupedOutcome::kReset;
+  } else {
+    MeasureRotationSpread(state->positions_m);
   }
   stepping_ = nullptr;
   return report;

@@ -29,6 +29,7 @@
 #include "solver/fem_model.h"
 #include "solver/group_system.h"
 #include "solver/partition.h"
+#include "solver/rotation_spread.h"
 #include "solver/worker_pool.h"
 
 namespace hapfem {
@@ -103,6 +104,14 @@ class GroupedSolver {
   int64_t resets() const { return resets_; }
   /// True when the worker threads are pinned to CPUs (false with one thread).
   bool threads_pinned() const { return pool_->pinned(); }
+  /// The accuracy indicator (rotation_spread.h): the largest angle between an element's rotation
+  /// and its group's R_j over the last complete pass through the elements, rad. Each step
+  /// measures kSpreadTetsPerStep elements, so a pass takes num_tets / 16 steps (0.77 s for
+  /// 12,288 tets at 1 kHz); 0 before the first pass and after a reset. Realtime-safe.
+  double rotation_spread_rad() const { return spread_passes_.last_pass_max_rad(); }
+  /// Elements the indicator measures per step: 16 polar decompositions, about 12 us here
+  /// (0.73 us each), 2 % of the 12,288-tet step.
+  static constexpr int kSpreadTetsPerStep = 16;
   /// R_j of group g from the last step (identity before the first and after a reset).
   const Eigen::Quaterniond& group_rotation(int g) const { return work_[g].rotation; }
   /// A group's constant system (benchmarks time its bare substitution: the floor).
@@ -142,6 +151,7 @@ class GroupedSolver {
   // q = S p for constraint vectors indexed by copy (entry of each node's first copy unused).
   void ApplyInterface(const std::vector<Vec3>& p, std::vector<Vec3>* q);
   bool Combine(BodyState* state);
+  void MeasureRotationSpread(const Eigen::VectorXd& x);
 
   const FemModel* model_;
   GroupedSolverSettings settings_;
@@ -160,6 +170,7 @@ class GroupedSolver {
   double load_scale_ = 1.0;
   const Eigen::VectorXd* contact_force_n_ = nullptr;
   std::unique_ptr<WorkerPool> pool_;
+  RotationSpreadPasses spread_passes_;
 
   // Per-step scratch, sized at construction.
   std::vector<GroupWork> work_;

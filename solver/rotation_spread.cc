@@ -68,4 +68,18 @@ double MaxRotationSpread(const FemModel& model, const std::vector<int>& group_of
   return worst;
 }
 
+void RotationSpreadPasses::Record(double angle_rad) {
+  pass_max_rad_ = std::max(pass_max_rad_, angle_rad);
+  if (++cursor_ < num_tets_) return;
+  last_pass_max_rad_ = pass_max_rad_;
+  pass_max_rad_ = 0.0;
+  cursor_ = 0;
+}
+
+void RotationSpreadPasses::Reset() {
+  cursor_ = 0;
+  pass_max_rad_ = 0.0;
+  last_pass_max_rad_ = 0.0;
+}
+
 }  // namespace hapfem

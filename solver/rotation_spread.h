@@ -29,4 +29,26 @@ double ElementRotationSpread(const TetElement& element, const Mat3& group_rotati
 double MaxRotationSpread(const FemModel& model, const std::vector<int>& group_of_tet,
                          const std::vector<Mat3>& group_rotations, const Eigen::VectorXd& x);
 
+/// The live indicator's bookkeeping: the solver measures a few elements per step, cycling
+/// through the body, and the largest angle of each complete pass is published. Realtime-safe,
+/// single thread (the solver's caller).
+class RotationSpreadPasses {
+ public:
+  explicit RotationSpreadPasses(int num_tets) : num_tets_(num_tets) {}
+  /// The element to measure next.
+  int next_tet() const { return cursor_; }
+  /// Records next_tet()'s angle and moves on; a pass's end publishes its largest angle.
+  void Record(double angle_rad);
+  /// The largest angle of the last complete pass, rad; 0 before the first.
+  double last_pass_max_rad() const { return last_pass_max_rad_; }
+  /// Starts over (a body reset): nothing published until a new pass completes.
+  void Reset();
+
+ private:
+  int num_tets_;
+  int cursor_ = 0;
+  double pass_max_rad_ = 0.0;
+  double last_pass_max_rad_ = 0.0;
+};
+
 }  // namespace hapfem

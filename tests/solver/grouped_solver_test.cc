@@ -132,6 +132,34 @@ TEST(GroupedSolverTest, NonFiniteStateIsResetToRestAndCounted) {
   EXPECT_EQ(solver.Step(&state).outcome, GroupedOutcome::kOk);
 }
 
+TEST(GroupedSolverTest, RotationSpreadIndicatorMeasuresTheBodyAsItRests) {
+  // The beam sags under its weight (tip 17 % of the length with 5x gravity, E = 2.5 MPa, the
+  // Fig. 2 beam): with 2 groups its elements turn up to ~0.1 rad against their group's frame.
+  const FemModel model = ClampedBeam(Vec3(0, 0, -5 * 9.81), 30.0, {2.5e6, 0.3, 1000.0});
+  GroupedSolver solver(&model, Settings(2));
+  BodyState state = RestState(model);
+  const int pass = model.mesh().num_tets() / GroupedSolver::kSpreadTetsPerStep;  // 80 steps
+  for (int s = 0; s < pass - 1; ++s) solver.Step(&state);
+  EXPECT_EQ(solver.rotation_spread_rad(), 0.0);        // no pass complete yet
+  for (int s = 0; s < 3000; ++s) solver.Step(&state);  // at rest after ~1500 steps
+  // At rest the pass of the last 80 steps measured the body as it is now, with the solver's
+  // own group rotations.
+  std::vector<Mat3> rotations;
+  for (int g = 0; g < solver.num_groups(); ++g)
+    rotations.push_back(solver.group_rotation(g).toRotationMatrix());
+  const double now = MaxRotationSpread(model, solver.group_of_tet(), rotations, state.positions_m);
+  EXPECT_GT(now, 0.05);
+  EXPECT_NEAR(solver.rotation_spread_rad(), now, 1e-3 * now);
+  // The solver's rotations are those of shape matching the rest shape it holds.
+  EXPECT_NEAR(MaxRotationSpread(model, solver.group_of_tet(),
+                                ShapeMatchedGroupRotations(model, solver.group_of_tet(),
+                                                           solver.num_groups(), state.positions_m),
+                                state.positions_m),
+              now, 1e-3 * now);
+  solver.ResetToRest(&state);
+  EXPECT_EQ(solver.rotation_spread_rad(), 0.0);
+}
+
 TEST(GroupedSolverTest, FaithfulBindDivergesAboveTheBoundAndRobustDoesNot) {
   const FemModel model = ClampedBeam(Vec3(0, 0, -9.81), 1.0);
   GroupedSolverSettings probe = Settings(4, BindMode::kFaithful);
