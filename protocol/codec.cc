@@ -283,10 +283,10 @@ const char* Read(const w::Stats& in, Stats* out) {
   *out = {in.sim_tick(),          in.step_ms_median(),     in.step_ms_p99(),
           in.step_ms_max(),       in.ticks_missed(),       in.resets(),
           in.sessions(),          in.datagrams_received(), in.datagrams_sent(),
-          in.datagrams_dropped(), in.ticks_run()};
-  return Finite(out->step_ms_median) && Finite(out->step_ms_p99) && Finite(out->step_ms_max)
-             ? nullptr
-             : "stats.step_ms";
+          in.datagrams_dropped(), in.ticks_run(),          in.rotation_spread_rad()};
+  if (!(Finite(out->step_ms_median) && Finite(out->step_ms_p99) && Finite(out->step_ms_max)))
+    return "stats.step_ms";
+  return Finite(out->rotation_spread_rad) ? nullptr : "stats.rotation_spread_rad";
 }
 const char* Read(const w::Command& in, Command* out) {
   out->command_id = in.command_id();
@@ -443,7 +443,7 @@ flatbuffers::Offset<w::VertexFrameChunk> Write(Builder& b, const VertexFrameChun
 flatbuffers::Offset<w::Stats> Write(Builder& b, const Stats& m) {
   return w::CreateStats(b, m.sim_tick, m.step_ms_median, m.step_ms_p99, m.step_ms_max,
                         m.ticks_missed, m.resets, m.sessions, m.datagrams_received,
-                        m.datagrams_sent, m.datagrams_dropped, m.ticks_run);
+                        m.datagrams_sent, m.datagrams_dropped, m.ticks_run, m.rotation_spread_rad);
 }
 flatbuffers::Offset<w::Command> Write(Builder& b, const Command& m) {
   return w::CreateCommand(b, m.command_id, m.kind, Text(b, m.argument));

@@ -198,7 +198,8 @@ struct Stats {
   uint64_t ticks_missed = 0, resets = 0;
   uint16_t sessions = 0;
   uint64_t datagrams_received = 0, datagrams_sent = 0, datagrams_dropped = 0;
-  uint64_t ticks_run = 0;  // ticks_run + ticks_missed = sim_tick + 1
+  uint64_t ticks_run = 0;         // ticks_run + ticks_missed = sim_tick + 1
+  float rotation_spread_rad = 0;  // the grouped solver's accuracy indicator, rad
 };
 struct Command {
   uint32_t command_id = 0;

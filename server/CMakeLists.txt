@@ -37,6 +37,7 @@ add_library(hapfem_server STATIC
   replay.cc
   replay_cache.cc
   scene_loader.cc
+  rotation_spread_watch.cc
   scene_model.cc
   scene_runtime.cc
   session_manager.cc

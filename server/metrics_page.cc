@@ -9,6 +9,7 @@
 #include "server/logging.h"
 #include "server/process_metrics.h"
 #include "server/recorder.h"
+#include "server/scene_model.h"
 
 namespace hapfem::server {
 namespace {
@@ -128,6 +129,15 @@ std::string PrometheusText(const LoopMetrics& loop, const SessionManager& sessio
   Value(&out, "hapfem_interface_gap_meters", "gauge",
         "Largest distance between copies of a shared node after the last tick's bind.",
         loop.interface_gap_m.load(std::memory_order_relaxed));
+  Value(&out, "hapfem_group_rotation_spread_radians", "gauge",
+        "The grouped solver's accuracy indicator: the largest angle between an element's "
+        "rotation and its group's over the solver's last pass through the body.",
+        loop.rotation_spread_rad.load(std::memory_order_relaxed));
+  if (const SceneModel* scene = sessions.current_scene()) {
+    Value(&out, "hapfem_group_rotation_tolerance_radians", "gauge",
+          "The scene's groups.rotation_tolerance_rad: a spread above it is logged.",
+          scene->scene().config.group_rotation_tolerance_rad);
+  }
   Value(&out, "hapfem_recording_dropped_total", "counter",
         "Tick records the recorder could not take (a recording with gaps does not replay).",
         load(loop.record_dropped));

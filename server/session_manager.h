@@ -28,6 +28,7 @@
 #include "server/latency_histogram.h"
 #include "server/net_counters.h"
 #include "server/rate_limiter.h"
+#include "server/rotation_spread_watch.h"
 #include "server/session.h"
 #include "server/session_table.h"
 #include "server/simulation.h"
@@ -183,6 +184,7 @@ class SessionManager {
   // The scene of the newest tick: its model, and its frames (this thread is their reader).
   const SceneModel* scene_;
   TripleBuffer<SurfaceFrame>* frames_;
+  RotationSpreadWatch spread_watch_;  // of the current scene
   // Replaced scenes, freed once no output names them.
   std::vector<std::unique_ptr<SceneRuntime>> retired_;
   // Commands, scene loads and the recording (after counters_ and scene_: it uses them).

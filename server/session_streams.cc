@@ -120,7 +120,13 @@ void SessionManager::Service(int64_t now_ns) {
     if (tick_.scene != scene_) {
       scene_ = tick_.scene;
       frames_ = tick_.frames;
+      spread_watch_.Reset();
       Log(spdlog::level::info, "now simulating " + scene_->description());
+    }
+    if (auto crossing = spread_watch_.Update(tick_.rotation_spread_rad,
+                                             scene_->scene().config.group_rotation_tolerance_rad,
+                                             scene_->num_groups())) {
+      Log(crossing->above ? spdlog::level::warn : spdlog::level::info, std::move(crossing->line));
     }
     // Replaced scenes come back from the simulation; delete them once no output refers to
     // them (the newest output names the current scene, and outputs only move forward).
@@ -244,6 +250,7 @@ void SessionManager::SendStats(Session* s, int64_t now_ns) {
   st.datagrams_received = counters_.received;
   st.datagrams_sent = counters_.sent;
   st.datagrams_dropped = counters_.total_dropped();
+  st.rotation_spread_rad = static_cast<float>(tick_.rotation_spread_rad);
   Transmit(s, wire::Channel::Stats, now_ns);
 }
 

@@ -112,6 +112,8 @@ struct TickOutput {
   // reset's ResetHappened flag is on its tick's outputs only; the network thread, which may
   // skip outputs, flags the next contact model it sends after this count moved.
   uint64_t body_resets = 0;
+  // The solver's rotation spread (GroupedSolver::rotation_spread_rad), rad.
+  double rotation_spread_rad = 0.0;
   ProbeOutput probes[kMaxProbes];
 };
 
@@ -123,8 +125,9 @@ struct LoopMetrics {
   std::atomic<int64_t> resets{0};             // solver resets (NaN, runaway)
   std::atomic<int64_t> solver_iterations{0};  // of the last tick
   std::atomic<int64_t> solver_iterations_max{0};
-  std::atomic<double> interface_gap_m{0};  // of the last tick
-  std::atomic<int64_t> record_dropped{0};  // tick records (or their commands) not recorded
+  std::atomic<double> interface_gap_m{0};      // of the last tick
+  std::atomic<double> rotation_spread_rad{0};  // the solver's last complete pass
+  std::atomic<int64_t> record_dropped{0};      // tick records (or their commands) not recorded
   static_assert(std::atomic<double>::is_always_lock_free);
 };
 

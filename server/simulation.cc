@@ -137,6 +137,8 @@ void Simulation::RunTick(const TickSchedule::Tick& tick, int64_t start_ns) noexc
     if (report.bind_iterations > metrics_->solver_iterations_max.load(std::memory_order_relaxed))
       metrics_->solver_iterations_max.store(report.bind_iterations, std::memory_order_relaxed);
     metrics_->interface_gap_m.store(report.gap_m, std::memory_order_relaxed);
+    metrics_->rotation_spread_rad.store(scene_->solver().rotation_spread_rad(),
+                                        std::memory_order_relaxed);
     metrics_->resets.store(scene_->solver().resets(), std::memory_order_relaxed);
   }
 
@@ -146,6 +148,7 @@ void Simulation::RunTick(const TickSchedule::Tick& tick, int64_t start_ns) noexc
   out.frames = &scene_->frames();
   out.commands_applied = commands_applied_;
   out.paused = paused_;
+  out.rotation_spread_rad = scene_->solver().rotation_spread_rad();
   ++ticks_run_;
   ticks_missed_ += tick.missed;
   out.ticks_run = ticks_run_;

@@ -10,6 +10,7 @@ add_executable(hapfem_server_tests
   recorder_test.cc
   replay_test.cc
   replay_cache_test.cc
+  rotation_spread_watch_test.cc
   scene_model_test.cc
   session_table_test.cc
   simulation_test.cc

@@ -421,6 +421,38 @@ TEST(DaemonTest, MetricsAndHealthAnswerOverHttp) {
   EXPECT_EQ(HttpGet(daemon.http_port(), "/nope").rfind("HTTP/1.0 404", 0), 0u);
 }
 
+TEST(DaemonTest, ExportsTheRotationSpreadAndSaysWhenItPassesTheTolerance) {
+  // The test scene's [groups] section is last: a tolerance so small that an 8 mm press passes it.
+  DaemonProcess daemon(DaemonConfigText("") + "rotation_tolerance_rad = 0.001\n");
+  ASSERT_TRUE(daemon.running());
+  UdpTestClient haptic(daemon.udp_port());
+  ASSERT_TRUE(haptic.Handshake(
+      haptic.MakeHello(wire::Role::Haptic, {wire::StreamRate(wire::Stream::Stats, 10.0f)})));
+  float stats_spread_rad = 0;
+  for (int i = 0; i < 300; ++i) {
+    haptic.Send(wire::Channel::Probe, PoseAtDepth(0.008 * std::min(1.0, i / 200.0)));
+    while (std::optional<Received> r = haptic.Receive(0)) {
+      if (Is<protocol::Stats>(*r)) stats_spread_rad = As<protocol::Stats>(*r).rotation_spread_rad;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  const std::string metrics = HttpGet(daemon.http_port(), "/metrics");
+  EXPECT_EQ(MetricValue(metrics, "hapfem_group_rotation_tolerance_radians"), 0.001);
+  const double spread_rad = MetricValue(metrics, "hapfem_group_rotation_spread_radians");
+  EXPECT_GT(spread_rad, 0.001);
+  EXPECT_LT(spread_rad, 0.1);  // an 8 mm press on a 0.4 m beam turns little
+  EXPECT_GT(stats_spread_rad, 0.001f);
+  // The warning reaches the log (its thread writes it within a moment).
+  bool logged = false;
+  for (int i = 0; i < 100 && !logged; ++i) {
+    logged = daemon.ReadLog().find(
+                 "exceeds groups.rotation_tolerance_rad = 0.001: the body "
+                 "deforms beyond what its 2 groups represent") != std::string::npos;
+    if (!logged) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  EXPECT_TRUE(logged) << daemon.ReadLog();
+}
+
 // Another scene for the scene folder (the config's): a shorter beam, as short.toml.
 void WriteShortBeamScene(const std::filesystem::path& directory) {
   std::ofstream(directory / "short.toml")

@@ -320,7 +320,7 @@ class Session:
             s = r.message
             self.stats = {"sim_tick": s.SimTick(), "step_ms_median": s.StepMsMedian(),
                           "step_ms_p99": s.StepMsP99(), "ticks_missed": s.TicksMissed(),
-                          "sessions": s.Sessions()}
+                          "sessions": s.Sessions(), "rotation_spread_rad": s.RotationSpreadRad()}
         elif r.kind == "MeshChunk":
             self._on_mesh_chunk(r.message, now)
         elif r.kind == "VertexFrameChunk":

@@ -105,7 +105,14 @@ class Stats(object):
             return self._tab.Get(flatbuffers.number_types.Uint64Flags, o + self._tab.Pos)
         return 0
 
-def StatsStart(builder): builder.StartObject(11)
+    # Stats
+    def RotationSpreadRad(self):
+        o = flatbuffers.number_types.UOffsetTFlags.py_type(self._tab.Offset(26))
+        if o != 0:
+            return self._tab.Get(flatbuffers.number_types.Float32Flags, o + self._tab.Pos)
+        return 0.0
+
+def StatsStart(builder): builder.StartObject(12)
 def Start(builder):
     return StatsStart(builder)
 def StatsAddSimTick(builder, simTick): builder.PrependUint64Slot(0, simTick, 0)
@@ -141,6 +148,9 @@ def AddDatagramsDropped(builder, datagramsDropped):
 def StatsAddTicksRun(builder, ticksRun): builder.PrependUint64Slot(10, ticksRun, 0)
 def AddTicksRun(builder, ticksRun):
     return StatsAddTicksRun(builder, ticksRun)
+def StatsAddRotationSpreadRad(builder, rotationSpreadRad): builder.PrependFloat32Slot(11, rotationSpreadRad, 0.0)
+def AddRotationSpreadRad(builder, rotationSpreadRad):
+    return StatsAddRotationSpreadRad(builder, rotationSpreadRad)
 def StatsEnd(builder): return builder.EndObject()
 def End(builder):
     return StatsEnd(builder)
