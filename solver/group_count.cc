@@ -30,7 +30,7 @@ std::string DescribeGroupCountChoice(const GroupCountChoice& choice, double tole
 }
 
 GroupCountChoice ChooseGroupCount(const FemModel& model, const PartitionSettings& partition,
-                                  double tolerance_rad) {
+                                  RotationFit rotation_fit, double tolerance_rad) {
   GroupCountChoice choice;
   BodyState equilibrium = RestState(model);
   if (model.has_fixed_nodes()) {
@@ -47,7 +47,7 @@ GroupCountChoice ChooseGroupCount(const FemModel& model, const PartitionSettings
     }
     const double spread = MaxRotationSpread(
         model, group_of_tet,
-        ShapeMatchedGroupRotations(model, group_of_tet, groups, equilibrium.positions_m),
+        FittedGroupRotations(model, group_of_tet, groups, rotation_fit, equilibrium.positions_m),
         equilibrium.positions_m);
     choice.candidates.push_back({groups, spread});
     choice.groups = groups;

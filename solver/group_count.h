@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "solver/fem_model.h"
+#include "solver/group_system.h"
 #include "solver/partition.h"
 
 namespace hapfem {
@@ -49,6 +50,7 @@ std::string DescribeGroupCountChoice(const GroupCountChoice& choice, double tole
 /// Load time (a static solve and one partition per candidate). `partition.groups` is ignored.
 /// @throws ValidationError ("groups.count") if no candidate can be partitioned.
 GroupCountChoice ChooseGroupCount(const FemModel& model, const PartitionSettings& partition,
+                                  RotationFit rotation_fit,
                                   double tolerance_rad = kDefaultRotationToleranceRad);
 
 }  // namespace hapfem

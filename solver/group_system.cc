@@ -30,7 +30,7 @@ BlockSparseMatrix3 AssembleGroupSystem(const FemModel& model, const TetMesh& loc
 
 GroupSystem::GroupSystem(const FemModel& model, const std::vector<int>& tets,
                          const std::vector<int>& interface_nodes, double timestep_s,
-                         FactorPrecision precision)
+                         FactorPrecision precision, RotationFit rotation_fit)
     : timestep_s_(timestep_s), mass_coefficient_(1.0 + timestep_s * model.damping().alpha_per_s) {
   // Local copies of the group's nodes, in ascending global order.
   for (int t : tets)
@@ -52,12 +52,12 @@ GroupSystem::GroupSystem(const FemModel& model, const std::vector<int>& tets,
   rest_.resize(3 * n);
   external_force_n_.resize(3 * n);
   global_mass_kg_.resize(n);
-  rest_centre_.setZero();
+  Vec3 rest_centre = Vec3::Zero();
   free_index_.assign(n, -1);
   for (int i = 0; i < n; ++i) {
     const int g = nodes_[i];
     NodeOf(rest_, i) = local_positions[i];
-    rest_centre_ += mass_kg_[i] * local_positions[i];
+    rest_centre += mass_kg_[i] * local_positions[i];
     global_mass_kg_[i] = model.node_mass_kg()[g];
     // The copy carries its mass share of the node's external force (gravity and nodal loads).
     NodeOf(external_force_n_, i) =
@@ -67,7 +67,23 @@ GroupSystem::GroupSystem(const FemModel& model, const std::vector<int>& tets,
       free_nodes_.push_back(i);
     }
   }
-  rest_centre_ /= mass_kg_.sum();
+  rest_centre /= mass_kg_.sum();
+  // A = sum_i s_i (x_bar_i - x_cm) v_i^T with w_i = s_i v_i: shape matching keeps the mass as
+  // the scale s_i, so that A is computed in the same order (bit for bit) as before the choice.
+  rotation_scale_.assign(n, 1.0);
+  rotation_weight_.assign(n, Vec3::Zero());
+  if (rotation_fit == RotationFit::kShapeMatching) {
+    for (int i = 0; i < n; ++i) {
+      rotation_scale_[i] = mass_kg_[i];
+      rotation_weight_[i] = local_positions[i] - rest_centre;
+    }
+  } else {
+    for (int t : tets) {
+      const TetElement& e = model.elements()[t];
+      for (int k = 0; k < 4; ++k)
+        rotation_weight_[local_of(e.nodes[k])] += e.volume_m3 * e.grad_n[k];
+    }
+  }
 
   // Couplings of free rows to fixed columns: blocks of A_j off the (lumped) mass diagonal,
   // i.e. of dt^2 K_fc.
@@ -142,11 +158,13 @@ void GroupSystem::Prepare(const Eigen::VectorXd& global_x, const Eigen::VectorXd
   }
   centre /= mass_kg_.sum();
 
-  // Shape matching: A_pq = sum_i m_i (x_bar_i - x_cm)(X_i - X_cm)^T, R = rotation of A_pq.
+  // A = sum_i (x_bar_i - x_cm) w_i^T (RotationFit; shape matching's A_pq for the paper's
+  // weights), R = rotation of A. The centre changes nothing (sum_i w_i = 0) but keeps a body far
+  // from the origin free of round-off.
   Mat3 apq = Mat3::Zero();
   for (int i = 0; i < num_nodes(); ++i) {
-    apq.noalias() += mass_kg_[i] * (NodeOf(w->x_bar, i) - centre) *
-                     (NodeOf(rest_, i) - rest_centre_).transpose();
+    apq.noalias() +=
+        rotation_scale_[i] * (NodeOf(w->x_bar, i) - centre) * rotation_weight_[i].transpose();
   }
   w->rotation_iterations = ExtractRotation(apq, rotation_iterations, &w->rotation);
   if (w->rotation_iterations == rotation_iterations) {

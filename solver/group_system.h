@@ -28,6 +28,19 @@ BlockSparseMatrix3 AssembleGroupSystem(const FemModel& model, const TetMesh& loc
                                        const std::vector<int>& tets, double timestep_s,
                                        Eigen::VectorXd* mass_kg);
 
+/// How a group's one rotation R_j is fitted to its nodes' positions x: the rotation of
+/// A = sum_i (x_i - x_cm) w_i^T over its copies, with rest weights w_i (sum_i w_i = 0).
+enum class RotationFit {
+  /// w_i = m_i (X_i - X_cm): shape matching, the paper's choice ([4] of the paper: Mueller et
+  /// al. 2005).
+  kShapeMatching,
+  /// w_i = sum_e V_e grad N_i^e over the group's tets: A = sum_e V_e F_e, the group's volume
+  /// integral of the deformation gradient, whose rotation is an element's own polar rotation
+  /// for a group of one element (shape matching's is not under strain: R of F J, J the tet's
+  /// inertia). docs/SOLVER.md, "Group rotation".
+  kDeformationGradient,
+};
+
 /// Per-step data of one group, owned by the solver and sized at construction.
 struct GroupWork {
   Eigen::VectorXd x_bar;      // predicted positions, m, (3 * nodes), world
@@ -47,8 +60,8 @@ class GroupSystem {
   /// interface nodes (global indices, ascending; free nodes the group shares) ordered last.
   /// @throws std::runtime_error if A_j cannot be factored (it is SPD for valid input).
   GroupSystem(const FemModel& model, const std::vector<int>& tets,
-              const std::vector<int>& interface_nodes, double timestep_s,
-              FactorPrecision precision);
+              const std::vector<int>& interface_nodes, double timestep_s, FactorPrecision precision,
+              RotationFit rotation_fit);
 
   int num_nodes() const { return static_cast<int>(nodes_.size()); }
   int num_free_nodes() const { return static_cast<int>(free_nodes_.size()); }
@@ -71,8 +84,8 @@ class GroupSystem {
   Eigen::MatrixXd InterfaceCompliance() const;
 
   /// Steps 1-3 of docs/SOLVER.md for this group: prediction with external forces (paper eq. 6),
-  /// one rotation by shape matching ([4] of the paper: Mueller et al. 2005), warm-started,
-  /// and the constant-force part of the right-hand side. Realtime-safe.
+  /// one rotation fitted to the prediction (RotationFit), warm-started, and the constant-force
+  /// part of the right-hand side. Realtime-safe.
   /// @param load_scale multiplies the external force (1: the model's loads).
   /// @param contact_force_n per-step forces on the global nodes (contact), N, (3 * global
   ///        nodes), world; null for none. Each copy takes its mass share, like the loads.
@@ -112,9 +125,11 @@ class GroupSystem {
   std::vector<int> free_nodes_;       // local index of each free node
   std::vector<int> interface_nodes_;  // local index of each interface node
   Eigen::VectorXd mass_kg_;
-  Eigen::VectorXd global_mass_kg_;    // lumped mass of each copy's global node, kg
-  Eigen::VectorXd rest_;              // X_j, m, (3 * nodes)
-  Vec3 rest_centre_;                  // X_cm,j
+  Eigen::VectorXd global_mass_kg_;  // lumped mass of each copy's global node, kg
+  Eigen::VectorXd rest_;            // X_j, m, (3 * nodes)
+  // w_i of RotationFit = rotation_scale_[i] * rotation_weight_[i], per copy.
+  std::vector<double> rotation_scale_;
+  std::vector<Vec3> rotation_weight_;
   Eigen::VectorXd external_force_n_;  // gravity on the copy's mass + its share of nodal forces
   struct FixedCoupling {
     int free_node;  // free index of the row

@@ -69,7 +69,8 @@ GroupedSolver::GroupedSolver(const FemModel* model, const GroupedSolverSettings&
   groups_.reserve(num_groups);
   for (int g = 0; g < num_groups; ++g) {
     groups_.push_back(std::make_unique<GroupSystem>(
-        *model, tets[g], interface[g], settings.timestep_s, settings.factor_precision));
+        *model, tets[g], interface[g], settings.timestep_s, settings.factor_precision,
+        settings.rotation_fit));
     work_.push_back(groups_.back()->MakeWork());
   }
 

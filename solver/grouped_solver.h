@@ -44,9 +44,10 @@ struct GroupedSolverSettings {
   int bind_iterations = 10;               // faithful: bind updates per step, >= 0
   double gap_tolerance_rel = 2e-7;        // robust: stop when every gap <= this x object size
   int robust_max_iterations = 50;         // robust: interface CG iterations per step, >= 1
-  int rotation_iterations = 20;           // shape-matching rotation iterations, >= 1
-  int threads = 1;                        // worker threads incl. the caller, >= 1
-  bool pin_threads = true;                // pin each worker to its own CPU where allowed
+  int rotation_iterations = 20;           // rotation-fit iterations, >= 1
+  RotationFit rotation_fit = RotationFit::kShapeMatching;
+  int threads = 1;          // worker threads incl. the caller, >= 1
+  bool pin_threads = true;  // pin each worker to its own CPU where allowed
   // Of every A_j: single halves the bytes the substitutions stream (docs/PERFORMANCE.md).
   FactorPrecision factor_precision = FactorPrecision::kSingle;
   double max_speed_m_per_s = 100.0;  // health: faster nodes mean a runaway, > 0

@@ -86,8 +86,9 @@ ProxyContact::ProxyContact(const FemModel* model, GroupedSolver* solver,
 
   std::vector<int> all_tets(mesh.num_tets());
   for (int t = 0; t < mesh.num_tets(); ++t) all_tets[t] = t;
-  static_system_ = std::make_unique<GroupSystem>(*model, all_tets, std::vector<int>{},
-                                                 kStaticHorizonS, FactorPrecision::kDouble);
+  static_system_ =
+      std::make_unique<GroupSystem>(*model, all_tets, std::vector<int>{}, kStaticHorizonS,
+                                    FactorPrecision::kDouble, solver->settings().rotation_fit);
   static_cache_ = std::make_unique<ResponseCache>(
       n, std::clamp(static_cast<int>(surface_nodes_.size()), 1, settings.cache_nodes));
   static_scratch_ = static_system_->MakeWork();

@@ -16,39 +16,45 @@ double RotationAngle(const Mat3& a, const Mat3& b) {
   return std::atan2(sine, cosine);
 }
 
-std::vector<Mat3> ShapeMatchedGroupRotations(const FemModel& model,
-                                             const std::vector<int>& group_of_tet, int groups,
-                                             const Eigen::VectorXd& x) {
-  // A_pq = sum_i m_i (x_i - x_cm)(X_i - X_cm)^T over the copies, each tet giving rho V / 4 to
-  // each of its nodes' copies (GroupSystem's lumped masses).
+std::vector<Mat3> FittedGroupRotations(const FemModel& model, const std::vector<int>& group_of_tet,
+                                       int groups, RotationFit fit, const Eigen::VectorXd& x) {
   const auto& elements = model.elements();
-  const Eigen::VectorXd& rest = model.rest_positions_m();
-  const double density = model.material().density_kg_per_m3;
-  std::vector<double> mass(groups, 0.0);
-  std::vector<Vec3> centre(groups, Vec3::Zero()), rest_centre(groups, Vec3::Zero());
-  for (size_t e = 0; e < elements.size(); ++e) {
-    const int g = group_of_tet[e];
-    const double m = LumpedNodeMass(elements[e], density);
-    for (int node : elements[e].nodes) {
-      mass[g] += m;
-      centre[g] += m * NodeOf(x, node);
-      rest_centre[g] += m * NodeOf(rest, node);
+  std::vector<Mat3> a(groups, Mat3::Zero());
+  if (fit == RotationFit::kDeformationGradient) {
+    // A = sum_e V_e F_e over the group's tets.
+    for (size_t e = 0; e < elements.size(); ++e)
+      a[group_of_tet[e]] += elements[e].volume_m3 * DeformationGradient(elements[e], x);
+  } else {
+    // A_pq = sum_i m_i (x_i - x_cm)(X_i - X_cm)^T over the copies, each tet giving rho V / 4 to
+    // each of its nodes' copies (GroupSystem's lumped masses).
+    const Eigen::VectorXd& rest = model.rest_positions_m();
+    const double density = model.material().density_kg_per_m3;
+    std::vector<double> mass(groups, 0.0);
+    std::vector<Vec3> centre(groups, Vec3::Zero()), rest_centre(groups, Vec3::Zero());
+    for (size_t e = 0; e < elements.size(); ++e) {
+      const int g = group_of_tet[e];
+      const double m = LumpedNodeMass(elements[e], density);
+      for (int node : elements[e].nodes) {
+        mass[g] += m;
+        centre[g] += m * NodeOf(x, node);
+        rest_centre[g] += m * NodeOf(rest, node);
+      }
     }
-  }
-  for (int g = 0; g < groups; ++g) {
-    centre[g] /= mass[g];
-    rest_centre[g] /= mass[g];
-  }
-  std::vector<Mat3> apq(groups, Mat3::Zero());
-  for (size_t e = 0; e < elements.size(); ++e) {
-    const int g = group_of_tet[e];
-    for (int node : elements[e].nodes) {
-      apq[g].noalias() += LumpedNodeMass(elements[e], density) * (NodeOf(x, node) - centre[g]) *
-                          (NodeOf(rest, node) - rest_centre[g]).transpose();
+    for (int g = 0; g < groups; ++g) {
+      centre[g] /= mass[g];
+      rest_centre[g] /= mass[g];
+    }
+    for (size_t e = 0; e < elements.size(); ++e) {
+      const int g = group_of_tet[e];
+      const double m = LumpedNodeMass(elements[e], density);
+      for (int node : elements[e].nodes) {
+        a[g].noalias() +=
+            m * (NodeOf(x, node) - centre[g]) * (NodeOf(rest, node) - rest_centre[g]).transpose();
+      }
     }
   }
   std::vector<Mat3> rotations(groups);
-  for (int g = 0; g < groups; ++g) rotations[g] = PolarRotation(apq[g]);
+  for (int g = 0; g < groups; ++g) rotations[g] = PolarRotation(a[g]);
   return rotations;
 }
 

@@ -8,17 +8,17 @@
 #include <vector>
 
 #include "solver/fem_model.h"
+#include "solver/group_system.h"
 
 namespace hapfem {
 
 /// Angle between two rotations, rad, in [0, pi].
 double RotationAngle(const Mat3& a, const Mat3& b);
 
-/// Each group's rotation at positions x by shape matching with the masses of its copies (the
-/// rotation the grouped solver would give a body resting in that shape). Not realtime.
-std::vector<Mat3> ShapeMatchedGroupRotations(const FemModel& model,
-                                             const std::vector<int>& group_of_tet, int groups,
-                                             const Eigen::VectorXd& x);
+/// Each group's rotation at positions x as the grouped solver fits it (RotationFit; the
+/// rotation it would give a body resting in that shape). Not realtime.
+std::vector<Mat3> FittedGroupRotations(const FemModel& model, const std::vector<int>& group_of_tet,
+                                       int groups, RotationFit fit, const Eigen::VectorXd& x);
 
 /// The angle between an element's polar rotation at x and its group's rotation, rad.
 /// Realtime-safe.

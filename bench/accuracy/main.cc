@@ -260,7 +260,8 @@ std::vector<LargeDeflectionRow> RunLargeDeflection() {
     // judged relative to the deflection (3e-5 of it, 2e-6 m on the Fig. 2 beam).
     experiments::RestCriterion rest;
     rest.drift_m = 3e-5 * ref_tip.norm();
-    const GroupCountChoice choice = ChooseGroupCount(model, {});
+    const GroupCountChoice choice =
+        ChooseGroupCount(model, {}, GroupedSolverSettings{}.rotation_fit);
     std::vector<std::pair<int, bool>> counts = {{1, false}, {2, false},  {4, false},
                                                 {8, false}, {16, false}, {choice.groups, true}};
     for (const auto& [groups, automatic] : counts) {
@@ -274,6 +275,56 @@ std::vector<LargeDeflectionRow> RunLargeDeflection() {
            (experiments::TipDisplacement(model, state) - ref_tip).norm() / ref_tip.norm(),
            ElasticEnergy(model, Formulation::kCorotated, state.positions_m) / ref_energy, run.steps,
            run.settled});
+    }
+  }
+  return rows;
+}
+
+// Large strain: the soft dome brought to rest against the reference's equilibrium, METIS
+// groups, both rotation fits.
+struct SoftBodyRow {
+  double youngs_modulus_pa;
+  int groups;
+  bool automatic;
+  RotationFit fit;
+  double max_error_rel;  // largest node error / largest reference displacement
+  double max_displacement_m;
+  int steps;
+  bool settled;
+};
+
+const char* FitName(RotationFit fit) {
+  return fit == RotationFit::kShapeMatching ? "shape_matching" : "deformation_gradient";
+}
+
+std::vector<SoftBodyRow> RunSoftBody() {
+  std::vector<SoftBodyRow> rows;
+  for (double youngs : {5e3, 5e4}) {
+    experiments::SoftDomeSpec spec;
+    spec.youngs_modulus_pa = youngs;
+    const FemModel model = experiments::MakeSoftDome(spec);
+    BodyState reference = RestState(model);
+    ReferenceSolver(&model, {}).SolveStatic(&reference);
+    const double displacement = experiments::MaxDistanceFromRest(model, reference);
+    experiments::RestCriterion rest;
+    rest.drift_m = 3e-5 * displacement;
+    for (RotationFit fit : {RotationFit::kShapeMatching, RotationFit::kDeformationGradient}) {
+      const PartitionSettings metis{PartitionMethod::kMetis, 0, 0};
+      const int automatic = ChooseGroupCount(model, metis, fit).groups;
+      std::vector<std::pair<int, bool>> counts = {{4, false},  {8, false},  {16, false},
+                                                  {32, false}, {64, false}, {automatic, true}};
+      for (const auto& [groups, is_auto] : counts) {
+        GroupedSolverSettings settings = Grouped(groups, BindMode::kRobust, model);
+        settings.partition.method = PartitionMethod::kMetis;
+        settings.rotation_fit = fit;
+        GroupedSolver solver(&model, settings);
+        BodyState state = RestState(model);
+        const experiments::RestRun run =
+            experiments::RunToRest([&](BodyState* s) { solver.Step(s); }, &state, rest);
+        rows.push_back({youngs, groups, is_auto, fit,
+                        experiments::CompareNodes(state, reference).max_m / displacement,
+                        displacement, run.steps, run.settled});
+      }
     }
   }
   return rows;
@@ -340,10 +391,11 @@ struct Results {
   std::vector<SceneGapRow> scenes;
   std::vector<StaticRow> statics;
   std::vector<LargeDeflectionRow> large;
+  std::vector<SoftBodyRow> soft;
 };
 
 std::string Json(const Results& results) {
-  const auto& [beam, cube, fig2, fig3, sweep, cost, scenes, statics, large] = results;
+  const auto& [beam, cube, fig2, fig3, sweep, cost, scenes, statics, large, soft] = results;
   std::ostringstream j;
   j.precision(6);
   j << "{\n  \"fig2_beam\": {\"size_m\": [" << beam.size_m.x() << ", " << beam.size_m.y() << ", "
@@ -417,12 +469,22 @@ std::string Json(const Results& results) {
       << ", \"steps_to_rest\": " << r.steps << ", \"settled\": " << (r.settled ? "true" : "false")
       << "}" << (i + 1 < large.size() ? "," : "") << "\n";
   }
+  j << "  ],\n  \"soft_body\": [\n";
+  for (size_t i = 0; i < soft.size(); ++i) {
+    const SoftBodyRow& r = soft[i];
+    j << "    {\"youngs_modulus_pa\": " << r.youngs_modulus_pa << ", \"groups\": " << r.groups
+      << ", \"automatic\": " << (r.automatic ? "true" : "false") << ", \"rotation_fit\": \""
+      << FitName(r.fit) << "\", \"max_error_rel\": " << r.max_error_rel
+      << ", \"max_displacement_m\": " << r.max_displacement_m << ", \"steps_to_rest\": " << r.steps
+      << ", \"settled\": " << (r.settled ? "true" : "false") << "}"
+      << (i + 1 < soft.size() ? "," : "") << "\n";
+  }
   j << "  ]\n}\n";
   return j.str();
 }
 
 std::string Markdown(const Results& results) {
-  const auto& [beam, cube, fig2, fig3, sweep, cost, scenes, statics, large] = results;
+  const auto& [beam, cube, fig2, fig3, sweep, cost, scenes, statics, large, soft] = results;
   const experiments::RestCriterion rest;
   std::ostringstream m;
   char line[512];
@@ -517,6 +579,22 @@ std::string Markdown(const Results& results) {
         r.tip_error_rel, r.energy_ratio, r.steps, r.settled ? "" : " (not settled)");
     m << line;
   }
+  m << "\n## Soft body: large strain\n\n"
+    << "A half ellipsoid (semi-axes 0.1, 0.1, 0.15 m, 1,580 tets) on its clamped flat base under "
+       "gravity, nu = 0.3, rho = 1000 kg/m^3 (solver/experiments/experiments.h, MakeSoftDome); "
+       "METIS groups, the robust solver from rest brought to rest (within 3e-5 of the largest "
+       "displacement), against the reference's static equilibrium: the largest node error over "
+       "the largest displacement. Both group rotation fits (docs/SOLVER.md, \"Group rotation\"); "
+       "\"auto\" is the automatic count for that fit.\n\n"
+    << "| E, Pa | largest displacement, m | rotation fit | groups | max node error / max "
+       "displacement | steps to rest |\n|---|---|---|---|---|---|\n";
+  for (const SoftBodyRow& r : soft) {
+    std::snprintf(line, sizeof line, "| %.0f | %.4f | %s | %s%d | %.4f | %d%s |\n",
+                  r.youngs_modulus_pa, r.max_displacement_m, FitName(r.fit),
+                  r.automatic ? "auto: " : "", r.groups, r.max_error_rel, r.steps,
+                  r.settled ? "" : " (not settled)");
+    m << line;
+  }
   m << "\n## Static mode: the slender cantilever against the elastica\n\n"
     << "Beam 1 x 0.05 x 0.05 m clamped at x = 0 under its own weight, nu = 0.3, rho = 1000 "
        "kg/m^3, E set by the load parameter q L^3 / (E I) (q = rho g A); 5 tets per cell. The "
@@ -560,6 +638,7 @@ int main(int argc, char** argv) {
     results.scenes = RunSceneGaps(configs_dir);
     results.statics = RunStaticConvergence();
     results.large = RunLargeDeflection();
+    results.soft = RunSoftBody();
     const std::string json = Json(results);
     if (json_path.empty()) {
       std::fputs(json.c_str(), stdout);

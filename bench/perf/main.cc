@@ -132,7 +132,8 @@ Row RunGrouped(const Options& o, const FemModel& model, int k, int groups, BindM
                int threads) {
   GroupedSolverSettings s = Settings(o, model, groups, mode, threads);
   const bool automatic = groups == 0;
-  if (automatic) s.partition.groups = groups = ChooseGroupCount(model, s.partition).groups;
+  if (automatic)
+    s.partition.groups = groups = ChooseGroupCount(model, s.partition, s.rotation_fit).groups;
   GroupedSolver solver(&model, s);
   BodyState state = RestState(model);
   for (int i = 0; i < o.warmup; ++i) solver.Step(&state);

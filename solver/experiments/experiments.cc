@@ -55,6 +55,40 @@ SlenderBeamStatic SolveSlenderBeamStatic(double load_parameter, const std::array
   return result;
 }
 
+FemModel MakeSoftDome(const SoftDomeSpec& spec) {
+  const Vec3 semi_axes(0.1, 0.1, 0.15);
+  const TetMesh box = GenerateBoxMesh({{10, 10, 6},
+                                       Vec3(2 * semi_axes.x(), 2 * semi_axes.y(), semi_axes.z()),
+                                       Vec3(-semi_axes.x(), -semi_axes.y(), 0.0),
+                                       5});
+  // Keep the tets whose centroid is inside the ellipsoid; renumber the nodes they use.
+  std::vector<int> new_index(box.num_nodes(), -1);
+  std::vector<Vec3> positions;
+  std::vector<Tet> tets;
+  for (int t = 0; t < box.num_tets(); ++t) {
+    const Tet& tet = box.tets()[t];
+    Vec3 centroid = Vec3::Zero();
+    for (int v : tet) centroid += 0.25 * box.rest_positions()[v];
+    if (centroid.cwiseQuotient(semi_axes).squaredNorm() > 1.0) continue;
+    Tet kept;
+    for (int k = 0; k < 4; ++k) {
+      int& index = new_index[tet[k]];
+      if (index < 0) {
+        index = static_cast<int>(positions.size());
+        positions.push_back(box.rest_positions()[tet[k]]);
+      }
+      kept[k] = index;
+    }
+    tets.push_back(kept);
+  }
+  TetMesh mesh = TetMesh::Build(std::move(positions), std::move(tets));
+  BoundaryConditions bc;
+  bc.gravity_m_per_s2 = Vec3(0, 0, -kGravity);
+  bc.fixed_nodes = NodesInBox(mesh, {Vec3(-1, -1, -1e-9), Vec3(1, 1, 1e-9)});
+  return FemModel(std::move(mesh), {spec.youngs_modulus_pa, 0.3, 1000.0}, {spec.alpha_per_s, 0.0},
+                  bc);
+}
+
 FemModel MakeCube(const CubeSpec& spec) {
   const double h = spec.edge_m;
   TetMesh mesh = GenerateBoxMesh(

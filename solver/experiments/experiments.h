@@ -45,6 +45,17 @@ struct SlenderBeamStatic {
 };
 SlenderBeamStatic SolveSlenderBeamStatic(double load_parameter, const std::array<int, 3>& cells);
 
+/// The large-strain soft body (docs/ACCURACY.md "Soft body"): a half ellipsoid (a dome) with
+/// semi-axes 0.1, 0.1 and 0.15 m standing on its clamped flat base (z = 0) under gravity, cut
+/// from a box mesh of 10 x 10 x 6 cells of 5 tets (the tets whose centroid is inside: 1,580),
+/// nu = 0.3, rho = 1000 kg/m^3. At E = 5 kPa its weight over its height is rho g h / E = 0.29
+/// (it sags 15 mm, a tenth of its height); at 50 kPa a tenth of that.
+struct SoftDomeSpec {
+  double youngs_modulus_pa = 5e3;
+  double alpha_per_s = 30.0;
+};
+FemModel MakeSoftDome(const SoftDomeSpec& spec);
+
 /// Fig. 3: a cube hanging from its clamped top face, to be loaded by load_factor times its
 /// weight (downwards, stretching it) and then released with no load at all.
 struct CubeSpec {

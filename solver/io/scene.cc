@@ -108,6 +108,9 @@ void ReadGrouped(ConfigSection& root, SceneConfig* scene) {
                {{"slabs", PartitionMethod::kSlabs}, {"metis", PartitionMethod::kMetis}});
     g.partition.slab_axis =
         Choice(*groups, "slab_axis", g.partition.slab_axis, {{"x", 0}, {"y", 1}, {"z", 2}});
+    g.rotation_fit = Choice(*groups, "rotation_fit", g.rotation_fit,
+                            {{"shape_matching", RotationFit::kShapeMatching},
+                             {"deformation_gradient", RotationFit::kDeformationGradient}});
     if (auto tol = groups->Real("rotation_tolerance_rad"))
       scene->group_rotation_tolerance_rad = *tol;
     groups->Finish();
@@ -257,8 +260,9 @@ std::unique_ptr<GroupedSolver> MakeGroupedSolver(const Scene& scene, GroupCountC
   AtKeyLine(scene.config, [&] {
     GroupedSolverSettings settings = scene.config.grouped;
     if (scene.config.auto_group_count) {
-      const GroupCountChoice chosen = ChooseGroupCount(*scene.model, settings.partition,
-                                                       scene.config.group_rotation_tolerance_rad);
+      const GroupCountChoice chosen =
+          ChooseGroupCount(*scene.model, settings.partition, settings.rotation_fit,
+                           scene.config.group_rotation_tolerance_rad);
       settings.partition.groups = chosen.groups;
       if (choice) *choice = chosen;
     }

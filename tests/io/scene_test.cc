@@ -176,6 +176,9 @@ INSTANTIATE_TEST_SUITE_P(
                   "scene.toml:25: groups.count: expected an integer or \"auto\", got a number"},
         ErrorCase{25, "rotation_tolerance_rad = 0.0",
                   "scene.toml:25: groups.rotation_tolerance_rad = 0: must be in (0, pi/2]"},
+        ErrorCase{25, "rotation_fit = \"average\"",
+                  "scene.toml:25: groups.rotation_fit: 'average': must be \"shape_matching\" or "
+                  "\"deformation_gradient\""},
         ErrorCase{25, "partition = \"kway\"",
                   "scene.toml:25: groups.partition: 'kway': must be \"slabs\" or \"metis\""},
         ErrorCase{27, "bind_mode = \"faithful\"",

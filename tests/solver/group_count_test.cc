@@ -3,11 +3,14 @@
 #include <gtest/gtest.h>
 
 #include "solver/experiments/experiments.h"
+#include "solver/grouped_solver.h"
 #include "solver/partition.h"
 #include "solver/rotation_spread.h"
 
 namespace hapfem {
 namespace {
+
+const RotationFit kFit = GroupedSolverSettings{}.rotation_fit;
 
 TEST(GroupCountTest, CandidatesNeedEnoughTetsPerGroup) {
   EXPECT_EQ(GroupCountCandidates(1280), (std::vector<int>{2, 4, 6, 8, 12, 16, 24, 32}));
@@ -25,8 +28,9 @@ TEST(GroupCountTest, RotationSpreadIsZeroForARigidTurnAndTheTurnBetweenTwoParts)
   Eigen::VectorXd x(model.num_dofs());
   for (int i = 0; i < model.num_nodes(); ++i)
     NodeOf(x, i) = turn * model.mesh().rest_positions()[i] + Vec3(0.1, 0.2, 0.3);
-  EXPECT_LT(MaxRotationSpread(model, group_of_tet,
-                              ShapeMatchedGroupRotations(model, group_of_tet, 2, x), x),
+  EXPECT_LT(MaxRotationSpread(
+                model, group_of_tet,
+                FittedGroupRotations(model, group_of_tet, 2, RotationFit::kShapeMatching, x), x),
             1e-9);
   // Against one rotation for the whole body, the same shape with the far half also turned 0.2
   // rad about the mid-plane's axis shows about half the kink in each half.
@@ -37,14 +41,40 @@ TEST(GroupCountTest, RotationSpreadIsZeroForARigidTurnAndTheTurnBetweenTwoParts)
     NodeOf(x, i) = p.x() > 0.2 ? Vec3(Vec3(0.2, 0, 0) + bend * (p - Vec3(0.2, 0, 0))) : p;
   }
   const std::vector<int> one_group(model.mesh().num_tets(), 0);
-  const double single =
-      MaxRotationSpread(model, one_group, ShapeMatchedGroupRotations(model, one_group, 1, x), x);
+  const double single = MaxRotationSpread(
+      model, one_group, FittedGroupRotations(model, one_group, 1, RotationFit::kShapeMatching, x),
+      x);
   EXPECT_GT(single, 0.35 * kink);
   EXPECT_LT(single, 0.65 * kink);
   // Two groups split at the kink: only the elements across it turn against their group.
-  EXPECT_LT(MaxRotationSpread(model, group_of_tet,
-                              ShapeMatchedGroupRotations(model, group_of_tet, 2, x), x),
+  EXPECT_LT(MaxRotationSpread(
+                model, group_of_tet,
+                FittedGroupRotations(model, group_of_tet, 2, RotationFit::kShapeMatching, x), x),
             single);
+}
+
+TEST(GroupCountTest, TheDeformationGradientFitGivesOneElementItsPolarRotation) {
+  // Every element its own group, the body stretched 30 % along one diagonal and turned: the
+  // fit of A = sum V F is each element's polar rotation (spread 0); shape matching's rotation of
+  // F J is not, J the tet's inertia, whenever the strain and J do not commute.
+  const FemModel model = experiments::MakeBeam({});
+  std::vector<int> own_group(model.mesh().num_tets());
+  for (int t = 0; t < model.mesh().num_tets(); ++t) own_group[t] = t;
+  const Vec3 d = Vec3(1, 1, 0).normalized();
+  const Mat3 stretch = Mat3::Identity() + 0.3 * d * d.transpose();
+  const Mat3 turn = Eigen::AngleAxisd(0.7, Vec3(0.2, 0.9, -0.3).normalized()).toRotationMatrix();
+  Eigen::VectorXd x(model.num_dofs());
+  for (int i = 0; i < model.num_nodes(); ++i)
+    NodeOf(x, i) = turn * stretch * model.mesh().rest_positions()[i];
+  const int n = model.mesh().num_tets();
+  EXPECT_LT(MaxRotationSpread(
+                model, own_group,
+                FittedGroupRotations(model, own_group, n, RotationFit::kDeformationGradient, x), x),
+            1e-9);
+  EXPECT_GT(MaxRotationSpread(
+                model, own_group,
+                FittedGroupRotations(model, own_group, n, RotationFit::kShapeMatching, x), x),
+            1e-2);
 }
 
 TEST(GroupCountTest, ChoosesTheSmallestCountWithinTheTolerance) {
@@ -52,7 +82,8 @@ TEST(GroupCountTest, ChoosesTheSmallestCountWithinTheTolerance) {
   // with the count, and 12 groups are the first within 0.1 rad (measured 0.096 rad; 8 groups:
   // 0.146).
   const FemModel model = experiments::MakeBeam(experiments::SlenderBeam(10.0, {40, 2, 2}));
-  const GroupCountChoice choice = ChooseGroupCount(model, {PartitionMethod::kSlabs, 0, 0}, 0.1);
+  const GroupCountChoice choice =
+      ChooseGroupCount(model, {PartitionMethod::kSlabs, 0, 0}, kFit, 0.1);
   ASSERT_TRUE(choice.equilibrium_converged);
   ASSERT_TRUE(choice.within_tolerance);
   ASSERT_GE(choice.candidates.size(), 2u);
@@ -65,13 +96,14 @@ TEST(GroupCountTest, ChoosesTheSmallestCountWithinTheTolerance) {
   }
   EXPECT_EQ(choice.groups, 12);
   // The same scene chooses the same count every time (nothing is timed).
-  EXPECT_EQ(ChooseGroupCount(model, {PartitionMethod::kSlabs, 0, 0}, 0.1).groups, choice.groups);
+  EXPECT_EQ(ChooseGroupCount(model, {PartitionMethod::kSlabs, 0, 0}, kFit, 0.1).groups,
+            choice.groups);
 }
 
 TEST(GroupCountTest, ABodyWithoutLoadsGetsTwoGroups) {
   experiments::BeamSpec spec;
   spec.load_factor = 0.0;
-  const GroupCountChoice choice = ChooseGroupCount(experiments::MakeBeam(spec), {});
+  const GroupCountChoice choice = ChooseGroupCount(experiments::MakeBeam(spec), {}, kFit);
   EXPECT_EQ(choice.groups, 2);
   EXPECT_TRUE(choice.within_tolerance);
   EXPECT_EQ(choice.candidates.front().rotation_spread_rad, 0.0);
@@ -79,7 +111,7 @@ TEST(GroupCountTest, ABodyWithoutLoadsGetsTwoGroups) {
 
 TEST(GroupCountTest, TakesTheLargestCandidateWhenNoneMeetsTheTolerance) {
   const FemModel model = experiments::MakeBeam(experiments::SlenderBeam(10.0, {40, 2, 2}));
-  const GroupCountChoice choice = ChooseGroupCount(model, {}, 1e-4);
+  const GroupCountChoice choice = ChooseGroupCount(model, {}, kFit, 1e-4);
   EXPECT_FALSE(choice.within_tolerance);
   EXPECT_EQ(choice.groups, GroupCountCandidates(model.mesh().num_tets()).back());
   EXPECT_NE(DescribeGroupCountChoice(choice, 1e-4).find("no candidate met it"), std::string::npos);

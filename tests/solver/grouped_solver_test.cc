@@ -150,12 +150,23 @@ TEST(GroupedSolverTest, RotationSpreadIndicatorMeasuresTheBodyAsItRests) {
   const double now = MaxRotationSpread(model, solver.group_of_tet(), rotations, state.positions_m);
   EXPECT_GT(now, 0.05);
   EXPECT_NEAR(solver.rotation_spread_rad(), now, 1e-3 * now);
-  // The solver's rotations are those of shape matching the rest shape it holds.
-  EXPECT_NEAR(MaxRotationSpread(model, solver.group_of_tet(),
-                                ShapeMatchedGroupRotations(model, solver.group_of_tet(),
-                                                           solver.num_groups(), state.positions_m),
-                                state.positions_m),
-              now, 1e-3 * now);
+  // The solver's rotations are those fitted to the rest shape it holds, for either fit. It fits
+  // its prediction: the shape plus dt^2 g / (1 + dt alpha), 5e-5 m, on the free copies only,
+  // which turns a 0.2 m group by about 1e-4 rad.
+  for (RotationFit fit : {RotationFit::kShapeMatching, RotationFit::kDeformationGradient}) {
+    GroupedSolverSettings settings = Settings(2);
+    settings.rotation_fit = fit;
+    GroupedSolver fitted(&model, settings);
+    BodyState resting = state;
+    for (int s = 0; s < 3 * pass; ++s) fitted.Step(&resting);
+    EXPECT_NEAR(
+        MaxRotationSpread(model, fitted.group_of_tet(),
+                          FittedGroupRotations(model, fitted.group_of_tet(), fitted.num_groups(),
+                                               fit, resting.positions_m),
+                          resting.positions_m),
+        fitted.rotation_spread_rad(), 5e-4)
+        << static_cast<int>(fit);
+  }
   solver.ResetToRest(&state);
   EXPECT_EQ(solver.rotation_spread_rad(), 0.0);
 }
