@@ -193,6 +193,8 @@ void Print(const Row& r) {
 
 struct Headline {
   int max_tets_1thread = 0, max_tets_2threads = 0, max_k1 = 0, max_k2 = 0;
+  // The count groups.count = "auto" chose at those sizes (by accuracy, docs/SOLVER.md).
+  int groups_chosen_1thread = 0, groups_chosen_2threads = 0;
   double speedup_24k = 0.0;         // reference median / robust-auto median, 1 thread
   double tip_difference_24k = 0.0;  // |tip / reference tip - 1| after the reference's steps
 };
@@ -218,6 +220,8 @@ std::string Json(const std::vector<Row>& rows, const Headline& h, const Options&
     << ", \"max_resolution_1thread\": " << h.max_k1
     << ", \"max_tets_1khz_2threads\": " << h.max_tets_2threads
     << ", \"max_resolution_2threads\": " << h.max_k2
+    << ", \"groups_chosen\": {\"1thread\": " << h.groups_chosen_1thread
+    << ", \"2threads\": " << h.groups_chosen_2threads << "}"
     << ", \"speedup_vs_reference_24k\": " << h.speedup_24k
     << ", \"tip_difference_vs_reference_24k\": " << h.tip_difference_24k << "}\n}\n";
   return j.str();
@@ -305,6 +309,11 @@ int main(int argc, char** argv) {
   h.max_tets_2threads = 24 * max_k2 * max_k2 * max_k2;
   h.max_k1 = max_k1;
   h.max_k2 = max_k2;
+  const auto chosen = [](int k) {
+    return k > 0 ? ChooseGroupCount(Beam(k), {}, GroupedSolverSettings{}.rotation_fit).groups : 0;
+  };
+  h.groups_chosen_1thread = chosen(max_k1);
+  h.groups_chosen_2threads = chosen(max_k2);
   if (reference_24k && auto_24k) {
     h.speedup_24k = reference_24k->step.median_ms / auto_24k->step.median_ms;
     h.tip_difference_24k = std::abs(
@@ -312,10 +321,10 @@ int main(int argc, char** argv) {
   }
   std::printf(
       "headline: largest beam holding 1 kHz (p99 <= %.1f ms, robust, auto group count): %d tets "
-      "(1 thread), %d tets (2 threads); at 24k tets: %.1fx faster than the reference, tip "
-      "%.2f%% from it\n",
-      kBudgetMs, h.max_tets_1thread, h.max_tets_2threads, h.speedup_24k,
-      100 * h.tip_difference_24k);
+      "(1 thread, %d groups), %d tets (2 threads, %d groups); at 24k tets: %.1fx faster than the "
+      "reference, tip %.2f%% from it\n",
+      kBudgetMs, h.max_tets_1thread, h.groups_chosen_1thread, h.max_tets_2threads,
+      h.groups_chosen_2threads, h.speedup_24k, 100 * h.tip_difference_24k);
   if (!o.json.empty()) {
     std::ofstream(o.json) << Json(rows, h, o);
   }
