@@ -10,8 +10,9 @@
 // beam the residual after the full Newton step from rest is larger than at rest however good the
 // step's direction, and halving until it shrank took 1/128 of the step and then crept (100
 // iterations, relative residual 3.3 on the 1 m beam at q L^3 / (E I) = 2). With the energy every
-// beam of docs/ACCURACY.md "Static mode" converges in one load step, even started compressed to
-// half its length or turned inside out, so there is no load stepping.
+// beam of docs/ACCURACY.md "Static mode" converges from rest under the full load, also started
+// squeezed to half its length or mirrored through the clamp; load stepping, tried, was never
+// needed, so there is none.
 
 #include <algorithm>
 #include <cmath>
