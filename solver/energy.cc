@@ -10,14 +10,15 @@ double KineticEnergy(const FemModel& model, const Eigen::VectorXd& v) {
 }
 
 double ElasticEnergy(const FemModel& model, Formulation formulation, const Eigen::VectorXd& x) {
+  // The element energy as the force computes it (one rule for both, CorotatedElementForce).
   double sum = 0.0;
   for (const TetElement& e : model.elements()) {
-    const Mat3 r = ElementRotation(formulation, e, x);
-    const Vec12 u =
-        CorotatedDisplacement(r, GatherElement(e, x), GatherElement(e, model.rest_positions_m()));
-    sum += u.dot(e.stiffness * u);
+    double energy_j = 0.0;
+    CorotatedElementForce(e, ElementRotation(formulation, e, x), GatherElement(e, x),
+                          GatherElement(e, model.rest_positions_m()), &energy_j);
+    sum += energy_j;
   }
-  return 0.5 * sum;
+  return sum;
 }
 
 double LoadPotential(const FemModel& model, const Eigen::VectorXd& x) {
