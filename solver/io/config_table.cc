@@ -47,7 +47,7 @@ ConfigDocument::ConfigDocument(std::string_view text, std::string source)
     root_ = toml::parse(text, source_);
   } catch (const toml::parse_error& e) {
     ThrowInputError(source_, static_cast<int>(e.source().begin.line),
-                    "TOML syntax error: " + OneLine(e.description()));
+                    "TOML syntax error: " + std::string(e.description()));
   }
 }
 

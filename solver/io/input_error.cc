@@ -12,8 +12,10 @@
 namespace hapfem::io {
 
 void ThrowInputError(const std::string& source, int line, const std::string& message) {
-  if (line > 0) throw InputError(source + ":" + std::to_string(line) + ": " + message);
-  throw InputError(source + ": " + message);
+  // One line, whatever the message quotes (a TOML string may hold a newline): logs and the
+  // callers' checks read an error as one line.
+  if (line > 0) throw InputError(OneLine(source + ":" + std::to_string(line) + ": " + message));
+  throw InputError(OneLine(source + ": " + message));
 }
 
 std::string ReadWholeFile(const std::filesystem::path& path, const std::string& what,

@@ -14,7 +14,7 @@ class InputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// "source:line: message", or "source: message" when line <= 0.
+/// "source:line: message", or "source: message" when line <= 0, kept to one line (OneLine).
 [[noreturn]] void ThrowInputError(const std::string& source, int line, const std::string& message);
 
 /// The largest files read (docs/CONFIG.md "Files"): checked before anything is read.

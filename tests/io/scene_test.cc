@@ -181,6 +181,8 @@ INSTANTIATE_TEST_SUITE_P(
                   "\"deformation_gradient\""},
         ErrorCase{25, "partition = \"kway\"",
                   "scene.toml:25: groups.partition: 'kway': must be \"slabs\" or \"metis\""},
+        ErrorCase{25, "partition = \"k\\nway\"",
+                  "scene.toml:25: groups.partition: 'k\\x0away': must be \"slabs\" or \"metis\""},
         ErrorCase{27, "bind_mode = \"faithful\"",
                   "scene.toml: grouped_solver.bind_coefficient_n_per_m = 0: must be > 0 in "
                   "faithful mode"},

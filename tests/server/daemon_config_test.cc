@@ -42,6 +42,12 @@ TEST(DaemonConfigTest, AnAddressOthersCanReachNeedsAKey) {
                             ": the key file may be read by others than its owner (chmod 600 it)");
 }
 
+TEST(DaemonConfigTest, AnErrorQuotingANewlineIsOneLine) {
+  // A TOML string may hold a newline; the error quoting it (here the key file's path) may not.
+  EXPECT_EQ(Error("[security]\nkey_file = \"a\\nb\"\n"),
+            "d.toml:2: security.key_file: /tmp/a\\x0ab: cannot open key file");
+}
+
 TEST(DaemonConfigTest, EachClientNeedsANameAKeyOfItsOwnAndARole) {
   const hapfem::testing::TempDir dir;
   const auto key_file = [&](const std::string& name, char digit) {
