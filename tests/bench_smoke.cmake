@@ -8,6 +8,7 @@ if(NOT result EQUAL 0)
 endif()
 file(READ ${OUT} json)
 foreach(key method mode tets groups threads step_ms_median step_ms_p99 floor_ms gap_rel
+            bind_iterations_mean
             max_tets_1khz_1thread max_tets_1khz_2threads speedup_vs_reference_24k)
   string(FIND "${json}" "\"${key}\"" at)
   if(at EQUAL -1)

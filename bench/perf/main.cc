@@ -85,6 +85,7 @@ struct Row {
   double floor_ms, gap_rel, tip_z_m;
   long rss_kb;
   double tip_z_at_reference_steps_m;  // tip after as many steps as the reference row ran
+  double bind_iterations_mean;        // CG iterations (robust) or updates (faithful) per step
 };
 
 // One bare substitution over all groups (forward + backward with each group's factor).
@@ -139,11 +140,14 @@ Row RunGrouped(const Options& o, const FemModel& model, int k, int groups, BindM
   for (int i = 0; i < o.warmup; ++i) solver.Step(&state);
   std::vector<double> ms;
   double gap = 0.0, spent = 0.0, tip_at_reference = 0.0;
+  long bind_iterations = 0;
   while (static_cast<int>(ms.size()) < o.steps &&
          (spent < 1e3 * o.row_seconds || ms.size() < 100)) {
     const auto start = Clock::now();
-    gap = std::max(gap, solver.Step(&state).gap_m);
+    const GroupedStepReport report = solver.Step(&state);
     ms.push_back(Ms(start, Clock::now()));
+    gap = std::max(gap, report.gap_m);
+    bind_iterations += report.bind_iterations;
     spent += ms.back();
     if (o.warmup + static_cast<int>(ms.size()) == o.warmup + o.reference_steps) {
       tip_at_reference = experiments::TipDisplacement(model, state).z();
@@ -160,7 +164,8 @@ Row RunGrouped(const Options& o, const FemModel& model, int k, int groups, BindM
           gap / solver.object_size_m(),
           experiments::TipDisplacement(model, state).z(),
           ResidentKb(),
-          tip_at_reference};
+          tip_at_reference,
+          static_cast<double>(bind_iterations) / static_cast<double>(ms.size())};
   return row;
 }
 
@@ -175,19 +180,19 @@ Row RunReference(const Options& o, const FemModel& model, int k) {
   }
   const double tip = experiments::TipDisplacement(model, state).z();
   return {
-      "corotated-reference", "-", k, model.mesh().num_tets(), 0, 1, Summarize(ms), 0.0, 0.0, tip,
-      ResidentKb(),          tip};
+      "corotated-reference", "-", k,  model.mesh().num_tets(), 0, 1, Summarize(ms), 0.0, 0.0, tip,
+      ResidentKb(),          tip, 0.0};
 }
 
 void Print(const Row& r) {
   std::printf(
       "%-20s %-11s %7d %3d %2d  median %8.3f  p99 %8.3f  max %8.3f ms  floor %7.3f  step/floor "
       "%5.2f  "
-      "gap %.1e  tip_z %.5f m (%.5f at the reference's step)  rss %ld kB\n",
+      "gap %.1e  bind it %.1f  tip_z %.5f m (%.5f at the reference's step)  rss %ld kB\n",
       r.method.c_str(), r.mode.c_str(), r.tets, r.groups, r.threads, r.step.median_ms,
       r.step.p99_ms, r.step.max_ms, r.floor_ms,
-      r.floor_ms > 0 ? r.step.median_ms / r.floor_ms : 0.0, r.gap_rel, r.tip_z_m,
-      r.tip_z_at_reference_steps_m, r.rss_kb);
+      r.floor_ms > 0 ? r.step.median_ms / r.floor_ms : 0.0, r.gap_rel, r.bind_iterations_mean,
+      r.tip_z_m, r.tip_z_at_reference_steps_m, r.rss_kb);
   std::fflush(stdout);
 }
 
@@ -212,7 +217,8 @@ std::string Json(const std::vector<Row>& rows, const Headline& h, const Options&
       << ", \"threads\": " << r.threads << ", \"step_ms_median\": " << r.step.median_ms
       << ", \"step_ms_p99\": " << r.step.p99_ms << ", \"step_ms_max\": " << r.step.max_ms
       << ", \"steps\": " << r.step.steps << ", \"floor_ms\": " << r.floor_ms
-      << ", \"gap_rel\": " << r.gap_rel << ", \"tip_z_m\": " << r.tip_z_m
+      << ", \"gap_rel\": " << r.gap_rel << ", \"bind_iterations_mean\": " << r.bind_iterations_mean
+      << ", \"tip_z_m\": " << r.tip_z_m
       << ", \"tip_z_at_reference_steps_m\": " << r.tip_z_at_reference_steps_m
       << ", \"rss_kb\": " << r.rss_kb << "}" << (i + 1 < rows.size() ? "," : "") << "\n";
   }
