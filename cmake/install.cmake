@@ -31,7 +31,7 @@ function(hapfem_install_system_files component system local)
 endfunction()
 
 # ---- server: the daemon and the tools
-install(TARGETS hapfemd hapfem-load hapfem-device hapfem-view hapfem-sim
+install(TARGETS hapfemd hapfem-load hapfem-device hapfem-view hapfem-sim hapfem-mesh
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT server)
 # hapfem-device's plugins, where it looks for them relative to itself (clients/device).
 install(TARGETS hapfem-device-sim-touch hapfem-device-sim-omega hapfem-device-dhd

@@ -19,6 +19,8 @@ packages=(
   libcli11-dev                              # command-line flags
   nlohmann-json3-dev                        # the tools' JSON output
   libmetis-dev                              # graph partitioning
+  libgmsh-dev                               # hapfem-mesh: surfaces filled with tetrahedra
+  libassimp-dev                             # hapfem-mesh: STL, OBJ, PLY surfaces read
   libsuitesparse-dev                        # CHOLMOD sparse Cholesky
   libsodium-dev                             # keyed MACs of the handshake cookies
   libsystemd-dev                            # sd_notify: READY and WATCHDOG under systemd

@@ -3,6 +3,7 @@ include(GoogleTest)
 
 add_subdirectory(solver)
 add_subdirectory(io)
+add_subdirectory(mesher)
 add_subdirectory(protocol)
 add_subdirectory(server)
 add_subdirectory(clients)

@@ -1,0 +1,19 @@
+# hapfem_mesher: closed surfaces (STL, OBJ, PLY) read, checked and filled with tetrahedra by
+# Gmsh's API; hapfem-mesh: the command (docs/MESHING.md).
+find_package(assimp 5 REQUIRED)
+find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
+find_library(GMSH_LIBRARY gmsh REQUIRED)
+
+add_library(hapfem_mesher STATIC
+  self_intersection.cc
+  surface_check.cc
+  surface_file.cc
+  surface_mesh.cc
+  tetrahedralize.cc
+)
+target_include_directories(hapfem_mesher SYSTEM PRIVATE ${GMSH_INCLUDE_DIR})
+target_link_libraries(hapfem_mesher PUBLIC hapfem_io PRIVATE assimp::assimp ${GMSH_LIBRARY}
+                      hapfem_warnings)
+
+add_executable(hapfem-mesh main.cc)
+target_link_libraries(hapfem-mesh PRIVATE hapfem_mesher CLI11::CLI11 hapfem_warnings)

@@ -1,0 +1,82 @@
+// hapfem-mesh: a closed surface (STL, OBJ, PLY) checked and filled with tetrahedra, written as
+// Gmsh 4.1 for a scene's mesh.file (docs/MESHING.md).
+//   hapfem-mesh organ.stl -o organ.msh --tets 5000
+//   hapfem-mesh scan.ply -o scan.msh --length-unit-m 0.001 --edge-m 0.004
+// Exit status: 0 written, 2 a bad surface, flag or file (one line on stderr says what, where
+// and what to do).
+
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "mesher/surface_check.h"
+#include "mesher/surface_file.h"
+#include "mesher/tetrahedralize.h"
+
+namespace {
+
+using namespace hapfem::mesher;
+
+struct Options {
+  std::filesystem::path surface, output;
+  double length_unit_m = 1.0;
+  TetSizing sizing;
+  bool flip_normals = false;
+};
+
+int Run(const Options& o) {
+  const std::string source = o.surface.string();
+  SurfaceMesh surface = ReadSurfaceFile(o.surface, o.length_unit_m);
+  if (o.flip_normals) FlipNormals(&surface);
+  const SurfaceSummary checked = CheckSurface(surface, source);
+  std::printf("%s: %d triangles, %d vertices, %d shell%s, %.6g m^3 enclosed, %.6g m^2\n",
+              source.c_str(), checked.triangles, checked.vertices, checked.shells,
+              checked.shells == 1 ? "" : "s", checked.volume_m3, checked.area_m2);
+  const TetrahedralMesh mesh = Tetrahedralize(surface, checked, o.sizing, source);
+  WriteGmsh41(mesh, o.output);
+  if (mesh.edge_m > 0) {
+    std::printf("%s: %zu tets, %zu nodes at edge %.4g m (%d meshing%s)\n", o.output.c_str(),
+                mesh.tets.size(), mesh.positions_m.size(), mesh.edge_m, mesh.meshings,
+                mesh.meshings == 1 ? "" : "s");
+  } else {
+    std::printf("%s: %zu tets, %zu nodes, the surface's triangles kept\n", o.output.c_str(),
+                mesh.tets.size(), mesh.positions_m.size());
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  CLI::App app{"hapfem-mesh: a closed surface (STL, OBJ, PLY) filled with tetrahedra (Gmsh 4.1)"};
+  app.add_option("surface", o.surface, "closed triangle surface: .stl, .obj or .ply")->required();
+  app.add_option("-o,--output", o.output, "tetrahedral mesh to write (.msh, Gmsh 4.1)")->required();
+  app.add_option("--length-unit-m", o.length_unit_m,
+                 "metres per unit of the surface file (0.001 for millimetres)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  auto* edge = app.add_option("--edge-m", o.sizing.edge_m,
+                              "target edge length, m: the surface is remeshed to it")
+                   ->check(CLI::PositiveNumber);
+  auto* tets = app.add_option("--tets", o.sizing.tets,
+                              "target number of tets (within 10 %): the edge length is found")
+                   ->check(CLI::Range(1, kMaxTets));
+  edge->excludes(tets);
+  app.add_flag("--flip-normals", o.flip_normals,
+               "reverse every triangle first (for a surface whose normals point inward)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  try {
+    return Run(o);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hapfem-mesh: %s\n", e.what());
+    return 2;
+  }
+}

@@ -1,0 +1,28 @@
+#pragma once
+// A triangle surface as hapfem-mesh reads it (docs/MESHING.md): what it checks and turns into
+// tetrahedra. Plain data; surface_check.h says when it bounds a solid.
+
+#include <vector>
+
+#include "solver/types.h"
+
+namespace hapfem::mesher {
+
+struct SurfaceMesh {
+  std::vector<Vec3> vertices_m;     // m, one per distinct position
+  std::vector<Triangle> triangles;  // vertex indices, in the file's order
+};
+
+/// Axis-aligned bounds of the vertices, m (min, max); both zero for no vertex.
+struct Bounds {
+  Vec3 min_m = Vec3::Zero();
+  Vec3 max_m = Vec3::Zero();
+  double diagonal_m() const { return (max_m - min_m).norm(); }
+};
+Bounds BoundsOf(const SurfaceMesh& surface);
+
+/// "triangle 12 at (0.01, 0.02, 0.03) m": a triangle named by its index and centroid, for
+/// errors that point at a place on the surface.
+std::string DescribeTriangle(const SurfaceMesh& surface, int triangle);
+
+}  // namespace hapfem::mesher
