@@ -5,6 +5,7 @@ find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
 find_library(GMSH_LIBRARY gmsh REQUIRED)
 
 add_library(hapfem_mesher STATIC
+  regions.cc
   self_intersection.cc
   surface_check.cc
   surface_file.cc

@@ -2,16 +2,20 @@
 // Gmsh 4.1 for a scene's mesh.file (docs/MESHING.md).
 //   hapfem-mesh organ.stl -o organ.msh --tets 5000
 //   hapfem-mesh scan.ply -o scan.msh --length-unit-m 0.001 --edge-m 0.004
+//   hapfem-mesh liver.obj --region tumour.obj -o liver.msh --tets 8000   # physical groups 1, 2
 // Exit status: 0 written, 2 a bad surface, flag or file (one line on stderr says what, where
 // and what to do).
 
+#include <algorithm>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "mesher/regions.h"
 #include "mesher/surface_check.h"
 #include "mesher/surface_file.h"
 #include "mesher/tetrahedralize.h"
@@ -22,6 +26,7 @@ using namespace hapfem::mesher;
 
 struct Options {
   std::filesystem::path surface, output;
+  std::vector<std::filesystem::path> regions;
   double length_unit_m = 1.0;
   TetSizing sizing;
   bool flip_normals = false;
@@ -35,8 +40,20 @@ int Run(const Options& o) {
   std::printf("%s: %d triangles, %d vertices, %d shell%s, %.6g m^3 enclosed, %.6g m^2\n",
               source.c_str(), checked.triangles, checked.vertices, checked.shells,
               checked.shells == 1 ? "" : "s", checked.volume_m3, checked.area_m2);
-  const TetrahedralMesh mesh = Tetrahedralize(surface, checked, o.sizing, source);
+  std::vector<RegionSurface> regions;
+  for (const std::filesystem::path& path : o.regions) {
+    RegionSurface region{ReadSurfaceFile(path, o.length_unit_m), path.string()};
+    CheckSurface(region.surface, region.source);
+    regions.push_back(std::move(region));
+  }
+  TetrahedralMesh mesh = Tetrahedralize(surface, checked, o.sizing, source);
+  TagRegions(regions, &mesh);
   WriteGmsh41(mesh, o.output);
+  for (size_t r = 0; r < regions.size(); ++r) {
+    const auto tets = std::count(mesh.physical_groups.begin(), mesh.physical_groups.end(),
+                                 static_cast<int>(r) + 2);
+    std::printf("%s: physical group %zu, %td tets\n", regions[r].source.c_str(), r + 2, tets);
+  }
   if (mesh.edge_m > 0) {
     std::printf("%s: %zu tets, %zu nodes at edge %.4g m (%d meshing%s)\n", o.output.c_str(),
                 mesh.tets.size(), mesh.positions_m.size(), mesh.edge_m, mesh.meshings,
@@ -66,6 +83,9 @@ int main(int argc, char** argv) {
                               "target number of tets (within 10 %): the edge length is found")
                    ->check(CLI::Range(1, kMaxTets));
   edge->excludes(tets);
+  app.add_option("--region", o.regions,
+                 "closed surface inside the body whose tets become physical group 2, 3, ... "
+                 "(repeatable; the body is group 1)");
   app.add_flag("--flip-normals", o.flip_normals,
                "reverse every triangle first (for a surface whose normals point inward)");
   try {

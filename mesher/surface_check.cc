@@ -48,28 +48,6 @@ std::string DescribeEdge(const SurfaceMesh& s, const Edge& e) {
   io::ThrowInputError(source, 0, what);
 }
 
-// Whether point p is inside the closed shell made of `triangles`: the parity of the crossings
-// of a ray from p in a direction no mesh is likely to align with.
-bool Inside(const SurfaceMesh& s, const std::vector<int>& triangles, const Vec3& p) {
-  const Vec3 d = Vec3(0.5773502691896258, 0.5773502691896257, 0.5773502691896259).normalized();
-  int crossings = 0;
-  for (int t : triangles) {
-    const Vec3& a = s.vertices_m[s.triangles[t][0]];
-    const Vec3 e1 = s.vertices_m[s.triangles[t][1]] - a;
-    const Vec3 e2 = s.vertices_m[s.triangles[t][2]] - a;
-    const Vec3 h = d.cross(e2);
-    const double det = e1.dot(h);
-    if (det == 0.0) continue;
-    const Vec3 w = p - a;
-    const double u = w.dot(h) / det;
-    const Vec3 q = w.cross(e1);
-    const double v = d.dot(q) / det;
-    if (u < 0 || v < 0 || u + v > 1) continue;
-    if (e2.dot(q) / det > 0) ++crossings;
-  }
-  return crossings % 2 == 1;
-}
-
 }  // namespace
 
 SurfaceSummary CheckSurface(const SurfaceMesh& s, const std::string& source) {
@@ -204,7 +182,7 @@ SurfaceSummary CheckSurface(const SurfaceMesh& s, const std::string& source) {
     for (size_t b = 0; b < shell_triangles.size(); ++b) {
       if (a == b) continue;
       const Vec3& p = s.vertices_m[s.triangles[shell_triangles[b][0]][0]];
-      if (Inside(s, shell_triangles[a], p)) {
+      if (Encloses(s, shell_triangles[a], p)) {
         Fail(source, "has a shell inside another (the shell of " +
                          DescribeTriangle(s, shell_triangles[b][0]) + " is inside that of " +
                          DescribeTriangle(s, shell_triangles[a][0]) +

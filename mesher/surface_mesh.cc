@@ -16,6 +16,30 @@ Bounds BoundsOf(const SurfaceMesh& surface) {
   return b;
 }
 
+bool Encloses(const SurfaceMesh& s, const std::vector<int>& triangles, const Vec3& p) {
+  const Vec3 d = Vec3(0.5773502691896258, 0.5773502691896257, 0.5773502691896259).normalized();
+  int crossings = 0;
+  const int n =
+      triangles.empty() ? static_cast<int>(s.triangles.size()) : static_cast<int>(triangles.size());
+  for (int k = 0; k < n; ++k) {
+    const Triangle& t = s.triangles[triangles.empty() ? k : triangles[k]];
+    // Moller-Trumbore: the ray p + s d meets the triangle at s > 0.
+    const Vec3& a = s.vertices_m[t[0]];
+    const Vec3 e1 = s.vertices_m[t[1]] - a;
+    const Vec3 e2 = s.vertices_m[t[2]] - a;
+    const Vec3 h = d.cross(e2);
+    const double det = e1.dot(h);
+    if (det == 0.0) continue;
+    const Vec3 w = p - a;
+    const double u = w.dot(h) / det;
+    const Vec3 q = w.cross(e1);
+    const double v = d.dot(q) / det;
+    if (u < 0 || v < 0 || u + v > 1) continue;
+    if (e2.dot(q) / det > 0) ++crossings;
+  }
+  return crossings % 2 == 1;
+}
+
 std::string DescribeTriangle(const SurfaceMesh& surface, int triangle) {
   const Triangle& t = surface.triangles[triangle];
   const Vec3 c =

@@ -2,6 +2,7 @@
 // A triangle surface as hapfem-mesh reads it (docs/MESHING.md): what it checks and turns into
 // tetrahedra. Plain data; surface_check.h says when it bounds a solid.
 
+#include <string>
 #include <vector>
 
 #include "solver/types.h"
@@ -20,6 +21,11 @@ struct Bounds {
   double diagonal_m() const { return (max_m - min_m).norm(); }
 };
 Bounds BoundsOf(const SurfaceMesh& surface);
+
+/// Whether point p is inside the closed surface made of `triangles` (all of them when empty):
+/// the parity of the crossings of a ray from p, cast in a direction no mesh is likely to align
+/// with. O(triangles).
+bool Encloses(const SurfaceMesh& surface, const std::vector<int>& triangles, const Vec3& p_m);
 
 /// "triangle 12 at (0.01, 0.02, 0.03) m": a triangle named by its index and centroid, for
 /// errors that point at a place on the surface.

@@ -99,6 +99,7 @@ void MeshShell(const SurfaceMesh& s, const std::vector<int>& triangles, double e
     if ((x[tet[1]] - x[tet[0]]).dot((x[tet[2]] - x[tet[0]]).cross(x[tet[3]] - x[tet[0]])) < 0)
       std::swap(tet[2], tet[3]);
     out->tets.push_back(tet);
+    out->physical_groups.push_back(1);
   }
 }
 
@@ -168,19 +169,25 @@ void WriteGmsh41(const TetrahedralMesh& mesh, const std::filesystem::path& path)
   const GmshSession session;
   try {
     gmsh::model::add("body");
-    const int volume = gmsh::model::addDiscreteEntity(3);
-    std::vector<size_t> tags(mesh.positions_m.size()), nodes;
+    // One discrete volume per physical group, the nodes on the first.
+    std::map<int, std::vector<size_t>> nodes_of_group;
+    for (size_t t = 0; t < mesh.tets.size(); ++t)
+      for (int v : mesh.tets[t]) nodes_of_group[mesh.physical_groups[t]].push_back(v + size_t{1});
+    std::vector<size_t> tags(mesh.positions_m.size());
     std::vector<double> coordinates;
     for (size_t i = 0; i < mesh.positions_m.size(); ++i) {
       tags[i] = i + 1;
       coordinates.insert(coordinates.end(), mesh.positions_m[i].data(),
                          mesh.positions_m[i].data() + 3);
     }
-    for (const Tet& t : mesh.tets)
-      for (int v : t) nodes.push_back(static_cast<size_t>(v) + 1);
-    gmsh::model::mesh::addNodes(3, volume, tags, coordinates);
-    gmsh::model::mesh::addElementsByType(volume, 4, {}, nodes);
-    gmsh::model::addPhysicalGroup(3, {volume}, 1);
+    bool first = true;
+    for (const auto& [group, nodes] : nodes_of_group) {
+      const int volume = gmsh::model::addDiscreteEntity(3);
+      if (first) gmsh::model::mesh::addNodes(3, volume, tags, coordinates);
+      first = false;
+      gmsh::model::mesh::addElementsByType(volume, 4, {}, nodes);
+      gmsh::model::addPhysicalGroup(3, {volume}, group);
+    }
     gmsh::option::setNumber("Mesh.MshFileVersion", 4.1);
     gmsh::option::setNumber("Mesh.Binary", 0);
     gmsh::write(path.string());

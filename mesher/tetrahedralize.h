@@ -22,10 +22,11 @@ struct TetSizing {
 inline constexpr int kMaxTets = 2'000'000;
 
 struct TetrahedralMesh {
-  std::vector<Vec3> positions_m;  // m
-  std::vector<Tet> tets;          // positively oriented
-  double edge_m = 0.0;            // the edge length meshed at, m (0: the surface kept)
-  int meshings = 0;               // Gmsh runs it took (more than one to reach a tet count)
+  std::vector<Vec3> positions_m;     // m
+  std::vector<Tet> tets;             // positively oriented
+  std::vector<int> physical_groups;  // of each tet: 1 the body, 2... regions (regions.h)
+  double edge_m = 0.0;               // the edge length meshed at, m (0: the surface kept)
+  int meshings = 0;                  // Gmsh runs it took (more than one to reach a tet count)
 };
 
 /// Tetrahedra filling `surface`, with `checked` what CheckSurface found; every shell becomes one
@@ -35,7 +36,7 @@ struct TetrahedralMesh {
 TetrahedralMesh Tetrahedralize(const SurfaceMesh& surface, const SurfaceSummary& checked,
                                const TetSizing& sizing, const std::string& source);
 
-/// Writes the tets as Gmsh 4.1 ASCII (through Gmsh), one physical volume (tag 1).
+/// Writes the tets as Gmsh 4.1 ASCII (through Gmsh), one physical volume per physical group.
 /// @throws io::InputError naming the file when it cannot be written.
 void WriteGmsh41(const TetrahedralMesh& mesh, const std::filesystem::path& path);
 

@@ -13,14 +13,30 @@
 
 namespace hapfem {
 
+/// Materials by tet (a stiffer tumour in softer tissue): tet t is materials[material_of_tet[t]];
+/// with material_of_tet empty every tet is materials[0].
+struct MaterialRegions {
+  std::vector<Material> materials;
+  std::vector<int> material_of_tet;
+};
+
 class FemModel {
  public:
-  /// @throws std::invalid_argument for an invalid material, damping or boundary.
+  /// @throws std::invalid_argument for an invalid material, damping or boundary, or a
+  ///         material_of_tet that is not one valid index per tet.
+  FemModel(TetMesh mesh, const MaterialRegions& materials, const RayleighDamping& damping,
+           const BoundaryConditions& boundary);
+  /// One material for every tet.
   FemModel(TetMesh mesh, const Material& material, const RayleighDamping& damping,
            const BoundaryConditions& boundary);
 
   const TetMesh& mesh() const { return mesh_; }
-  const Material& material() const { return material_; }
+  const Material& material_of_tet(int t) const {
+    return materials_
+        .materials[materials_.material_of_tet.empty() ? 0 : materials_.material_of_tet[t]];
+  }
+  /// What each of element e's four nodes gets of its mass, rho V / 4, kg.
+  double element_node_mass_kg(int e) const { return element_node_mass_kg_[e]; }
   const RayleighDamping& damping() const { return damping_; }
   const BoundaryConditions& boundary() const { return boundary_; }
   const std::vector<TetElement>& elements() const { return elements_; }
@@ -40,10 +56,11 @@ class FemModel {
 
  private:
   TetMesh mesh_;
-  Material material_;
+  MaterialRegions materials_;
   RayleighDamping damping_;
   BoundaryConditions boundary_;
   std::vector<TetElement> elements_;
+  std::vector<double> element_node_mass_kg_;
   Eigen::VectorXd node_mass_kg_;
   Eigen::VectorXd rest_positions_m_;
   Eigen::VectorXd external_force_n_;

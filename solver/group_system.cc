@@ -18,7 +18,7 @@ BlockSparseMatrix3 AssembleGroupSystem(const FemModel& model, const TetMesh& loc
   for (size_t e = 0; e < tets.size(); ++e) {
     const TetElement& element = model.elements()[tets[e]];
     a.AddElementMatrix(static_cast<int>(e), element.stiffness);
-    const double m = LumpedNodeMass(element, model.material().density_kg_per_m3);
+    const double m = model.element_node_mass_kg(tets[e]);
     for (int v : local_mesh.tets()[e]) (*mass_kg)[v] += m;
   }
   a.Scale(timestep_s * timestep_s);

@@ -4,11 +4,11 @@
 
 namespace hapfem {
 
-void ValidateMaterial(const Material& m) {
-  RequireValue(m.youngs_modulus_pa > 0, "material.youngs_modulus_pa", m.youngs_modulus_pa, "> 0");
-  RequireValue(m.poisson_ratio > -1.0 && m.poisson_ratio < 0.5, "material.poisson_ratio",
+void ValidateMaterial(const Material& m, const std::string& key) {
+  RequireValue(m.youngs_modulus_pa > 0, key + ".youngs_modulus_pa", m.youngs_modulus_pa, "> 0");
+  RequireValue(m.poisson_ratio > -1.0 && m.poisson_ratio < 0.5, key + ".poisson_ratio",
                m.poisson_ratio, "in (-1, 0.5)");
-  RequireValue(m.density_kg_per_m3 > 0, "material.density_kg_per_m3", m.density_kg_per_m3, "> 0");
+  RequireValue(m.density_kg_per_m3 > 0, key + ".density_kg_per_m3", m.density_kg_per_m3, "> 0");
 }
 
 void ValidateDamping(const RayleighDamping& d) {

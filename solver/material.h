@@ -1,6 +1,8 @@
 #pragma once
 // Isotropic linear-elastic material and Rayleigh damping.
 
+#include <string>
+
 namespace hapfem {
 
 struct Material {
@@ -23,7 +25,9 @@ struct RayleighDamping {
 
 /// @throws ValidationError naming the field, its value and the allowed range
 ///         (NaN and infinities are rejected).
-void ValidateMaterial(const Material& material);
+/// @param key names the material in errors: "material", or "material.region[1]" (its keys
+///        follow: "material.youngs_modulus_pa").
+void ValidateMaterial(const Material& material, const std::string& key = "material");
 void ValidateDamping(const RayleighDamping& damping);
 
 LameParameters ToLame(const Material& material);

@@ -28,12 +28,11 @@ std::vector<Mat3> FittedGroupRotations(const FemModel& model, const std::vector<
     // A_pq = sum_i m_i (x_i - x_cm)(X_i - X_cm)^T over the copies, each tet giving rho V / 4 to
     // each of its nodes' copies (GroupSystem's lumped masses).
     const Eigen::VectorXd& rest = model.rest_positions_m();
-    const double density = model.material().density_kg_per_m3;
     std::vector<double> mass(groups, 0.0);
     std::vector<Vec3> centre(groups, Vec3::Zero()), rest_centre(groups, Vec3::Zero());
     for (size_t e = 0; e < elements.size(); ++e) {
       const int g = group_of_tet[e];
-      const double m = LumpedNodeMass(elements[e], density);
+      const double m = model.element_node_mass_kg(static_cast<int>(e));
       for (int node : elements[e].nodes) {
         mass[g] += m;
         centre[g] += m * NodeOf(x, node);
@@ -46,7 +45,7 @@ std::vector<Mat3> FittedGroupRotations(const FemModel& model, const std::vector<
     }
     for (size_t e = 0; e < elements.size(); ++e) {
       const int g = group_of_tet[e];
-      const double m = LumpedNodeMass(elements[e], density);
+      const double m = model.element_node_mass_kg(static_cast<int>(e));
       for (int node : elements[e].nodes) {
         a[g].noalias() +=
             m * (NodeOf(x, node) - centre[g]) * (NodeOf(rest, node) - rest_centre[g]).transpose();

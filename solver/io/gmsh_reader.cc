@@ -1,7 +1,8 @@
 // Gmsh .msh reader, ASCII formats 2.2 and 4.1 (https://gmsh.info/doc/texinfo/gmsh.html,
 // "MSH file format"). Keeps 4-node tetrahedra (type 4) and the corners of 10-node ones
-// (type 11); skips every other element type and every other section.
+// (type 11) with their physical group; skips every other element type and section.
 
+#include <cstdint>
 #include <unordered_map>
 
 #include "solver/io/mesh_file.h"
@@ -21,6 +22,8 @@ struct GmshContent {
   std::vector<int> node_lines;
   std::vector<std::array<long long, 4>> tet_tags;  // node tags, resolved at the end
   std::vector<int> tet_lines;
+  std::vector<int> tet_physical_groups;
+  std::unordered_map<long long, int> volume_physical_group;  // 4.1 $Entities: volume -> group
   bool has_nodes = false;
   bool has_elements = false;
 };
@@ -58,8 +61,9 @@ void AddPosition(TextReader& r, GmshContent* c, size_t first) {
 }
 
 // Records a tet from the element line's node tags starting at token `first`, if it is one.
-void AddElement(TextReader& r, GmshContent* c, long long type, size_t first) {
+void AddElement(TextReader& r, GmshContent* c, long long type, size_t first, int physical_group) {
   if (type != kTet4 && type != kTet10) return;
+  c->tet_physical_groups.push_back(physical_group);
   const size_t count = type == kTet4 ? 4 : 10;
   r.RequireTokens(first + count, std::to_string(count) + " node tags of a tetrahedron");
   std::array<long long, 4> tags;
@@ -86,7 +90,11 @@ void ReadElements2(TextReader& r, GmshContent* c) {
     r.RequireLine("an element line 'tag type num-tags tags... nodes...'", 3);
     const long long num_tags = r.Integer(2, "number of tags");
     if (num_tags < 0) r.Fail("a non-negative number of tags");
-    AddElement(r, c, r.Integer(1, "element type"), 3 + static_cast<size_t>(num_tags));
+    // The first tag is the physical group.
+    const long long group = num_tags > 0 ? r.Integer(3, "physical tag") : 0;
+    if (group < 0 || group > INT32_MAX) r.Fail("a physical tag in [0, 2^31)");
+    AddElement(r, c, r.Integer(1, "element type"), 3 + static_cast<size_t>(num_tags),
+               static_cast<int>(group));
   }
   ExpectLine(r, "$EndElements");
 }
@@ -114,14 +122,39 @@ void ReadElements41(TextReader& r, GmshContent* c) {
   const long long blocks = r.Integer(0, "the number of entity blocks");
   for (long long b = 0; b < blocks; ++b) {
     r.RequireLine("an element block header 'entity-dim entity-tag type num-elements'", 4);
+    const auto group = c->volume_physical_group.find(r.Integer(1, "entity tag"));
+    const int physical_group = group == c->volume_physical_group.end() ? 0 : group->second;
     const long long type = r.Integer(2, "element type");
     const long long count = r.Integer(3, "the number of elements in the block");
     for (long long i = 0; i < count; ++i) {
       r.RequireLine("an element line 'tag nodes...'");
-      AddElement(r, c, type, 1);
+      AddElement(r, c, type, 1, physical_group);
     }
   }
   ExpectLine(r, "$EndElements");
+}
+
+// 4.1 $Entities: the first physical group of each volume (its line: tag, 6 bounds, the number
+// of physical groups, the groups, ...); points, curves and surfaces are skipped.
+void ReadEntities41(TextReader& r, GmshContent* c) {
+  r.RequireLine("'num-points num-curves num-surfaces num-volumes'", 4);
+  const long long lower = r.Integer(0, "the number of points") +
+                          r.Integer(1, "the number of curves") +
+                          r.Integer(2, "the number of surfaces");
+  const long long volumes = r.Integer(3, "the number of volumes");
+  if (lower < 0 || volumes < 0) r.Fail("non-negative entity counts");
+  for (long long i = 0; i < lower; ++i) r.RequireLine("an entity line");
+  for (long long i = 0; i < volumes; ++i) {
+    r.RequireLine("a volume line 'tag min-x min-y min-z max-x max-y max-z num-physical ...'", 8);
+    const long long count = r.Integer(7, "the number of physical tags");
+    if (count < 0) r.Fail("a non-negative number of physical tags");
+    if (count == 0) continue;
+    r.RequireTokens(9, "a physical tag");
+    const long long group = r.Integer(8, "physical tag");
+    if (group < 0 || group > INT32_MAX) r.Fail("a physical tag in [0, 2^31)");
+    c->volume_physical_group[r.Integer(0, "volume tag")] = static_cast<int>(group);
+  }
+  ExpectLine(r, "$EndEntities");
 }
 
 void SkipSection(TextReader& r) {
@@ -149,6 +182,9 @@ MeshFileData ReadGmsh(const std::filesystem::path& path) {
       if (c.has_elements) r.FailWith("second $Elements section");
       c.has_elements = true;
       version == Version::k2 ? ReadElements2(r, &c) : ReadElements41(r, &c);
+    } else if (word == "$Entities" && version == Version::k41) {
+      if (c.has_nodes) r.FailWith("$Entities after $Nodes");
+      ReadEntities41(r, &c);
     } else if (word.size() > 1 && word[0] == '$') {
       SkipSection(r);
     } else {
@@ -187,6 +223,7 @@ MeshFileData ReadGmsh(const std::filesystem::path& path) {
   data.positions = std::move(c.positions);
   data.node_lines = std::move(c.node_lines);
   data.tet_lines = std::move(c.tet_lines);
+  data.tet_physical_groups = std::move(c.tet_physical_groups);
   data.node_source = data.tet_source = r.source();
   return data;
 }

@@ -27,14 +27,23 @@ TetMesh BuildMeshFromFile(MeshFileData data, double length_unit_m,
 }
 
 TetMesh ReadMeshFile(const std::filesystem::path& path, double length_unit_m,
-                     std::vector<std::string>* warnings) {
+                     std::vector<std::string>* warnings, std::vector<int>* tet_physical_groups) {
   const std::string ext = path.extension().string();
-  if (ext == ".msh") return BuildMeshFromFile(ReadGmsh(path), length_unit_m, warnings);
-  if (ext == ".node" || ext == ".ele") {
-    return BuildMeshFromFile(ReadTetgen(path), length_unit_m, warnings);
+  MeshFileData data;
+  if (ext == ".msh") {
+    data = ReadGmsh(path);
+  } else if (ext == ".node" || ext == ".ele") {
+    data = ReadTetgen(path);
+  } else {
+    ThrowInputError(
+        path.string(), 0,
+        "unknown mesh format '" + ext + "': expected .msh (Gmsh) or .node/.ele (TetGen)");
   }
-  ThrowInputError(path.string(), 0,
-                  "unknown mesh format '" + ext + "': expected .msh (Gmsh) or .node/.ele (TetGen)");
+  if (tet_physical_groups) {
+    *tet_physical_groups = data.tet_physical_groups;
+    tet_physical_groups->resize(data.tets.size(), 0);
+  }
+  return BuildMeshFromFile(std::move(data), length_unit_m, warnings);
 }
 
 }  // namespace hapfem::io

@@ -15,6 +15,7 @@ struct MeshFileData {
   std::vector<Tet> tets;
   std::vector<int> node_lines;  // line that defined node i
   std::vector<int> tet_lines;   // line that defined tet t (in the .ele file for TetGen)
+  std::vector<int> tet_physical_groups;  // Gmsh: each tet's physical group, 0 for none; else empty
   std::string node_source;      // file the nodes came from
   std::string tet_source;       // file the tets came from
 };
@@ -24,9 +25,12 @@ struct MeshFileData {
 /// file in metres, 0.001 for millimetres). A mesh whose tets are all negatively oriented is
 /// re-oriented (some writers use the opposite vertex order); see OrientIfUniformlyNegative.
 /// @param warnings receives mesh warnings (non-manifold surface, disconnected parts).
+/// @param tet_physical_groups if not null, receives each tet's physical group (Gmsh; the
+///        first one a tet's volume belongs to, 0 for none; all 0 for TetGen).
 /// @throws InputError "file:line: what" for unreadable, malformed or invalid meshes.
 TetMesh ReadMeshFile(const std::filesystem::path& path, double length_unit_m = 1.0,
-                     std::vector<std::string>* warnings = nullptr);
+                     std::vector<std::string>* warnings = nullptr,
+                     std::vector<int>* tet_physical_groups = nullptr);
 
 /// Validates reader output into a mesh; MeshErrors are rethrown naming file and line.
 TetMesh BuildMeshFromFile(MeshFileData data, double length_unit_m,

@@ -47,6 +47,24 @@ void ReadMaterial(ConfigSection& root, SceneConfig* scene) {
   scene->material.youngs_modulus_pa = m.RequiredReal("youngs_modulus_pa", "Young's modulus, Pa");
   scene->material.poisson_ratio = m.RequiredReal("poisson_ratio", "in (-1, 0.5)");
   scene->material.density_kg_per_m3 = m.RequiredReal("density_kg_per_m3", "kg/m^3");
+  for (ConfigSection& r : m.SectionList("region")) {
+    SceneConfig::MaterialRegion region;
+    region.physical_group = ToInt(
+        r, "physical_group", r.RequiredInteger("physical_group", "a physical group of the mesh"));
+    if (region.physical_group < 1) r.Fail("physical_group", "must be >= 1 (a Gmsh physical group)");
+    // Unset keys are those of [material]: a tumour differs in stiffness, not in density.
+    region.material = scene->material;
+    region.material.youngs_modulus_pa = r.RequiredReal("youngs_modulus_pa", "Young's modulus, Pa");
+    if (auto nu = r.Real("poisson_ratio")) region.material.poisson_ratio = *nu;
+    if (auto rho = r.Real("density_kg_per_m3")) region.material.density_kg_per_m3 = *rho;
+    r.Finish();
+    for (const SceneConfig::MaterialRegion& other : scene->material_regions) {
+      if (other.physical_group == region.physical_group)
+        r.Fail("physical_group", "physical group " + std::to_string(region.physical_group) +
+                                     " is already a region (regions may not overlap)");
+    }
+    scene->material_regions.push_back(region);
+  }
   m.Finish();
   if (auto d = root.Section("damping")) {
     if (auto alpha = d->Real("alpha_per_s")) scene->damping.alpha_per_s = *alpha;
@@ -176,6 +194,34 @@ void AtKeyLine(const SceneConfig& scene, Check check) {
   }
 }
 
+// Material 0 is [material]; region i is material i + 1, for the tets of its physical group.
+MaterialRegions AssignMaterials(const SceneConfig& config,
+                                const std::vector<int>& physical_groups) {
+  MaterialRegions m{{config.material}, {}};
+  if (config.material_regions.empty()) return m;
+  m.material_of_tet.assign(physical_groups.size(), 0);
+  for (size_t i = 0; i < config.material_regions.size(); ++i) {
+    const SceneConfig::MaterialRegion& region = config.material_regions[i];
+    const std::string key = "material.region[" + std::to_string(i) + "]";
+    m.materials.push_back(region.material);
+    int tets = 0;
+    for (size_t t = 0; t < physical_groups.size(); ++t) {
+      if (physical_groups[t] != region.physical_group) continue;
+      m.material_of_tet[t] = static_cast<int>(i) + 1;
+      ++tets;
+    }
+    if (tets == 0) {
+      ThrowInputError(config.source, config.key_lines.LineOf(key + ".physical_group"),
+                      key + ".physical_group = " + std::to_string(region.physical_group) +
+                          ": no tet of the mesh is in it" +
+                          (config.box ? " (a [mesh.box] has no physical groups: give a mesh "
+                                        "file, e.g. from hapfem-mesh --region)"
+                                      : ""));
+    }
+  }
+  return m;
+}
+
 }  // namespace
 
 SceneConfig ReadSceneSections(ConfigSection* root, const std::string& source,
@@ -193,6 +239,12 @@ void FinishSceneConfig(const ConfigDocument& document, SceneConfig* scene) {
   scene->key_lines = document.key_lines();
   // Values whose ranges the solver defines; checked here to report them at their line.
   AtKeyLine(*scene, [&] { ValidateMaterial(scene->material); });
+  for (size_t i = 0; i < scene->material_regions.size(); ++i) {
+    AtKeyLine(*scene, [&] {
+      ValidateMaterial(scene->material_regions[i].material,
+                       "material.region[" + std::to_string(i) + "]");
+    });
+  }
   AtKeyLine(*scene, [&] { ValidateDamping(scene->damping); });
   AtKeyLine(*scene, [&] { ValidateReferenceSolverSettings(scene->reference); });
   AtKeyLine(*scene, [&] {
@@ -223,11 +275,13 @@ SceneConfig ReadSceneConfig(const std::filesystem::path& path) {
 Scene BuildScene(SceneConfig config) {
   Scene scene;
   std::optional<TetMesh> mesh;
+  std::vector<int> physical_groups;  // of each tet, from the mesh file
   if (config.box) {
     AtKeyLine(config, [&] { mesh = GenerateBoxMesh(*config.box); });
   } else {
-    mesh = ReadMeshFile(config.mesh_file, config.length_unit_m, &scene.warnings);
+    mesh = ReadMeshFile(config.mesh_file, config.length_unit_m, &scene.warnings, &physical_groups);
   }
+  const MaterialRegions materials = AssignMaterials(config, physical_groups);
 
   BoundaryConditions boundary = config.boundary;
   for (size_t i = 0; i < config.fixed_boxes.size(); ++i) {
@@ -245,8 +299,7 @@ Scene BuildScene(SceneConfig config) {
                              boundary.fixed_nodes.end());
 
   AtKeyLine(config, [&] {
-    scene.model =
-        std::make_unique<FemModel>(std::move(*mesh), config.material, config.damping, boundary);
+    scene.model = std::make_unique<FemModel>(std::move(*mesh), materials, config.damping, boundary);
   });
   if (config.method == SolverMethod::kGrouped) {
     AtKeyLine(config, [&] { ValidateGroupedSolverSettings(config.grouped, *scene.model); });

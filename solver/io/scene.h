@@ -29,7 +29,13 @@ struct SceneConfig {
   std::optional<BoxMeshSpec> box;   // [mesh.box]; exclusive with mesh_file
   std::filesystem::path mesh_file;  // [mesh] file, resolved against the scene's folder
   double length_unit_m = 1.0;       // [mesh] length_unit_m: file length unit, m
-  Material material;
+  Material material;  // [material]: every tet outside the regions
+  // [[material.region]]: the tets of a mesh file's physical group, of their own material.
+  struct MaterialRegion {
+    int physical_group = 0;
+    Material material;
+  };
+  std::vector<MaterialRegion> material_regions;
   RayleighDamping damping;
   std::vector<AxisAlignedBox> fixed_boxes;       // [[boundary.fixed_box]]
   BoundaryConditions boundary;                   // fixed_nodes (list only), gravity, nodal forces

@@ -56,6 +56,23 @@ TEST(GmshReaderTest, BothVersionsGiveTheSameMesh) {
   EXPECT_EQ(a.rest_positions(), b.rest_positions());
 }
 
+TEST(GmshReaderTest, KeepsEachTetsPhysicalGroup) {
+  std::vector<int> groups;
+  ReadMeshFile(kDataDir + "/cube_v22.msh", 1.0, nullptr, &groups);  // 2.2: the first tag
+  EXPECT_EQ(groups, std::vector<int>(5, 1));
+  ReadMeshFile(kDataDir + "/cube_v41.msh", 1.0, nullptr, &groups);  // a volume of no group
+  EXPECT_EQ(groups, std::vector<int>(5, 0));
+  // 4.1 through $Entities, as hapfem-mesh --region writes it: volume 2 is physical group 7.
+  const testing::TempDir dir;
+  const std::string two_volumes =
+      "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Entities\n1 0 0 2\n"
+      "1 0 0 0 0\n1 0 0 0 1 1 1 1 3 0\n2 0 0 0 1 1 1 2 7 8 0\n$EndEntities\n"
+      "$Nodes\n1 5 1 5\n3 1 0 5\n1\n2\n3\n4\n5\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n1 1 1\n"
+      "$EndNodes\n$Elements\n2 2 1 2\n3 1 4 1\n1 1 2 3 4\n3 2 4 1\n2 2 3 4 5\n$EndElements\n";
+  ReadMeshFile(dir.Write("two.msh", two_volumes), 1.0, nullptr, &groups);
+  EXPECT_EQ(groups, (std::vector<int>{3, 7}));
+}
+
 TEST(GmshReaderTest, RejectsBrokenFilesNamingTheLine) {
   const testing::TempDir dir;
   const auto error = [&](int line, const std::string& replacement) {
@@ -88,7 +105,8 @@ TEST(GmshReaderTest, RejectsTruncatedFileAndUnknownFormat) {
   EXPECT_EQ(ReadError(truncated),
             truncated.string() + ":6: expected a node line 'tag x y z', got end of file");
   EXPECT_THAT(ReadError(dir.Write("t.obj", "v 0 0 0\n")), HasSubstr("unknown mesh format '.obj'"));
-  EXPECT_THAT(ReadError(dir.path() / "missing.msh"), HasSubstr("missing.msh: cannot open mesh file"));
+  EXPECT_THAT(ReadError(dir.path() / "missing.msh"),
+              HasSubstr("missing.msh: cannot open mesh file"));
 }
 
 }  // namespace

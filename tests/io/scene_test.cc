@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "solver/io/input_error.h"
+#include "solver/io/mesh_file.h"
 #include "temp_file.h"
 
 namespace hapfem::io {
@@ -86,9 +87,56 @@ TEST(SceneTest, ValidSceneBuildsItsModel) {
 }
 
 TEST(SceneTest, ShippedScenesLoad) {
-  for (const char* name : {"beam.toml", "cube.toml", "beam_fine.toml"}) {
+  for (const char* name : {"beam.toml", "cube.toml", "beam_fine.toml", "organ.toml"}) {
     EXPECT_NO_THROW(LoadScene(kConfigsDir + "/" + name)) << name;
   }
+}
+
+TEST(SceneTest, MaterialRegionsTakeTheirPhysicalGroupsTets) {
+  // The organ: tissue (group 1) at 8 kPa, the tumour (group 2) at 60 kPa, same density.
+  const Scene scene = LoadScene(kConfigsDir + "/organ.toml");
+  std::vector<int> groups;
+  ReadMeshFile(kConfigsDir + "/organ/organ.msh", 1.0, nullptr, &groups);
+  const FemModel& model = *scene.model;
+  int tumour = 0;
+  for (int t = 0; t < model.mesh().num_tets(); ++t) {
+    const Material& m = model.material_of_tet(t);
+    EXPECT_EQ(m.youngs_modulus_pa, groups[t] == 2 ? 6e4 : 8e3) << t;
+    EXPECT_EQ(m.density_kg_per_m3, 1050.0);
+    EXPECT_EQ(m.poisson_ratio, 0.4);
+    tumour += groups[t] == 2;
+  }
+  EXPECT_GT(tumour, 0);
+}
+
+TEST(SceneTest, MaterialRegionsMustHoldTetsAndNotOverlap) {
+  const testing::TempDir dir;
+  std::filesystem::copy_file(kConfigsDir + "/organ/organ.msh", dir.path() / "organ.msh");
+  const std::string head =
+      "[mesh]\nfile = \"organ.msh\"\n[material]\nyoungs_modulus_pa = 8e3\npoisson_ratio = 0.4\n"
+      "density_kg_per_m3 = 1050.0\n";
+  const auto error = [&](const std::string& regions) {
+    try {
+      LoadScene(dir.Write("s.toml", head + regions));
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(error("[[material.region]]\nphysical_group = 5\nyoungs_modulus_pa = 6e4\n"),
+            (dir.path() / "s.toml").string() +
+                ":8: material.region[0].physical_group = 5: no tet of the mesh is in it");
+  EXPECT_EQ(error("[[material.region]]\nphysical_group = 2\nyoungs_modulus_pa = 6e4\n"
+                  "[[material.region]]\nphysical_group = 2\nyoungs_modulus_pa = 7e4\n"),
+            (dir.path() / "s.toml").string() +
+                ":11: material.region[1].physical_group: physical group 2 is already a region "
+                "(regions may not overlap)");
+  EXPECT_EQ(error("[[material.region]]\nphysical_group = 2\nyoungs_modulus_pa = -1.0\n"),
+            (dir.path() / "s.toml").string() +
+                ":9: material.region[0].youngs_modulus_pa = -1: must be > 0");
+  EXPECT_EQ(error("[[material.region]]\nphysical_group = 0\nyoungs_modulus_pa = 6e4\n"),
+            (dir.path() / "s.toml").string() +
+                ":8: material.region[0].physical_group: must be >= 1 (a Gmsh physical group)");
 }
 
 TEST(SceneTest, MeshFileIsResolvedBesideTheScene) {
@@ -124,7 +172,7 @@ INSTANTIATE_TEST_SUITE_P(
                   "value, saw '\\n'"},
         ErrorCase{5, "youngs_modulus = 1e5",
                   "scene.toml:5: unknown key 'material.youngs_modulus'; allowed in [material]: "
-                  "density_kg_per_m3, poisson_ratio, youngs_modulus_pa"},
+                  "density_kg_per_m3, poisson_ratio, region, youngs_modulus_pa"},
         ErrorCase{22, "[solver]",
                   "scene.toml:23: unknown key 'solver.alpha_per_s'; allowed in [solver]: method"},
         ErrorCase{6, "poisson_ratio = \"0.3\"",

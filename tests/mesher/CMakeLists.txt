@@ -1,4 +1,5 @@
 add_executable(hapfem_mesher_tests
+  regions_test.cc
   surface_check_test.cc
   surface_file_test.cc
   test_surfaces.cc

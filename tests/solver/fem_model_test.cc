@@ -52,5 +52,28 @@ TEST(FemModelTest, ExternalForceIsWeightPlusNodalForces) {
   EXPECT_TRUE(total.isApprox(Vec3(1, 2, 3 - 9.81 * 1000)));
 }
 
+TEST(FemModelTest, EachTetHasItsRegionsMaterial) {
+  const Material soft{1e4, 0.3, 1000}, stiff{1e6, 0.3, 2000};
+  const TetMesh cube = Cube();
+  std::vector<int> material_of_tet(cube.num_tets(), 0);
+  material_of_tet[0] = 1;
+  const FemModel model(cube, MaterialRegions{{soft, stiff}, material_of_tet}, {}, {});
+  const FemModel uniform(cube, soft, {}, {});
+  // Stiffness scales with E, the nodes' mass with the density.
+  EXPECT_TRUE(model.elements()[0].stiffness.isApprox(100 * uniform.elements()[0].stiffness));
+  EXPECT_EQ(model.elements()[1].stiffness, uniform.elements()[1].stiffness);
+  EXPECT_DOUBLE_EQ(model.element_node_mass_kg(0), 2 * uniform.element_node_mass_kg(0));
+  EXPECT_DOUBLE_EQ(model.total_mass_kg(),
+                   uniform.total_mass_kg() + 4 * uniform.element_node_mass_kg(0));
+  EXPECT_EQ(model.material_of_tet(0).youngs_modulus_pa, 1e6);
+
+  material_of_tet[1] = 2;
+  EXPECT_THROW(FemModel(cube, MaterialRegions{{soft, stiff}, material_of_tet}, {}, {}),
+               std::invalid_argument);
+  material_of_tet.pop_back();
+  EXPECT_THROW(FemModel(cube, MaterialRegions{{soft, stiff}, material_of_tet}, {}, {}),
+               std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace hapfem
