@@ -87,6 +87,7 @@ target_compile_definitions(hapfem_asio INTERFACE ASIO_STANDALONE ASIO_NO_DEPRECA
 add_subdirectory(protocol)
 if(HAPFEM_FUZZ)
   # The fuzz build: the libraries the targets test, and the targets (scripts/fuzz.sh).
+  add_subdirectory(mesher)
   add_subdirectory(server)
   add_subdirectory(solver)
   add_subdirectory(solver/io)

@@ -5,16 +5,19 @@ find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
 find_library(GMSH_LIBRARY gmsh REQUIRED)
 
 add_library(hapfem_mesher STATIC
+  mesh_surface.cc
   regions.cc
   self_intersection.cc
   surface_check.cc
   surface_file.cc
+  surface_cache.cc
   surface_mesh.cc
   tetrahedralize.cc
 )
 target_include_directories(hapfem_mesher SYSTEM PRIVATE ${GMSH_INCLUDE_DIR})
-target_link_libraries(hapfem_mesher PUBLIC hapfem_io PRIVATE assimp::assimp ${GMSH_LIBRARY}
-                      hapfem_warnings)
+# hapfem_input (not hapfem_io): the scene loader in hapfem_io meshes surfaces with this.
+target_link_libraries(hapfem_mesher PUBLIC hapfem_input Eigen3::Eigen
+                      PRIVATE assimp::assimp ${GMSH_LIBRARY} PkgConfig::SODIUM hapfem_warnings)
 
 add_executable(hapfem-mesh main.cc)
 target_link_libraries(hapfem-mesh PRIVATE hapfem_mesher CLI11::CLI11 hapfem_warnings)

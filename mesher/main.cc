@@ -6,7 +6,6 @@
 // Exit status: 0 written, 2 a bad surface, flag or file (one line on stderr says what, where
 // and what to do).
 
-#include <algorithm>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -15,52 +14,35 @@
 
 #include <CLI/CLI.hpp>
 
-#include "mesher/regions.h"
-#include "mesher/surface_check.h"
-#include "mesher/surface_file.h"
-#include "mesher/tetrahedralize.h"
+#include "mesher/mesh_surface.h"
 
 namespace {
 
 using namespace hapfem::mesher;
 
 struct Options {
-  std::filesystem::path surface, output;
-  std::vector<std::filesystem::path> regions;
-  double length_unit_m = 1.0;
-  TetSizing sizing;
-  bool flip_normals = false;
+  SurfaceSource source;
+  std::filesystem::path output;
 };
 
 int Run(const Options& o) {
-  const std::string source = o.surface.string();
-  SurfaceMesh surface = ReadSurfaceFile(o.surface, o.length_unit_m);
-  if (o.flip_normals) FlipNormals(&surface);
-  const SurfaceSummary checked = CheckSurface(surface, source);
+  const MeshedSurface m = MeshSurface(o.source);
+  const std::string source = o.source.surface.string();
   std::printf("%s: %d triangles, %d vertices, %d shell%s, %.6g m^3 enclosed, %.6g m^2\n",
-              source.c_str(), checked.triangles, checked.vertices, checked.shells,
-              checked.shells == 1 ? "" : "s", checked.volume_m3, checked.area_m2);
-  std::vector<RegionSurface> regions;
-  for (const std::filesystem::path& path : o.regions) {
-    RegionSurface region{ReadSurfaceFile(path, o.length_unit_m), path.string()};
-    CheckSurface(region.surface, region.source);
-    regions.push_back(std::move(region));
+              source.c_str(), m.body.triangles, m.body.vertices, m.body.shells,
+              m.body.shells == 1 ? "" : "s", m.body.volume_m3, m.body.area_m2);
+  for (size_t r = 0; r < m.region_tets.size(); ++r) {
+    std::printf("%s: physical group %zu, %d tets\n", o.source.regions[r].c_str(), r + 2,
+                m.region_tets[r]);
   }
-  TetrahedralMesh mesh = Tetrahedralize(surface, checked, o.sizing, source);
-  TagRegions(regions, &mesh);
-  WriteGmsh41(mesh, o.output);
-  for (size_t r = 0; r < regions.size(); ++r) {
-    const auto tets = std::count(mesh.physical_groups.begin(), mesh.physical_groups.end(),
-                                 static_cast<int>(r) + 2);
-    std::printf("%s: physical group %zu, %td tets\n", regions[r].source.c_str(), r + 2, tets);
-  }
-  if (mesh.edge_m > 0) {
+  WriteGmsh41(m.mesh, o.output);
+  if (m.mesh.edge_m > 0) {
     std::printf("%s: %zu tets, %zu nodes at edge %.4g m (%d meshing%s)\n", o.output.c_str(),
-                mesh.tets.size(), mesh.positions_m.size(), mesh.edge_m, mesh.meshings,
-                mesh.meshings == 1 ? "" : "s");
+                m.mesh.tets.size(), m.mesh.positions_m.size(), m.mesh.edge_m, m.mesh.meshings,
+                m.mesh.meshings == 1 ? "" : "s");
   } else {
     std::printf("%s: %zu tets, %zu nodes, the surface's triangles kept\n", o.output.c_str(),
-                mesh.tets.size(), mesh.positions_m.size());
+                m.mesh.tets.size(), m.mesh.positions_m.size());
   }
   return 0;
 }
@@ -70,23 +52,24 @@ int Run(const Options& o) {
 int main(int argc, char** argv) {
   Options o;
   CLI::App app{"hapfem-mesh: a closed surface (STL, OBJ, PLY) filled with tetrahedra (Gmsh 4.1)"};
-  app.add_option("surface", o.surface, "closed triangle surface: .stl, .obj or .ply")->required();
+  app.add_option("surface", o.source.surface, "closed triangle surface: .stl, .obj or .ply")
+      ->required();
   app.add_option("-o,--output", o.output, "tetrahedral mesh to write (.msh, Gmsh 4.1)")->required();
-  app.add_option("--length-unit-m", o.length_unit_m,
+  app.add_option("--length-unit-m", o.source.length_unit_m,
                  "metres per unit of the surface file (0.001 for millimetres)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  auto* edge = app.add_option("--edge-m", o.sizing.edge_m,
+  auto* edge = app.add_option("--edge-m", o.source.sizing.edge_m,
                               "target edge length, m: the surface is remeshed to it")
                    ->check(CLI::PositiveNumber);
-  auto* tets = app.add_option("--tets", o.sizing.tets,
+  auto* tets = app.add_option("--tets", o.source.sizing.tets,
                               "target number of tets (within 10 %): the edge length is found")
                    ->check(CLI::Range(1, kMaxTets));
   edge->excludes(tets);
-  app.add_option("--region", o.regions,
+  app.add_option("--region", o.source.regions,
                  "closed surface inside the body whose tets become physical group 2, 3, ... "
                  "(repeatable; the body is group 1)");
-  app.add_flag("--flip-normals", o.flip_normals,
+  app.add_flag("--flip-normals", o.source.flip_normals,
                "reverse every triangle first (for a surface whose normals point inward)");
   try {
     app.parse(argc, argv);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "mesher/surface_cache.h"
 #include "solver/io/input_error.h"
 #include "solver/io/mesh_file.h"
 #include "solver/validation.h"
@@ -20,8 +21,10 @@ void ReadMesh(ConfigSection& root, SceneConfig* scene, const std::filesystem::pa
   if (!mesh.present()) return;  // reported by root.Finish()
   std::optional<ConfigSection> box = mesh.Section("box");
   const std::optional<std::string> file = mesh.String("file");
-  if (box.has_value() == file.has_value()) {
-    mesh.Fail("file", "give exactly one of [mesh.box] and mesh.file");
+  const std::optional<std::string> surface = mesh.String("surface");
+  if (box.has_value() + file.has_value() + surface.has_value() != 1) {
+    mesh.Fail(surface && !file ? "surface" : "file",
+              "give exactly one of [mesh.box], mesh.file and mesh.surface");
   }
   if (box) {
     BoxMeshSpec spec;
@@ -35,6 +38,25 @@ void ReadMesh(ConfigSection& root, SceneConfig* scene, const std::filesystem::pa
       spec.tets_per_cell = ToInt(*box, "tets_per_cell", *split);
     box->Finish();
     scene->box = spec;
+  } else if (surface) {
+    mesher::SurfaceSource source;
+    source.surface = base_dir / *surface;
+    if (auto regions = mesh.StringList("surface_regions"))
+      for (const std::string& r : *regions) source.regions.push_back(base_dir / r);
+    if (auto tets = mesh.Integer("surface_tets")) {
+      if (*tets < 1 || *tets > mesher::kMaxTets)
+        mesh.Fail("surface_tets", "must be in [1, " + std::to_string(mesher::kMaxTets) + "]");
+      source.sizing.tets = static_cast<int>(*tets);
+    }
+    if (auto edge = mesh.Real("surface_edge_m")) {
+      if (!(*edge > 0)) mesh.Fail("surface_edge_m", "must be > 0");
+      if (source.sizing.tets > 0)
+        mesh.Fail("surface_edge_m", "give at most one of surface_tets and surface_edge_m");
+      source.sizing.edge_m = *edge;
+    }
+    if (auto flip = mesh.Boolean("surface_flip_normals")) source.flip_normals = *flip;
+    if (auto unit = mesh.Real("length_unit_m")) source.length_unit_m = *unit;
+    scene->surface = source;
   } else {
     scene->mesh_file = base_dir / *file;
     if (auto unit = mesh.Real("length_unit_m")) scene->length_unit_m = *unit;
@@ -278,6 +300,13 @@ Scene BuildScene(SceneConfig config) {
   std::vector<int> physical_groups;  // of each tet, from the mesh file
   if (config.box) {
     AtKeyLine(config, [&] { mesh = GenerateBoxMesh(*config.box); });
+  } else if (config.surface) {
+    const mesher::CachedMesh cached =
+        mesher::CachedSurfaceMesh(*config.surface, mesher::SurfaceCacheDir());
+    scene.warnings.push_back("mesh.surface " + config.surface->surface.string() +
+                             (cached.from_cache ? ": from the cache, " : ": meshed and cached, ") +
+                             cached.file.string());
+    mesh = ReadMeshFile(cached.file, 1.0, &scene.warnings, &physical_groups);
   } else {
     mesh = ReadMeshFile(config.mesh_file, config.length_unit_m, &scene.warnings, &physical_groups);
   }

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "mesher/mesh_surface.h"
 #include "solver/box_mesh.h"
 #include "solver/fem_model.h"
 #include "solver/group_count.h"
@@ -28,8 +29,11 @@ struct SceneConfig {
   std::string text;                 // the TOML text it was parsed from
   std::optional<BoxMeshSpec> box;   // [mesh.box]; exclusive with mesh_file
   std::filesystem::path mesh_file;  // [mesh] file, resolved against the scene's folder
-  double length_unit_m = 1.0;       // [mesh] length_unit_m: file length unit, m
-  Material material;  // [material]: every tet outside the regions
+  // [mesh] surface (with surface_regions, surface_tets, surface_edge_m, surface_flip_normals,
+  // length_unit_m): meshed at load, cached (mesher/surface_cache.h)
+  std::optional<mesher::SurfaceSource> surface;
+  double length_unit_m = 1.0;  // [mesh] length_unit_m: file length unit, m
+  Material material;           // [material]: every tet outside the regions
   // [[material.region]]: the tets of a mesh file's physical group, of their own material.
   struct MaterialRegion {
     int physical_group = 0;

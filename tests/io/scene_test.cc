@@ -139,6 +139,45 @@ TEST(SceneTest, MaterialRegionsMustHoldTetsAndNotOverlap) {
                 ":8: material.region[0].physical_group: must be >= 1 (a Gmsh physical group)");
 }
 
+TEST(SceneTest, ASurfaceIsMeshedAtLoadAndThenComesFromTheCache) {
+  const testing::TempDir dir;
+  ASSERT_EQ(setenv("HAPFEM_CACHE_DIR", (dir.path() / "cache").c_str(), 1), 0);
+  const std::string organ = kConfigsDir + "/organ/";
+  const auto scene = [&](const std::string& sizing) {
+    return dir.Write("s.toml", "[mesh]\nsurface = \"" + organ +
+                                   "organ.obj\"\nsurface_regions = [\"" + organ +
+                                   "tumour.obj\"]\n" + sizing +
+                                   "\n[material]\nyoungs_modulus_pa = 8e3\npoisson_ratio = 0.4\n"
+                                   "density_kg_per_m3 = 1050.0\n[[material.region]]\n"
+                                   "physical_group = 2\nyoungs_modulus_pa = 6e4\n");
+  };
+  const Scene first = LoadScene(scene("surface_tets = 1500"));
+  EXPECT_THAT(first.warnings, ::testing::Contains(HasSubstr("organ.obj: meshed and cached, ")));
+  const Scene second = LoadScene(scene("surface_tets = 1500"));
+  EXPECT_THAT(second.warnings, ::testing::Contains(HasSubstr("organ.obj: from the cache, ")));
+  EXPECT_EQ(first.model->mesh().tets(), second.model->mesh().tets());
+  EXPECT_NEAR(first.model->mesh().num_tets(), 1500, 150);
+  EXPECT_EQ(second.model->material_of_tet(0).youngs_modulus_pa == 6e4 ||
+                second.model->material_of_tet(0).youngs_modulus_pa == 8e3,
+            true);
+  // Another option is another mesh.
+  const Scene coarser = LoadScene(scene("surface_edge_m = 0.02"));
+  EXPECT_THAT(coarser.warnings, ::testing::Contains(HasSubstr("meshed and cached")));
+  EXPECT_LT(coarser.model->mesh().num_tets(), first.model->mesh().num_tets());
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir.path() / "cache"))
+    files += entry.path().extension() == ".msh";
+  EXPECT_EQ(files, 2);
+  // A bad surface is named, as hapfem-mesh names it.
+  const std::filesystem::path open =
+      dir.Write("open.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\n");
+  EXPECT_THAT(LoadError("[mesh]\nsurface = \"" + open.string() +
+                        "\"\n[material]\nyoungs_modulus_pa = 8e3\npoisson_ratio = 0.4\n"
+                        "density_kg_per_m3 = 1.0\n"),
+              HasSubstr("open.obj: is not closed: 3 edges border one triangle only"));
+  unsetenv("HAPFEM_CACHE_DIR");
+}
+
 TEST(SceneTest, MeshFileIsResolvedBesideTheScene) {
   const testing::TempDir dir;
   std::string text =
@@ -189,7 +228,11 @@ INSTANTIATE_TEST_SUITE_P(
         ErrorCase{3, "tets_per_cell = 4",
                   "scene.toml:3: mesh.box.tets_per_cell = 4: must be 5 or 6"},
         ErrorCase{1, "[mesh]\nfile = \"x.msh\"\n[mesh.box]",
-                  "scene.toml:2: mesh.file: give exactly one of [mesh.box] and mesh.file"},
+                  "scene.toml:2: mesh.file: give exactly one of [mesh.box], mesh.file and "
+                  "mesh.surface"},
+        ErrorCase{1, "[mesh]\nsurface = \"x.stl\"\nsurface_tets = 0\n[mesh.box]",
+                  "scene.toml:2: mesh.surface: give exactly one of [mesh.box], mesh.file and "
+                  "mesh.surface"},
         ErrorCase{9, "gravity_m_per_s2 = [0.0, -9.81]",
                   "scene.toml:9: boundary.gravity_m_per_s2: expected an array of 3 numbers"},
         ErrorCase{10, "fixed_nodes = [0, 99]",

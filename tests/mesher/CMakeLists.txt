@@ -5,7 +5,7 @@ add_executable(hapfem_mesher_tests
   test_surfaces.cc
   tetrahedralize_test.cc
 )
-target_link_libraries(hapfem_mesher_tests PRIVATE hapfem_mesher hapfem_test_files GTest::gmock
+target_link_libraries(hapfem_mesher_tests PRIVATE hapfem_mesher hapfem_io hapfem_test_files GTest::gmock
                       GTest::gtest_main hapfem_warnings)
 gtest_discover_tests(hapfem_mesher_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
 
