@@ -30,6 +30,18 @@ void* operator new(std::size_t size, std::align_val_t a) { return CountedAligned
 void* operator new[](std::size_t size, std::align_val_t a) {
   return CountedAlignedAllocate(size, a);
 }
+// The nothrow forms too: a library that allocates with one (FreeImage, under Gmsh) and frees with
+// a plain delete must meet malloc on both sides.
+void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
+  ++g_allocations;
+  return std::malloc(size ? size : 1);
+}
+void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
+  ++g_allocations;
+  return std::malloc(size ? size : 1);
+}
+void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
+void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete[](void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
