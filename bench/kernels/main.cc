@@ -9,7 +9,8 @@
 //   - CHOLMOD's own cholmod_solve2 on the same factor (through the BLAS it links);
 //   - Eigen's SimplicialLLT (AMD ordering);
 //   - a dense Cholesky (Eigen LLT), double and single, for the small sizes only;
-// plus the interface-compliance product of the robust bind and the shape-matching rotation.
+// plus the interface-compliance product of the robust bind, the substitution with a factor's
+// dense interface block, and the shape-matching rotation.
 //
 //   build/release/bench/kernels/hapfem-kernels --benchmark_repetitions=5
 //       --benchmark_report_aggregates_only=true      (one command line)
@@ -138,6 +139,24 @@ void BM_InterfaceProduct(benchmark::State& state) {
   state.counters["slots"] = n;
 }
 
+// What each group's step also pays per interface size: one substitution with the dense tail
+// (interface) block of its factor, single precision, 6 s^2 DOFs; the step does four.
+void BM_InterfaceTailSolve(benchmark::State& state) {
+  const int s = static_cast<int>(state.range(0));
+  const int n = 6 * s * s;
+  const Eigen::MatrixXf a = Eigen::MatrixXf::Random(n, n);
+  const Eigen::MatrixXf l =
+      (a * a.transpose() + n * Eigen::MatrixXf::Identity(n, n)).llt().matrixL();
+  const Eigen::VectorXf b = Eigen::VectorXf::Random(n);
+  Eigen::VectorXf x(n);
+  for (auto _ : state) {
+    x = b;
+    l.triangularView<Eigen::Lower>().solveInPlace(x);
+    benchmark::DoNotOptimize(x.data());
+  }
+  state.counters["slots"] = n;
+}
+
 void BM_ShapeMatchingRotation(benchmark::State& state) {
   const Mat3 apq = Eigen::AngleAxisd(0.3, Vec3(1, 2, 3).normalized()).toRotationMatrix() *
                    Vec3(1.2, 0.9, 1.05).asDiagonal();
@@ -161,6 +180,7 @@ BENCHMARK(BM_EigenSimplicial)->DenseRange(kFirst, kLast)->Unit(benchmark::kMicro
 BENCHMARK(BM_Dense<double>)->DenseRange(kFirst, kDenseLast)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Dense<float>)->DenseRange(kFirst, kDenseLast)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_InterfaceProduct)->Arg(5)->Arg(9)->Arg(11)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_InterfaceTailSolve)->Arg(5)->Arg(9)->Arg(11)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ShapeMatchingRotation)->Unit(benchmark::kNanosecond);
 
 }  // namespace
