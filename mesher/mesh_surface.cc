@@ -1,7 +1,5 @@
 #include "mesher/mesh_surface.h"
 
-#include <algorithm>
-
 #include "mesher/regions.h"
 #include "mesher/surface_file.h"
 
@@ -20,12 +18,7 @@ MeshedSurface MeshSurface(const SurfaceSource& source) {
     regions.push_back(std::move(region));
   }
   result.mesh = Tetrahedralize(surface, result.body, source.sizing, name);
-  TagRegions(regions, &result.mesh);
-  for (size_t r = 0; r < regions.size(); ++r) {
-    result.region_tets.push_back(
-        static_cast<int>(std::count(result.mesh.physical_groups.begin(),
-                                    result.mesh.physical_groups.end(), static_cast<int>(r) + 2)));
-  }
+  result.region_tets = TagRegions(regions, &result.mesh);
   return result;
 }
 

@@ -4,7 +4,8 @@
 
 namespace hapfem::mesher {
 
-void TagRegions(const std::vector<RegionSurface>& regions, TetrahedralMesh* mesh) {
+std::vector<int> TagRegions(const std::vector<RegionSurface>& regions, TetrahedralMesh* mesh) {
+  std::vector<int> tets_in_region;
   for (size_t r = 0; r < regions.size(); ++r) {
     const int group = static_cast<int>(r) + 2;
     int tets = 0;
@@ -25,7 +26,9 @@ void TagRegions(const std::vector<RegionSurface>& regions, TetrahedralMesh* mesh
                           "holds no tet of the body: it is outside it or smaller than its tets "
                           "(give a smaller --edge-m or more --tets)");
     }
+    tets_in_region.push_back(tets);
   }
+  return tets_in_region;
 }
 
 }  // namespace hapfem::mesher

@@ -17,8 +17,9 @@ struct RegionSurface {
 
 /// Puts each tet whose centroid the i-th region's surface encloses into physical group i + 2
 /// (group 1 is the rest of the body). The region's boundary follows the tets: it is the
-/// surface to within one tet. @throws io::InputError for a region that holds no tet or two
-/// regions that share one (regions may not overlap).
-void TagRegions(const std::vector<RegionSurface>& regions, TetrahedralMesh* mesh);
+/// surface to within one tet. @return the tets in each region.
+/// @throws io::InputError for a region that holds no tet or two regions that share one
+///         (regions may not overlap).
+std::vector<int> TagRegions(const std::vector<RegionSurface>& regions, TetrahedralMesh* mesh);
 
 }  // namespace hapfem::mesher

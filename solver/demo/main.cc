@@ -111,6 +111,7 @@ int RunStatic(const Options& options, const hapfem::io::Scene& scene, const std:
 int Run(const Options& options) {
   hapfem::io::Scene scene = hapfem::io::LoadScene(options.scene);
   for (const std::string& w : scene.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  for (const std::string& n : scene.notes) std::printf("%s\n", n.c_str());
   const hapfem::FemModel& model = *scene.model;
   const bool grouped = scene.config.method == hapfem::io::SolverMethod::kGrouped;
   const std::vector<int> tip = hapfem::experiments::TipNodes(model.mesh());

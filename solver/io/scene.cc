@@ -303,9 +303,9 @@ Scene BuildScene(SceneConfig config) {
   } else if (config.surface) {
     const mesher::CachedMesh cached =
         mesher::CachedSurfaceMesh(*config.surface, mesher::SurfaceCacheDir());
-    scene.warnings.push_back("mesh.surface " + config.surface->surface.string() +
-                             (cached.from_cache ? ": from the cache, " : ": meshed and cached, ") +
-                             cached.file.string());
+    scene.notes.push_back("mesh.surface " + config.surface->surface.string() +
+                          (cached.from_cache ? ": from the cache, " : ": meshed and cached, ") +
+                          cached.file.string());
     mesh = ReadMeshFile(cached.file, 1.0, &scene.warnings, &physical_groups);
   } else {
     mesh = ReadMeshFile(config.mesh_file, config.length_unit_m, &scene.warnings, &physical_groups);

@@ -73,6 +73,7 @@ struct Scene {
   SceneConfig config;
   std::unique_ptr<FemModel> model;
   std::vector<std::string> warnings;  // mesh warnings, for the caller to log
+  std::vector<std::string> notes;     // what loading did: a mesh.surface meshed or from the cache
 };
 
 /// Builds the mesh and the model, and validates every value (material, boundary, solver

@@ -152,9 +152,9 @@ TEST(SceneTest, ASurfaceIsMeshedAtLoadAndThenComesFromTheCache) {
                                    "physical_group = 2\nyoungs_modulus_pa = 6e4\n");
   };
   const Scene first = LoadScene(scene("surface_tets = 1500"));
-  EXPECT_THAT(first.warnings, ::testing::Contains(HasSubstr("organ.obj: meshed and cached, ")));
+  EXPECT_THAT(first.notes, ::testing::Contains(HasSubstr("organ.obj: meshed and cached, ")));
   const Scene second = LoadScene(scene("surface_tets = 1500"));
-  EXPECT_THAT(second.warnings, ::testing::Contains(HasSubstr("organ.obj: from the cache, ")));
+  EXPECT_THAT(second.notes, ::testing::Contains(HasSubstr("organ.obj: from the cache, ")));
   EXPECT_EQ(first.model->mesh().tets(), second.model->mesh().tets());
   EXPECT_NEAR(first.model->mesh().num_tets(), 1500, 150);
   EXPECT_EQ(second.model->material_of_tet(0).youngs_modulus_pa == 6e4 ||
@@ -162,7 +162,7 @@ TEST(SceneTest, ASurfaceIsMeshedAtLoadAndThenComesFromTheCache) {
             true);
   // Another option is another mesh.
   const Scene coarser = LoadScene(scene("surface_edge_m = 0.02"));
-  EXPECT_THAT(coarser.warnings, ::testing::Contains(HasSubstr("meshed and cached")));
+  EXPECT_THAT(coarser.notes, ::testing::Contains(HasSubstr("meshed and cached")));
   EXPECT_LT(coarser.model->mesh().num_tets(), first.model->mesh().num_tets());
   int files = 0;
   for (const auto& entry : std::filesystem::directory_iterator(dir.path() / "cache"))
