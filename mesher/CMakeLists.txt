@@ -16,7 +16,7 @@ add_library(hapfem_mesher STATIC
 )
 target_include_directories(hapfem_mesher SYSTEM PRIVATE ${GMSH_INCLUDE_DIR})
 # hapfem_input (not hapfem_io): the scene loader in hapfem_io meshes surfaces with this.
-target_link_libraries(hapfem_mesher PUBLIC hapfem_input Eigen3::Eigen
+target_link_libraries(hapfem_mesher PUBLIC hapfem_input hapfem_solver
                       PRIVATE assimp::assimp ${GMSH_LIBRARY} PkgConfig::SODIUM hapfem_warnings)
 
 add_executable(hapfem-mesh main.cc)

@@ -7,6 +7,7 @@
 
 #include "mesher/self_intersection.h"
 #include "solver/io/input_error.h"
+#include "solver/tet_mesh.h"
 
 namespace hapfem::mesher {
 namespace {
@@ -158,7 +159,7 @@ SurfaceSummary CheckSurface(const SurfaceMesh& s, const std::string& source) {
     shell_triangles[k].push_back(t);
     const Triangle& tri = s.triangles[t];
     const Vec3 &a = s.vertices_m[tri[0]], &b = s.vertices_m[tri[1]], &c = s.vertices_m[tri[2]];
-    shell_volume[k] += a.dot(b.cross(c)) / 6.0;
+    shell_volume[k] += SignedTetVolume(Vec3::Zero(), a, b, c);  // the cone from the origin
     summary.area_m2 += 0.5 * (b - a).cross(c - a).norm();
   }
   for (size_t k = 0; k < shell_triangles.size(); ++k) {

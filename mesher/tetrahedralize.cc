@@ -7,6 +7,7 @@
 #include <mutex>
 
 #include "solver/io/input_error.h"
+#include "solver/tet_mesh.h"
 
 namespace hapfem::mesher {
 namespace {
@@ -96,8 +97,7 @@ void MeshShell(const SurfaceMesh& s, const std::vector<int>& triangles, double e
     Tet tet;
     for (int k = 0; k < 4; ++k) tet[k] = index_of.at(tet_nodes[4 * e + k]);
     const auto& x = out->positions_m;
-    if ((x[tet[1]] - x[tet[0]]).dot((x[tet[2]] - x[tet[0]]).cross(x[tet[3]] - x[tet[0]])) < 0)
-      std::swap(tet[2], tet[3]);
+    if (SignedTetVolume(x[tet[0]], x[tet[1]], x[tet[2]], x[tet[3]]) < 0) std::swap(tet[2], tet[3]);
     out->tets.push_back(tet);
     out->physical_groups.push_back(1);
   }

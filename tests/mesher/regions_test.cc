@@ -30,7 +30,7 @@ double VolumeOfGroup(const TetrahedralMesh& m, int group) {
     if (m.physical_groups[t] != group) continue;
     const auto& x = m.positions_m;
     const Tet& e = m.tets[t];
-    v += (x[e[1]] - x[e[0]]).dot((x[e[2]] - x[e[0]]).cross(x[e[3]] - x[e[0]])) / 6.0;
+    v += SignedTetVolume(x[e[0]], x[e[1]], x[e[2]], x[e[3]]);
   }
   return v;
 }

@@ -22,7 +22,7 @@ double Volume(const TetrahedralMesh& m) {
   double v = 0;
   for (const Tet& t : m.tets) {
     const auto& x = m.positions_m;
-    v += (x[t[1]] - x[t[0]]).dot((x[t[2]] - x[t[0]]).cross(x[t[3]] - x[t[0]])) / 6.0;
+    v += SignedTetVolume(x[t[0]], x[t[1]], x[t[2]], x[t[3]]);
   }
   return v;
 }
