@@ -5,6 +5,7 @@ find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
 find_library(GMSH_LIBRARY gmsh REQUIRED)
 
 add_library(hapfem_mesher STATIC
+  assimp_import.cc
   mesh_surface.cc
   regions.cc
   self_intersection.cc
@@ -12,7 +13,9 @@ add_library(hapfem_mesher STATIC
   surface_file.cc
   surface_cache.cc
   surface_mesh.cc
+  tet_embedding.cc
   tetrahedralize.cc
+  visual_surface.cc
 )
 target_include_directories(hapfem_mesher SYSTEM PRIVATE ${GMSH_INCLUDE_DIR})
 # hapfem_input (not hapfem_io): the scene loader in hapfem_io meshes surfaces with this.

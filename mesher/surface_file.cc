@@ -1,13 +1,10 @@
 #include "mesher/surface_file.h"
 
-#include <assimp/postprocess.h>
-#include <assimp/scene.h>
-#include <assimp/Importer.hpp>
-
 #include <cstring>
 #include <string>
 #include <unordered_map>
 
+#include "mesher/assimp_import.h"
 #include "solver/io/input_error.h"
 
 namespace hapfem::mesher {
@@ -34,24 +31,8 @@ struct PositionEqual {
 
 SurfaceMesh ReadSurfaceFile(const std::filesystem::path& path, double length_unit_m) {
   const std::string source = path.string();
-  const std::string text = io::ReadWholeFile(path, "surface file", io::kMaxMeshFileBytes);
   Assimp::Importer importer;
-  const std::string extension = path.extension().string();
-  if (extension.empty() || !importer.IsExtensionSupported(extension)) {
-    io::ThrowInputError(source, 0,
-                        "not a surface format this build reads (the name must end in .stl, "
-                        ".obj or .ply, or another extension the Open Asset Import Library "
-                        "knows)");
-  }
-  // PreTransformVertices places every part of the file and joins them into one list.
-  const aiScene* scene = importer.ReadFileFromMemory(
-      text.data(), text.size(),
-      aiProcess_Triangulate | aiProcess_PreTransformVertices | aiProcess_ValidateDataStructure,
-      extension.substr(1).c_str());
-  if (!scene) {
-    io::ThrowInputError(source, 0,
-                        "cannot read the surface: " + std::string(importer.GetErrorString()));
-  }
+  const aiScene* scene = &ImportMeshFile(&importer, path, "surface file", 0);
   SurfaceMesh surface;
   std::unordered_map<Vec3, int, PositionHash, PositionEqual> index_of;
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {

@@ -2,8 +2,10 @@ add_executable(hapfem_mesher_tests
   regions_test.cc
   surface_check_test.cc
   surface_file_test.cc
+  tet_embedding_test.cc
   test_surfaces.cc
   tetrahedralize_test.cc
+  visual_surface_test.cc
 )
 target_link_libraries(hapfem_mesher_tests PRIVATE hapfem_mesher hapfem_io hapfem_test_files GTest::gmock
                       GTest::gtest_main hapfem_warnings)

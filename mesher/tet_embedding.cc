@@ -1,0 +1,214 @@
+#include "mesher/tet_embedding.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace hapfem::mesher {
+namespace {
+
+// Cells of equal size over a box, each listing the items whose bounding boxes touch it.
+class UniformGrid {
+ public:
+  UniformGrid(const Vec3& lo, const Vec3& hi, double cell_m) : lo_(lo), cell_m_(cell_m) {
+    for (int k = 0; k < 3; ++k)
+      dims_[k] = std::max(1, static_cast<int>(std::ceil((hi[k] - lo[k]) / cell_m)));
+    offsets_.assign(static_cast<size_t>(dims_[0]) * dims_[1] * dims_[2] + 1, 0);
+  }
+  double cell_m() const { return cell_m_; }
+  int dim(int k) const { return dims_[k]; }
+  std::array<int, 3> CellOf(const Vec3& p) const {
+    std::array<int, 3> c;
+    for (int k = 0; k < 3; ++k)
+      c[k] = std::clamp(static_cast<int>(std::floor((p[k] - lo_[k]) / cell_m_)), 0, dims_[k] - 1);
+    return c;
+  }
+  size_t Index(int i, int j, int k) const {
+    return (static_cast<size_t>(k) * dims_[1] + j) * dims_[0] + i;
+  }
+  // Two passes over the items' boxes: count, then fill (compressed rows).
+  template <typename BoxOf>
+  void Fill(int items, const BoxOf& box_of) {
+    for (int pass = 0; pass < 2; ++pass) {
+      std::vector<int32_t> cursor;
+      if (pass == 1) {
+        for (size_t c = 1; c < offsets_.size(); ++c) offsets_[c] += offsets_[c - 1];
+        entries_.resize(offsets_.back());
+        cursor.assign(offsets_.begin(), offsets_.end() - 1);
+      }
+      for (int item = 0; item < items; ++item) {
+        const auto [lo, hi] = box_of(item);
+        const std::array<int, 3> a = CellOf(lo), b = CellOf(hi);
+        for (int k = a[2]; k <= b[2]; ++k)
+          for (int j = a[1]; j <= b[1]; ++j)
+            for (int i = a[0]; i <= b[0]; ++i) {
+              if (pass == 0) {
+                ++offsets_[Index(i, j, k) + 1];
+              } else {
+                entries_[cursor[Index(i, j, k)]++] = item;
+              }
+            }
+      }
+    }
+  }
+  std::span<const int32_t> Items(size_t cell) const {
+    return {entries_.data() + offsets_[cell],
+            static_cast<size_t>(offsets_[cell + 1] - offsets_[cell])};
+  }
+
+ private:
+  Vec3 lo_;
+  double cell_m_;
+  std::array<int, 3> dims_{};
+  std::vector<int32_t> offsets_, entries_;
+};
+
+// A face of exactly one tet: the mesh's surface, with the tet under it.
+struct BoundaryFace {
+  std::array<int32_t, 3> nodes;
+  int tet;
+};
+
+std::vector<BoundaryFace> BoundaryFaces(const TetMesh& mesh) {
+  std::vector<BoundaryFace> faces;
+  for (int t = 0; t < mesh.num_tets(); ++t) {
+    const Tet& tet = mesh.tets()[t];
+    for (int k = 0; k < 4; ++k) {
+      if (mesh.tet_neighbor(t, k) != -1) continue;
+      faces.push_back({{tet[(k + 1) % 4], tet[(k + 2) % 4], tet[(k + 3) % 4]}, t});
+    }
+  }
+  return faces;
+}
+
+std::array<double, 4> Barycentric(const TetMesh& mesh, int t, const Vec3& p) {
+  const Tet& tet = mesh.tets()[t];
+  const std::vector<Vec3>& x = mesh.rest_positions();
+  Mat3 edges;
+  edges << x[tet[1]] - x[tet[0]], x[tet[2]] - x[tet[0]], x[tet[3]] - x[tet[0]];
+  const Vec3 w = edges.inverse() * (p - x[tet[0]]);
+  return {1.0 - w.sum(), w[0], w[1], w[2]};
+}
+
+// Closest point of triangle abc to p (Ericson, "Real-Time Collision Detection", 5.1.5).
+Vec3 ClosestOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  const Vec3 bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + d1 / (d1 - d3) * ab;
+  const Vec3 cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + d2 / (d2 - d6) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0)
+    return b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
+  const double denom = 1.0 / (va + vb + vc);
+  return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+// The containing tet with the largest smallest weight (a point on a shared face is in both).
+TetBinding Locate(const TetMesh& mesh, const UniformGrid& grid, const Vec3& p) {
+  constexpr double kInside = -1e-9;
+  const std::array<int, 3> c = grid.CellOf(p);
+  TetBinding best;
+  double best_min = kInside;
+  for (const int32_t t : grid.Items(grid.Index(c[0], c[1], c[2]))) {
+    const std::array<double, 4> w = Barycentric(mesh, t, p);
+    const double least = *std::min_element(w.begin(), w.end());
+    if (least >= best_min) {
+      best_min = least;
+      best = {t, w};
+    }
+  }
+  return best;
+}
+
+// The nearest boundary face: rings of cells around p's cell, stopped once every cell not yet
+// visited is farther than the best face (a cell r rings out is at least (r - 1) cells away, and
+// a point outside the grid is at least as far from it as its projection onto the grid is).
+std::pair<int, double> NearestFace(const TetMesh& mesh, const std::vector<BoundaryFace>& faces,
+                                   const UniformGrid& grid, const Vec3& p) {
+  const std::vector<Vec3>& x = mesh.rest_positions();
+  const std::array<int, 3> c = grid.CellOf(p);
+  const int max_ring = std::max({grid.dim(0), grid.dim(1), grid.dim(2)});
+  int best = -1;
+  double best_m = std::numeric_limits<double>::infinity();
+  const auto visit = [&](int i, int j, int k) {
+    for (const int32_t f : grid.Items(grid.Index(i, j, k))) {
+      const std::array<int32_t, 3>& n = faces[f].nodes;
+      const double d = (ClosestOnTriangle(p, x[n[0]], x[n[1]], x[n[2]]) - p).norm();
+      if (d < best_m) {
+        best_m = d;
+        best = f;
+      }
+    }
+  };
+  for (int r = 0; r <= max_ring; ++r) {
+    // The shell of cells r rings out (within the grid): whole planes at k = c +- r, rows at
+    // j = c +- r, and the two ends of every other row.
+    const int k0 = std::max(0, c[2] - r), k1 = std::min(grid.dim(2) - 1, c[2] + r);
+    const int j0 = std::max(0, c[1] - r), j1 = std::min(grid.dim(1) - 1, c[1] + r);
+    const int i0 = std::max(0, c[0] - r), i1 = std::min(grid.dim(0) - 1, c[0] + r);
+    for (int k = k0; k <= k1; ++k)
+      for (int j = j0; j <= j1; ++j) {
+        if (std::abs(k - c[2]) == r || std::abs(j - c[1]) == r) {
+          for (int i = i0; i <= i1; ++i) visit(i, j, k);
+        } else {
+          if (c[0] - r >= 0) visit(c[0] - r, j, k);
+          if (r > 0 && c[0] + r < grid.dim(0)) visit(c[0] + r, j, k);
+        }
+      }
+    if (best >= 0 && best_m <= r * grid.cell_m()) break;
+  }
+  return {best, best_m};
+}
+
+}  // namespace
+
+TetEmbedding EmbedPoints(const TetMesh& mesh, std::span<const Vec3> points_m) {
+  const std::vector<Vec3>& x = mesh.rest_positions();
+  const Vec3 lo = mesh.bounds_min(), hi = mesh.bounds_max();
+  // About two tets' edge per cell: a few tets and faces each.
+  const double cell_m = std::max(2.0 * std::cbrt(mesh.total_rest_volume() / mesh.num_tets()),
+                                 1e-3 * (hi - lo).maxCoeff());
+  UniformGrid tet_grid(lo, hi, cell_m);
+  tet_grid.Fill(mesh.num_tets(), [&](int t) {
+    const Tet& tet = mesh.tets()[t];
+    Vec3 a = x[tet[0]], b = x[tet[0]];
+    for (int k = 1; k < 4; ++k) {
+      a = a.cwiseMin(x[tet[k]]);
+      b = b.cwiseMax(x[tet[k]]);
+    }
+    return std::pair{a, b};
+  });
+  const std::vector<BoundaryFace> faces = BoundaryFaces(mesh);
+  UniformGrid face_grid(lo, hi, cell_m);
+  face_grid.Fill(static_cast<int>(faces.size()), [&](int f) {
+    const std::array<int32_t, 3>& n = faces[f].nodes;
+    return std::pair{x[n[0]].cwiseMin(x[n[1]]).cwiseMin(x[n[2]]),
+                     x[n[0]].cwiseMax(x[n[1]]).cwiseMax(x[n[2]])};
+  });
+
+  TetEmbedding out;
+  out.bindings.reserve(points_m.size());
+  out.surface_distance_m.reserve(points_m.size());
+  for (const Vec3& p : points_m) {
+    const auto [face, distance_m] = NearestFace(mesh, faces, face_grid, p);
+    TetBinding binding = Locate(mesh, tet_grid, p);
+    if (binding.tet < 0) {
+      ++out.outside_count;
+      binding = {faces[face].tet, Barycentric(mesh, faces[face].tet, p)};
+    }
+    out.bindings.push_back(binding);
+    out.surface_distance_m.push_back(distance_m);
+  }
+  return out;
+}
+
+}  // namespace hapfem::mesher
