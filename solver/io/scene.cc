@@ -1,6 +1,7 @@
 #include "solver/io/scene.h"
 
 #include <algorithm>
+#include <cstdio>
 
 #include "mesher/surface_cache.h"
 #include "solver/io/input_error.h"
@@ -62,6 +63,79 @@ void ReadMesh(ConfigSection& root, SceneConfig* scene, const std::filesystem::pa
     if (auto unit = mesh.Real("length_unit_m")) scene->length_unit_m = *unit;
   }
   mesh.Finish();
+}
+
+void ReadVisual(ConfigSection& root, SceneConfig* scene, const std::filesystem::path& base_dir) {
+  std::optional<ConfigSection> visual = root.Section("visual");
+  if (!visual) return;
+  SceneConfig::VisualSource source;
+  const std::optional<std::string> surface = visual->String("surface");
+  if (!surface) visual->Fail("surface", "missing: the render mesh (.obj, .ply, .stl) to draw");
+  source.surface = base_dir / *surface;
+  if (auto unit = visual->Real("length_unit_m")) {
+    if (!(*unit > 0)) visual->Fail("length_unit_m", "must be > 0");
+    source.length_unit_m = *unit;
+  }
+  visual->Finish();
+  scene->visual = source;
+}
+
+// The note a bound visual surface leaves: its size and how far it is from the FEM's surface.
+std::string DescribeVisual(const SceneConfig::VisualSource& source, const EmbeddedVisual& v) {
+  const std::vector<double>& d = v.embedding.surface_distance_m;
+  double max_m = 0, sum_m = 0;
+  for (double x : d) {
+    max_m = std::max(max_m, x);
+    sum_m += x;
+  }
+  char distances[96];
+  std::snprintf(distances, sizeof distances, "%.3f mm at most, %.3f mm on average", 1e3 * max_m,
+                d.empty() ? 0.0 : 1e3 * sum_m / d.size());
+  return "visual.surface " + source.surface.string() + ": " +
+         std::to_string(v.surface.positions_m.size()) + " vertices, " +
+         std::to_string(v.surface.triangles.size()) + " triangles, " +
+         std::to_string(v.embedding.outside_count) + " outside the tets; from the FEM surface " +
+         distances;
+}
+
+// A visual surface farther than this from the FEM surface, as a fraction of the mesh's bounding
+// box diagonal, is refused: a unit or file mistake, which would bind by extrapolating tets far
+// away (and would make the nearest-face search visit the whole grid for every vertex).
+constexpr double kMaxVisualDistanceFraction = 0.1;
+
+EmbeddedVisual EmbedVisual(const SceneConfig& config, const TetMesh& mesh,
+                           std::vector<std::string>* notes) {
+  const SceneConfig::VisualSource& source = *config.visual;
+  EmbeddedVisual v;
+  v.surface = mesher::ReadVisualSurface(source.surface, source.length_unit_m);
+  const double limit_m =
+      kMaxVisualDistanceFraction * (mesh.bounds_max() - mesh.bounds_min()).norm();
+  const auto refuse = [&](size_t vertex, double distance_m, bool at_least) {
+    const Vec3& p = v.surface.positions_m[vertex];
+    char what[256];
+    std::snprintf(what, sizeof what,
+                  "vertex %zu at (%.4g, %.4g, %.4g) m is %s%.4g m from the FEM surface, more "
+                  "than a tenth of the body's size (%.4g m across): is visual.length_unit_m "
+                  "right?",
+                  vertex, p.x(), p.y(), p.z(), at_least ? "at least " : "", distance_m,
+                  limit_m / kMaxVisualDistanceFraction);
+    ThrowInputError(config.source, config.key_lines.LineOf("visual.surface"),
+                    "visual.surface " + source.surface.string() + ": " + what);
+  };
+  // First by the distance to the mesh's box (a lower bound, cheap), then to its surface.
+  for (size_t i = 0; i < v.surface.positions_m.size(); ++i) {
+    const Vec3& p = v.surface.positions_m[i];
+    const double outside_box_m =
+        (mesh.bounds_min() - p).cwiseMax(p - mesh.bounds_max()).cwiseMax(0.0).norm();
+    if (outside_box_m > limit_m) refuse(i, outside_box_m, true);
+  }
+  v.embedding = mesher::EmbedPoints(mesh, v.surface.positions_m);
+  const std::vector<double>& d = v.embedding.surface_distance_m;
+  const auto farthest = std::max_element(d.begin(), d.end());
+  if (farthest != d.end() && *farthest > limit_m)
+    refuse(farthest - d.begin(), *farthest, false);
+  notes->push_back(DescribeVisual(source, v));
+  return v;
 }
 
 void ReadMaterial(ConfigSection& root, SceneConfig* scene) {
@@ -251,6 +325,7 @@ SceneConfig ReadSceneSections(ConfigSection* root, const std::string& source,
   SceneConfig scene;
   scene.source = source;
   ReadMesh(*root, &scene, base_dir);
+  ReadVisual(*root, &scene, base_dir);
   ReadMaterial(*root, &scene);
   ReadBoundary(*root, &scene);
   ReadSolver(*root, &scene);
@@ -333,6 +408,7 @@ Scene BuildScene(SceneConfig config) {
   if (config.method == SolverMethod::kGrouped) {
     AtKeyLine(config, [&] { ValidateGroupedSolverSettings(config.grouped, *scene.model); });
   }
+  if (config.visual) scene.visual = EmbedVisual(config, scene.model->mesh(), &scene.notes);
   scene.config = std::move(config);
   return scene;
 }

@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "mesher/mesh_surface.h"
+#include "mesher/tet_embedding.h"
+#include "mesher/visual_surface.h"
 #include "solver/box_mesh.h"
 #include "solver/fem_model.h"
 #include "solver/group_count.h"
@@ -50,6 +52,12 @@ struct SceneConfig {
   // [groups] rotation_tolerance_rad: the rotation spread "auto" chooses for and the daemon warns
   // above (group_count.h), rad.
   double group_rotation_tolerance_rad = kDefaultRotationToleranceRad;
+  // [visual] surface, length_unit_m: the viewers' render mesh, bound to the tets at load.
+  struct VisualSource {
+    std::filesystem::path surface;  // resolved against the scene's folder
+    double length_unit_m = 1.0;
+  };
+  std::optional<VisualSource> visual;
   KeyLines key_lines;  // where each key was set
 };
 
@@ -68,12 +76,20 @@ SceneConfig ReadSceneSections(ConfigSection* root, const std::string& source,
 /// their line. @throws InputError.
 void FinishSceneConfig(const ConfigDocument& document, SceneConfig* scene);
 
+/// A render mesh carried by the tets (docs/MESHING.md, "A visual surface").
+struct EmbeddedVisual {
+  mesher::VisualSurface surface;
+  mesher::TetEmbedding embedding;  // of surface.positions_m in the scene's mesh
+};
+
 /// A scene ready to simulate.
 struct Scene {
   SceneConfig config;
   std::unique_ptr<FemModel> model;
   std::vector<std::string> warnings;  // mesh warnings, for the caller to log
-  std::vector<std::string> notes;     // what loading did: a mesh.surface meshed or from the cache
+  std::vector<std::string> notes;     // what loading did: a mesh.surface meshed or from the cache,
+                                      // the visual surface bound
+  std::optional<EmbeddedVisual> visual;  // [visual]
 };
 
 /// Builds the mesh and the model, and validates every value (material, boundary, solver

@@ -178,6 +178,39 @@ TEST(SceneTest, ASurfaceIsMeshedAtLoadAndThenComesFromTheCache) {
   unsetenv("HAPFEM_CACHE_DIR");
 }
 
+TEST(SceneTest, TheOrgansVisualSurfaceIsBoundToItsTets) {
+  const Scene scene = LoadScene(kConfigsDir + "/organ.toml");
+  ASSERT_TRUE(scene.visual);
+  const EmbeddedVisual& v = *scene.visual;
+  // configs/organ/organ_visual.obj: a 5,120-triangle sphere-like surface with normals and UVs.
+  EXPECT_EQ(v.surface.triangles.size(), 5120u);
+  EXPECT_EQ(v.surface.positions_m.size(), 2562u);
+  EXPECT_EQ(v.surface.tex_coords.size(), 2562u);
+  ASSERT_EQ(v.embedding.bindings.size(), 2562u);
+  // The fine surface bulges past the coarse one's flat triangles: most of it is outside the
+  // tets, and none of it farther from the FEM surface than a few mm (docs/MESHING.md).
+  EXPECT_GT(v.embedding.outside_count, 0);
+  for (double d : v.embedding.surface_distance_m) EXPECT_LT(d, 0.004);
+  EXPECT_THAT(scene.notes,
+              ::testing::Contains(HasSubstr("organ_visual.obj: 2562 vertices, 5120 triangles, ")));
+}
+
+TEST(SceneTest, AVisualSurfaceNeedsAFileItCanRead) {
+  const std::string base = kValid + "[visual]\n";
+  EXPECT_THAT(LoadError(base), HasSubstr("visual.surface: missing"));
+  EXPECT_THAT(LoadError(base + "surface = \"x.obj\"\nlength_unit_m = 0.0\n"),
+              HasSubstr("visual.length_unit_m: must be > 0"));
+  EXPECT_THAT(LoadError(base + "surface = \"x.obj\"\ncolour = 1\n"), HasSubstr("colour"));
+  EXPECT_THAT(LoadError(base + "surface = \"no_such.obj\"\n"), HasSubstr("no_such.obj"));
+  // The organ's surface given in mm as if in m: 1000 times too large, far off the body.
+  const hapfem::testing::TempDir dir;
+  std::filesystem::copy_file(kConfigsDir + "/organ/organ_visual.obj", dir.path() / "v.obj");
+  EXPECT_THAT(LoadError(base + "surface = \"" + (dir.path() / "v.obj").string() +
+                        "\"\nlength_unit_m = 1000.0\n"),
+              HasSubstr("m from the FEM surface, more than a tenth of the body's size (0.4243 m "
+                        "across): is visual.length_unit_m right?"));
+}
+
 TEST(SceneTest, MeshFileIsResolvedBesideTheScene) {
   const testing::TempDir dir;
   std::string text =
@@ -285,7 +318,7 @@ INSTANTIATE_TEST_SUITE_P(
             "keeps A_j constant)"},
         ErrorCase{4, "[materials]",
                   "scene.toml:4: unknown key 'materials'; allowed at top level: boundary, damping, "
-                  "grouped_solver, groups, material, mesh, reference_solver, solver, time"}));
+                  "grouped_solver, groups, material, mesh, reference_solver, solver, time, visual"}));
 
 TEST(SceneTest, ImpossiblePartitionsNameTheirLine) {
   EXPECT_EQ(SolverError(WithLine(25, "count = 99")),
