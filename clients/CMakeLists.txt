@@ -16,6 +16,7 @@ function(hapfem_add_client_library name protocol)
     server_metrics.cc
     simulated_device.cc
     udp_socket.cc
+    visual_surface.cc
   )
   set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   target_include_directories(${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>

@@ -11,6 +11,23 @@ constexpr int64_t kMaxPollGapNs = 5 * kMs;
 constexpr int64_t kMeshRequestAgainNs = 1000 * kMs;  // no chunk at all of a requested part
 constexpr uint32_t kMaxMeshElements = 10'000'000;
 
+// The parts of the object's mesh and how many elements each has, RestPositions first.
+std::vector<std::pair<wire::MeshPart, uint32_t>> MeshParts(const protocol::ObjectSummary& o) {
+  std::vector<std::pair<wire::MeshPart, uint32_t>> parts = {
+      {wire::MeshPart::RestPositions, o.vertex_count},
+      {wire::MeshPart::Triangles, o.triangle_count}};
+  if (o.frame_layout == wire::FrameLayout::BoundNodes) {
+    parts.emplace_back(wire::MeshPart::VisualTriangles, o.visual_triangle_count);
+    parts.emplace_back(wire::MeshPart::VisualBinding, o.visual_vertex_count);
+  }
+  if (o.visual_vertex_count > 0)
+    parts.emplace_back(wire::MeshPart::VisualNormals, o.visual_vertex_count);
+  if (o.visual_tex_coords)
+    parts.emplace_back(wire::MeshPart::VisualTexCoords, o.visual_vertex_count);
+  for (auto& [part, elements] : parts) elements = std::min(elements, kMaxMeshElements);
+  return parts;
+}
+
 }  // namespace
 
 const char* ToString(ConnectionState state) {
@@ -251,9 +268,9 @@ void Connection::OnHandshake(const protocol::Datagram& d, int64_t now_ns) {
     SetState(ConnectionState::kConnected);
     ack_owed_ = true;
     if (settings_.fetch_mesh) {
-      rest_part_ = std::make_unique<protocol::MeshPartAssembler>(o.vertex_count);
-      triangle_part_ = std::make_unique<protocol::MeshPartAssembler>(o.triangle_count);
-      for (wire::MeshPart part : {wire::MeshPart::RestPositions, wire::MeshPart::Triangles}) {
+      for (auto& part : parts_) part.reset();
+      for (const auto& [part, elements] : MeshParts(o)) {
+        parts_[static_cast<int>(part)] = std::make_unique<protocol::MeshPartAssembler>(elements);
         out_.message = protocol::MeshRequest{o.object_id, part};
         SendReliable(now_ns);
       }
@@ -326,30 +343,45 @@ void Connection::OnStream(const protocol::Datagram& d, int64_t now_ns) {
 }
 
 void Connection::OnMeshChunk(const protocol::MeshChunk& chunk, int64_t now_ns) {
-  if (!rest_part_ || !welcome_ || chunk.object_id != welcome_->object.object_id) return;
-  protocol::MeshPartAssembler& part =
-      chunk.part == wire::MeshPart::RestPositions ? *rest_part_ : *triangle_part_;
-  part.Apply(chunk);
+  if (!welcome_ || chunk.object_id != welcome_->object.object_id) return;
+  const std::unique_ptr<protocol::MeshPartAssembler>& target = parts_[static_cast<int>(chunk.part)];
+  if (!target) return;  // a part not asked for
+  target->Apply(chunk);
   last_mesh_chunk_ns_ = now_ns;
-  if (!rest_part_->complete() || !triangle_part_->complete() ||
-      rest_part_->mesh_version() != triangle_part_->mesh_version())
-    return;
-  if (mesh_ && mesh_->mesh_version == rest_part_->mesh_version()) return;
+  const uint32_t version = parts_[0]->mesh_version();
+  for (const auto& part : parts_)
+    if (part && (!part->complete() || part->mesh_version() != version)) return;
+  if (mesh_ && mesh_->mesh_version == version) return;
   SurfaceMesh& m = mesh_.emplace();
-  m.mesh_version = rest_part_->mesh_version();
-  m.rest_positions_m.assign(rest_part_->positions().begin(), rest_part_->positions().end());
-  m.triangles.assign(triangle_part_->indices().begin(), triangle_part_->indices().end());
+  const auto copy = [](auto from, auto* to) { to->assign(from.begin(), from.end()); };
+  const auto part = [&](wire::MeshPart p) -> const protocol::MeshPartAssembler* {
+    return parts_[static_cast<int>(p)].get();
+  };
+  m.mesh_version = version;
+  m.frame_layout = welcome_->object.frame_layout;
+  copy(part(wire::MeshPart::RestPositions)->positions(), &m.rest_positions_m);
+  copy(part(wire::MeshPart::Triangles)->indices(), &m.triangles);
+  if (const auto* p = part(wire::MeshPart::VisualTriangles))
+    copy(p->indices(), &m.visual_triangles);
+  if (const auto* p = part(wire::MeshPart::VisualBinding)) {
+    copy(p->indices(), &m.binding_indices);
+    copy(p->values(), &m.binding_weights);
+  }
+  if (const auto* p = part(wire::MeshPart::VisualNormals)) copy(p->values(), &m.visual_normals);
+  if (const auto* p = part(wire::MeshPart::VisualTexCoords))
+    copy(p->values(), &m.visual_tex_coords);
   if (events_.on_mesh) events_.on_mesh(m);
 }
 
 void Connection::RequestMissingChunks(int64_t now_ns) {
-  if (!rest_part_ || mesh_) return;
+  if (!parts_[0] || mesh_) return;
   // Missing chunks are asked for after the time a reliable datagram waits for its ack.
   if (now_ns - last_mesh_chunk_ns_ < RetransmitTimeoutNs()) return;
   bool asked = false;
-  for (wire::MeshPart p : {wire::MeshPart::RestPositions, wire::MeshPart::Triangles}) {
-    const protocol::MeshPartAssembler& part =
-        p == wire::MeshPart::RestPositions ? *rest_part_ : *triangle_part_;
+  for (int index = 0; index < protocol::kMeshPartCount; ++index) {
+    if (!parts_[index]) continue;
+    const wire::MeshPart p = static_cast<wire::MeshPart>(index);
+    const protocol::MeshPartAssembler& part = *parts_[index];
     if (part.complete()) continue;
     if (!part.started()) {
       // Nothing of this part yet: ask for it again after a while (the request is reliable,

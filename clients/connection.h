@@ -32,7 +32,8 @@ struct ConnectionSettings {
   wire::DeviceLimits device_limits{3.3f, 400.0f, 2.0f};
   /// Requested streams (the Welcome says what was granted).
   std::vector<wire::StreamRate> streams;
-  /// Download the surface mesh (rest positions and triangles) after the Welcome.
+  /// Download the mesh (rest positions, triangles and the visual surface's parts) after the
+  /// Welcome.
   bool fetch_mesh = false;
   int hello_interval_ms = 250;
   int hello_attempts = 20;
@@ -70,12 +71,19 @@ struct ContactSample {
   uint32_t sequence = 0;   // its Contact-channel sequence
 };
 
-/// The surface mesh: rest positions (3 floats per vertex, m) and triangles (3 indices each,
-/// counter-clockwise seen from outside).
+/// The mesh: the frame vertices at rest (3 floats per vertex, m) and the surface triangles (3
+/// indices each, counter-clockwise seen from outside); and the visual surface's parts, when the
+/// scene has one (docs/PROTOCOL.md section 6; visual_surface.h rebuilds it from the frames).
 struct SurfaceMesh {
   uint32_t mesh_version = 0;
   std::vector<float> rest_positions_m;
   std::vector<uint32_t> triangles;
+  wire::FrameLayout frame_layout = wire::FrameLayout::Surface;
+  std::vector<uint32_t> visual_triangles;  // BoundNodes: 3 visual-vertex indices each
+  std::vector<uint32_t> binding_indices;   // BoundNodes: 4 frame vertices per visual vertex
+  std::vector<float> binding_weights;      // BoundNodes: their 4 weights
+  std::vector<float> visual_normals;       // 3 per visual vertex, unit, at rest
+  std::vector<float> visual_tex_coords;    // 2 per visual vertex; empty when the scene has none
 };
 
 /// Datagrams of one server-to-client channel: counted, lost (gaps in the sequence) and
@@ -248,7 +256,8 @@ class Connection {
   uint32_t newest_answered_pose_ = 0;
 
   // Mesh and frames.
-  std::unique_ptr<protocol::MeshPartAssembler> rest_part_, triangle_part_;
+  // The parts this object has (MeshParts), by wire::MeshPart; null for the others.
+  std::array<std::unique_ptr<protocol::MeshPartAssembler>, protocol::kMeshPartCount> parts_;
   int64_t last_mesh_chunk_ns_ = 0;
   std::optional<SurfaceMesh> mesh_;
   std::unique_ptr<protocol::VertexFrameAssembler> frames_;

@@ -73,7 +73,7 @@ install(FILES clients/client.h clients/connection.h clients/contact_renderer.h
               clients/device_bridge.h clients/haptic_device.h clients/mapped_device.h
               clients/probe_motion.h
               clients/server_metrics.h clients/simulated_device.h clients/statistics.h
-              clients/udp_socket.h
+              clients/udp_socket.h clients/visual_surface.h
         DESTINATION ${HAPFEM_INSTALL_INCLUDEDIR}/clients COMPONENT dev)
 install(FILES protocol/chunking.h protocol/clock_sync.h protocol/codec.h
               protocol/control_channel.h protocol/datagram_gate.h protocol/messages.h

@@ -73,23 +73,44 @@ Range FillMeshChunkHeader(wire::MeshPart part, int total, int per_chunk, int ind
   out->chunk_count = static_cast<uint16_t>(ChunkCount(total, per_chunk));
   out->positions_m.Clear();
   out->indices.Clear();
+  out->values.Clear();
   return r;
 }
 
 }  // namespace
 
-void FillRestPositionChunk(std::span<const float> positions, int index, MeshChunk* out) {
-  const Range r =
-      FillMeshChunkHeader(wire::MeshPart::RestPositions, static_cast<int>(positions.size() / 3),
-                          kRestVerticesPerChunk, index, out);
-  out->positions_m.Assign(positions.subspan(3 * r.first, 3 * r.count));
+MeshPartShape ShapeOf(wire::MeshPart part) {
+  switch (part) {
+    case wire::MeshPart::RestPositions:
+      return {3, 0, 0, 80};
+    case wire::MeshPart::Triangles:
+      return {0, 3, 0, 80};
+    case wire::MeshPart::VisualTriangles:
+      return {0, 3, 0, 80};
+    case wire::MeshPart::VisualBinding:
+      return {0, 4, 4, 30};
+    case wire::MeshPart::VisualNormals:
+      return {0, 0, 3, 80};
+    case wire::MeshPart::VisualTexCoords:
+      return {0, 0, 2, 120};
+  }
+  return {};
 }
 
-void FillTriangleChunk(std::span<const uint32_t> indices, int index, MeshChunk* out) {
-  const Range r =
-      FillMeshChunkHeader(wire::MeshPart::Triangles, static_cast<int>(indices.size() / 3),
-                          kTrianglesPerChunk, index, out);
-  out->indices.Assign(indices.subspan(3 * r.first, 3 * r.count));
+int ElementCount(wire::MeshPart part, const MeshPartData& data) {
+  const MeshPartShape shape = ShapeOf(part);
+  if (shape.positions > 0) return static_cast<int>(data.positions.size() / shape.positions);
+  if (shape.indices > 0) return static_cast<int>(data.indices.size() / shape.indices);
+  return static_cast<int>(data.values.size() / shape.values);
+}
+
+void FillMeshChunk(wire::MeshPart part, const MeshPartData& data, int index, MeshChunk* out) {
+  const MeshPartShape shape = ShapeOf(part);
+  const Range r = FillMeshChunkHeader(part, ElementCount(part, data), shape.per_chunk, index, out);
+  out->positions_m.Assign(
+      data.positions.subspan(shape.positions * r.first, shape.positions * r.count));
+  out->indices.Assign(data.indices.subspan(shape.indices * r.first, shape.indices * r.count));
+  out->values.Assign(data.values.subspan(shape.values * r.first, shape.values * r.count));
 }
 
 VertexFrameAssembler::VertexFrameAssembler(uint32_t vertex_count)
@@ -143,21 +164,23 @@ ChunkResult MeshPartAssembler::Apply(const MeshChunk& c) {
     chunk_count_ = c.chunk_count;
     received_count_ = 0;
     received_.assign(chunk_count_, 0);
-    positions_.assign(part_ == wire::MeshPart::RestPositions ? 3 * size_t{total_count_} : 0, 0.0f);
-    indices_.assign(part_ == wire::MeshPart::Triangles ? 3 * size_t{total_count_} : 0, 0);
+    const MeshPartShape shape = ShapeOf(part_);
+    positions_.assign(shape.positions * size_t{total_count_}, 0.0f);
+    indices_.assign(shape.indices * size_t{total_count_}, 0);
+    values_.assign(shape.values * size_t{total_count_}, 0.0f);
   }
-  const int per =
-      part_ == wire::MeshPart::RestPositions ? kRestVerticesPerChunk : kTrianglesPerChunk;
-  const Range r = ChunkRange(static_cast<int>(total_count_), per, c.chunk_index);
+  const MeshPartShape shape = ShapeOf(part_);
+  const Range r = ChunkRange(static_cast<int>(total_count_), shape.per_chunk, c.chunk_index);
   if (c.part != part_ || c.total_count != total_count_ || c.chunk_count != chunk_count_ ||
-      c.chunk_index >= chunk_count_ || c.first_index != r.first || c.count != r.count)
+      c.chunk_index >= chunk_count_ || c.first_index != r.first || c.count != r.count ||
+      c.positions_m.size() != shape.positions * r.count ||
+      c.indices.size() != shape.indices * r.count || c.values.size() != shape.values * r.count)
     return ChunkResult::kMismatch;
   if (received_[c.chunk_index]) return ChunkResult::kDuplicate;
-  if (part_ == wire::MeshPart::RestPositions) {
-    std::copy(c.positions_m.begin(), c.positions_m.end(), positions_.begin() + 3 * r.first);
-  } else {
-    std::copy(c.indices.begin(), c.indices.end(), indices_.begin() + 3 * r.first);
-  }
+  std::copy(c.positions_m.begin(), c.positions_m.end(),
+            positions_.begin() + shape.positions * r.first);
+  std::copy(c.indices.begin(), c.indices.end(), indices_.begin() + shape.indices * r.first);
+  std::copy(c.values.begin(), c.values.end(), values_.begin() + shape.values * r.first);
   received_[c.chunk_index] = 1;
   ++received_count_;
   return ChunkResult::kApplied;

@@ -8,8 +8,8 @@
 // an older chunk never overwrites a newer one (reordering), a repeated one is a duplicate, and
 // a newer frame simply replaces an incomplete older one range by range.
 //
-// Mesh parts (rest positions, triangles): every chunk is needed; the assembler reports the
-// missing chunk indices for a MissingChunks request (selective repeat).
+// Mesh parts (rest positions, triangles, the visual surface): every chunk is needed; the assembler
+// reports the missing chunk indices for a MissingChunks request (selective repeat).
 
 #include <cstdint>
 #include <span>
@@ -23,11 +23,18 @@ namespace hapfem::protocol {
 // (SchemaTest measures 82 float and 164 quantized vertices as the most that fit).
 inline constexpr int kFloatVerticesPerChunk = 80;
 inline constexpr int kQuantizedVerticesPerChunk = 160;
-inline constexpr int kRestVerticesPerChunk = 80;
-inline constexpr int kTrianglesPerChunk = 80;
 static_assert(3 * kFloatVerticesPerChunk <= kMaxChunkFloats);
 static_assert(3 * kQuantizedVerticesPerChunk <= kMaxChunkQuantized);
-static_assert(3 * kTrianglesPerChunk <= kMaxChunkIndices);
+
+/// What one element of a mesh part is in its chunks (docs/PROTOCOL.md section 6): so many
+/// floats in positions_m, indices and floats in values, and how many elements a chunk holds
+/// (at most 960 bytes of them).
+struct MeshPartShape {
+  uint32_t positions = 0, indices = 0, values = 0;
+  int per_chunk = 0;
+};
+inline constexpr int kMeshPartCount = static_cast<int>(wire::MeshPart::MAX) + 1;
+MeshPartShape ShapeOf(wire::MeshPart part);
 
 int VerticesPerChunk(wire::VertexEncoding encoding);
 /// Chunks of a part or frame of `count` elements, `per_chunk` each.
@@ -43,9 +50,16 @@ float Dequantize(uint16_t q, float lo, float hi);
 void FillVertexFrameChunk(std::span<const float> positions, wire::VertexEncoding encoding,
                           const wire::Bounds& bounds, int index, VertexFrameChunk* out);
 
-/// Chunk `index` of a mesh part: rest positions (3 floats per vertex) or triangles (3 indices).
-void FillRestPositionChunk(std::span<const float> positions, int index, MeshChunk* out);
-void FillTriangleChunk(std::span<const uint32_t> indices, int index, MeshChunk* out);
+/// A whole mesh part: ShapeOf(part) of each per element (the others empty).
+struct MeshPartData {
+  std::span<const float> positions = {};
+  std::span<const uint32_t> indices = {};
+  std::span<const float> values = {};
+};
+/// Elements of a part (from whichever array its shape uses).
+int ElementCount(wire::MeshPart part, const MeshPartData& data);
+/// Chunk `index` of a mesh part. `out`'s ids (object, mesh version) are set by the caller.
+void FillMeshChunk(wire::MeshPart part, const MeshPartData& data, int index, MeshChunk* out);
 
 enum class ChunkResult : uint8_t {
   kApplied,
@@ -94,9 +108,10 @@ class MeshPartAssembler {
   uint32_t mesh_version() const { return mesh_version_; }
   /// Indices of chunks not received yet, ascending, as many as fit.
   void Missing(BoundedVector<uint16_t, kMaxMissingChunks>* out) const;
-  /// The part: 3 floats per vertex (rest positions) or 3 indices per triangle.
+  /// The part, as ShapeOf(its part) says.
   std::span<const float> positions() const { return positions_; }
   std::span<const uint32_t> indices() const { return indices_; }
+  std::span<const float> values() const { return values_; }
 
  private:
   uint32_t max_elements_;
@@ -108,6 +123,7 @@ class MeshPartAssembler {
   std::vector<uint8_t> received_;
   std::vector<float> positions_;
   std::vector<uint32_t> indices_;
+  std::vector<float> values_;
 };
 
 }  // namespace hapfem::protocol

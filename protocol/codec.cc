@@ -5,6 +5,8 @@
 #include <tuple>
 #include <type_traits>
 
+#include "protocol/chunking.h"
+
 namespace hapfem::protocol {
 namespace {
 
@@ -130,9 +132,14 @@ const char* Read(const w::Welcome& in, Welcome* out) {
   if (!ReadStructs(in.granted(), &out->granted)) return "welcome.granted";
   out->object = {};
   if (const w::ObjectSummary* o = in.object()) {
-    out->object = {o->object_id(),      o->mesh_version(), o->vertex_count(),
-                   o->triangle_count(), o->tet_count(),    Or(o->rest_bounds())};
+    out->object = {o->object_id(),        o->mesh_version(),        o->vertex_count(),
+                   o->triangle_count(),   o->tet_count(),           Or(o->rest_bounds()),
+                   o->frame_layout(),     o->visual_vertex_count(), o->visual_triangle_count(),
+                   o->visual_tex_coords()};
     if (!Valid(out->object.rest_bounds)) return "welcome.object.rest_bounds";
+    if (!InRange(o->frame_layout())) return "welcome.object.frame_layout";
+    if ((o->frame_layout() == w::FrameLayout::Surface) != (o->visual_vertex_count() == 0))
+      return "welcome.object.visual_vertex_count";
   }
   out->ping_interval_ms = in.ping_interval_ms();
   out->warn_after_ms = in.warn_after_ms();
@@ -186,17 +193,21 @@ const char* Read(const w::MeshChunk& in, MeshChunk* out) {
   out->chunk_count = in.chunk_count();
   if (out->chunk_index >= out->chunk_count) return "mesh_chunk.chunk_index";
   if (uint64_t{out->first_index} + out->count > out->total_count) return "mesh_chunk.count";
-  if (out->part == w::MeshPart::RestPositions) {
-    if (!ReadVector(in.positions_m(), &out->positions_m) ||
-        out->positions_m.size() != 3u * out->count || in.indices())
-      return "mesh_chunk.positions_m";
-    for (float v : out->positions_m)
-      if (!Finite(v)) return "mesh_chunk.positions_m";
-  } else {
-    if (!ReadVector(in.indices(), &out->indices) || out->indices.size() != 3u * out->count ||
-        in.positions_m())
-      return "mesh_chunk.indices";
-  }
+  // Each array as the part's shape says (absent where it says none), finite floats.
+  const MeshPartShape shape = ShapeOf(out->part);
+  if (!ReadVector(in.positions_m(), &out->positions_m) ||
+      out->positions_m.size() != size_t{shape.positions} * out->count)
+    return "mesh_chunk.positions_m";
+  if (!ReadVector(in.indices(), &out->indices) ||
+      out->indices.size() != size_t{shape.indices} * out->count)
+    return "mesh_chunk.indices";
+  if (!ReadVector(in.values(), &out->values) ||
+      out->values.size() != size_t{shape.values} * out->count)
+    return "mesh_chunk.values";
+  for (float v : out->positions_m)
+    if (!Finite(v)) return "mesh_chunk.positions_m";
+  for (float v : out->values)
+    if (!Finite(v)) return "mesh_chunk.values";
   return nullptr;
 }
 const char* Read(const w::MissingChunks& in, MissingChunks* out) {
@@ -389,8 +400,9 @@ flatbuffers::Offset<w::Connect> Write(Builder& b, const Connect& m) {
 flatbuffers::Offset<w::Welcome> Write(Builder& b, const Welcome& m) {
   const auto granted = StructItems(b, m.granted);
   const ObjectSummary& o = m.object;
-  const auto object = w::CreateObjectSummary(b, o.object_id, o.mesh_version, o.vertex_count,
-                                             o.triangle_count, o.tet_count, &o.rest_bounds);
+  const auto object = w::CreateObjectSummary(
+      b, o.object_id, o.mesh_version, o.vertex_count, o.triangle_count, o.tet_count, &o.rest_bounds,
+      o.frame_layout, o.visual_vertex_count, o.visual_triangle_count, o.visual_tex_coords);
   const auto name = Text(b, m.server_name);
   const auto key = m.public_key.empty() ? 0 : Items(b, m.public_key);
   const auto tool =
@@ -412,8 +424,9 @@ flatbuffers::Offset<w::MeshRequest> Write(Builder& b, const MeshRequest& m) {
 flatbuffers::Offset<w::MeshChunk> Write(Builder& b, const MeshChunk& m) {
   const auto positions = ItemsIfAny(b, m.positions_m);
   const auto indices = ItemsIfAny(b, m.indices);
+  const auto values = ItemsIfAny(b, m.values);
   return w::CreateMeshChunk(b, m.object_id, m.mesh_version, m.part, m.total_count, m.first_index,
-                            m.count, m.chunk_index, m.chunk_count, positions, indices);
+                            m.count, m.chunk_index, m.chunk_count, positions, indices, values);
 }
 flatbuffers::Offset<w::MissingChunks> Write(Builder& b, const MissingChunks& m) {
   return w::CreateMissingChunks(b, m.object_id, m.mesh_version, m.part, Items(b, m.chunk_indices));

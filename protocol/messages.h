@@ -113,6 +113,10 @@ struct Connect {
 struct ObjectSummary {
   uint32_t object_id = 0, mesh_version = 0, vertex_count = 0, triangle_count = 0, tet_count = 0;
   wire::Bounds rest_bounds;
+  // The visual surface (appended; absent from an older server: Surface, none).
+  wire::FrameLayout frame_layout = wire::FrameLayout::Surface;
+  uint32_t visual_vertex_count = 0, visual_triangle_count = 0;
+  bool visual_tex_coords = false;
 };
 struct ToolGeometry {
   wire::ToolShape shape = wire::ToolShape::Sphere;
@@ -148,7 +152,8 @@ struct MeshChunk {
   uint32_t total_count = 0, first_index = 0;
   uint16_t count = 0, chunk_index = 0, chunk_count = 0;
   BoundedVector<float, kMaxChunkFloats> positions_m;  // RestPositions
-  BoundedVector<uint32_t, kMaxChunkIndices> indices;  // Triangles
+  BoundedVector<uint32_t, kMaxChunkIndices> indices;  // Triangles, VisualTriangles, VisualBinding
+  BoundedVector<float, kMaxChunkFloats> values;  // VisualBinding, VisualNormals, VisualTexCoords
 };
 struct MissingChunks {
   uint32_t object_id = 0, mesh_version = 0;

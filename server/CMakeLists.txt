@@ -20,6 +20,7 @@ add_library(hapfem_server STATIC
   cookie_jar.cc
   daemon_config.cc
   fixed_rate_loop.cc
+  frame_layout.cc
   force_guard.cc
   handshake_gate.cc
   http_server.cc

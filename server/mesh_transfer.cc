@@ -5,7 +5,7 @@
 namespace hapfem::server {
 
 void MeshTransfer::Forget(uint32_t new_mesh_version) {
-  for (int p = 0; p < 2; ++p) {
+  for (int p = 0; p < kParts; ++p) {
     pending_[p].clear();
     pending_count_[p] = 0;
     cursor_[p] = 0;
@@ -39,15 +39,20 @@ int MeshTransfer::Missing(uint32_t mesh_version, wire::MeshPart part,
   return queued;
 }
 
+size_t MeshTransfer::pending() const {
+  size_t n = 0;
+  for (size_t count : pending_count_) n += count;
+  return n;
+}
+
 std::optional<MeshTransfer::Chunk> MeshTransfer::Take() {
-  for (int p = 0; p < 2; ++p) {
+  for (int p = 0; p < kParts; ++p) {
     if (pending_count_[p] == 0) continue;
     std::vector<uint8_t>& flags = pending_[p];
     while (!flags[cursor_[p]]) ++cursor_[p];  // a pending chunk is at or past the cursor
     flags[cursor_[p]] = 0;
     --pending_count_[p];
-    return Chunk{p == 0 ? wire::MeshPart::RestPositions : wire::MeshPart::Triangles,
-                 static_cast<int>(cursor_[p]++)};
+    return Chunk{static_cast<wire::MeshPart>(p), static_cast<int>(cursor_[p]++)};
   }
   return std::nullopt;
 }

@@ -1,10 +1,10 @@
 #pragma once
-// One session's download of the surface mesh (docs/PROTOCOL.md section 7): for each part
-// (RestPositions, Triangles), which chunks are still to be sent. A MeshRequest queues every
-// chunk of its part unless that part is already on its way (one transfer per part and session:
-// repeating the request costs nothing); MissingChunks queues again the ones that did not arrive;
-// a new mesh version drops what was queued for the old one. Network thread only; Request
-// allocates (once per part and mesh), Take and Missing do not.
+// One session's download of the mesh (docs/PROTOCOL.md section 6): for each part
+// (RestPositions, Triangles and the visual surface's), which chunks are still to be sent. A
+// MeshRequest queues every chunk of its part unless that part is already on its way (one transfer
+// per part and session: repeating the request costs nothing); MissingChunks queues again the ones
+// that did not arrive; a new mesh version drops what was queued for the old one. Network thread
+// only; Request allocates (once per part and mesh), Take and Missing do not.
 
 #include <array>
 #include <cstdint>
@@ -12,6 +12,7 @@
 #include <span>
 #include <vector>
 
+#include "protocol/chunking.h"
 #include "protocol/messages.h"
 
 namespace hapfem::server {
@@ -33,21 +34,20 @@ class MeshTransfer {
   /// The chunks `indices` of `part` again, if the transfer is of `mesh_version` (indices past
   /// the part are ignored). @returns how many were queued again.
   int Missing(uint32_t mesh_version, wire::MeshPart part, std::span<const uint16_t> indices);
-  /// The next chunk to send (RestPositions before Triangles, in index order), taken from the
-  /// queue; nothing if none is left.
+  /// The next chunk to send (parts in their wire order, RestPositions first; chunks in index
+  /// order), taken from the queue; nothing if none is left.
   std::optional<Chunk> Take();
-  /// Chunks still to send, both parts.
-  size_t pending() const { return pending_count_[0] + pending_count_[1]; }
+  /// Chunks still to send, every part.
+  size_t pending() const;
 
  private:
-  static int PartIndex(wire::MeshPart part) {
-    return part == wire::MeshPart::RestPositions ? 0 : 1;
-  }
+  static constexpr int kParts = protocol::kMeshPartCount;
+  static int PartIndex(wire::MeshPart part) { return static_cast<int>(part); }
 
   uint32_t mesh_version_ = 0;
-  std::array<std::vector<uint8_t>, 2> pending_;  // one flag per chunk, by part
-  std::array<size_t, 2> pending_count_{};
-  std::array<size_t, 2> cursor_{};  // no pending chunk of the part is below it
+  std::array<std::vector<uint8_t>, kParts> pending_;  // one flag per chunk, by part
+  std::array<size_t, kParts> pending_count_{};
+  std::array<size_t, kParts> cursor_{};  // no pending chunk of the part is below it
 };
 
 }  // namespace hapfem::server

@@ -1,7 +1,7 @@
 #pragma once
-// What a loaded scene is, fixed when it is built: its config and FEM model, the surface viewers
-// are sent (the surface vertices' nodes and rest positions, the triangles, the object summary),
-// its group count and a line for the log. Immutable: any thread reads it; the network thread
+// What a loaded scene is, fixed when it is built: its config and FEM model, what viewers are
+// sent (the frames' layout and vertices, the mesh parts, the object summary), its group count
+// and a line for the log. Immutable: any thread reads it; the network thread
 // does while the simulation thread steps the scene's state (SceneRuntime).
 
 #include <cstdint>
@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "protocol/messages.h"
+#include "server/frame_layout.h"
 #include "solver/fem_model.h"
 #include "solver/io/scene.h"
 
@@ -25,12 +26,8 @@ class SceneModel {
   const io::Scene& scene() const { return scene_; }
   const FemModel& fem() const { return *scene_.model; }
   const protocol::ObjectSummary& summary() const { return summary_; }
-  /// The node of each surface vertex.
-  const std::vector<int>& surface_nodes() const { return surface_nodes_; }
-  /// Surface vertices (the nodes on the boundary) at rest, 3 floats each, m.
-  const std::vector<float>& rest_positions_m() const { return rest_positions_; }
-  /// Surface triangles in surface-vertex indices, 3 each, counter-clockwise seen from outside.
-  const std::vector<uint32_t>& triangles() const { return triangles_; }
+  /// What the frames' vertices are and the mesh parts viewers are sent (frame_layout.h).
+  const FrameLayoutPlan& frames() const { return frames_; }
   int num_groups() const { return num_groups_; }
   /// A line for the log: size, groups, and how the group count was chosen.
   const std::string& description() const { return description_; }
@@ -38,9 +35,7 @@ class SceneModel {
  private:
   io::Scene scene_;
   int num_groups_;
-  std::vector<int> surface_nodes_;
-  std::vector<float> rest_positions_;
-  std::vector<uint32_t> triangles_;
+  FrameLayoutPlan frames_;
   protocol::ObjectSummary summary_;
   std::string description_;
 };

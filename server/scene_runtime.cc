@@ -38,7 +38,7 @@ SceneRuntime::SceneRuntime(Built built, io::Scene&& scene, const ContactSettings
     : model_(std::move(scene), built.solver->num_groups(), built.choice, mesh_version),
       solver_(std::move(built.solver)),
       state_(RestState(model_.fem())),
-      frames_(EmptyFrame(model_.surface_nodes().size())) {
+      frames_(EmptyFrame(model_.frames().frame_vertex_count())) {
   ContactSettings settings = contact;
   settings.max_probes = kMaxProbes;
   contact_ = std::make_unique<ProxyContact>(&model_.fem(), solver_.get(), settings);
@@ -51,14 +51,22 @@ void SceneRuntime::PublishSurface(int64_t tick) {
   f.tick = tick;
   Eigen::Vector3f lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::max());
   Eigen::Vector3f hi = -lo;
-  const std::vector<int>& nodes = model_.surface_nodes();
-  for (size_t v = 0; v < nodes.size(); ++v) {
-    const Eigen::Vector3f p = NodeOf(state_.positions_m, nodes[v]).cast<float>();
+  const FrameLayoutPlan& plan = model_.frames();
+  const auto put = [&](size_t v, const Eigen::Vector3f& p) {
     f.positions_m[3 * v] = p.x();
     f.positions_m[3 * v + 1] = p.y();
     f.positions_m[3 * v + 2] = p.z();
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
+  };
+  for (size_t v = 0; v < plan.frame_nodes.size(); ++v)
+    put(v, NodeOf(state_.positions_m, plan.frame_nodes[v]).cast<float>());
+  for (size_t v = 0; v < plan.stencils.size(); ++v) {  // the VisualVertices layout
+    const FrameStencil& st = plan.stencils[v];
+    Eigen::Vector3f p = Eigen::Vector3f::Zero();
+    for (int k = 0; k < 4; ++k)
+      p += st.weights[k] * NodeOf(state_.positions_m, st.nodes[k]).cast<float>();
+    put(v, p);
   }
   f.bounds = wire::Bounds({lo.x(), lo.y(), lo.z()}, {hi.x(), hi.y(), hi.z()});
   frames_.Publish();

@@ -526,11 +526,10 @@ void SessionManager::OnProbePose(Session* s, const protocol::ProbePose& pose, in
 }
 
 void SessionManager::OnMeshRequest(Session* s, wire::MeshPart part) {
-  const protocol::ObjectSummary& o = scene_->summary();
-  const bool rest = part == wire::MeshPart::RestPositions;
-  const int count = rest ? static_cast<int>(o.vertex_count) : static_cast<int>(o.triangle_count);
-  const int per = rest ? protocol::kRestVerticesPerChunk : protocol::kTrianglesPerChunk;
-  s->mesh.Request(o.mesh_version, part, protocol::ChunkCount(count, per));
+  // A part the scene does not have (a visual part without a visual surface) has no chunk.
+  const int count = protocol::ElementCount(part, scene_->frames().Part(part));
+  s->mesh.Request(scene_->summary().mesh_version, part,
+                  protocol::ChunkCount(count, protocol::ShapeOf(part).per_chunk));
 }
 
 void SessionManager::OnMissingChunks(Session* s, const protocol::MissingChunks& m) {

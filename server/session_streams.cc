@@ -269,11 +269,7 @@ void SessionManager::SendMeshChunks(Session* s, int64_t now_ns) {
     auto& c = Compose<protocol::MeshChunk>();
     c.object_id = scene_->summary().object_id;
     c.mesh_version = scene_->summary().mesh_version;
-    if (chunk->part == wire::MeshPart::RestPositions) {
-      protocol::FillRestPositionChunk(scene_->rest_positions_m(), chunk->index, &c);
-    } else {
-      protocol::FillTriangleChunk(scene_->triangles(), chunk->index, &c);
-    }
+    protocol::FillMeshChunk(chunk->part, scene_->frames().Part(chunk->part), chunk->index, &c);
     Transmit(s, wire::Channel::Mesh, now_ns);
     s->bulk_budget.Spend(s->counters.bytes_out - bytes_before);
   }

@@ -9,12 +9,14 @@
 #include <cstring>
 #include <exception>
 #include <memory>
+#include <optional>
 #include <string>
 #include <thread>
 
 #include "clients/c_api/event_queue.h"
 #include "clients/client.h"
 #include "clients/contact_renderer.h"
+#include "clients/visual_surface.h"
 
 struct hapfem_session {
   explicit hapfem_session(uint32_t mask) : event_mask(mask) {}
@@ -26,6 +28,11 @@ struct hapfem_session {
   // client's callbacks only, under its lock.
   int reported_state = HAPFEM_STATE_CONNECTING;
   std::atomic<bool> grasp{false};  // hapfem_set_grasp: sent with every pose
+  // hapfem_get_visual_frame's: the visual surface of the mesh (built at the first call after
+  // the mesh came) and the frame it is rebuilt from; one thread at a time.
+  std::optional<hapfem::client::VisualSurface> visual;
+  uint32_t visual_mesh_version = 0;
+  std::vector<float> visual_frame;
   std::unique_ptr<hapfem::client::Client> client;
 };
 
@@ -439,6 +446,69 @@ int hapfem_get_frame(hapfem_session* session, float* positions_m, size_t max_ver
     if (!frame) return Fail(HAPFEM_E_NONE_YET, "no complete vertex frame yet");
     if (floats > buffer.size())
       return Fail(HAPFEM_E_TOO_SMALL, "hapfem_get_frame: the buffer is smaller than the frame");
+    *frame_id = frame->frame_id;
+    return HAPFEM_OK;
+  });
+}
+
+int hapfem_get_visual_mesh(hapfem_session* session, uint32_t* triangles, size_t max_triangles,
+                           float* tex_coords, size_t max_vertices, size_t* vertex_count,
+                           size_t* triangle_count, int* has_tex_coords) {
+  if (session == nullptr || vertex_count == nullptr || triangle_count == nullptr ||
+      has_tex_coords == nullptr)
+    return Fail(HAPFEM_E_ARGUMENT, "hapfem_get_visual_mesh: null session or counts");
+  return Guard([&] {
+    const std::optional<hapfem::client::SurfaceMesh> mesh = session->client->mesh();
+    if (!mesh) return Fail(HAPFEM_E_NONE_YET, "no mesh yet (was fetch_mesh set?)");
+    std::string error;
+    const std::optional<hapfem::client::VisualSurface> visual =
+        hapfem::client::VisualSurface::FromMesh(*mesh, &error);
+    if (!visual) {
+      return Fail(HAPFEM_E_NONE_YET, error.empty()
+                                         ? "the scene has no visual surface"
+                                         : "the visual surface is inconsistent: " + error);
+    }
+    *vertex_count = visual->vertex_count();
+    *triangle_count = visual->triangles().size() / 3;
+    *has_tex_coords = !visual->tex_coords().empty();
+    if (max_triangles < *triangle_count || (*triangle_count > 0 && triangles == nullptr) ||
+        (*has_tex_coords && (max_vertices < *vertex_count || tex_coords == nullptr)))
+      return Fail(HAPFEM_E_TOO_SMALL,
+                  "hapfem_get_visual_mesh: the buffers are smaller than the visual surface");
+    std::copy(visual->triangles().begin(), visual->triangles().end(), triangles);
+    std::copy(visual->tex_coords().begin(), visual->tex_coords().end(), tex_coords);
+    return HAPFEM_OK;
+  });
+}
+
+int hapfem_get_visual_frame(hapfem_session* session, float* positions_m, float* normals,
+                            size_t max_vertices, uint32_t* frame_id) {
+  if (session == nullptr || frame_id == nullptr)
+    return Fail(HAPFEM_E_ARGUMENT, "hapfem_get_visual_frame: null session or frame id");
+  return Guard([&] {
+    if (!session->visual) {
+      const std::optional<hapfem::client::SurfaceMesh> mesh = session->client->mesh();
+      if (!mesh) return Fail(HAPFEM_E_NONE_YET, "no mesh yet (was fetch_mesh set?)");
+      session->visual = hapfem::client::VisualSurface::FromMesh(*mesh);
+      if (!session->visual) return Fail(HAPFEM_E_NONE_YET, "the scene has no visual surface");
+      session->visual_mesh_version = mesh->mesh_version;
+      session->visual_frame.assign(mesh->rest_positions_m.size(), 0.0f);
+    }
+    hapfem::client::VisualSurface& visual = *session->visual;
+    if (max_vertices < visual.vertex_count() || positions_m == nullptr || normals == nullptr)
+      return Fail(HAPFEM_E_TOO_SMALL,
+                  "hapfem_get_visual_frame: the buffers are smaller than the visual surface");
+    size_t floats = 0;
+    const std::optional<hapfem::client::FrameStamp> frame =
+        session->client->CopyFrame(session->visual_frame, &floats);
+    if (!frame) return Fail(HAPFEM_E_NONE_YET, "no complete vertex frame yet");
+    if (!visual.Update({session->visual_frame.data(), floats})) {
+      // Another mesh (a scene reload): built again from it at the next call.
+      session->visual.reset();
+      return Fail(HAPFEM_E_NONE_YET, "the mesh changed; its visual surface is on its way");
+    }
+    std::copy(visual.positions_m().begin(), visual.positions_m().end(), positions_m);
+    std::copy(visual.normals().begin(), visual.normals().end(), normals);
     *frame_id = frame->frame_id;
     return HAPFEM_OK;
   });

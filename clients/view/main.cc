@@ -42,6 +42,7 @@ struct Options {
   double probe_radius_m = 0;  // 0: the tool's radius from the server's Welcome
   double timeout_s = 10.0;
   double frame_rate_hz = 60.0;
+  bool fem_surface = false;  // the FEM's surface even when the scene has a visual one
 };
 
 // Mouse: drag to orbit, wheel to zoom.
@@ -168,11 +169,12 @@ int Run(const Options& o) {
     in->camera->distance_m *= std::pow(0.9, dy);
   });
 
-  SceneView view(*mesh);
+  SceneView view(*mesh, o.fem_surface);
   std::vector<float> positions;
   std::optional<uint32_t> shown_frame;
   std::vector<double> frame_times;  // seconds, the last second's frames
   int rendered_after_ready = 0, exit_status = 0;
+  std::chrono::steady_clock::time_point first_ready;
   auto last = std::chrono::steady_clock::now();
   const auto started = last;
   while (!glfwWindowShouldClose(window)) {
@@ -215,8 +217,13 @@ int Run(const Options& o) {
       proxies.push_back({FromWire(p.pose.position_m()), probe_radius_m, p.in_contact});
     const ClientStatus st = viewer.status();
     std::vector<std::string> text = {
-        Format("HAPFEMD %.0f HZ  SURFACE %u VERTICES  %u TRIANGLES", st.welcome->tick_rate_hz,
-               st.welcome->object.vertex_count, st.welcome->object.triangle_count),
+        view.drawing_visual()
+            ? Format("HAPFEMD %.0f HZ  VISUAL SURFACE %u VERTICES  %u TRIANGLES  FRAMES OF %u",
+                     st.welcome->tick_rate_hz, st.welcome->object.visual_vertex_count,
+                     st.welcome->object.visual_triangle_count, st.welcome->object.vertex_count)
+            : Format("HAPFEMD %.0f HZ  SURFACE %u VERTICES  %zu TRIANGLES",
+                     st.welcome->tick_rate_hz, st.welcome->object.vertex_count,
+                     view.triangle_count()),
         Format("FRAMES %.0f HZ  FRAME %u  RTT %.2f MS", static_cast<double>(frame_times.size()),
                shown_frame.value_or(0), st.smoothed_rtt_ns * 1e-6)};
     if (const std::optional<protocol::Stats> s = viewer.stats())
@@ -243,7 +250,7 @@ int Run(const Options& o) {
     if (headless) {
       const bool arrived = !probe_target || (*probe_position - *probe_target).dot(up) <= 0;
       const bool ready = shown_frame && (!prober || (probe_in_contact && arrived));
-      if (ready) ++rendered_after_ready;
+      if (ready && ++rendered_after_ready == 1) first_ready = std::chrono::steady_clock::now();
       if (rendered_after_ready >= o.frames || std::chrono::steady_clock::now() > deadline) {
         if (rendered_after_ready < o.frames) {
           std::fprintf(
@@ -263,9 +270,18 @@ int Run(const Options& o) {
           std::fprintf(stderr, "hapfem-view: %s\n", error.c_str());
           exit_status = 2;
         } else {
-          std::printf("hapfem-view: wrote %s (%d x %d), frame %u%s\n", o.screenshot.c_str(), width,
-                      height, shown_frame.value_or(0),
-                      probe_in_contact ? ", probe in contact" : "");
+          // What a display here keeps up with: frames drawn per second since the first ready one
+          // (at most --frame-rate: headless, it waits a frame's time between draws), and new
+          // vertex frames shown in the last second.
+          const double drawing_s =
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - first_ready).count();
+          std::printf(
+              "hapfem-view: wrote %s (%d x %d), frame %u%s; the %s surface, %zu "
+              "triangles; drew %.1f frames/s, showed %zu new vertex frames/s\n",
+              o.screenshot.c_str(), width, height, shown_frame.value_or(0),
+              probe_in_contact ? ", probe in contact" : "",
+              view.drawing_visual() ? "visual" : "FEM", view.triangle_count(),
+              drawing_s > 0 ? (rendered_after_ready - 1) / drawing_s : 0.0, frame_times.size());
         }
         break;
       }
@@ -300,6 +316,8 @@ int main(int argc, char** argv) {
   app.add_option("--timeout", o.timeout_s, "seconds to wait for the mesh, frames, contact (10)");
   app.add_option("--frame-rate", o.frame_rate_hz, "vertex frames asked, Hz (60)")
       ->check(CLI::Range(1.0, 240.0));
+  app.add_flag("--fem-surface", o.fem_surface,
+               "draw the FEM's surface even when the scene has a visual surface");
   CLI11_PARSE(app, argc, argv);
   try {
     return Run(o);

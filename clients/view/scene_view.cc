@@ -40,16 +40,25 @@ ViewCamera ViewCamera::Fit(const wire::Bounds& b) {
   return c;
 }
 
-SceneView::SceneView(const SurfaceMesh& mesh)
-    : triangles_(mesh.triangles),
+SceneView::SceneView(const SurfaceMesh& mesh, bool fem_surface)
+    : visual_(fem_surface ? std::nullopt : VisualSurface::FromMesh(mesh)),
+      triangles_(mesh.triangles),
+      frame_(mesh.rest_positions_m),
       positions_(mesh.rest_positions_m),
       normals_(mesh.rest_positions_m.size(), 0.0f),
       sphere_(UnitSphere(12, 24)) {
-  SetPositions(positions_);
+  if (visual_) triangles_.assign(visual_->triangles().begin(), visual_->triangles().end());
+  SetPositions(frame_);
 }
 
 void SceneView::SetPositions(std::span<const float> p) {
-  if (p.size() != positions_.size()) return;
+  if (p.size() != frame_.size()) return;
+  if (visual_) {
+    visual_->Update(p);
+    positions_.assign(visual_->positions_m().begin(), visual_->positions_m().end());
+    normals_.assign(visual_->normals().begin(), visual_->normals().end());
+    return;
+  }
   positions_.assign(p.begin(), p.end());
   std::fill(normals_.begin(), normals_.end(), 0.0f);
   const auto at = [&](uint32_t i) {

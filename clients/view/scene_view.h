@@ -1,9 +1,11 @@
 #pragma once
 // What hapfem-view draws (OpenGL 2.1 fixed function, so it runs on any driver, Mesa's
-// software one under Xvfb included): the deformed surface, shaded with per-vertex normals
-// recomputed every frame, the probes' proxies as spheres (red while in contact) and lines of
-// text in the corner.
+// software one under Xvfb included): the deformed surface - the scene's visual surface when it
+// has one (clients/visual_surface.h: the binding applied, its normals turned), else the FEM's,
+// shaded with per-vertex normals recomputed every frame -, the probes' proxies as spheres (red
+// while in contact) and lines of text in the corner.
 
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -11,6 +13,7 @@
 #include <Eigen/Core>
 
 #include "clients/connection.h"
+#include "clients/visual_surface.h"
 
 namespace hapfem::client {
 
@@ -29,17 +32,22 @@ struct ProxyDraw {
 
 class SceneView {
  public:
-  explicit SceneView(const SurfaceMesh& mesh);
-  /// Every surface vertex's position, 3 floats each (a vertex frame).
+  /// @param fem_surface draw the FEM's surface even when the mesh has a visual one.
+  explicit SceneView(const SurfaceMesh& mesh, bool fem_surface = false);
+  /// Every frame vertex's position, 3 floats each (a vertex frame).
   void SetPositions(std::span<const float> positions_m);
+  /// The triangles drawn, and whether they are the visual surface's.
+  size_t triangle_count() const { return triangles_.size() / 3; }
+  bool drawing_visual() const { return visual_.has_value(); }
   void Draw(int width, int height, const ViewCamera& camera, const std::vector<ProxyDraw>& proxies,
             const std::vector<std::string>& text) const;
 
  private:
   void DrawText(int width, int height, const std::vector<std::string>& lines) const;
 
+  std::optional<VisualSurface> visual_;
   std::vector<uint32_t> triangles_;
-  std::vector<float> positions_, normals_;
+  std::vector<float> frame_, positions_, normals_;
   std::vector<float> sphere_;  // unit sphere, triangles, 3 floats per vertex (also its normals)
 };
 

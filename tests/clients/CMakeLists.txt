@@ -4,6 +4,7 @@ add_executable(hapfem_client_tests
   device_config_test.cc
   mapped_device_test.cc
   probe_motion_test.cc
+  visual_surface_test.cc
 )
 target_link_libraries(hapfem_client_tests PRIVATE hapfem_client hapfem_device_config
                       GTest::gtest_main hapfem_warnings)
@@ -58,3 +59,9 @@ add_test(NAME hapfem_python_sealed_mode
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python_sealed.sh ${PROJECT_SOURCE_DIR}
                  $<TARGET_FILE:hapfemd> ${CMAKE_CURRENT_BINARY_DIR}/python_sealed)
 set_tests_properties(hapfem_python_sealed_mode PROPERTIES TIMEOUT 300)
+
+# The Python client rebuilds the organ's visual surface from the frames.
+add_test(NAME hapfem_python_visual_surface
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python_visual.sh ${PROJECT_SOURCE_DIR}
+                 $<TARGET_FILE:hapfemd> ${CMAKE_CURRENT_BINARY_DIR}/python_visual)
+set_tests_properties(hapfem_python_visual_surface PROPERTIES TIMEOUT 300)

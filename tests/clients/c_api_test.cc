@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <string>
 #include <thread>
 #include <vector>
@@ -22,6 +23,18 @@ namespace {
 
 using server::testing::DaemonConfigText;
 using server::testing::DaemonProcess;
+
+// A viewer session with the mesh and 30 Hz frames; null (hapfem_last_error says why) if refused.
+hapfem_session* OpenViewer(uint16_t port) {
+  hapfem_config config;
+  hapfem_config_default(&config);
+  config.port = port;
+  config.role = HAPFEM_ROLE_VIEWER;
+  config.vertex_frames_hz = 30;
+  config.fetch_mesh = 1;
+  hapfem_session* session = nullptr;
+  return hapfem_open(&config, 6000, &session) == HAPFEM_OK ? session : nullptr;
+}
 
 TEST(CApiTest, BadArgumentsAreRefusedWithAnError) {
   hapfem_session* session = reinterpret_cast<hapfem_session*>(1);
@@ -278,14 +291,8 @@ TEST(CApiTest, AViewerGetsTheMeshAFrameAndCommandResults) {
   DaemonProcess daemon(
       DaemonConfigText("[authority]\nviewer = [\"Pause\", \"Resume\", \"LoadScene\"]\n"));
   ASSERT_TRUE(daemon.running());
-  hapfem_config config;
-  hapfem_config_default(&config);
-  config.port = daemon.udp_port();
-  config.role = HAPFEM_ROLE_VIEWER;
-  config.vertex_frames_hz = 30;
-  config.fetch_mesh = 1;
-  hapfem_session* session = nullptr;
-  ASSERT_EQ(hapfem_open(&config, 6000, &session), HAPFEM_OK) << hapfem_last_error();
+  hapfem_session* session = OpenViewer(daemon.udp_port());
+  ASSERT_NE(session, nullptr) << hapfem_last_error();
   hapfem_status status;
   ASSERT_EQ(hapfem_get_status(session, &status), HAPFEM_OK);
   EXPECT_EQ(status.connected, 1);
@@ -323,6 +330,83 @@ TEST(CApiTest, AViewerGetsTheMeshAFrameAndCommandResults) {
             HAPFEM_E_REJECTED);
   EXPECT_NE(std::string(hapfem_last_error()).find("command refused"), std::string::npos)
       << hapfem_last_error();
+  hapfem_close(session);
+}
+
+TEST(CApiTest, AViewerGetsTheVisualSurfaceRebuiltFromEachFrame) {
+  DaemonProcess daemon(server::testing::OrganDaemonConfigText());
+  ASSERT_TRUE(daemon.running());
+  hapfem_session* session = OpenViewer(daemon.udp_port());
+  ASSERT_NE(session, nullptr) << hapfem_last_error();
+  size_t vertices = 0, triangles = 0;
+  int has_tex_coords = 0;
+  int result = HAPFEM_E_NONE_YET;
+  for (int i = 0; i < 500 && result == HAPFEM_E_NONE_YET; ++i) {
+    result = hapfem_get_visual_mesh(session, nullptr, 0, nullptr, 0, &vertices, &triangles,
+                                    &has_tex_coords);
+    if (result == HAPFEM_E_NONE_YET) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_EQ(result, HAPFEM_E_TOO_SMALL) << hapfem_last_error();  // the sizes, with no buffers
+  EXPECT_EQ(vertices, 2562u);
+  EXPECT_EQ(triangles, 5120u);
+  EXPECT_EQ(has_tex_coords, 1);
+  std::vector<uint32_t> indices(3 * triangles);
+  std::vector<float> uv(2 * vertices), positions(3 * vertices), normals(3 * vertices);
+  ASSERT_EQ(hapfem_get_visual_mesh(session, indices.data(), triangles, uv.data(), vertices,
+                                   &vertices, &triangles, &has_tex_coords),
+            HAPFEM_OK);
+  EXPECT_LT(*std::max_element(indices.begin(), indices.end()), vertices);
+  uint32_t frame = 0;
+  result = HAPFEM_E_NONE_YET;
+  for (int i = 0; i < 300 && result == HAPFEM_E_NONE_YET; ++i) {
+    result = hapfem_get_visual_frame(session, positions.data(), normals.data(), vertices, &frame);
+    if (result == HAPFEM_E_NONE_YET) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_EQ(result, HAPFEM_OK) << hapfem_last_error();
+  EXPECT_GT(frame, 0u);
+  // Where the body is: within 1 cm of the FEM mesh's rest box (the visual surface is within
+  // 2.6 mm of the FEM surface, the body sags about 6 mm); the normals are unit.
+  size_t frame_vertices = 0, fem_triangles = 0;
+  hapfem_get_mesh(session, nullptr, 0, nullptr, 0, &frame_vertices, &fem_triangles);
+  std::vector<float> rest(3 * frame_vertices);
+  std::vector<uint32_t> fem_indices(3 * fem_triangles);
+  ASSERT_EQ(hapfem_get_mesh(session, rest.data(), frame_vertices, fem_indices.data(), fem_triangles,
+                            &frame_vertices, &fem_triangles),
+            HAPFEM_OK);
+  for (size_t v = 0; v < vertices; ++v) {
+    for (int k = 0; k < 3; ++k) {
+      float lo = rest[k], hi = rest[k];
+      for (size_t f = 0; f < frame_vertices; ++f) {
+        lo = std::min(lo, rest[3 * f + k]);
+        hi = std::max(hi, rest[3 * f + k]);
+      }
+      EXPECT_GT(positions[3 * v + k], lo - 0.01f) << v;
+      EXPECT_LT(positions[3 * v + k], hi + 0.01f) << v;
+    }
+    const float* n = &normals[3 * v];
+    EXPECT_NEAR(std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]), 1.0f, 1e-5f) << v;
+  }
+  EXPECT_EQ(
+      hapfem_get_visual_frame(session, positions.data(), normals.data(), vertices - 1, &frame),
+      HAPFEM_E_TOO_SMALL);
+  hapfem_close(session);
+}
+
+TEST(CApiTest, AScenesWithoutAVisualSurfaceSayItHasNone) {
+  DaemonProcess daemon(DaemonConfigText(""));
+  ASSERT_TRUE(daemon.running());
+  hapfem_session* session = OpenViewer(daemon.udp_port());
+  ASSERT_NE(session, nullptr) << hapfem_last_error();
+  size_t vertices = 0, triangles = 0;
+  for (int i = 0; i < 300 && hapfem_get_mesh(session, nullptr, 0, nullptr, 0, &vertices,
+                                             &triangles) == HAPFEM_E_NONE_YET;
+       ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  int has_tex_coords = 0;
+  EXPECT_EQ(hapfem_get_visual_mesh(session, nullptr, 0, nullptr, 0, &vertices, &triangles,
+                                   &has_tex_coords),
+            HAPFEM_E_NONE_YET);
+  EXPECT_STREQ(hapfem_last_error(), "the scene has no visual surface");
   hapfem_close(session);
 }
 

@@ -20,6 +20,7 @@
 #include <thread>
 
 #include "clients/server_metrics.h"
+#include "clients/visual_surface.h"
 #include "daemon_process.h"
 #include "solver/probe_tool.h"
 
@@ -182,6 +183,83 @@ TEST(ClientDaemonTest, ViewerGetsTheMeshAndCompleteFrames) {
   EXPECT_LT(largest_difference, 1e-3);
   EXPECT_TRUE(client.stats());
   EXPECT_GT(client.status().counters.frames_completed, 0u);
+}
+
+TEST(ClientDaemonTest, AViewerRebuildsTheOrgansVisualSurfaceAsItSettles) {
+  DaemonProcess daemon(server::testing::OrganDaemonConfigText());
+  ASSERT_TRUE(daemon.running());
+  ClientSettings settings = SettingsFor(daemon, wire::Role::Viewer);
+  settings.connection.fetch_mesh = true;
+  settings.connection.streams = {wire::StreamRate(wire::Stream::VertexFrames, 60.0f)};
+  Client client(settings);
+  ASSERT_TRUE(client.Connect());
+  // configs/organ/organ_visual.obj (2,562 vertices) on a 3,946-tet body: the frames carry its
+  // 650 surface vertices and the interior nodes the visual surface is bound to, fewer.
+  const protocol::ObjectSummary object = client.status().welcome->object;
+  EXPECT_EQ(object.frame_layout, wire::FrameLayout::BoundNodes);
+  EXPECT_EQ(object.visual_vertex_count, 2562u);
+  EXPECT_EQ(object.visual_triangle_count, 5120u);
+  EXPECT_TRUE(object.visual_tex_coords);
+  EXPECT_LT(object.vertex_count, object.visual_vertex_count);
+  std::optional<SurfaceMesh> mesh;
+  for (int i = 0; i < 500 && !mesh; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    mesh = client.mesh();
+  }
+  ASSERT_TRUE(mesh);
+  std::string error;
+  std::optional<VisualSurface> visual = VisualSurface::FromMesh(*mesh, &error);
+  ASSERT_TRUE(visual) << error;
+  ASSERT_EQ(visual->vertex_count(), 2562u);
+  const std::vector<float> rest(visual->positions_m().begin(), visual->positions_m().end());
+
+  // Under gravity the soft body settles onto its attachment: wait 1.5 s of frames.
+  std::vector<float> frame;
+  std::optional<FrameStamp> stamp;
+  for (int i = 0; i < 300 && (!stamp || stamp->sim_tick < 1500); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    stamp = client.CopyFrame(&frame);
+  }
+  ASSERT_TRUE(stamp && stamp->sim_tick >= 1500);
+  ASSERT_TRUE(visual->Update(frame));
+  // The visual surface moves with the FEM surface it is bound to: each visual vertex as the
+  // FEM surface's vertex nearest to it at rest (a few mm away: measured 1.6 % of the largest
+  // displacement on average, 25 % at worst, beside the attachment where the displacement goes
+  // from zero to its full value within a tet).
+  const auto at = [](std::span<const float> a, size_t v) {
+    return Eigen::Vector3f(a[3 * v], a[3 * v + 1], a[3 * v + 2]);
+  };
+  std::vector<uint32_t> fem_vertices(mesh->triangles.begin(), mesh->triangles.end());
+  std::sort(fem_vertices.begin(), fem_vertices.end());
+  fem_vertices.erase(std::unique(fem_vertices.begin(), fem_vertices.end()), fem_vertices.end());
+  double largest_m = 0, sum_m = 0, worst_m = 0;
+  for (uint32_t f : fem_vertices)
+    largest_m = std::max<double>(largest_m, (at(frame, f) - at(mesh->rest_positions_m, f)).norm());
+  for (size_t v = 0; v < visual->vertex_count(); ++v) {
+    uint32_t nearest = fem_vertices[0];
+    for (uint32_t f : fem_vertices)
+      if ((at(rest, v) - at(mesh->rest_positions_m, f)).squaredNorm() <
+          (at(rest, v) - at(mesh->rest_positions_m, nearest)).squaredNorm())
+        nearest = f;
+    const double m = ((at(visual->positions_m(), v) - at(rest, v)) -
+                      (at(frame, nearest) - at(mesh->rest_positions_m, nearest)))
+                         .norm();
+    sum_m += m;
+    worst_m = std::max(worst_m, m);
+  }
+  const double mean_m = sum_m / visual->vertex_count();
+  std::printf(
+      "  tick %llu: largest displacement %.3f mm; visual vs nearest FEM vertex: mean %.3f, "
+      "worst %.3f mm\n",
+      static_cast<unsigned long long>(stamp->sim_tick), 1e3 * largest_m, 1e3 * mean_m,
+      1e3 * worst_m);
+  EXPECT_GT(largest_m, 1e-3);  // it sags
+  EXPECT_LT(mean_m, 0.05 * largest_m);
+  EXPECT_LT(worst_m, 0.40 * largest_m);
+  for (size_t v = 0; v < visual->vertex_count(); ++v) {
+    const Eigen::Map<const Eigen::Vector3f> n(&visual->normals()[3 * v]);
+    EXPECT_NEAR(n.norm(), 1.0f, 1e-5f) << v;
+  }
 }
 
 TEST(ClientDaemonTest, CommandsAreAnsweredByTheirResults) {

@@ -315,12 +315,12 @@ TEST(ConnectionTest, TheMeshIsAskedForAndMissingChunksAreRequested) {
   };
   for (int i = 0; i < 2; ++i) {
     protocol::MeshChunk chunk;
-    protocol::FillRestPositionChunk(positions, i, &chunk);
+    protocol::FillMeshChunk(wire::MeshPart::RestPositions, {.positions = positions}, i, &chunk);
     send(chunk, 4 * kMs);
   }
   for (int i : {0, 2}) {
     protocol::MeshChunk chunk;
-    protocol::FillTriangleChunk(triangles, i, &chunk);
+    protocol::FillMeshChunk(wire::MeshPart::Triangles, {.indices = triangles}, i, &chunk);
     send(chunk, 4 * kMs);
   }
   EXPECT_FALSE(c.mesh());
@@ -333,7 +333,7 @@ TEST(ConnectionTest, TheMeshIsAskedForAndMissingChunksAreRequested) {
   ASSERT_EQ(missing->chunk_indices.size(), 1u);
   EXPECT_EQ(missing->chunk_indices[0], 1);
   protocol::MeshChunk chunk;
-  protocol::FillTriangleChunk(triangles, 1, &chunk);
+  protocol::FillMeshChunk(wire::MeshPart::Triangles, {.indices = triangles}, 1, &chunk);
   send(chunk, 31 * kMs);
   ASSERT_TRUE(c.mesh());
   EXPECT_EQ(got.rest_positions_m, positions);

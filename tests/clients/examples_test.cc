@@ -213,6 +213,53 @@ Image ReadPng(const std::string& path) {
   return image;
 }
 
+// On a scene with a visual surface the viewer draws it, rebuilt from the frames; with
+// --fem-surface the FEM's. Both show the same body: their silhouettes differ by the embedding
+// error only (at most 2.7 mm on a 0.19 m organ: a few pixels along the outline).
+TEST(ExamplesTest, TheViewerDrawsTheVisualSurfaceWhereTheFemSurfaceIs) {
+  DaemonProcess daemon(server::testing::OrganDaemonConfigText());
+  ASSERT_TRUE(daemon.running());
+  const std::string visual = (daemon.directory() / "visual.png").string();
+  const std::string fem = (daemon.directory() / "fem.png").string();
+  const std::vector<std::string> common = {"LSAN_OPTIONS=exitcode=0",
+                                           "/usr/bin/xvfb-run",
+                                           "-a",
+                                           "-s",
+                                           "-screen 0 1024x768x24",
+                                           HAPFEM_VIEW,
+                                           "--port",
+                                           std::to_string(daemon.udp_port()),
+                                           "--width",
+                                           "640",
+                                           "--height",
+                                           "480",
+                                           "--frames",
+                                           "10"};
+  std::vector<std::string> with_visual = common, with_fem = common;
+  with_visual.insert(with_visual.end(), {"--screenshot", visual});
+  with_fem.insert(with_fem.end(), {"--screenshot", fem, "--fem-surface"});
+  std::string output;
+  ASSERT_EQ(RunProgram("/usr/bin/env", with_visual, 60000, &output), 0) << output;
+  EXPECT_NE(output.find("the visual surface, 5120 triangles"), std::string::npos) << output;
+  ASSERT_EQ(RunProgram("/usr/bin/env", with_fem, 60000, &output), 0) << output;
+  EXPECT_NE(output.find("the FEM surface, 1296 triangles"), std::string::npos) << output;
+  const Image a = ReadPng(visual), b = ReadPng(fem);
+  ASSERT_EQ(a.width, b.width);
+  ASSERT_EQ(a.height, b.height);
+  int body_a = 0, body_b = 0, differ = 0;
+  for (int y = 100; y < a.height; ++y)  // below the text
+    for (int x = 0; x < a.width; ++x) {
+      body_a += a.Body(x, y);
+      body_b += b.Body(x, y);
+      differ += a.Body(x, y) != b.Body(x, y);
+    }
+  std::cout << "visual surface " << body_a << " px, FEM surface " << body_b << " px, " << differ
+            << " px differ\n";
+  const int area = a.width * (a.height - 100);
+  EXPECT_GT(body_a, area / 20);
+  EXPECT_LT(differ, body_a / 20);
+}
+
 // The viewer's headless screenshot (under Xvfb) shows the body, and the body's pixels change
 // when a probe presses it (the test beam has no gravity: at rest it is straight).
 TEST(ExamplesTest, TheViewersScreenshotShowsTheBodyAndChangesWhenAProbePressesIt) {

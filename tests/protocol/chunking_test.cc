@@ -124,14 +124,14 @@ TEST(ChunkingTest, FortyThousandTriangleMeshCompletesBySelectiveRepeat) {
   constexpr int kTriangles = 40000;
   std::vector<uint32_t> triangles(3 * kTriangles);
   for (size_t i = 0; i < triangles.size(); ++i) triangles[i] = static_cast<uint32_t>(i * 7 % 20011);
-  const int chunks = ChunkCount(kTriangles, kTrianglesPerChunk);
+  const int chunks = ChunkCount(kTriangles, ShapeOf(w::MeshPart::Triangles).per_chunk);
   Encoder encoder;
   std::vector<MeshChunk> sent;
   for (int i = 0; i < chunks; ++i) {
     MeshChunk c;
     c.object_id = 1;
     c.mesh_version = 3;
-    FillTriangleChunk(triangles, i, &c);
+    FillMeshChunk(w::MeshPart::Triangles, {.indices = triangles}, i, &c);
     sent.push_back(ThroughTheWire(c, &encoder));
   }
   std::mt19937 rng(8);
@@ -162,10 +162,74 @@ TEST(ChunkingTest, FortyThousandTriangleMeshCompletesBySelectiveRepeat) {
   EXPECT_EQ(assembler.Apply(sent[1]), ChunkResult::kStale);
 }
 
+TEST(ChunkingTest, EveryMeshPartFitsADatagramAndComesBackWhole) {
+  // The envelope at its largest (every field nonzero, wide values), as a sealed session sends.
+  Envelope big;
+  big.session_id = ~uint64_t{0};
+  big.channel = w::Channel::Mesh;
+  big.sequence = big.echo_sequence = big.control_ack = ~uint32_t{0};
+  big.send_time_ns = big.echo_send_time_ns = big.echo_hold_ns = INT64_MAX;
+  big.echo_channel = w::Channel::Frames;
+  Encoder encoder;
+  for (int p = 0; p < kMeshPartCount; ++p) {
+    const w::MeshPart part = static_cast<w::MeshPart>(p);
+    const MeshPartShape shape = ShapeOf(part);
+    ASSERT_GT(shape.per_chunk, 0) << p;
+    const int elements = 3 * shape.per_chunk + 7;  // three full chunks and a short one
+    std::vector<float> positions(shape.positions * elements), values(shape.values * elements);
+    std::vector<uint32_t> indices(shape.indices * elements);
+    for (size_t i = 0; i < positions.size(); ++i) positions[i] = 1e-3f * i;
+    for (size_t i = 0; i < values.size(); ++i) values[i] = -0.25f * i;
+    for (size_t i = 0; i < indices.size(); ++i) indices[i] = 0xFFFFFF00u + i % 256;
+    const MeshPartData data{positions, indices, values};
+    ASSERT_EQ(ElementCount(part, data), elements);
+    MeshPartAssembler assembler(elements);
+    for (int i = 0; i < ChunkCount(elements, shape.per_chunk); ++i) {
+      MeshChunk c;
+      c.object_id = 1;
+      c.mesh_version = ~uint32_t{0};
+      FillMeshChunk(part, data, i, &c);
+      const std::span<const uint8_t> bytes = encoder.Encode({big, c});
+      ASSERT_FALSE(bytes.empty()) << "part " << p << ": chunk larger than a datagram";
+      EXPECT_LE(bytes.size(), 1200u);
+      Datagram decoded;
+      ASSERT_TRUE(Decode(bytes, &decoded).ok()) << p;
+      EXPECT_EQ(assembler.Apply(std::get<MeshChunk>(decoded.message)), ChunkResult::kApplied);
+    }
+    ASSERT_TRUE(assembler.complete()) << p;
+    EXPECT_TRUE(std::ranges::equal(assembler.positions(), positions)) << p;
+    EXPECT_TRUE(std::ranges::equal(assembler.indices(), indices)) << p;
+    EXPECT_TRUE(std::ranges::equal(assembler.values(), values)) << p;
+  }
+}
+
+TEST(ChunkingTest, AMeshChunkMustCarryWhatItsPartSays) {
+  // A binding chunk without its weights, or a normals chunk with positions, is malformed.
+  const std::vector<uint32_t> indices(4 * 10, 0);
+  const std::vector<float> values(4 * 10, 0.25f);
+  MeshChunk c;
+  FillMeshChunk(w::MeshPart::VisualBinding, {.indices = indices, .values = values}, 0, &c);
+  Encoder encoder;
+  Datagram decoded;
+  ASSERT_TRUE(Decode(encoder.Encode({{}, c}), &decoded).ok());
+  MeshChunk no_weights = c;
+  no_weights.values.Clear();
+  EXPECT_FALSE(Decode(encoder.Encode({{}, no_weights}), &decoded).ok());
+  MeshChunk normals;
+  FillMeshChunk(w::MeshPart::VisualNormals, {.values = std::span(values).first(30)}, 0, &normals);
+  ASSERT_TRUE(Decode(encoder.Encode({{}, normals}), &decoded).ok());
+  normals.positions_m.Assign(std::span(values).first(30));
+  EXPECT_FALSE(Decode(encoder.Encode({{}, normals}), &decoded).ok());
+  // And the assembler refuses a chunk whose arrays do not match its part, decoded or not.
+  MeshPartAssembler assembler(100);
+  EXPECT_EQ(assembler.Apply(no_weights), ChunkResult::kMismatch);
+}
+
 TEST(ChunkingTest, OversizedMeshesAreRefused) {
   MeshPartAssembler assembler(1000);
   MeshChunk c;
-  FillRestPositionChunk(FramePositions(5000, 0), 0, &c);
+  const std::vector<float> positions = FramePositions(5000, 0);
+  FillMeshChunk(w::MeshPart::RestPositions, {.positions = positions}, 0, &c);
   EXPECT_EQ(assembler.Apply(c), ChunkResult::kMismatch);
   EXPECT_TRUE(assembler.positions().empty());
 }

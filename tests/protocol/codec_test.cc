@@ -135,6 +135,21 @@ TEST(CodecTest, AWelcomesToolAndWorldAreCheckedByField) {
   EXPECT_EQ(error([](Welcome* w) { w->gravity_m_per_s2 = wire::Vec3(NAN, 0, 0); }),
             "welcome.gravity_m_per_s2");
   EXPECT_EQ(error([](Welcome* w) { w->up = wire::Vec3(0, 0, 2); }), "welcome.up");
+  // A visual surface comes with a layout that carries it, and only then.
+  EXPECT_EQ(error([](Welcome* w) {
+              w->object.frame_layout = wire::FrameLayout::BoundNodes;
+              w->object.visual_vertex_count = 2562;
+            }),
+            "ok");
+  EXPECT_EQ(error([](Welcome* w) { w->object.visual_vertex_count = 2562; }),
+            "welcome.object.visual_vertex_count");
+  EXPECT_EQ(error([](Welcome* w) { w->object.frame_layout = wire::FrameLayout::VisualVertices; }),
+            "welcome.object.visual_vertex_count");
+  EXPECT_EQ(error([](Welcome* w) {
+              w->object.frame_layout = static_cast<wire::FrameLayout>(7);
+              w->object.visual_vertex_count = 1;
+            }),
+            "welcome.object.frame_layout");
 }
 
 TEST(CodecTest, OversizedCountsAndInconsistentChunksAreRejected) {

@@ -5,6 +5,7 @@
 #include <random>
 #include <string>
 
+#include "protocol/chunking.h"
 #include "protocol/messages.h"
 
 namespace hapfem::protocol {
@@ -110,6 +111,13 @@ class RandomMessages {
         m.object = {static_cast<uint32_t>(rng_()), static_cast<uint32_t>(rng_()),
                     static_cast<uint32_t>(rng_()), static_cast<uint32_t>(rng_()),
                     static_cast<uint32_t>(rng_()), BoundsValue()};
+        if (rng_() % 2 == 0) {  // a visual surface
+          m.object.frame_layout =
+              rng_() % 2 ? w::FrameLayout::BoundNodes : w::FrameLayout::VisualVertices;
+          m.object.visual_vertex_count = static_cast<uint32_t>(rng_()) | 1;
+          m.object.visual_triangle_count = static_cast<uint32_t>(rng_());
+          m.object.visual_tex_coords = rng_() % 2 == 0;
+        }
         m.ping_interval_ms = 1000;
         m.warn_after_ms = 3000;
         m.drop_after_ms = 10000;
@@ -135,15 +143,16 @@ class RandomMessages {
         m.object_id = 3;
         m.mesh_version = 9;
         m.part = Pick<w::MeshPart>();
-        m.count = static_cast<uint16_t>(Count(80));
+        const MeshPartShape shape = ShapeOf(m.part);
+        m.count = static_cast<uint16_t>(Count(shape.per_chunk));
         m.first_index = static_cast<uint32_t>(Count(100000));
         m.total_count = m.first_index + m.count + static_cast<uint32_t>(Count(10));
         m.chunk_count = static_cast<uint16_t>(1 + Count(500));
         m.chunk_index = static_cast<uint16_t>(rng_() % m.chunk_count);
-        for (int i = 0; i < 3 * m.count; ++i) {
-          if (m.part == w::MeshPart::RestPositions) m.positions_m.PushBack(Real());
-          if (m.part == w::MeshPart::Triangles) m.indices.PushBack(static_cast<uint32_t>(rng_()));
-        }
+        for (uint32_t i = 0; i < shape.positions * m.count; ++i) m.positions_m.PushBack(Real());
+        for (uint32_t i = 0; i < shape.indices * m.count; ++i)
+          m.indices.PushBack(static_cast<uint32_t>(rng_()));
+        for (uint32_t i = 0; i < shape.values * m.count; ++i) m.values.PushBack(Real());
         return m;
       }
       case 8: {

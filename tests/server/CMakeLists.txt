@@ -4,6 +4,7 @@ add_executable(hapfem_server_tests
   cookie_jar_test.cc
   daemon_config_test.cc
   force_guard_test.cc
+  frame_layout_test.cc
   handshake_gate_test.cc
   latency_histogram_test.cc
   mesh_transfer_test.cc
@@ -30,7 +31,8 @@ target_link_libraries(hapfem-poke PRIVATE hapfem_test_client hapfem_warnings)
 
 # The real daemon as a child process, for every integration test (server and clients).
 add_library(hapfem_test_daemon STATIC daemon_process.cc)
-target_compile_definitions(hapfem_test_daemon PRIVATE HAPFEMD_PATH="$<TARGET_FILE:hapfemd>")
+target_compile_definitions(hapfem_test_daemon PRIVATE HAPFEMD_PATH="$<TARGET_FILE:hapfemd>"
+                           HAPFEM_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")
 target_include_directories(hapfem_test_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hapfem_test_daemon PUBLIC GTest::gtest hapfem_client PRIVATE hapfem_warnings)
 add_dependencies(hapfem_test_daemon hapfemd)

@@ -26,6 +26,16 @@ std::string DaemonConfigText(const std::string& daemon_sections) {
   return "[metrics]\nhttp_port = 0\nlog_interval_s = 1.0\n" + daemon_sections + kSmallBeamScene;
 }
 
+std::string OrganDaemonConfigText() {
+  const std::string configs = HAPFEM_CONFIGS_DIR;
+  std::ifstream in(configs + "/organ.toml");
+  std::string scene((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string relative = "\"organ/", absolute = "\"" + configs + "/organ/";
+  for (size_t at = 0; (at = scene.find(relative, at)) != std::string::npos; at += absolute.size())
+    scene.replace(at, relative.size(), absolute);
+  return "[metrics]\nhttp_port = 0\nlog_interval_s = 1.0\n" + scene;
+}
+
 DaemonProcess::DaemonProcess(const std::string& config_text, Start expect, uint16_t udp_port) {
   char pattern[] = "/tmp/hapfemd-test-XXXXXX";
   directory_ = mkdtemp(pattern);

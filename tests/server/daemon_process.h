@@ -53,6 +53,9 @@ class DaemonProcess {
 
 /// A daemon config: the daemon sections given, on any free ports, with the small test beam.
 std::string DaemonConfigText(const std::string& daemon_sections);
+/// The same with the shipped organ (configs/organ.toml, its files named by absolute paths): a
+/// soft body under gravity with a visual surface.
+std::string OrganDaemonConfigText();
 
 /// Runs hapfemd with the arguments until it exits (bounded by timeout_ms, then killed).
 /// @returns its exit status (-1 on timeout) and its output in *output.

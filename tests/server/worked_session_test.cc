@@ -126,9 +126,11 @@ std::string RunWorkedSession(uint16_t port) {
   std::map<wire::MeshPart, int> chunks;
   size_t largest_chunk = 0, free_model = 0, pose_bytes = 0, proxy_bytes = 0;
   std::map<int, size_t> model_bytes;  // by contact count
-  const int expected_chunks = static_cast<int>(
-      (o.vertex_count + protocol::kRestVerticesPerChunk - 1) / protocol::kRestVerticesPerChunk +
-      (o.triangle_count + protocol::kTrianglesPerChunk - 1) / protocol::kTrianglesPerChunk);
+  const int rest_per_chunk = protocol::ShapeOf(wire::MeshPart::RestPositions).per_chunk;
+  const int triangles_per_chunk = protocol::ShapeOf(wire::MeshPart::Triangles).per_chunk;
+  const int expected_chunks =
+      protocol::ChunkCount(static_cast<int>(o.vertex_count), rest_per_chunk) +
+      protocol::ChunkCount(static_cast<int>(o.triangle_count), triangles_per_chunk);
   const float top_m = o.rest_bounds.max_m().z(), radius_m = w.tool->radius_m;
   for (int i = 0; i < 600; ++i) {  // 0.6 s at 1 kHz
     protocol::ProbePose pose;
@@ -152,8 +154,8 @@ std::string RunWorkedSession(uint16_t port) {
   EXPECT_EQ(chunks[wire::MeshPart::RestPositions] + chunks[wire::MeshPart::Triangles],
             expected_chunks);
   row(Format("S→C MeshChunk × ⌈%u / %d⌉ = %d (rest positions), × ⌈%u / %d⌉ = %d (triangles)",
-             o.vertex_count, protocol::kRestVerticesPerChunk, chunks[wire::MeshPart::RestPositions],
-             o.triangle_count, protocol::kTrianglesPerChunk, chunks[wire::MeshPart::Triangles]),
+             o.vertex_count, rest_per_chunk, chunks[wire::MeshPart::RestPositions],
+             o.triangle_count, triangles_per_chunk, chunks[wire::MeshPart::Triangles]),
       Format("Mesh 1 … %d", expected_chunks), Format("≤ %zu B", largest_chunk));
   row("C→S ProbePose(pose, velocities, buttons) every device tick (`grasp` false: not written)",
       "Probe 1, 2, …", Format("%zu B", pose_bytes));

@@ -12,5 +12,7 @@ generated code is the package hapfem.wire, installed beside this one.
 from . import sealing, wire
 from .sealing import SealingError, read_key_file
 from .session import Session, SessionError, now_ns
+from .visual import VisualSurface
 
-__all__ = ["Session", "SessionError", "SealingError", "now_ns", "read_key_file", "sealing", "wire"]
+__all__ = ["Session", "SessionError", "SealingError", "VisualSurface", "now_ns", "read_key_file",
+           "sealing", "wire"]

@@ -9,6 +9,7 @@ import time
 import numpy as np
 
 from . import sealing, wire
+from .visual import VisualSurface
 
 MS = 1_000_000
 # The Control messages that are not kept and retransmitted (docs/PROTOCOL.md section 4).
@@ -17,6 +18,18 @@ UNRELIABLE_CONTROL = ("Ping", "Pong", "Goodbye", "Challenge", "Reject")
 
 def now_ns():
     return time.monotonic_ns()
+
+
+def _mesh_parts(welcome):
+    """The parts of the object's mesh to ask for (docs/PROTOCOL.md section 6)."""
+    parts = [wire.PART_REST_POSITIONS, wire.PART_TRIANGLES]
+    if welcome["frame_layout"] == wire.LAYOUT_BOUND_NODES:
+        parts += [wire.PART_VISUAL_TRIANGLES, wire.PART_VISUAL_BINDING]
+    if welcome["visual_vertex_count"] > 0:
+        parts.append(wire.PART_VISUAL_NORMALS)
+    if welcome["visual_tex_coords"]:
+        parts.append(wire.PART_VISUAL_TEX_COORDS)
+    return parts
 
 
 class SessionError(RuntimeError):
@@ -82,7 +95,9 @@ class Session:
         self.command_results = {}
         self._next_command = 1
         self.mesh = None            # (rest positions, m: float32 (N, 3); triangles: uint32 (M, 3))
+        self.visual = None          # the visual surface (visual.py), with the mesh, if the scene has one
         self._parts = {}
+        self._last_request_ns = 0
         self._last_chunk_ns = 0
         self.frame = None           # the newest complete frame: positions, m, float32 (N, 3)
         self.frame_id = None
@@ -202,6 +217,10 @@ class Session:
         self.welcome = {"tick_rate_hz": w.TickRateHz(), "object_id": o.ObjectId(),
                         "mesh_version": o.MeshVersion(), "vertex_count": o.VertexCount(),
                         "triangle_count": o.TriangleCount(),
+                        "frame_layout": o.FrameLayout(),
+                        "visual_vertex_count": o.VisualVertexCount(),
+                        "visual_triangle_count": o.VisualTriangleCount(),
+                        "visual_tex_coords": bool(o.VisualTexCoords()),
                         "ping_interval_ms": w.PingIntervalMs(),
                         "drop_after_ms": w.DropAfterMs()}
         self.welcome.update(_tool_and_world(w))
@@ -212,9 +231,9 @@ class Session:
         self._frame_of_vertex = np.full(n, -1, dtype=np.int64)  # -1: no frame yet
         now = now_ns()
         if self.fetch_mesh:
-            for part in (wire.PART_REST_POSITIONS, wire.PART_TRIANGLES):
+            for part in _mesh_parts(self.welcome):
                 self._send_reliable("MeshRequest", now, object_id=o.ObjectId(), part=part)
-            self._last_chunk_ns = now
+            self._last_chunk_ns = self._last_request_ns = now
         self.poll(0)
         return self.welcome
 
@@ -334,16 +353,30 @@ class Session:
         if c.MeshVersion() != part["version"]:
             return
         self._last_chunk_ns = now
-        if c.Part() == wire.PART_REST_POSITIONS:
-            data = _array(c.PositionsMAsNumpy(), np.float32)
-        else:
-            data = _array(c.IndicesAsNumpy(), np.uint32)
-        part["chunks"][c.ChunkIndex()] = data
-        done = [p for p in self._parts.values() if len(p["chunks"]) == p["count"]]
-        if len(done) == 2:
-            whole = {k: np.concatenate([p["chunks"][i] for i in range(p["count"])]).reshape(-1, 3)
-                     for k, p in self._parts.items()}
-            self.mesh = (whole[wire.PART_REST_POSITIONS], whole[wire.PART_TRIANGLES])
+        # Each array as docs/PROTOCOL.md section 6 says the part carries it.
+        part["chunks"][c.ChunkIndex()] = (_array(c.PositionsMAsNumpy(), np.float32),
+                                          _array(c.IndicesAsNumpy(), np.uint32),
+                                          _array(c.ValuesAsNumpy(), np.float32))
+        wanted = _mesh_parts(self.welcome)
+        if any(p not in self._parts or len(self._parts[p]["chunks"]) != self._parts[p]["count"]
+               for p in wanted):
+            return
+
+        def whole(part_id, array):
+            p = self._parts.get(part_id)
+            if p is None:
+                return None
+            return np.concatenate([p["chunks"][i][array] for i in range(p["count"])])
+
+        rest = whole(wire.PART_REST_POSITIONS, 0).reshape(-1, 3)
+        triangles = whole(wire.PART_TRIANGLES, 1).reshape(-1, 3)
+        if self.welcome["visual_vertex_count"] > 0:
+            self.visual = VisualSurface(
+                self.welcome["frame_layout"], rest, triangles,
+                whole(wire.PART_VISUAL_TRIANGLES, 1), whole(wire.PART_VISUAL_BINDING, 1),
+                whole(wire.PART_VISUAL_BINDING, 2), whole(wire.PART_VISUAL_NORMALS, 2),
+                whole(wire.PART_VISUAL_TEX_COORDS, 2))
+        self.mesh = (rest, triangles)
 
     def _on_frame_chunk(self, c):
         if c.MeshVersion() != self.welcome["mesh_version"] or self._frame_positions is None:
@@ -403,6 +436,14 @@ class Session:
                     self._send_reliable("MissingChunks", now, object_id=self.welcome["object_id"],
                                         mesh_version=part["version"], part=part_id,
                                         chunk_indices=missing)
+            # A part of which nothing came 1 s after it was asked for is asked for again
+            # (docs/PROTOCOL.md section 6): a transfer whose every chunk was lost.
+            if now - self._last_request_ns > 1000 * MS:
+                for part_id in _mesh_parts(self.welcome):
+                    if part_id not in self._parts:
+                        self._send_reliable("MeshRequest", now,
+                                            object_id=self.welcome["object_id"], part=part_id)
+                self._last_request_ns = now
             self._last_chunk_ns = now
         if self._ack_owed:
             self._send_unreliable("Pong", now, ping_sequence=0)

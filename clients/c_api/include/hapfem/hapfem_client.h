@@ -281,6 +281,23 @@ HAPFEM_API int hapfem_get_mesh(hapfem_session* session, float* positions_m, size
 HAPFEM_API int hapfem_get_frame(hapfem_session* session, float* positions_m, size_t max_vertices,
                                 uint32_t* frame_id);
 
+/* The visual surface (a scene with [visual], docs/PROTOCOL.md section 6), once the mesh has
+ * come: its triangles (3 visual-vertex indices each) and, when *has_tex_coords is set, its
+ * texture coordinates (2 floats per vertex; tex_coords may be NULL without them). Sizes as
+ * hapfem_get_mesh; HAPFEM_E_NONE_YET before the mesh or when the scene has no visual surface. */
+HAPFEM_API int hapfem_get_visual_mesh(hapfem_session* session, uint32_t* triangles,
+                                      size_t max_triangles, float* tex_coords, size_t max_vertices,
+                                      size_t* vertex_count, size_t* triangle_count,
+                                      int* has_tex_coords);
+
+/* The visual surface at the newest complete vertex frame: every visual vertex's position and
+ * unit normal (3 floats each) and the frame's id, rebuilt from the frame (the binding applied,
+ * the normals turned with the surface). HAPFEM_E_NONE_YET before the mesh and a frame, and
+ * once after a scene reload; HAPFEM_E_TOO_SMALL when max_vertices is below the vertex count.
+ * One thread at a time per session; allocates only at the first call after a mesh came. */
+HAPFEM_API int hapfem_get_visual_frame(hapfem_session* session, float* positions_m, float* normals,
+                                       size_t max_vertices, uint32_t* frame_id);
+
 /* The oldest queued event into *event, removed from the queue; HAPFEM_E_NONE_YET when the
  * queue is empty. Never waits. One thread at a time per session. The queue holds 1,024
  * events; past that new ones are dropped and counted (hapfem_status.events_dropped). */

@@ -138,7 +138,34 @@ class MeshChunk(object):
         o = flatbuffers.number_types.UOffsetTFlags.py_type(self._tab.Offset(22))
         return o == 0
 
-def MeshChunkStart(builder): builder.StartObject(10)
+    # MeshChunk
+    def Values(self, j):
+        o = flatbuffers.number_types.UOffsetTFlags.py_type(self._tab.Offset(24))
+        if o != 0:
+            a = self._tab.Vector(o)
+            return self._tab.Get(flatbuffers.number_types.Float32Flags, a + flatbuffers.number_types.UOffsetTFlags.py_type(j * 4))
+        return 0
+
+    # MeshChunk
+    def ValuesAsNumpy(self):
+        o = flatbuffers.number_types.UOffsetTFlags.py_type(self._tab.Offset(24))
+        if o != 0:
+            return self._tab.GetVectorAsNumpy(flatbuffers.number_types.Float32Flags, o)
+        return 0
+
+    # MeshChunk
+    def ValuesLength(self):
+        o = flatbuffers.number_types.UOffsetTFlags.py_type(self._tab.Offset(24))
+        if o != 0:
+            return self._tab.VectorLen(o)
+        return 0
+
+    # MeshChunk
+    def ValuesIsNone(self):
+        o = flatbuffers.number_types.UOffsetTFlags.py_type(self._tab.Offset(24))
+        return o == 0
+
+def MeshChunkStart(builder): builder.StartObject(11)
 def Start(builder):
     return MeshChunkStart(builder)
 def MeshChunkAddObjectId(builder, objectId): builder.PrependUint32Slot(0, objectId, 0)
@@ -177,6 +204,12 @@ def AddIndices(builder, indices):
 def MeshChunkStartIndicesVector(builder, numElems): return builder.StartVector(4, numElems, 4)
 def StartIndicesVector(builder, numElems):
     return MeshChunkStartIndicesVector(builder, numElems)
+def MeshChunkAddValues(builder, values): builder.PrependUOffsetTRelativeSlot(10, flatbuffers.number_types.UOffsetTFlags.py_type(values), 0)
+def AddValues(builder, values):
+    return MeshChunkAddValues(builder, values)
+def MeshChunkStartValuesVector(builder, numElems): return builder.StartVector(4, numElems, 4)
+def StartValuesVector(builder, numElems):
+    return MeshChunkStartValuesVector(builder, numElems)
 def MeshChunkEnd(builder): return builder.EndObject()
 def End(builder):
     return MeshChunkEnd(builder)

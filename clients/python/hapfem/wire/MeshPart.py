@@ -5,3 +5,7 @@
 class MeshPart(object):
     RestPositions = 0
     Triangles = 1
+    VisualTriangles = 2
+    VisualBinding = 3
+    VisualNormals = 4
+    VisualTexCoords = 5

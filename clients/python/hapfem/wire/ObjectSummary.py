@@ -74,7 +74,35 @@ class ObjectSummary(object):
             return obj
         return None
 
-def ObjectSummaryStart(builder): builder.StartObject(6)
+    # ObjectSummary
+    def FrameLayout(self):
+        o = flatbuffers.number_types.UOffsetTFlags.py_type(self._tab.Offset(16))
+        if o != 0:
+            return self._tab.Get(flatbuffers.number_types.Uint8Flags, o + self._tab.Pos)
+        return 0
+
+    # ObjectSummary
+    def VisualVertexCount(self):
+        o = flatbuffers.number_types.UOffsetTFlags.py_type(self._tab.Offset(18))
+        if o != 0:
+            return self._tab.Get(flatbuffers.number_types.Uint32Flags, o + self._tab.Pos)
+        return 0
+
+    # ObjectSummary
+    def VisualTriangleCount(self):
+        o = flatbuffers.number_types.UOffsetTFlags.py_type(self._tab.Offset(20))
+        if o != 0:
+            return self._tab.Get(flatbuffers.number_types.Uint32Flags, o + self._tab.Pos)
+        return 0
+
+    # ObjectSummary
+    def VisualTexCoords(self):
+        o = flatbuffers.number_types.UOffsetTFlags.py_type(self._tab.Offset(22))
+        if o != 0:
+            return bool(self._tab.Get(flatbuffers.number_types.BoolFlags, o + self._tab.Pos))
+        return False
+
+def ObjectSummaryStart(builder): builder.StartObject(10)
 def Start(builder):
     return ObjectSummaryStart(builder)
 def ObjectSummaryAddObjectId(builder, objectId): builder.PrependUint32Slot(0, objectId, 0)
@@ -95,6 +123,18 @@ def AddTetCount(builder, tetCount):
 def ObjectSummaryAddRestBounds(builder, restBounds): builder.PrependStructSlot(5, flatbuffers.number_types.UOffsetTFlags.py_type(restBounds), 0)
 def AddRestBounds(builder, restBounds):
     return ObjectSummaryAddRestBounds(builder, restBounds)
+def ObjectSummaryAddFrameLayout(builder, frameLayout): builder.PrependUint8Slot(6, frameLayout, 0)
+def AddFrameLayout(builder, frameLayout):
+    return ObjectSummaryAddFrameLayout(builder, frameLayout)
+def ObjectSummaryAddVisualVertexCount(builder, visualVertexCount): builder.PrependUint32Slot(7, visualVertexCount, 0)
+def AddVisualVertexCount(builder, visualVertexCount):
+    return ObjectSummaryAddVisualVertexCount(builder, visualVertexCount)
+def ObjectSummaryAddVisualTriangleCount(builder, visualTriangleCount): builder.PrependUint32Slot(8, visualTriangleCount, 0)
+def AddVisualTriangleCount(builder, visualTriangleCount):
+    return ObjectSummaryAddVisualTriangleCount(builder, visualTriangleCount)
+def ObjectSummaryAddVisualTexCoords(builder, visualTexCoords): builder.PrependBoolSlot(9, visualTexCoords, 0)
+def AddVisualTexCoords(builder, visualTexCoords):
+    return ObjectSummaryAddVisualTexCoords(builder, visualTexCoords)
 def ObjectSummaryEnd(builder): return builder.EndObject()
 def End(builder):
     return ObjectSummaryEnd(builder)
