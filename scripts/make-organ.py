@@ -5,6 +5,8 @@ an icosphere pushed out along its rays by a smooth function, so it stays closed,
 of self-intersections (a star-shaped surface). scripts/make-organ.sh meshes them.
 
 Usage: scripts/make-organ.py OUTPUT_DIR
+       scripts/make-organ.py --visual-vertices N FILE.obj   (a visual surface of about N vertices,
+                                                            latitude-longitude: for benchmarks)
 """
 import math
 import sys
@@ -90,7 +92,39 @@ def vertex_normals(vertices, faces):
     return [normalized(x) for x in n]
 
 
+def lat_long_lobe(vertex_count):
+    """The lobe as a latitude-longitude grid of about vertex_count vertices (2 s^2 for s
+    stacks), with normals and UVs; the poles are fans."""
+    stacks = max(3, round(math.sqrt(vertex_count / 2)))
+    slices = 2 * stacks
+    directions, uvs = [(0.0, 0.0, 1.0)], [(0.5, 1.0)]
+    for i in range(1, stacks):
+        theta = math.pi * i / stacks
+        for j in range(slices):
+            phi = 2 * math.pi * j / slices
+            directions.append((math.sin(theta) * math.cos(phi), math.sin(theta) * math.sin(phi),
+                               math.cos(theta)))
+            uvs.append((j / slices, 1 - i / stacks))
+    directions.append((0.0, 0.0, -1.0))
+    uvs.append((0.5, 0.0))
+    ring = lambda i, j: 1 + (i - 1) * slices + j % slices  # noqa: E731
+    faces = [(0, ring(1, j), ring(1, j + 1)) for j in range(slices)]
+    for i in range(1, stacks - 1):
+        for j in range(slices):
+            faces += [(ring(i, j), ring(i + 1, j), ring(i + 1, j + 1)),
+                      (ring(i, j), ring(i + 1, j + 1), ring(i, j + 1))]
+    south = len(directions) - 1
+    faces += [(south, ring(stacks - 1, j + 1), ring(stacks - 1, j)) for j in range(slices)]
+    vertices = [tuple(lobe_radius(d) * c for c in d) for d in directions]
+    return vertices, faces, uvs
+
+
 def main():
+    if sys.argv[1] == "--visual-vertices":
+        vertices, faces, uvs = lat_long_lobe(int(sys.argv[2]))
+        write_obj(sys.argv[3], vertices, faces, vertex_normals(vertices, faces), uvs,
+                  comment=f"organ lobe, {len(vertices)}-vertex visual surface")
+        return
     out = sys.argv[1]
     vertices, faces, _ = lobe(3)  # 1,280 triangles: what the FEM is meshed from
     write_obj(f"{out}/organ.obj", vertices, faces, comment="organ lobe, FEM surface")
