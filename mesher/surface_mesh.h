@@ -23,8 +23,8 @@ struct Bounds {
 Bounds BoundsOf(const SurfaceMesh& surface);
 
 /// Whether point p is inside the closed surface made of `triangles` (all of them when empty):
-/// the parity of the crossings of a ray from p, cast in a direction no mesh is likely to align
-/// with. O(triangles).
+/// the parity of the crossings of rays from p in three directions, by majority (a ray that
+/// grazes an edge or a vertex is outvoted). O(triangles).
 bool Encloses(const SurfaceMesh& surface, const std::vector<int>& triangles, const Vec3& p_m);
 
 /// "triangle 12 at (0.01, 0.02, 0.03) m": a triangle named by its index and centroid, for
