@@ -7,14 +7,21 @@
 namespace hapfem {
 
 std::vector<int> NodesInBox(const TetMesh& mesh, const AxisAlignedBox& box) {
-  std::vector<int> nodes;
-  for (int i = 0; i < mesh.num_nodes(); ++i) {
-    const Vec3& p = mesh.rest_positions()[i];
-    if ((p.array() >= box.min_m.array()).all() && (p.array() <= box.max_m.array()).all()) {
-      nodes.push_back(i);
-    }
-  }
-  return nodes;
+  return NodesWhere(mesh, [&](const Vec3& p) {
+    return (p.array() >= box.min_m.array()).all() && (p.array() <= box.max_m.array()).all();
+  });
+}
+
+std::vector<int> NodesBehindPlane(const TetMesh& mesh, const HalfSpace& h) {
+  // Nodes generated on the plane (a mesh's flat face) count as on it despite rounding.
+  const double tolerance_m = 1e-9 * (mesh.bounds_max() - mesh.bounds_min()).norm();
+  return NodesWhere(mesh,
+                    [&](const Vec3& p) { return (p - h.point_m).dot(h.normal) <= tolerance_m; });
+}
+
+std::vector<int> NodesInBall(const TetMesh& mesh, const Ball& ball) {
+  return NodesWhere(mesh,
+                    [&](const Vec3& p) { return (p - ball.center_m).norm() <= ball.radius_m; });
 }
 
 void ValidateBoundary(const BoundaryConditions& bc, const TetMesh& mesh) {

@@ -4,6 +4,8 @@
 #include <cstdio>
 
 #include "mesher/surface_cache.h"
+#include "mesher/surface_check.h"
+#include "mesher/surface_file.h"
 #include "solver/io/input_error.h"
 #include "solver/io/mesh_file.h"
 #include "solver/validation.h"
@@ -169,7 +171,7 @@ void ReadMaterial(ConfigSection& root, SceneConfig* scene) {
   }
 }
 
-void ReadBoundary(ConfigSection& root, SceneConfig* scene) {
+void ReadBoundary(ConfigSection& root, SceneConfig* scene, const std::filesystem::path& base_dir) {
   std::optional<ConfigSection> b = root.Section("boundary");
   if (!b) return;
   if (auto g = b->Vector3("gravity_m_per_s2")) scene->boundary.gravity_m_per_s2 = *g;
@@ -185,6 +187,35 @@ void ReadBoundary(ConfigSection& root, SceneConfig* scene) {
       box.Fail("max_m", "must be >= min_m in every coordinate");
     }
     scene->fixed_boxes.push_back(aabb);
+  }
+  for (ConfigSection& plane : b->SectionList("fixed_plane")) {
+    HalfSpace h;
+    h.point_m = plane.RequiredVector3("point_m", "a point of the plane, m");
+    const Vec3 normal = plane.RequiredVector3("normal", "out of the fixed side");
+    plane.Finish();
+    if (!(normal.norm() > 0)) plane.Fail("normal", "must not be zero");
+    h.normal = normal.normalized();
+    scene->fixed_planes.push_back(h);
+  }
+  for (ConfigSection& sphere : b->SectionList("fixed_sphere")) {
+    Ball ball;
+    ball.center_m = sphere.RequiredVector3("center_m", "the centre, m");
+    ball.radius_m = sphere.RequiredReal("radius_m", "m");
+    sphere.Finish();
+    if (!(ball.radius_m > 0)) sphere.Fail("radius_m", "must be > 0");
+    scene->fixed_spheres.push_back(ball);
+  }
+  for (ConfigSection& surface : b->SectionList("fixed_surface")) {
+    SceneConfig::FixedSurface fixed;
+    const std::optional<std::string> file = surface.String("surface");
+    if (auto unit = surface.Real("length_unit_m")) {
+      if (!(*unit > 0)) surface.Fail("length_unit_m", "must be > 0");
+      fixed.length_unit_m = *unit;
+    }
+    surface.Finish();
+    if (!file) surface.Fail("surface", "missing: a closed surface (.stl, .obj, .ply)");
+    fixed.surface = base_dir / *file;
+    scene->fixed_surfaces.push_back(fixed);
   }
   for (ConfigSection& f : b->SectionList("nodal_force")) {
     NodalForce force;
@@ -290,6 +321,36 @@ void AtKeyLine(const SceneConfig& scene, Check check) {
   }
 }
 
+// The nodes of every fixed region, each region's at least one (an empty region is an error at
+// the line of its first key).
+void AppendFixedRegions(const SceneConfig& config, const TetMesh& mesh, std::vector<int>* fixed) {
+  const auto append = [&](const std::string& key, const char* first_key, std::vector<int> nodes) {
+    if (nodes.empty()) {
+      ThrowInputError(config.source, config.key_lines.LineOf(key + "." + first_key),
+                      key + " selects no node of the mesh");
+    }
+    fixed->insert(fixed->end(), nodes.begin(), nodes.end());
+  };
+  const auto key = [](const char* table, size_t i) {
+    return std::string("boundary.") + table + "[" + std::to_string(i) + "]";
+  };
+  for (size_t i = 0; i < config.fixed_boxes.size(); ++i)
+    append(key("fixed_box", i), "min_m", NodesInBox(mesh, config.fixed_boxes[i]));
+  for (size_t i = 0; i < config.fixed_planes.size(); ++i)
+    append(key("fixed_plane", i), "point_m", NodesBehindPlane(mesh, config.fixed_planes[i]));
+  for (size_t i = 0; i < config.fixed_spheres.size(); ++i)
+    append(key("fixed_sphere", i), "center_m", NodesInBall(mesh, config.fixed_spheres[i]));
+  for (size_t i = 0; i < config.fixed_surfaces.size(); ++i) {
+    // The surface is checked as hapfem-mesh checks one (closed, manifold, outward, ...): the
+    // inside of anything else is not defined.
+    const SceneConfig::FixedSurface& f = config.fixed_surfaces[i];
+    const mesher::SurfaceMesh surface = mesher::ReadSurfaceFile(f.surface, f.length_unit_m);
+    mesher::CheckSurface(surface, f.surface.string());
+    append(key("fixed_surface", i), "surface",
+           NodesWhere(mesh, [&](const Vec3& p) { return mesher::Encloses(surface, {}, p); }));
+  }
+}
+
 // Material 0 is [material]; region i is material i + 1, for the tets of its physical group.
 MaterialRegions AssignMaterials(const SceneConfig& config,
                                 const std::vector<int>& physical_groups) {
@@ -327,7 +388,7 @@ SceneConfig ReadSceneSections(ConfigSection* root, const std::string& source,
   ReadMesh(*root, &scene, base_dir);
   ReadVisual(*root, &scene, base_dir);
   ReadMaterial(*root, &scene);
-  ReadBoundary(*root, &scene);
+  ReadBoundary(*root, &scene, base_dir);
   ReadSolver(*root, &scene);
   return scene;
 }
@@ -388,15 +449,7 @@ Scene BuildScene(SceneConfig config) {
   const MaterialRegions materials = AssignMaterials(config, physical_groups);
 
   BoundaryConditions boundary = config.boundary;
-  for (size_t i = 0; i < config.fixed_boxes.size(); ++i) {
-    const std::vector<int> nodes = NodesInBox(*mesh, config.fixed_boxes[i]);
-    const std::string key = "boundary.fixed_box[" + std::to_string(i) + "]";
-    if (nodes.empty()) {
-      ThrowInputError(config.source, config.key_lines.LineOf(key + ".min_m"),
-                      key + " selects no node of the mesh");
-    }
-    boundary.fixed_nodes.insert(boundary.fixed_nodes.end(), nodes.begin(), nodes.end());
-  }
+  AppendFixedRegions(config, *mesh, &boundary.fixed_nodes);
   AtKeyLine(config, [&] { ValidateBoundary(boundary, *mesh); });
   std::sort(boundary.fixed_nodes.begin(), boundary.fixed_nodes.end());
   boundary.fixed_nodes.erase(std::unique(boundary.fixed_nodes.begin(), boundary.fixed_nodes.end()),

@@ -43,7 +43,15 @@ struct SceneConfig {
   };
   std::vector<MaterialRegion> material_regions;
   RayleighDamping damping;
+  // Fixed regions: every node of the mesh inside one is fixed (they may overlap).
   std::vector<AxisAlignedBox> fixed_boxes;       // [[boundary.fixed_box]]
+  std::vector<HalfSpace> fixed_planes;           // [[boundary.fixed_plane]]
+  std::vector<Ball> fixed_spheres;               // [[boundary.fixed_sphere]]
+  struct FixedSurface {                          // [[boundary.fixed_surface]]: a closed surface
+    std::filesystem::path surface;               // resolved against the scene's folder
+    double length_unit_m = 1.0;
+  };
+  std::vector<FixedSurface> fixed_surfaces;
   BoundaryConditions boundary;                   // fixed_nodes (list only), gravity, nodal forces
   SolverMethod method = SolverMethod::kGrouped;  // [solver] method
   ReferenceSolverSettings reference;             // [time] and [reference_solver]

@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "solver/box_mesh.h"
 #include "solver/io/input_error.h"
 #include "solver/io/mesh_file.h"
 #include "temp_file.h"
@@ -209,6 +210,71 @@ TEST(SceneTest, AVisualSurfaceNeedsAFileItCanRead) {
                         "\"\nlength_unit_m = 1000.0\n"),
               HasSubstr("m from the FEM surface, more than a tenth of the body's size (0.4243 m "
                         "across): is visual.length_unit_m right?"));
+}
+
+// The 0.4 x 0.1 x 0.1 m box of kValid's mesh (4 x 1 x 1 cells: nodes at x = 0, 0.1, ... 0.4
+// and y, z = 0, 0.1) with the given [boundary] tables.
+std::vector<int> FixedNodes(const std::string& boundary) {
+  const Scene scene = BuildScene(ParseSceneConfig(
+      "[mesh.box]\ncells = [4, 1, 1]\nsize_m = [0.4, 0.1, 0.1]\n[material]\n"
+      "youngs_modulus_pa = 1e5\npoisson_ratio = 0.3\ndensity_kg_per_m3 = 1000.0\n" +
+          boundary,
+      "scene.toml", "/"));
+  return scene.model->boundary().fixed_nodes;
+}
+
+TEST(SceneTest, PlanesSpheresAndClosedSurfacesFixTheNodesTheyHold) {
+  const TetMesh box = GenerateBoxMesh({{4, 1, 1}, Vec3(0.4, 0.1, 0.1), Vec3::Zero(), 5});
+  const auto at_x = [&](std::initializer_list<double> xs) {
+    std::vector<int> nodes;
+    for (int i = 0; i < box.num_nodes(); ++i)
+      for (double x : xs)
+        if (std::abs(box.rest_positions()[i].x() - x) < 1e-12) nodes.push_back(i);
+    std::sort(nodes.begin(), nodes.end());
+    return nodes;
+  };
+  // Behind x = 0.1 (the normal points away from the fixed side); the nodes on it count.
+  EXPECT_EQ(FixedNodes("[[boundary.fixed_plane]]\npoint_m = [0.1, 0, 0]\nnormal = [2, 0, 0]\n"),
+            at_x({0.0, 0.1}));
+  // The ball around the far end's top corner holds that node alone.
+  EXPECT_EQ(FixedNodes("[[boundary.fixed_sphere]]\ncenter_m = [0.4, 0.1, 0.1]\n"
+                       "radius_m = 0.01\n"),
+            std::vector<int>{box.num_nodes() - 1});
+  // A closed surface, a cube around the nodes at x = 0.3 and 0.4 (none on its faces).
+  const hapfem::testing::TempDir dir;
+  const std::filesystem::path cube =
+      dir.Write("cube.obj",
+                "v 0.25 -0.05 -0.05\nv 0.45 -0.05 -0.05\nv 0.45 0.15 -0.05\nv 0.25 0.15 -0.05\n"
+                "v 0.25 -0.05 0.15\nv 0.45 -0.05 0.15\nv 0.45 0.15 0.15\nv 0.25 0.15 0.15\n"
+                "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n");
+  EXPECT_EQ(FixedNodes("[[boundary.fixed_surface]]\nsurface = \"" + cube.string() + "\"\n"),
+            at_x({0.3, 0.4}));
+  // Regions may overlap: a node in two is fixed once.
+  EXPECT_EQ(FixedNodes("[[boundary.fixed_plane]]\npoint_m = [0.1, 0, 0]\nnormal = [1, 0, 0]\n"
+                       "[[boundary.fixed_box]]\nmin_m = [-1, -1, -1]\nmax_m = [0.0, 1, 1]\n"),
+            at_x({0.0, 0.1}));
+}
+
+TEST(SceneTest, AFixedRegionMustHoldANodeAndBeWellFormed) {
+  const std::string head =
+      "[mesh.box]\ncells = [4, 1, 1]\nsize_m = [0.4, 0.1, 0.1]\n"
+      "[material]\nyoungs_modulus_pa = 1e5\npoisson_ratio = 0.3\n"
+      "density_kg_per_m3 = 1000.0\n";  // 7 lines
+  EXPECT_EQ(
+      LoadError(head + "[[boundary.fixed_plane]]\npoint_m = [-1, 0, 0]\nnormal = [1, 0, 0]\n"),
+      "scene.toml:9: boundary.fixed_plane[0] selects no node of the mesh");
+  EXPECT_EQ(LoadError(head + "[[boundary.fixed_plane]]\npoint_m = [0, 0, 0]\nnormal = [0, 0, 0]\n"),
+            "scene.toml:10: boundary.fixed_plane[0].normal: must not be zero");
+  EXPECT_EQ(LoadError(head + "[[boundary.fixed_sphere]]\ncenter_m = [2, 0, 0]\nradius_m = 0.5\n"),
+            "scene.toml:9: boundary.fixed_sphere[0] selects no node of the mesh");
+  EXPECT_EQ(LoadError(head + "[[boundary.fixed_sphere]]\ncenter_m = [0, 0, 0]\nradius_m = 0\n"),
+            "scene.toml:10: boundary.fixed_sphere[0].radius_m: must be > 0");
+  EXPECT_THAT(LoadError(head + "[[boundary.fixed_surface]]\n"),
+              HasSubstr("boundary.fixed_surface[0].surface: missing"));
+  // An open surface has no inside: refused as hapfem-mesh refuses it.
+  EXPECT_THAT(LoadError(head + "[[boundary.fixed_surface]]\nsurface = \"" + kDataDir +
+                        "/cube_open.obj\"\n"),
+              HasSubstr("cube_open.obj: is not closed"));
 }
 
 TEST(SceneTest, MeshFileIsResolvedBesideTheScene) {
