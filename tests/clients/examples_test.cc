@@ -217,7 +217,13 @@ Image ReadPng(const std::string& path) {
 // --fem-surface the FEM's. Both show the same body: their silhouettes differ by the embedding
 // error only (at most 2.7 mm on a 0.19 m organ: a few pixels along the outline).
 TEST(ExamplesTest, TheViewerDrawsTheVisualSurfaceWhereTheFemSurfaceIs) {
-  DaemonProcess daemon(server::testing::OrganDaemonConfigText());
+  // Without gravity the organ stays at rest: the two screenshots, taken at different times,
+  // show the same body, and differ by the surfaces alone.
+  std::string config = server::testing::OrganDaemonConfigText();
+  const std::string gravity = "gravity_m_per_s2 = [0.0, 0.0, -9.81]";
+  ASSERT_NE(config.find(gravity), std::string::npos);
+  config.replace(config.find(gravity), gravity.size(), "gravity_m_per_s2 = [0.0, 0.0, 0.0]");
+  DaemonProcess daemon(config);
   ASSERT_TRUE(daemon.running());
   const std::string visual = (daemon.directory() / "visual.png").string();
   const std::string fem = (daemon.directory() / "fem.png").string();
