@@ -9,6 +9,7 @@ add_library(hapfem_mesher STATIC
   mesh_surface.cc
   regions.cc
   self_intersection.cc
+  step_budget.cc
   surface_check.cc
   surface_file.cc
   surface_cache.cc

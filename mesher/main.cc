@@ -3,18 +3,21 @@
 //   hapfem-mesh organ.stl -o organ.msh --tets 5000
 //   hapfem-mesh scan.ply -o scan.msh --length-unit-m 0.001 --edge-m 0.004
 //   hapfem-mesh liver.obj --region tumour.obj -o liver.msh --tets 8000   # physical groups 1, 2
+//   hapfem-mesh organ.stl -o organ.msh --budget-ms 0.9   # the most tets whose step holds 0.9 ms
 // Exit status: 0 written, 2 a bad surface, flag or file (one line on stderr says what, where
 // and what to do).
 
 #include <cstdio>
 #include <exception>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "mesher/mesh_surface.h"
+#include "mesher/step_budget.h"
 
 namespace {
 
@@ -23,10 +26,39 @@ using namespace hapfem::mesher;
 struct Options {
   SurfaceSource source;
   std::filesystem::path output;
+  std::optional<StepBudget> budget;  // --budget-ms
 };
 
+// --budget-ms: the trials as they run, then the choice; nothing when no count held.
+std::optional<MeshedSurface> MeshForBudget(const Options& o) {
+  const StepBudget& b = *o.budget;
+  std::printf(
+      "timing the grouped solver's step (%d METIS groups, %d steps) for a p99 within "
+      "%.4g ms:\n",
+      b.groups, b.steps, b.budget_ms);
+  BudgetChoice choice = ChooseTetsForBudget(o.source, b, [&](const BudgetTrial& t) {
+    std::printf("  %7d tets: step median %.3f ms, p99 %.3f ms: %s\n", t.tets, t.median_ms, t.p99_ms,
+                t.holds ? "holds" : "over");
+    std::fflush(stdout);
+  });
+  if (choice.chosen < 0) {
+    const BudgetTrial& first = choice.trials.front();
+    std::fprintf(stderr,
+                 "hapfem-mesh: even %d tets take a step of %.3f ms (p99), over --budget-ms %.4g: "
+                 "give a larger budget, or fewer groups (--budget-groups)\n",
+                 first.tets, first.p99_ms, b.budget_ms);
+    return std::nullopt;
+  }
+  const BudgetTrial& t = choice.trials[choice.chosen];
+  std::printf("chose %d tets (p99 %.3f ms within %.4g ms, on this machine now)\n", t.tets, t.p99_ms,
+              b.budget_ms);
+  return std::move(choice.mesh);
+}
+
 int Run(const Options& o) {
-  const MeshedSurface m = MeshSurface(o.source);
+  std::optional<MeshedSurface> meshed = o.budget ? MeshForBudget(o) : MeshSurface(o.source);
+  if (!meshed) return 2;
+  const MeshedSurface& m = *meshed;
   const std::string source = o.source.surface.string();
   std::printf("%s: %d triangles, %d vertices, %d shell%s, %.6g m^3 enclosed, %.6g m^2\n",
               source.c_str(), m.body.triangles, m.body.vertices, m.body.shells,
@@ -66,6 +98,18 @@ int main(int argc, char** argv) {
                               "target number of tets (within 10 %): the edge length is found")
                    ->check(CLI::Range(1, kMaxTets));
   edge->excludes(tets);
+  StepBudget budget;
+  auto* budget_ms = app.add_option("--budget-ms", budget.budget_ms,
+                                   "the most tets whose solver step (p99) holds this, ms, "
+                                   "measured here: meshes and times doubling counts")
+                        ->check(CLI::PositiveNumber);
+  budget_ms->excludes(edge)->excludes(tets);
+  app.add_option("--budget-max-tets", budget.max_tets, "the largest count --budget-ms tries")
+      ->capture_default_str()
+      ->check(CLI::Range(1000, kMaxTets));
+  app.add_option("--budget-groups", budget.groups, "METIS groups of the solver --budget-ms times")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1024));
   app.add_option("--region", o.source.regions,
                  "closed surface inside the body whose tets become physical group 2, 3, ... "
                  "(repeatable; the body is group 1)");
@@ -76,6 +120,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
+  if (*budget_ms) o.budget = budget;
   try {
     return Run(o);
   } catch (const std::exception& e) {

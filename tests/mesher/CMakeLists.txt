@@ -22,3 +22,16 @@ add_test(NAME hapfem_mesh_refuses_an_open_surface
                  -o ${CMAKE_CURRENT_BINARY_DIR}/open.msh)
 set_tests_properties(hapfem_mesh_refuses_an_open_surface PROPERTIES
   PASS_REGULAR_EXPRESSION "cube_open.obj: is not closed: 4 edges border one triangle only")
+
+# --budget-ms: a budget every count holds chooses the largest tried; one none holds is refused.
+# (The counts chosen depend on this machine's speed: only that a choice is made is asserted.)
+add_test(NAME hapfem_mesh_budget_chooses_a_count
+         COMMAND hapfem-mesh ${PROJECT_SOURCE_DIR}/tests/data/cube_mm.obj --length-unit-m 0.001
+                 -o ${CMAKE_CURRENT_BINARY_DIR}/budget.msh --budget-ms 1000 --budget-max-tets 2000)
+set_tests_properties(hapfem_mesh_budget_chooses_a_count PROPERTIES
+  PASS_REGULAR_EXPRESSION "chose [0-9]+ tets \\(p99 [0-9.]+ ms within 1000 ms")
+add_test(NAME hapfem_mesh_budget_refuses_an_impossible_one
+         COMMAND hapfem-mesh ${PROJECT_SOURCE_DIR}/tests/data/cube_mm.obj --length-unit-m 0.001
+                 -o ${CMAKE_CURRENT_BINARY_DIR}/none.msh --budget-ms 0.000001)
+set_tests_properties(hapfem_mesh_budget_refuses_an_impossible_one PROPERTIES
+  PASS_REGULAR_EXPRESSION "hapfem-mesh: even [0-9]+ tets take a step of [0-9.]+ ms \\(p99\\), over --budget-ms 1e-06")
