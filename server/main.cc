@@ -93,6 +93,10 @@ int Run(const Flags& flags) {
               << config.network.port;
     if (config.metrics.http) std::cout << ", metrics http 127.0.0.1:" << config.metrics.http_port;
     std::cout << ")\n";
+    for (const std::string& note : scene->model().scene().notes)
+      std::cout << "hapfemd: scene: " << note << "\n";
+    for (const std::string& warning : scene->model().scene().warnings)
+      std::cout << "hapfemd: scene: warning: " << warning << "\n";
     return 0;
   }
 
@@ -157,6 +161,9 @@ int Run(const Flags& flags) {
   }
   spdlog::info("hapfemd {} starting: {}", HAPFEM_VERSION,
                simulation.current_scene()->model().description());
+  const io::Scene& loaded = simulation.current_scene()->model().scene();
+  for (const std::string& note : loaded.notes) spdlog::info("scene: {}", note);
+  for (const std::string& warning : loaded.warnings) spdlog::warn("scene: {}", warning);
 
   std::thread sim_thread([&] {
     SteadyClock clock;

@@ -122,6 +122,10 @@ void SessionManager::Service(int64_t now_ns) {
       frames_ = tick_.frames;
       spread_watch_.Reset();
       Log(spdlog::level::info, "now simulating " + scene_->description());
+      for (const std::string& note : scene_->scene().notes)
+        Log(spdlog::level::info, "scene: " + note);
+      for (const std::string& warning : scene_->scene().warnings)
+        Log(spdlog::level::warn, "scene: " + warning);
     }
     if (auto crossing = spread_watch_.Update(tick_.rotation_spread_rad,
                                              scene_->scene().config.group_rotation_tolerance_rad,

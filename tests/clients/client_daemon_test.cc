@@ -201,6 +201,9 @@ TEST(ClientDaemonTest, AViewerRebuildsTheOrgansVisualSurfaceAsItSettles) {
   EXPECT_EQ(object.visual_triangle_count, 5120u);
   EXPECT_TRUE(object.visual_tex_coords);
   EXPECT_LT(object.vertex_count, object.visual_vertex_count);
+  // The daemon says what loading the scene did: the binding and its distance.
+  EXPECT_NE(daemon.ReadLog().find("info scene: visual.surface "), std::string::npos)
+      << daemon.ReadLog();
   std::optional<SurfaceMesh> mesh;
   for (int i = 0; i < 500 && !mesh; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
