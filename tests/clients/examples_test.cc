@@ -213,6 +213,27 @@ Image ReadPng(const std::string& path) {
   return image;
 }
 
+// hapfem-view headless under Xvfb (640 x 480) against the daemon, `frames` frames after the
+// first; --screenshot and the rest are the caller's. Under the sanitizers LeakSanitizer reports
+// without failing the viewer; the tests then fail on every leak but the GL driver's
+// (UnexplainedLeaks).
+std::vector<std::string> ViewerCommand(uint16_t port, int frames) {
+  return {"LSAN_OPTIONS=exitcode=0",
+          "/usr/bin/xvfb-run",
+          "-a",
+          "-s",
+          "-screen 0 1024x768x24",
+          HAPFEM_VIEW,
+          "--port",
+          std::to_string(port),
+          "--width",
+          "640",
+          "--height",
+          "480",
+          "--frames",
+          std::to_string(frames)};
+}
+
 // On a scene with a visual surface the viewer draws it, rebuilt from the frames; with
 // --fem-surface the FEM's. Both show the same body: their silhouettes differ by the embedding
 // error only (at most 2.7 mm on a 0.19 m organ: a few pixels along the outline).
@@ -227,28 +248,17 @@ TEST(ExamplesTest, TheViewerDrawsTheVisualSurfaceWhereTheFemSurfaceIs) {
   ASSERT_TRUE(daemon.running());
   const std::string visual = (daemon.directory() / "visual.png").string();
   const std::string fem = (daemon.directory() / "fem.png").string();
-  const std::vector<std::string> common = {"LSAN_OPTIONS=exitcode=0",
-                                           "/usr/bin/xvfb-run",
-                                           "-a",
-                                           "-s",
-                                           "-screen 0 1024x768x24",
-                                           HAPFEM_VIEW,
-                                           "--port",
-                                           std::to_string(daemon.udp_port()),
-                                           "--width",
-                                           "640",
-                                           "--height",
-                                           "480",
-                                           "--frames",
-                                           "10"};
+  const std::vector<std::string> common = ViewerCommand(daemon.udp_port(), 10);
   std::vector<std::string> with_visual = common, with_fem = common;
   with_visual.insert(with_visual.end(), {"--screenshot", visual});
   with_fem.insert(with_fem.end(), {"--screenshot", fem, "--fem-surface"});
   std::string output;
   ASSERT_EQ(RunProgram("/usr/bin/env", with_visual, 60000, &output), 0) << output;
   EXPECT_NE(output.find("the visual surface, 5120 triangles"), std::string::npos) << output;
+  EXPECT_EQ(UnexplainedLeaks(output), "") << output;
   ASSERT_EQ(RunProgram("/usr/bin/env", with_fem, 60000, &output), 0) << output;
   EXPECT_NE(output.find("the FEM surface, 1296 triangles"), std::string::npos) << output;
+  EXPECT_EQ(UnexplainedLeaks(output), "") << output;
   const Image a = ReadPng(visual), b = ReadPng(fem);
   ASSERT_EQ(a.width, b.width);
   ASSERT_EQ(a.height, b.height);
@@ -273,22 +283,7 @@ TEST(ExamplesTest, TheViewersScreenshotShowsTheBodyAndChangesWhenAProbePressesIt
   ASSERT_TRUE(daemon.running());
   const std::string rest = (daemon.directory() / "rest.png").string();
   const std::string pressed = (daemon.directory() / "pressed.png").string();
-  // Under the sanitizers, LeakSanitizer reports without failing the viewer; the test then
-  // fails on every leak but the GL driver's (UnexplainedLeaks).
-  const std::vector<std::string> common = {"LSAN_OPTIONS=exitcode=0",
-                                           "/usr/bin/xvfb-run",
-                                           "-a",
-                                           "-s",
-                                           "-screen 0 1024x768x24",
-                                           HAPFEM_VIEW,
-                                           "--port",
-                                           std::to_string(daemon.udp_port()),
-                                           "--width",
-                                           "640",
-                                           "--height",
-                                           "480",
-                                           "--frames",
-                                           "20"};
+  const std::vector<std::string> common = ViewerCommand(daemon.udp_port(), 20);
   std::vector<std::string> at_rest = common, pressing = common;
   at_rest.insert(at_rest.end(), {"--screenshot", rest});
   pressing.insert(pressing.end(), {"--screenshot", pressed, "--probe-at", "0.35,0,0.05"});
