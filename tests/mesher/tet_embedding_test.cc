@@ -12,13 +12,8 @@
 namespace hapfem::mesher {
 namespace {
 
-// The 0.4 x 0.1 x 0.1 m box from the origin, 8 x 2 x 2 cells of five tets.
-TetMesh Box() {
-  BoxMeshSpec spec;
-  spec.cells = {8, 2, 2};
-  spec.size_m = Vec3(0.4, 0.1, 0.1);
-  return GenerateBoxMesh(spec);
-}
+// The box mesh's defaults: 0.4 x 0.1 x 0.1 m from the origin, 8 x 2 x 2 cells of five tets.
+TetMesh Box() { return GenerateBoxMesh(BoxMeshSpec{}); }
 
 // The distance from p to the box's surface (inside: to the nearest face; outside: to the box).
 double BoxSurfaceDistance(const Vec3& p, const Vec3& size) {

@@ -10,12 +10,8 @@
 namespace hapfem::server {
 namespace {
 
-TetMesh Box() {
-  BoxMeshSpec spec;
-  spec.cells = {8, 2, 2};
-  spec.size_m = Vec3(0.4, 0.1, 0.1);
-  return GenerateBoxMesh(spec);
-}
+// The box mesh's defaults: 0.4 x 0.1 x 0.1 m from the origin, 8 x 2 x 2 cells of five tets.
+TetMesh Box() { return GenerateBoxMesh(BoxMeshSpec{}); }
 
 // A visual surface of n x n points on the box's top face, 1 mm above it (outside the tets),
 // and triangles between them; normals up.
