@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "solver/probe_tool.h"
+
 namespace hapfem::mesher {
 namespace {
 
@@ -90,28 +92,6 @@ std::array<double, 4> Barycentric(const TetMesh& mesh, int t, const Vec3& p) {
   return {1.0 - w.sum(), w[0], w[1], w[2]};
 }
 
-// Closest point of triangle abc to p (Ericson, "Real-Time Collision Detection", 5.1.5).
-Vec3 ClosestOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
-  const Vec3 ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) return a;
-  const Vec3 bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) return b;
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + d1 / (d1 - d3) * ab;
-  const Vec3 cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) return c;
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + d2 / (d2 - d6) * ac;
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0)
-    return b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
-  const double denom = 1.0 / (va + vb + vc);
-  return a + ab * (vb * denom) + ac * (vc * denom);
-}
-
 // The containing tet with the largest smallest weight (a point on a shared face is in both).
 TetBinding Locate(const TetMesh& mesh, const UniformGrid& grid, const Vec3& p) {
   constexpr double kInside = -1e-9;
@@ -142,7 +122,8 @@ std::pair<int, double> NearestFace(const TetMesh& mesh, const std::vector<Bounda
   const auto visit = [&](int i, int j, int k) {
     for (const int32_t f : grid.Items(grid.Index(i, j, k))) {
       const std::array<int32_t, 3>& n = faces[f].nodes;
-      const double d = (ClosestOnTriangle(p, x[n[0]], x[n[1]], x[n[2]]) - p).norm();
+      double weights[3];
+      const double d = (ClosestPointOnTriangle(p, x[n[0]], x[n[1]], x[n[2]], weights) - p).norm();
       if (d < best_m) {
         best_m = d;
         best = f;
