@@ -22,6 +22,22 @@ std::nullopt_t Fail(std::string* error, const std::string& what) {
 
 }  // namespace
 
+void VertexNormals(std::span<const float> positions_m, std::span<const uint32_t> triangles,
+                   std::span<float> normals) {
+  std::fill(normals.begin(), normals.end(), 0.0f);
+  for (size_t t = 0; t + 2 < triangles.size(); t += 3) {
+    const uint32_t a = triangles[t], b = triangles[t + 1], c = triangles[t + 2];
+    // The cross product is twice the area along the normal: area-weighted sums.
+    const V3 n =
+        (At(positions_m, b) - At(positions_m, a)).cross(At(positions_m, c) - At(positions_m, a));
+    for (uint32_t v : {a, b, c}) Put(normals, v, At(normals, v) + n);
+  }
+  for (size_t v = 0; v < normals.size() / 3; ++v) {
+    const V3 n = At(normals, v);
+    if (n.norm() > 0) Put(normals, v, n.normalized());
+  }
+}
+
 std::optional<VisualSurface> VisualSurface::FromMesh(const SurfaceMesh& mesh, std::string* error) {
   if (mesh.frame_layout == wire::FrameLayout::Surface) return std::nullopt;
   VisualSurface s;
@@ -56,7 +72,10 @@ std::optional<VisualSurface> VisualSurface::FromMesh(const SurfaceMesh& mesh, st
   s.tex_coords_ = mesh.visual_tex_coords;
   s.positions_.assign(3 * vertices, 0.0f);
   s.normals_ = s.rest_normals_;
-  if (!s.bound_) s.face_normals_.assign(3 * vertices, 0.0f);
+  if (!s.bound_) {
+    s.face_normals_.assign(3 * vertices, 0.0f);
+    s.rest_face_normals_.assign(3 * vertices, 0.0f);
+  }
   s.Place(mesh.rest_positions_m);
   if (s.bound_) {
     for (size_t v = 0; v < vertices; ++v) {
@@ -71,7 +90,7 @@ std::optional<VisualSurface> VisualSurface::FromMesh(const SurfaceMesh& mesh, st
                                           : Eigen::Matrix3f::Zero());
     }
   } else {
-    s.FaceNormals(&s.rest_face_normals_);
+    VertexNormals(s.positions_, s.triangles_, s.rest_face_normals_);
   }
   return s;
 }
@@ -87,22 +106,6 @@ void VisualSurface::Place(std::span<const float> frame) {
     for (int k = 0; k < 4; ++k)
       x += binding_weights_[4 * v + k] * At(frame, binding_indices_[4 * v + k]);
     Put(positions_, v, x);
-  }
-}
-
-void VisualSurface::FaceNormals(std::vector<float>* per_vertex) const {
-  per_vertex->assign(positions_.size(), 0.0f);
-  for (size_t t = 0; t + 2 < triangles_.size(); t += 3) {
-    const uint32_t a = triangles_[t], b = triangles_[t + 1], c = triangles_[t + 2];
-    // The cross product is twice the area along the normal: area-weighted sums.
-    const V3 n =
-        (At(positions_, b) - At(positions_, a)).cross(At(positions_, c) - At(positions_, a));
-    for (uint32_t v : {a, b, c}) Put(*per_vertex, v, At(*per_vertex, v) + n);
-  }
-  for (size_t v = 0; v < vertex_count(); ++v) {
-    const V3 n = At(*per_vertex, v);
-    const float length = n.norm();
-    Put(*per_vertex, v, length > 0 ? V3(n / length) : V3::Zero());
   }
 }
 
@@ -133,7 +136,7 @@ void VisualSurface::CarryNormals(std::span<const float> frame) {
 }
 
 void VisualSurface::TurnNormals() {
-  FaceNormals(&face_normals_);
+  VertexNormals(positions_, triangles_, face_normals_);
   for (size_t v = 0; v < vertex_count(); ++v) {
     const V3 a = At(rest_face_normals_, v), b = At(face_normals_, v), n = At(rest_normals_, v);
     const float c = a.dot(b);

@@ -24,6 +24,11 @@
 
 namespace hapfem::client {
 
+/// Every vertex's unit normal, the area-weighted sum of its triangles' (zero where it has none),
+/// 3 floats per vertex into `normals` (as many as `positions_m`). Allocates nothing.
+void VertexNormals(std::span<const float> positions_m, std::span<const uint32_t> triangles,
+                   std::span<float> normals);
+
 class VisualSurface {
  public:
   /// Nothing when the mesh has no visual surface; *error (if given) says what is inconsistent
@@ -44,7 +49,6 @@ class VisualSurface {
  private:
   VisualSurface() = default;
   void Place(std::span<const float> frame_positions_m);         // positions_
-  void FaceNormals(std::vector<float>* per_vertex) const;       // of positions_, normalized
   void CarryNormals(std::span<const float> frame_positions_m);  // BoundNodes
   void TurnNormals();                                           // VisualVertices
 

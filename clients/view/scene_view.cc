@@ -60,20 +60,7 @@ void SceneView::SetPositions(std::span<const float> p) {
     return;
   }
   positions_.assign(p.begin(), p.end());
-  std::fill(normals_.begin(), normals_.end(), 0.0f);
-  const auto at = [&](uint32_t i) {
-    return Eigen::Vector3f(positions_[3 * i], positions_[3 * i + 1], positions_[3 * i + 2]);
-  };
-  for (size_t t = 0; t + 2 < triangles_.size(); t += 3) {
-    const uint32_t a = triangles_[t], b = triangles_[t + 1], c = triangles_[t + 2];
-    const Eigen::Vector3f n = (at(b) - at(a)).cross(at(c) - at(a));  // area-weighted
-    for (uint32_t v : {a, b, c})
-      for (int k = 0; k < 3; ++k) normals_[3 * v + k] += n[k];
-  }
-  for (size_t v = 0; v < normals_.size(); v += 3) {
-    Eigen::Map<Eigen::Vector3f> n(&normals_[v]);
-    if (n.norm() > 0) n.normalize();
-  }
+  VertexNormals(positions_, triangles_, normals_);
 }
 
 void SceneView::Draw(int width, int height, const ViewCamera& camera,
