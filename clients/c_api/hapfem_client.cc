@@ -31,7 +31,6 @@ struct hapfem_session {
   // hapfem_get_visual_frame's: the visual surface of the mesh (built at the first call after
   // the mesh came) and the frame it is rebuilt from; one thread at a time.
   std::optional<hapfem::client::VisualSurface> visual;
-  uint32_t visual_mesh_version = 0;
   std::vector<float> visual_frame;
   std::unique_ptr<hapfem::client::Client> client;
 };
@@ -491,7 +490,6 @@ int hapfem_get_visual_frame(hapfem_session* session, float* positions_m, float* 
       if (!mesh) return Fail(HAPFEM_E_NONE_YET, "no mesh yet (was fetch_mesh set?)");
       session->visual = hapfem::client::VisualSurface::FromMesh(*mesh);
       if (!session->visual) return Fail(HAPFEM_E_NONE_YET, "the scene has no visual surface");
-      session->visual_mesh_version = mesh->mesh_version;
       session->visual_frame.assign(mesh->rest_positions_m.size(), 0.0f);
     }
     hapfem::client::VisualSurface& visual = *session->visual;
