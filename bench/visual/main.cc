@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "clients/statistics.h"
 #include "clients/visual_surface.h"
 #include "protocol/chunking.h"
 #include "protocol/codec.h"
@@ -74,11 +75,6 @@ std::vector<float> DeformedFrame(const std::vector<float>& rest, int k) {
     f[3 * v] *= 1.0f + 0.5f * a;
   }
   return f;
-}
-
-double Quantile(std::vector<double> v, double q) {
-  std::sort(v.begin(), v.end());
-  return v[static_cast<size_t>(q * (v.size() - 1))];
 }
 
 }  // namespace
@@ -147,7 +143,7 @@ int main(int argc, char** argv) {
                   FrameBytes(plan.rest_positions_m, wire::VertexEncoding::Float32),
                   FrameBytes(visual_rest, wire::VertexEncoding::Float32),
                   FrameBytes(plan.rest_positions_m, wire::VertexEncoding::Quantized16),
-                  Quantile(times_us, 0.5), Quantile(times_us, 0.99));
+                  client::Percentile(&times_us, 0.5), client::Percentile(&times_us, 0.99));
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "hapfem-visual-bench: %s\n", e.what());
