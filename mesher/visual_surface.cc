@@ -40,9 +40,11 @@ VisualSurface ReadVisualSurface(const std::filesystem::path& path, double length
       const Vec3 normal = mesh.HasNormals()
                               ? Vec3(mesh.mNormals[v].x, mesh.mNormals[v].y, mesh.mNormals[v].z)
                               : Vec3::UnitZ();
-      const std::string where = "vertex " + std::to_string(first + static_cast<int>(v));
-      if (!x.allFinite())
-        io::ThrowInputError(source, 0, where + " has a coordinate that is not finite");
+      if (!x.allFinite()) {
+        io::ThrowInputError(source, 0,
+                            "vertex " + std::to_string(first + static_cast<int>(v)) +
+                                " has a coordinate that is not finite");
+      }
       // A degenerate triangle leaves its corners' generated normals zero or NaN: those take
       // +z rather than fail (they are drawn, not simulated).
       visual.positions_m.push_back(x);
