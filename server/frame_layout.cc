@@ -28,11 +28,21 @@ void AppendVisualAttributes(const mesher::VisualSurface& s, FrameLayoutPlan* pla
     for (int k = 0; k < 3; ++k) plan->visual_normals.push_back(static_cast<float>(n[k]));
   for (const Eigen::Vector2d& uv : s.tex_coords)
     for (int k = 0; k < 2; ++k) plan->visual_tex_coords.push_back(static_cast<float>(uv[k]));
-  plan->visual_vertex_count = static_cast<uint32_t>(s.positions_m.size());
-  plan->visual_triangle_count = static_cast<uint32_t>(s.triangles.size());
 }
 
 }  // namespace
+
+uint32_t FrameLayoutPlan::visual_triangle_count() const {
+  switch (layout) {
+    case wire::FrameLayout::Surface:
+      return 0;
+    case wire::FrameLayout::BoundNodes:
+      return static_cast<uint32_t>(visual_triangles.size() / 3);
+    case wire::FrameLayout::VisualVertices:
+      return static_cast<uint32_t>(triangles.size() / 3);  // the visual surface's own
+  }
+  return 0;
+}
 
 protocol::MeshPartData FrameLayoutPlan::Part(wire::MeshPart part) const {
   switch (part) {

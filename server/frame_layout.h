@@ -32,9 +32,11 @@ struct FrameLayoutPlan {
   // VisualTexCoords (empty when the file has none).
   std::vector<uint32_t> visual_triangles, binding_indices;
   std::vector<float> binding_weights, visual_normals, visual_tex_coords;
-  uint32_t visual_vertex_count = 0, visual_triangle_count = 0;
 
   size_t frame_vertex_count() const { return rest_positions_m.size() / 3; }
+  /// 0 without a visual surface (every visual vertex has a normal).
+  uint32_t visual_vertex_count() const { return static_cast<uint32_t>(visual_normals.size() / 3); }
+  uint32_t visual_triangle_count() const;
   /// The part as chunks carry it; empty for a part this layout does not have.
   protocol::MeshPartData Part(wire::MeshPart part) const;
 };

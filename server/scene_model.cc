@@ -17,8 +17,8 @@ SceneModel::SceneModel(io::Scene scene, int num_groups, const GroupCountChoice& 
   summary_.tet_count = static_cast<uint32_t>(mesh.num_tets());
   summary_.rest_bounds = wire::Bounds(ToWire(mesh.bounds_min()), ToWire(mesh.bounds_max()));
   summary_.frame_layout = frames_.layout;
-  summary_.visual_vertex_count = frames_.visual_vertex_count;
-  summary_.visual_triangle_count = frames_.visual_triangle_count;
+  summary_.visual_vertex_count = frames_.visual_vertex_count();
+  summary_.visual_triangle_count = frames_.visual_triangle_count();
   summary_.visual_tex_coords = !frames_.visual_tex_coords.empty();
 
   description_ = scene_.config.source + ": " + std::to_string(mesh.num_tets()) + " tets, " +
@@ -26,7 +26,7 @@ SceneModel::SceneModel(io::Scene scene, int num_groups, const GroupCountChoice& 
                  std::to_string(SurfaceNodes(mesh).size()) + " surface vertices, " +
                  std::to_string(num_groups) + " groups";
   if (frames_.layout != wire::FrameLayout::Surface) {
-    description_ += ", a visual surface of " + std::to_string(frames_.visual_vertex_count) +
+    description_ += ", a visual surface of " + std::to_string(frames_.visual_vertex_count()) +
                     " vertices, frames of " + std::to_string(frames_.frame_vertex_count()) +
                     (frames_.layout == wire::FrameLayout::BoundNodes
                          ? " (the FEM surface and the nodes it is bound to)"

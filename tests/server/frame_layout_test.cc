@@ -44,7 +44,7 @@ TEST(FrameLayoutTest, WithoutAVisualSurfaceTheFramesAreTheFemSurface) {
   EXPECT_EQ(plan.layout, wire::FrameLayout::Surface);
   EXPECT_EQ(plan.frame_nodes, SurfaceNodes(mesh));
   EXPECT_EQ(plan.triangles.size(), 3 * mesh.surface().size());
-  EXPECT_EQ(plan.visual_vertex_count, 0u);
+  EXPECT_EQ(plan.visual_vertex_count(), 0u);
   for (int p = 2; p < protocol::kMeshPartCount; ++p)
     EXPECT_EQ(protocol::ElementCount(static_cast<wire::MeshPart>(p),
                                      plan.Part(static_cast<wire::MeshPart>(p))),
@@ -61,8 +61,8 @@ TEST(FrameLayoutTest, AFineVisualSurfaceTravelsAsTheNodesItIsBoundTo) {
   ASSERT_GE(plan.frame_nodes.size(), surface.size());
   EXPECT_TRUE(std::equal(surface.begin(), surface.end(), plan.frame_nodes.begin()));
   EXPECT_LT(plan.frame_vertex_count(), 900u);
-  EXPECT_EQ(plan.visual_vertex_count, 900u);
-  EXPECT_EQ(plan.visual_triangle_count, 2u * 29 * 29);
+  EXPECT_EQ(plan.visual_vertex_count(), 900u);
+  EXPECT_EQ(plan.visual_triangle_count(), 2u * 29 * 29);
   ASSERT_EQ(plan.binding_indices.size(), 4u * 900);
   // The binding applied to the frame's rest positions is the visual surface at rest.
   for (size_t v = 0; v < 900; ++v) {
