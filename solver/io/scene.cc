@@ -67,18 +67,27 @@ void ReadMesh(ConfigSection& root, SceneConfig* scene, const std::filesystem::pa
   mesh.Finish();
 }
 
+// A table naming a surface file: `surface` (required, resolved against the scene's folder) and
+// `length_unit_m` (> 0), its only keys ([visual], [[boundary.fixed_surface]]).
+void ReadSurfaceFileKeys(ConfigSection& table, const std::filesystem::path& base_dir,
+                         const std::string& meaning, std::filesystem::path* surface,
+                         double* length_unit_m) {
+  const std::optional<std::string> file = table.String("surface");
+  if (auto unit = table.Real("length_unit_m")) {
+    if (!(*unit > 0)) table.Fail("length_unit_m", "must be > 0");
+    *length_unit_m = *unit;
+  }
+  table.Finish();
+  if (!file) table.Fail("surface", "missing: " + meaning);
+  *surface = base_dir / *file;
+}
+
 void ReadVisual(ConfigSection& root, SceneConfig* scene, const std::filesystem::path& base_dir) {
   std::optional<ConfigSection> visual = root.Section("visual");
   if (!visual) return;
   SceneConfig::VisualSource source;
-  const std::optional<std::string> surface = visual->String("surface");
-  if (!surface) visual->Fail("surface", "missing: the render mesh (.obj, .ply, .stl) to draw");
-  source.surface = base_dir / *surface;
-  if (auto unit = visual->Real("length_unit_m")) {
-    if (!(*unit > 0)) visual->Fail("length_unit_m", "must be > 0");
-    source.length_unit_m = *unit;
-  }
-  visual->Finish();
+  ReadSurfaceFileKeys(*visual, base_dir, "the render mesh (.obj, .ply, .stl) to draw",
+                      &source.surface, &source.length_unit_m);
   scene->visual = source;
 }
 
@@ -207,14 +216,8 @@ void ReadBoundary(ConfigSection& root, SceneConfig* scene, const std::filesystem
   }
   for (ConfigSection& surface : b->SectionList("fixed_surface")) {
     SceneConfig::FixedSurface fixed;
-    const std::optional<std::string> file = surface.String("surface");
-    if (auto unit = surface.Real("length_unit_m")) {
-      if (!(*unit > 0)) surface.Fail("length_unit_m", "must be > 0");
-      fixed.length_unit_m = *unit;
-    }
-    surface.Finish();
-    if (!file) surface.Fail("surface", "missing: a closed surface (.stl, .obj, .ply)");
-    fixed.surface = base_dir / *file;
+    ReadSurfaceFileKeys(surface, base_dir, "a closed surface (.stl, .obj, .ply)", &fixed.surface,
+                        &fixed.length_unit_m);
     scene->fixed_surfaces.push_back(fixed);
   }
   for (ConfigSection& f : b->SectionList("nodal_force")) {
