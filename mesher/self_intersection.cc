@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "mesher/uniform_grid.h"
+
 namespace hapfem::mesher {
 namespace {
 
@@ -69,37 +71,19 @@ std::optional<std::pair<int, int>> FindCrossingTriangles(const SurfaceMesh& s) {
   const Vec3 span = (bounds.max_m - bounds.min_m).cwiseMax(Vec3::Constant(1e-300));
   double cell = std::max(extent_sum / n, 1e-300);
   while ((span / cell).array().ceil().prod() > 8.0 * n) cell *= 1.5;
-  const Eigen::Vector3i dims = (span / cell).array().ceil().cast<int>().cwiseMax(1);
-  const auto cell_of = [&](const Vec3& p) {
-    Eigen::Vector3i c = ((p - bounds.min_m) / cell).array().floor().cast<int>();
-    return c.cwiseMax(0).cwiseMin(dims - Eigen::Vector3i::Ones()).eval();
-  };
-  const auto index_of = [&](const Eigen::Vector3i& c) {
-    return (static_cast<int64_t>(c.z()) * dims.y() + c.y()) * dims.x() + c.x();
-  };
-
-  std::vector<std::pair<int64_t, int>> entries;  // (cell, triangle)
-  for (int i = 0; i < n; ++i) {
-    const Eigen::Vector3i lo = cell_of(boxes[i].min), hi = cell_of(boxes[i].max);
-    for (int z = lo.z(); z <= hi.z(); ++z)
-      for (int y = lo.y(); y <= hi.y(); ++y)
-        for (int x = lo.x(); x <= hi.x(); ++x) entries.emplace_back(index_of({x, y, z}), i);
-  }
-  std::sort(entries.begin(), entries.end());
-  for (size_t begin = 0; begin < entries.size();) {
-    size_t end = begin;
-    while (end < entries.size() && entries[end].first == entries[begin].first) ++end;
-    for (size_t a = begin; a < end; ++a) {
-      for (size_t b = a + 1; b < end; ++b) {
-        const int i = entries[a].second, j = entries[b].second;
+  UniformGrid grid(bounds.min_m, bounds.max_m, cell);
+  grid.Fill(n, [&](int i) { return std::pair{boxes[i].min, boxes[i].max}; });
+  for (size_t c = 0; c < grid.cell_count(); ++c) {
+    const std::span<const int32_t> in_cell = grid.Items(c);
+    for (size_t a = 0; a < in_cell.size(); ++a) {
+      for (size_t b = a + 1; b < in_cell.size(); ++b) {
+        const int i = in_cell[a], j = in_cell[b];
         if (!Overlap(boxes[i], boxes[j])) continue;
         // A pair shares several cells: test it only in the first they share.
-        const Eigen::Vector3i first = cell_of(boxes[i].min.cwiseMax(boxes[j].min));
-        if (index_of(first) != entries[a].first) continue;
+        if (grid.Index(grid.CellOf(boxes[i].min.cwiseMax(boxes[j].min))) != c) continue;
         if (TrianglesCross(s, i, j, zero)) return std::make_pair(std::min(i, j), std::max(i, j));
       }
     }
-    begin = end;
   }
   return std::nullopt;
 }
