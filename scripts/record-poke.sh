@@ -16,14 +16,15 @@ cp configs/default.toml "$work/default.toml"
 cat >> "$work/default.toml" <<TOML
 
 [recording]
-directory = "."
+directory = "recordings"
 record_at_start = "poke_beam.hfrec"
 TOML
 sed -i 's/^http_port = .*/http_port = 0/' "$work/default.toml"
+mkdir "$work/recordings"
 
 StartDaemon "$build" "$work/default.toml" "$work/log"
 "$build/tests/server/hapfem-poke" "$UDP_PORT"
 StopDaemon
 mkdir -p "$out"
-cp "$work/poke_beam.hfrec" "$out/poke_beam.hfrec"
+cp "$work/recordings/poke_beam.hfrec" "$out/poke_beam.hfrec"
 "$build/server/hapfemd" --replay "$out/poke_beam.hfrec" --replay-forces "$out/poke_beam_forces.csv"
