@@ -124,7 +124,7 @@ GroupWork GroupSystem::MakeWork() const {
   w.force = Eigen::VectorXd::Zero(3 * n);
   w.rhs_base = Eigen::VectorXd::Zero(3 * f);
   w.rhs = w.u = Eigen::VectorXd::Zero(3 * f);
-  w.interface = Eigen::VectorXd::Zero(3 * interface_nodes_.size());
+  w.interface = w.interface_move_m = Eigen::VectorXd::Zero(3 * interface_nodes_.size());
   if (factor_) w.factor_work = factor_->MakeWorkspace();
   return w;
 }
@@ -219,18 +219,12 @@ void GroupSystem::SolveInterface(GroupWork* w) const {
     ToWorld(r, interface_nodes_[k], w->interface, static_cast<int>(k), w);
 }
 
-void GroupSystem::FinishWithForceChange(GroupWork* w) const {
+void GroupSystem::FinishWithInterfaceMove(GroupWork* w) const {
   if (num_free_nodes() == 0) return;
   const Mat3 r = w->rotation.toRotationMatrix();
-  const double dt2 = timestep_s_ * timestep_s_;
-  if (!interface_nodes_.empty()) {
-    for (size_t k = 0; k < interface_nodes_.size(); ++k) {
-      Eigen::Ref<Eigen::Vector3d> change = w->interface.segment<3>(3 * k);
-      change = dt2 * (r.transpose() * change);
-    }
-    factor_->AddToTail(w->interface, &w->factor_work);
-  }
-  factor_->Backward(&w->u, &w->factor_work);
+  for (size_t k = 0; k < interface_nodes_.size(); ++k)
+    w->interface.segment<3>(3 * k) += r.transpose() * w->interface_move_m.segment<3>(3 * k);
+  factor_->BackwardGivenTail(w->interface, &w->u, &w->factor_work);
   for (int f = 0; f < num_free_nodes(); ++f) ToWorld(r, free_nodes_[f], w->u, f, w);
 }
 

@@ -48,7 +48,8 @@ struct GroupWork {
   Eigen::VectorXd force;      // constraint force on each copy, N, (3 * nodes), world
   Eigen::VectorXd rhs_base;   // right-hand side without the constraint force, (3 * free nodes)
   Eigen::VectorXd rhs, u;     // right-hand side and solution u = y - X, (3 * free nodes)
-  Eigen::VectorXd interface;  // per interface node (3 * interface nodes): u, or a force change
+  Eigen::VectorXd interface;  // u at the interface nodes (3 * interface nodes), group frame
+  Eigen::VectorXd interface_move_m;  // the bind's move of each interface copy, m, world
   Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();  // R_j, warm start
   int rotation_iterations = 0;
   SparseCholesky::Workspace factor_work;  // the substitutions' state (A_j's factor only read)
@@ -109,10 +110,12 @@ class GroupSystem {
   /// Uses work->rhs and work->u as scratch. Realtime-safe.
   void UnitResponse(int local, GroupWork* work, Eigen::Ref<Eigen::MatrixXf> out) const;
 
-  /// Second half, after the caller put the change of the force on each interface node (world,
-  /// N) into work->interface: the rest of the solve with that change added (work->force is
-  /// not touched). Realtime-safe.
-  void FinishWithForceChange(GroupWork* work) const;
+  /// Second half, after the caller put into work->interface_move_m how far the change of the
+  /// interface forces moves each interface copy (world, m; the interface compliance times the
+  /// change, which the bind computes anyway): the rest of the solve for those interface
+  /// positions, without substituting the interface block again (work->force is not touched).
+  /// Realtime-safe.
+  void FinishWithInterfaceMove(GroupWork* work) const;
 
  private:
   void AssembleRhs(GroupWork* work) const;

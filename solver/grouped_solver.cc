@@ -111,7 +111,7 @@ std::vector<Eigen::MatrixXd> GroupedSolver::BuildInterface() {
   const size_t n = copies_.size();
   copy_x_.assign(n, Vec3::Zero());
   lambda_ = residual_ = direction_ = q_ = product_ = copy_force_ = preconditioned_ = predicted_ =
-      copy_x_;
+      copy_move_ = copy_x_;
   copy_compliance_.assign(n, Mat3::Zero());
   preconditioner_.assign(n, Mat3::Zero());  // zero for each node's first copy (no constraint)
   for (int g = 0; g < count; ++g)
@@ -185,7 +185,7 @@ void GroupedSolver::SolveTask(void* self, int g) {
 
 void GroupedSolver::FinishTask(void* self, int g) {
   auto* s = static_cast<GroupedSolver*>(self);
-  s->groups_[g]->FinishWithForceChange(&s->work_[g]);
+  s->groups_[g]->FinishWithInterfaceMove(&s->work_[g]);
 }
 
 void GroupedSolver::GatherCopyPositions() {
@@ -230,7 +230,8 @@ void GroupedSolver::ApplyInterface(const std::vector<Vec3>& p, std::vector<Vec3>
     const Mat3 r = work_[g].rotation.toRotationMatrix();
     for (size_t k = 0; k < slots.size(); ++k)
       slot_in_f_[g].segment<3>(3 * k) = (r.transpose() * copy_force_[slots[k]]).cast<float>();
-    slot_out_f_[g].noalias() = interface_f_[g] * slot_in_f_[g];
+    // F_j is symmetric: its lower triangle is all the product reads, half the bytes.
+    slot_out_f_[g].noalias() = interface_f_[g].selfadjointView<Eigen::Lower>() * slot_in_f_[g];
     for (size_t k = 0; k < slots.size(); ++k)
       product_[slots[k]].noalias() = dt2 * (r * slot_out_f_[g].segment<3>(3 * k).cast<double>());
   }
@@ -286,7 +287,8 @@ void GroupedSolver::Precondition(const std::vector<Vec3>& r, std::vector<Vec3>* 
 }
 
 int GroupedSolver::SolveInterfaceForces(double tolerance) {
-  // Preconditioned conjugate gradients on S lambda = r (lambda_ and residual_ hold the start).
+  // Preconditioned conjugate gradients on S lambda = r (lambda_ and residual_ hold the start;
+  // copy_move_ gathers G B^T lambda, the copies' move, from the products).
   UpdateInterfacePreconditioner();
   Precondition(residual_, &preconditioned_);
   direction_ = preconditioned_;
@@ -301,6 +303,7 @@ int GroupedSolver::SolveInterfaceForces(double tolerance) {
     for (size_t c = 0; c < lambda_.size(); ++c) {
       lambda_[c] += alpha * direction_[c];
       residual_[c] -= alpha * q_[c];
+      copy_move_[c] += alpha * product_[c];
     }
     if (MaxNorm(residual_) <= tolerance) break;
     Precondition(residual_, &preconditioned_);
@@ -320,13 +323,15 @@ int GroupedSolver::BindRobust() {
   for (Vec3& r : residual_) r = -r;
   const double tolerance = settings_.gap_tolerance_rel * object_size_m_;
   std::fill(lambda_.begin(), lambda_.end(), Vec3::Zero());
+  std::fill(copy_move_.begin(), copy_move_.end(), Vec3::Zero());
   int it = 0;
   if (MaxNorm(residual_) > tolerance) it = SolveInterfaceForces(tolerance);
 
-  // Add the forces B^T lambda to the copies and finish every group's solve with that change.
-  AddConstraintForces(lambda_);  // leaves B^T lambda in copy_force_
+  // Add the forces B^T lambda to the copies and finish every group's solve with the move they
+  // cause, which the CG's products already hold: no substitution with the interface block.
+  AddConstraintForces(lambda_);
   for (size_t c = 0; c < copies_.size(); ++c) {
-    work_[copies_[c].group].interface.segment<3>(3 * copies_[c].slot) = copy_force_[c];
+    work_[copies_[c].group].interface_move_m.segment<3>(3 * copies_[c].slot) = copy_move_[c];
     predicted_[c] += lambda_[c];
   }
   pool_->Run(num_groups(), &FinishTask, this);

@@ -13,8 +13,9 @@
 //   conjugate gradients on S find the forces that close them: no coefficient, monotone in the
 //   S-norm so it cannot diverge, warm-started from the last step's forces and block-Jacobi
 //   preconditioned. Each group needs one solve per step, in two halves: the forward
-//   substitution and the interface positions before the bind, the back-substitution after
-//   it (the interface DOFs are ordered last in each factor).
+//   substitution and the interface positions before the bind, the back-substitution of the
+//   rest after it, for the interface positions the bind's products give (the interface DOFs
+//   are ordered last in each factor).
 // After the bind, every shared node takes the mass-weighted mean of its copies (the paper's
 // final position and velocity correction), which conserves linear momentum.
 //
@@ -179,6 +180,7 @@ class GroupedSolver {
   std::vector<Vec3> copy_x_, lambda_, residual_, direction_, q_, product_, copy_force_,
       preconditioned_;
   std::vector<Vec3> predicted_;        // last step's change of lambda, extrapolated into this step
+  std::vector<Vec3> copy_move_;        // G B^T lambda: each copy's move by this step's lambda, m
   std::vector<Mat3> copy_compliance_;  // F_j's diagonal block of each copy, s^2/kg
   std::vector<Mat3> preconditioner_;   // inverse diagonal blocks of S, per constraint
   std::vector<Eigen::VectorXf> slot_in_f_, slot_out_f_;

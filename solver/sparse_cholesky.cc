@@ -46,43 +46,67 @@ class SupernodalFactor {
   }
 
   int num_supernodes() const { return static_cast<int>(supernodes_.size()); }
-  int first_col(int supernode) const { return supernodes_[supernode].first_col; }
   int64_t nonzeros() const { return values_.size(); }
   /// The length of the `gather` scratch the substitutions take.
   Eigen::Index gather_rows() const { return gather_rows_; }
 
-  /// v = L^-1 v over supernodes [first, end); gather: gather_rows() of scratch.
-  void Forward(Scalar* v, int base, int first, Vector* gather) const {
-    for (int k = first; k < num_supernodes(); ++k) {
+  /// v = L^-1 v over the columns [begin, n), with v zero on the columns before begin (absent
+  /// when base > 0); gather: gather_rows() of scratch.
+  void Forward(Scalar* v, int base, int begin, Vector* gather) const {
+    for (int k = SupernodeOf(begin); k < num_supernodes(); ++k) {
       const Supernode& sn = supernodes_[k];
       const Eigen::Map<const Matrix> block(values_.data() + sn.value_offset, sn.rows, sn.cols);
-      Eigen::Map<Vector> xs(v + sn.first_col - base, sn.cols);
-      block.topRows(sn.cols).template triangularView<Eigen::Lower>().solveInPlace(xs);
+      const int skip = std::max(begin - sn.first_col, 0);  // columns of sn before begin
+      const int cols = sn.cols - skip;
+      Eigen::Map<Vector> xs(v + sn.first_col + skip - base, cols);
+      block.block(skip, skip, cols, cols).template triangularView<Eigen::Lower>().solveInPlace(xs);
       const int below = sn.rows - sn.cols;
       if (below == 0) continue;
-      gather->head(below).noalias() = block.bottomRows(below) * xs;
+      gather->head(below).noalias() = block.bottomRightCorner(below, cols) * xs;
       const int* row = rows_.data() + sn.row_offset + sn.cols;
       for (int i = 0; i < below; ++i) v[row[i] - base] -= (*gather)[i];
     }
   }
 
-  /// v = L^-T v over supernodes [first, end), last to first; gather: as Forward's.
-  void Backward(Scalar* v, int base, int first, Vector* gather) const {
-    for (int k = num_supernodes() - 1; k >= first; --k) {
+  /// v = L^-T v on the columns [begin, end), last to first, where v holds the solution on the
+  /// columns from end on (read only) and is not read before begin (absent when base > 0).
+  /// gather: as Forward's.
+  void Backward(Scalar* v, int base, int begin, int end, Vector* gather) const {
+    if (begin >= end) return;
+    for (int k = SupernodeOf(end - 1);
+         k >= 0 && supernodes_[k].first_col + supernodes_[k].cols > begin; --k) {
       const Supernode& sn = supernodes_[k];
       const Eigen::Map<const Matrix> block(values_.data() + sn.value_offset, sn.rows, sn.cols);
-      Eigen::Map<Vector> xs(v + sn.first_col - base, sn.cols);
+      const int skip = std::max(begin - sn.first_col, 0);           // columns before begin
+      const int known = std::max(sn.first_col + sn.cols - end, 0);  // columns from end on
+      const int cols = sn.cols - skip - known;
+      Eigen::Map<Vector> xs(v + sn.first_col + skip - base, cols);
+      if (known > 0) {
+        const Eigen::Map<const Vector> solved(v + sn.first_col + sn.cols - known - base, known);
+        xs.noalias() -= block.block(skip + cols, skip, known, cols).transpose() * solved;
+      }
       const int below = sn.rows - sn.cols;
       if (below > 0) {
         const int* row = rows_.data() + sn.row_offset + sn.cols;
         for (int i = 0; i < below; ++i) (*gather)[i] = v[row[i] - base];
-        xs.noalias() -= block.bottomRows(below).transpose() * gather->head(below);
+        xs.noalias() -= block.block(sn.cols, skip, below, cols).transpose() * gather->head(below);
       }
-      block.topRows(sn.cols).template triangularView<Eigen::Lower>().transpose().solveInPlace(xs);
+      block.block(skip, skip, cols, cols)
+          .template triangularView<Eigen::Lower>()
+          .transpose()
+          .solveInPlace(xs);
     }
   }
 
  private:
+  // The supernode holding column `col`.
+  int SupernodeOf(int col) const {
+    const auto after =
+        std::upper_bound(supernodes_.begin(), supernodes_.end(), col,
+                         [](int c, const Supernode& sn) { return c < sn.first_col; });
+    return static_cast<int>(after - supernodes_.begin()) - 1;
+  }
+
   std::vector<Supernode> supernodes_;
   std::vector<int> rows_;
   Vector values_;
@@ -136,10 +160,8 @@ std::vector<int> OrderWithTailLast(const Eigen::SparseMatrix<double>& lower,
 
 struct SparseCholesky::Impl {
   int size = 0;
-  std::vector<int> perm;      // permuted index k holds original DOF perm[k]
-  std::vector<int> tail_pos;  // permuted index of each tail DOF
-  int tail_begin = 0;         // first permuted index of the tail supernodes
-  int tail_first_supernode = 0;
+  std::vector<int> perm;  // permuted index k holds original DOF perm[k]
+  int tail_begin = 0;     // permuted index of the first tail DOF; the tail is [tail_begin, size)
   std::unique_ptr<SupernodalFactor<double>> factor_d;
   std::unique_ptr<SupernodalFactor<float>> factor_f;
 
@@ -177,6 +199,7 @@ SparseCholesky::SparseCholesky(const Eigen::SparseMatrix<double>& a, const std::
     if (!order.empty()) {
       common.nmethods = 1;
       common.method[0].ordering = CHOLMOD_GIVEN;
+      common.postorder = false;  // keep the tail last, in its order (the rest is postordered)
       l = cholmod_analyze_p(&view, order.data(), nullptr, 0, &common);
     }
   }
@@ -193,36 +216,20 @@ SparseCholesky::SparseCholesky(const Eigen::SparseMatrix<double>& a, const std::
 
   const int* perm = static_cast<const int*>(l->Perm);
   s.perm.assign(perm, perm + s.size);
-  std::vector<int> position(s.size);
-  for (int k = 0; k < s.size; ++k) position[s.perm[k]] = k;
-  int first_tail = s.size;
-  for (int dof : tail) {
-    s.tail_pos.push_back(position[dof]);
-    first_tail = std::min(first_tail, position[dof]);
-  }
-  if (precision == FactorPrecision::kDouble) {
-    s.factor_d = std::make_unique<SupernodalFactor<double>>(*l);
-  } else {
-    s.factor_f = std::make_unique<SupernodalFactor<float>>(*l);
+  s.tail_begin = s.size - static_cast<int>(tail.size());
+  bool tail_last = true;
+  for (size_t k = 0; k < tail.size(); ++k)
+    tail_last = tail_last && s.perm[s.tail_begin + k] == tail[k];
+  if (tail_last) {
+    if (precision == FactorPrecision::kDouble) {
+      s.factor_d = std::make_unique<SupernodalFactor<double>>(*l);
+    } else {
+      s.factor_f = std::make_unique<SupernodalFactor<float>>(*l);
+    }
   }
   cholmod_free_factor(&l, &common);
   cholmod_finish(&common);
-
-  // The tail starts at the supernode holding its first column.
-  const auto find_tail = [&](const auto& f) {
-    int k = f.num_supernodes();
-    if (first_tail < s.size) {
-      k = 0;
-      while (k + 1 < f.num_supernodes() && f.first_col(k + 1) <= first_tail) ++k;
-    }
-    s.tail_first_supernode = k;
-    s.tail_begin = k < f.num_supernodes() ? f.first_col(k) : s.size;
-  };
-  if (s.factor_d) {
-    find_tail(*s.factor_d);
-  } else {
-    find_tail(*s.factor_f);
-  }
+  if (!tail_last) throw std::runtime_error("sparse Cholesky: CHOLMOD did not keep the tail last");
 }
 
 SparseCholesky::Workspace SparseCholesky::MakeWorkspace() const {
@@ -239,8 +246,6 @@ SparseCholesky::Workspace SparseCholesky::MakeWorkspace() const {
 SparseCholesky::~SparseCholesky() = default;
 
 int SparseCholesky::size() const { return impl_->size; }
-
-int SparseCholesky::tail_columns() const { return impl_->size - impl_->tail_begin; }
 
 int64_t SparseCholesky::factor_nonzeros() const {
   return impl_->factor_d ? impl_->factor_d->nonzeros() : impl_->factor_f->nonzeros();
@@ -264,43 +269,42 @@ void SparseCholesky::SolveTail(Eigen::VectorXd* x_tail, Workspace* w) const {
   const Impl& s = *impl_;
   s.Dispatch(w, [&](const auto& f, auto& z, auto& t, auto& gather) {
     t = z.tail(t.size());
-    f.Backward(t.data(), s.tail_begin, s.tail_first_supernode, &gather);
-    for (size_t k = 0; k < s.tail_pos.size(); ++k) (*x_tail)[k] = t[s.tail_pos[k] - s.tail_begin];
-  });
-}
-
-void SparseCholesky::AddToTail(const Eigen::VectorXd& delta_tail, Workspace* w) const {
-  const Impl& s = *impl_;
-  s.Dispatch(w, [&](const auto& f, auto& z, auto& t, auto& gather) {
-    using Scalar = typename std::decay_t<decltype(z)>::Scalar;
-    t.setZero();
-    for (size_t k = 0; k < s.tail_pos.size(); ++k)
-      t[s.tail_pos[k] - s.tail_begin] = static_cast<Scalar>(delta_tail[k]);
-    f.Forward(t.data(), s.tail_begin, s.tail_first_supernode, &gather);
-    z.tail(t.size()) += t;
+    f.Backward(t.data(), s.tail_begin, s.tail_begin, s.size, &gather);
+    *x_tail = t.template cast<double>();
   });
 }
 
 void SparseCholesky::Backward(Eigen::VectorXd* x, Workspace* w) const {
   const Impl& s = *impl_;
   s.Dispatch(w, [&](const auto& f, auto& z, auto&, auto& gather) {
-    f.Backward(z.data(), 0, 0, &gather);
+    f.Backward(z.data(), 0, 0, s.size, &gather);
+    for (int k = 0; k < s.size; ++k) (*x)[s.perm[k]] = static_cast<double>(z[k]);
+  });
+}
+
+void SparseCholesky::BackwardGivenTail(const Eigen::VectorXd& x_tail, Eigen::VectorXd* x,
+                                       Workspace* w) const {
+  const Impl& s = *impl_;
+  s.Dispatch(w, [&](const auto& f, auto& z, auto&, auto& gather) {
+    using Scalar = typename std::decay_t<decltype(z)>::Scalar;
+    z.tail(x_tail.size()) = x_tail.template cast<Scalar>();
+    f.Backward(z.data(), 0, 0, s.tail_begin, &gather);
     for (int k = 0; k < s.size; ++k) (*x)[s.perm[k]] = static_cast<double>(z[k]);
   });
 }
 
 Eigen::MatrixXd SparseCholesky::TailInverse() const {
   const Impl& s = *impl_;
-  const int m = static_cast<int>(s.tail_pos.size());
+  const int m = s.size - s.tail_begin;
   Eigen::MatrixXd inverse(m, m);
   Workspace w = MakeWorkspace();
   s.Dispatch(&w, [&](const auto& f, auto&, auto& t, auto& gather) {
     for (int col = 0; col < m; ++col) {
       t.setZero();
-      t[s.tail_pos[col] - s.tail_begin] = 1;
-      f.Forward(t.data(), s.tail_begin, s.tail_first_supernode, &gather);
-      f.Backward(t.data(), s.tail_begin, s.tail_first_supernode, &gather);
-      for (int row = 0; row < m; ++row) inverse(row, col) = t[s.tail_pos[row] - s.tail_begin];
+      t[col] = 1;
+      f.Forward(t.data(), s.tail_begin, s.tail_begin, &gather);
+      f.Backward(t.data(), s.tail_begin, s.tail_begin, s.size, &gather);
+      inverse.col(col) = t.template cast<double>();
     }
   });
   return inverse;

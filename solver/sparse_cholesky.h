@@ -5,11 +5,11 @@
 // different factors are safe whatever BLAS CHOLMOD was linked with) and can keep the factor in
 // single precision.
 //
-// "Tail" DOFs can be ordered last. Then a right-hand side that is zero outside them changes
-// only the tail of the forward substitution, and the tail of the solution depends only on the
-// tail of the forward result. The grouped solver's interface DOFs are its tail: it needs their
-// values before the bind and the full solution only once, after it (docs/SOLVER.md).
-
+// "Tail" DOFs can be ordered last. Then the tail of the solution depends only on the tail of the
+// forward result and the trailing (tail x tail) triangle of L, and the rest of the solution only
+// on the tail's values and the rest of the forward result. The grouped solver's interface DOFs
+// are its tail: it needs their values before the bind, and after the bind, which sets their
+// final values, the rest of the solution (docs/SOLVER.md).
 #include <memory>
 #include <vector>
 
@@ -22,8 +22,8 @@ enum class FactorPrecision { kDouble, kSingle };
 class SparseCholesky {
  public:
   /// Factors A = P^T L L^T P (A symmetric positive definite; only its lower triangle is read),
-  /// with the DOFs in `tail` ordered after all others (the better of AMD and METIS on the
-  /// rest, then the tail).
+  /// with the DOFs in `tail` ordered after all others, in their given order (the better of AMD
+  /// and METIS on the rest, then the tail).
   /// @throws std::runtime_error if A is not positive definite or CHOLMOD fails.
   explicit SparseCholesky(const Eigen::SparseMatrix<double>& a, const std::vector<int>& tail = {},
                           FactorPrecision precision = FactorPrecision::kDouble);
@@ -32,8 +32,6 @@ class SparseCholesky {
   SparseCholesky& operator=(const SparseCholesky&) = delete;
 
   int size() const;
-  /// Number of factor columns the tail operations touch (>= tail.size()).
-  int tail_columns() const;
   /// Nonzeros stored in L.
   int64_t factor_nonzeros() const;
 
@@ -58,17 +56,20 @@ class SparseCholesky {
   /// x = A^-1 b. x must not alias b.
   void Solve(const Eigen::VectorXd& b, Eigen::VectorXd* x, Workspace* w) const;
 
-  /// Split solve, in this order per right-hand side: Forward(b); then any number of
-  /// SolveTail and AddToTail; then Backward(&x) gives x = A^-1 (b + all deltas).
+  /// Split solve, in this order per right-hand side: Forward(b); then SolveTail (any number of
+  /// times); then Backward(&x), or BackwardGivenTail with other values for the tail (either
+  /// uses up w's z).
   /// Forward: z = L^-1 P b, kept in w.
   void Forward(const Eigen::VectorXd& b, Workspace* w) const;
-  /// The solution at the tail DOFs (in the order given at construction) for w's z.
+  /// The solution at the tail DOFs (in the order given at construction) for w's z: a
+  /// substitution with the trailing triangle of L only.
   void SolveTail(Eigen::VectorXd* x_tail, Workspace* w) const;
-  /// z += L^-1 P d, for d zero outside the tail; delta_tail holds d at the tail DOFs.
-  void AddToTail(const Eigen::VectorXd& delta_tail, Workspace* w) const;
   /// x = P^T L^-T z.
   void Backward(Eigen::VectorXd* x, Workspace* w) const;
-
+  /// x with x_tail at the tail DOFs and the rest what it is for those values and w's z: the
+  /// solution of A x = b + d for the d, zero outside the tail, that puts the tail at x_tail.
+  /// With x_tail from SolveTail it is Backward's x.
+  void BackwardGivenTail(const Eigen::VectorXd& x_tail, Eigen::VectorXd* x, Workspace* w) const;
   /// The tail block of A^-1, in the tail's order, by tail-only substitutions. Load time.
   Eigen::MatrixXd TailInverse() const;
 

@@ -124,23 +124,26 @@ void BM_Dense(benchmark::State& state) {
   Label(state, a);
 }
 
-// The robust bind's per-iteration product: F_j (single precision) times the slot forces, for
-// an interface of s x s nodes on both sides of a slab (2 s^2 nodes, 6 s^2 DOFs).
+// The robust bind's per-iteration product: F_j (single precision, symmetric: its lower triangle
+// read) times the slot forces, for an interface of s x s nodes on both sides of a slab (2 s^2
+// nodes, 6 s^2 DOFs).
 void BM_InterfaceProduct(benchmark::State& state) {
   const int s = static_cast<int>(state.range(0));
   const int n = 6 * s * s;
-  const Eigen::MatrixXf f = Eigen::MatrixXf::Random(n, n);
+  const Eigen::MatrixXf a = Eigen::MatrixXf::Random(n, n);
+  const Eigen::MatrixXf f = a + a.transpose();
   const Eigen::VectorXf in = Eigen::VectorXf::Random(n);
   Eigen::VectorXf out(n);
   for (auto _ : state) {
-    out.noalias() = f * in;
+    out.noalias() = f.selfadjointView<Eigen::Lower>() * in;
     benchmark::DoNotOptimize(out.data());
   }
   state.counters["slots"] = n;
 }
 
 // What each group's step also pays per interface size: one substitution with the dense tail
-// (interface) block of its factor, single precision, 6 s^2 DOFs; the step does four.
+// (interface) block of its factor, single precision, 6 s^2 DOFs; the step does two (the forward
+// substitution's and the interface positions'; the bind's products give the rest).
 void BM_InterfaceTailSolve(benchmark::State& state) {
   const int s = static_cast<int>(state.range(0));
   const int n = 6 * s * s;

@@ -56,7 +56,6 @@ TEST_F(SparseCholeskyTest, SolvesToRoundOff) {
   Eigen::VectorXd x(a_.rows());
   factor.Solve(b_, &x, &w);
   EXPECT_LT((a_ * x - b_).norm() / b_.norm(), 1e-13);
-  EXPECT_EQ(factor.tail_columns(), 0);
 }
 
 TEST_F(SparseCholeskyTest, SinglePrecisionFactorLosesOnlyFloatDigits) {
@@ -72,29 +71,37 @@ TEST_F(SparseCholeskyTest, SinglePrecisionFactorLosesOnlyFloatDigits) {
 TEST_F(SparseCholeskyTest, TailDofsAreOrderedLastAndSplitSolveMatchesTheFullSolve) {
   const std::vector<int> tail = Face(kGrid);
   const SparseCholesky factor(a_, tail);
-  // The tail block of L, and not much more, is what the tail operations touch.
-  EXPECT_GE(factor.tail_columns(), static_cast<int>(tail.size()));
-  EXPECT_LT(factor.tail_columns(), 2 * static_cast<int>(tail.size()));
-
-  Eigen::VectorXd x_tail(tail.size()), delta(tail.size()), x(a_.rows());
+  Eigen::VectorXd x_tail(tail.size()), x(a_.rows()), x_split(a_.rows());
   SparseCholesky::Workspace w = factor.MakeWorkspace();
   factor.Forward(b_, &w);
   factor.SolveTail(&x_tail, &w);
   const Eigen::VectorXd exact = dense_inverse_ * b_;
   for (size_t k = 0; k < tail.size(); ++k) EXPECT_NEAR(x_tail[k], exact[tail[k]], 1e-12);
-
-  // A change of the right-hand side on the tail only, then the rest of the solve.
-  Eigen::VectorXd b_changed = b_;
-  for (size_t k = 0; k < tail.size(); ++k) {
-    delta[k] = 0.5 - 0.01 * k;
-    b_changed[tail[k]] += delta[k];
-  }
-  factor.AddToTail(delta, &w);
-  factor.SolveTail(&x_tail, &w);
+  factor.BackwardGivenTail(x_tail, &x_split, &w);
+  factor.Forward(b_, &w);  // each backward substitution uses up w's z
   factor.Backward(&x, &w);
-  const Eigen::VectorXd exact_changed = dense_inverse_ * b_changed;
-  EXPECT_LT((x - exact_changed).norm() / exact_changed.norm(), 1e-13);
-  for (size_t k = 0; k < tail.size(); ++k) EXPECT_NEAR(x_tail[k], x[tail[k]], 1e-12);
+  EXPECT_LT((x - exact).norm() / exact.norm(), 1e-13);
+  EXPECT_LT((x_split - exact).norm() / exact.norm(), 1e-13);
+}
+
+TEST_F(SparseCholeskyTest, TheRestOfTheSolveFollowsOtherTailValues) {
+  // The tail put where a change d of the right-hand side on the tail puts it: the rest of the
+  // solution is that of A x = b + d, with no substitution over the tail.
+  const std::vector<int> tail = Face(kGrid);
+  for (FactorPrecision precision : {FactorPrecision::kDouble, FactorPrecision::kSingle}) {
+    const SparseCholesky factor(a_, tail, precision);
+    Eigen::VectorXd b_changed = b_;
+    for (size_t k = 0; k < tail.size(); ++k) b_changed[tail[k]] += 0.5 - 0.01 * k;
+    const Eigen::VectorXd exact_changed = dense_inverse_ * b_changed;
+    Eigen::VectorXd x_tail(tail.size()), x(a_.rows());
+    for (size_t k = 0; k < tail.size(); ++k) x_tail[k] = exact_changed[tail[k]];
+    SparseCholesky::Workspace w = factor.MakeWorkspace();
+    factor.Forward(b_, &w);
+    factor.BackwardGivenTail(x_tail, &x, &w);
+    // Double: round-off; single: float digits times cond(A) ~ 120 (as a whole single solve).
+    const double tolerance = precision == FactorPrecision::kDouble ? 1e-13 : 1e-5;
+    EXPECT_LT((x - exact_changed).norm() / exact_changed.norm(), tolerance);
+  }
 }
 
 TEST_F(SparseCholeskyTest, TailInverseIsTheTailBlockOfTheInverse) {
@@ -109,14 +116,13 @@ TEST_F(SparseCholeskyTest, SolvesAllocateNothing) {
   const std::vector<int> tail = Face(kGrid);
   for (FactorPrecision precision : {FactorPrecision::kDouble, FactorPrecision::kSingle}) {
     const SparseCholesky factor(a_, tail, precision);
-    Eigen::VectorXd x(a_.rows()), x_tail(tail.size()), delta = Eigen::VectorXd::Ones(tail.size());
+    Eigen::VectorXd x(a_.rows()), x_tail(tail.size());
     SparseCholesky::Workspace w = factor.MakeWorkspace();
     const testing::AllocationScope scope;
     factor.Solve(b_, &x, &w);
     factor.Forward(b_, &w);
     factor.SolveTail(&x_tail, &w);
-    factor.AddToTail(delta, &w);
-    factor.Backward(&x, &w);
+    factor.BackwardGivenTail(x_tail, &x, &w);
     EXPECT_EQ(scope.count(), 0);
   }
 }
