@@ -12,6 +12,7 @@ add_library(hapfem_solver STATIC
   grouped_solver.cc
   material.cc
   partition.cc
+  packed_symmetric_matrix.cc
   pcg.cc
   polar_decomposition.cc
   validation.cc

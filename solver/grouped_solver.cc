@@ -78,7 +78,7 @@ GroupedSolver::GroupedSolver(const FemModel* model, const GroupedSolverSettings&
   const std::vector<Eigen::MatrixXd> compliance = BuildInterface();
   ComputeBounds(compliance);
   for (const Eigen::MatrixXd& f : compliance) {
-    interface_f_.push_back(f.cast<float>());
+    interface_f_.emplace_back(f);
     slot_in_f_.push_back(Eigen::VectorXf::Zero(f.rows()));
     slot_out_f_.push_back(Eigen::VectorXf::Zero(f.rows()));
   }
@@ -230,8 +230,7 @@ void GroupedSolver::ApplyInterface(const std::vector<Vec3>& p, std::vector<Vec3>
     const Mat3 r = work_[g].rotation.toRotationMatrix();
     for (size_t k = 0; k < slots.size(); ++k)
       slot_in_f_[g].segment<3>(3 * k) = (r.transpose() * copy_force_[slots[k]]).cast<float>();
-    // F_j is symmetric: its lower triangle is all the product reads, half the bytes.
-    slot_out_f_[g].noalias() = interface_f_[g].selfadjointView<Eigen::Lower>() * slot_in_f_[g];
+    interface_f_[g].Multiply(slot_in_f_[g], &slot_out_f_[g]);
     for (size_t k = 0; k < slots.size(); ++k)
       product_[slots[k]].noalias() = dt2 * (r * slot_out_f_[g].segment<3>(3 * k).cast<double>());
   }

@@ -29,6 +29,7 @@
 #include "solver/body_state.h"
 #include "solver/fem_model.h"
 #include "solver/group_system.h"
+#include "solver/packed_symmetric_matrix.h"
 #include "solver/partition.h"
 #include "solver/rotation_spread.h"
 #include "solver/worker_pool.h"
@@ -163,9 +164,10 @@ class GroupedSolver {
   std::vector<SharedNode> shared_;
   std::vector<Copy> copies_;
   std::vector<std::vector<int>> group_copies_;  // copy index of each slot, per group
-  // F_j in single precision for the per-step products: they stream the whole matrix, so half
-  // the bytes is nearly half the time; the CG itself runs in double (docs/PERFORMANCE.md).
-  std::vector<Eigen::MatrixXf> interface_f_;
+  // F_j in single precision, its lower triangle packed, for the per-step products: they stream
+  // the whole matrix, so half the bytes is nearly half the time; the CG itself runs in double
+  // (docs/PERFORMANCE.md).
+  std::vector<PackedSymmetricMatrix> interface_f_;
   BindBounds bounds_;
   double object_size_m_ = 0.0;
   int64_t resets_ = 0;

@@ -26,6 +26,7 @@
 #include "solver/cholmod_view.h"
 #include "solver/experiments/experiments.h"
 #include "solver/group_system.h"
+#include "solver/packed_symmetric_matrix.h"
 #include "solver/polar_decomposition.h"
 #include "solver/sparse_cholesky.h"
 
@@ -124,19 +125,51 @@ void BM_Dense(benchmark::State& state) {
   Label(state, a);
 }
 
-// The robust bind's per-iteration product: F_j (single precision, symmetric: its lower triangle
-// read) times the slot forces, for an interface of s x s nodes on both sides of a slab (2 s^2
-// nodes, 6 s^2 DOFs).
+// The robust bind's per-iteration product: F_j (single precision, symmetric) times the slot
+// forces, for an interface of s x s nodes on both sides of a slab (2 s^2 nodes, 6 s^2 DOFs), as
+// eight such matrices (a step's worth with 8 slabs): the full matrix (Eigen), its lower triangle
+// through Eigen's selfadjointView, and the packed triangle (PackedSymmetricMatrix: what the
+// solver uses). Second argument 1: the caches are flushed before each pass, as the step's
+// substitutions flush them between CG iterations.
+enum class ProductKind { kFull, kSelfAdjointView, kPacked };
+
+template <ProductKind kind>
 void BM_InterfaceProduct(benchmark::State& state) {
+  constexpr int kMatrices = 8;
   const int s = static_cast<int>(state.range(0));
+  const bool from_memory = state.range(1) != 0;
   const int n = 6 * s * s;
-  const Eigen::MatrixXf a = Eigen::MatrixXf::Random(n, n);
-  const Eigen::MatrixXf f = a + a.transpose();
+  std::vector<Eigen::MatrixXf> full;
+  std::vector<PackedSymmetricMatrix> packed;
+  for (int m = 0; m < kMatrices; ++m) {
+    const Eigen::MatrixXd a = Eigen::MatrixXd::Random(n, n);
+    const Eigen::MatrixXd f = a + a.transpose();
+    if (kind == ProductKind::kPacked) {
+      packed.emplace_back(f);
+    } else {
+      full.push_back(f.cast<float>());
+    }
+  }
   const Eigen::VectorXf in = Eigen::VectorXf::Random(n);
   Eigen::VectorXf out(n);
+  std::vector<float> flush(from_memory ? 16 << 20 : 0, 1.0f);  // 64 MB: past the caches here
   for (auto _ : state) {
-    out.noalias() = f.selfadjointView<Eigen::Lower>() * in;
-    benchmark::DoNotOptimize(out.data());
+    if (from_memory) {
+      state.PauseTiming();
+      for (size_t i = 0; i < flush.size(); i += 16) flush[i] += 1.0f;
+      benchmark::DoNotOptimize(flush.data());
+      state.ResumeTiming();
+    }
+    for (int m = 0; m < kMatrices; ++m) {
+      if constexpr (kind == ProductKind::kFull) {
+        out.noalias() = full[m] * in;
+      } else if constexpr (kind == ProductKind::kSelfAdjointView) {
+        out.noalias() = full[m].selfadjointView<Eigen::Lower>() * in;
+      } else {
+        packed[m].Multiply(in, &out);
+      }
+      benchmark::DoNotOptimize(out.data());
+    }
   }
   state.counters["slots"] = n;
 }
@@ -182,7 +215,18 @@ BENCHMARK(BM_CholmodSolve)->DenseRange(kFirst, kLast)->Unit(benchmark::kMicrosec
 BENCHMARK(BM_EigenSimplicial)->DenseRange(kFirst, kLast)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Dense<double>)->DenseRange(kFirst, kDenseLast)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Dense<float>)->DenseRange(kFirst, kDenseLast)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_InterfaceProduct)->Arg(5)->Arg(9)->Arg(11)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_InterfaceProduct<ProductKind::kFull>)
+    ->ArgsProduct({{5, 9, 11}, {0, 1}})
+    ->Iterations(300)  // the flushes are not timed but take milliseconds each
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_InterfaceProduct<ProductKind::kSelfAdjointView>)
+    ->ArgsProduct({{5, 9, 11}, {0, 1}})
+    ->Iterations(300)  // the flushes are not timed but take milliseconds each
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_InterfaceProduct<ProductKind::kPacked>)
+    ->ArgsProduct({{5, 9, 11}, {0, 1}})
+    ->Iterations(300)  // the flushes are not timed but take milliseconds each
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_InterfaceTailSolve)->Arg(5)->Arg(9)->Arg(11)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ShapeMatchingRotation)->Unit(benchmark::kNanosecond);
 

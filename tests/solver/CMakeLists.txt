@@ -8,6 +8,7 @@ add_executable(hapfem_solver_tests
   fem_model_test.cc
   grouped_solver_test.cc
   partition_test.cc
+  packed_symmetric_matrix_test.cc
   pcg_test.cc
   polar_decomposition_test.cc
   reference_solver_test.cc
