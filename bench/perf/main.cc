@@ -5,6 +5,8 @@
 //
 //   build/release/bench/perf/hapfem-bench --json bench.json      # full sweep (tens of minutes)
 //   build/release/bench/perf/hapfem-bench --quick                # < 2 minutes
+//   build/release/bench/perf/hapfem-bench --interleaved 6 8 10 --groups 2 4 8 16
+//                                        # step ratios between group counts, in turns
 
 #include <algorithm>
 #include <chrono>
@@ -18,6 +20,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "bench/perf/interleaved.h"
 #include "solver/experiments/experiments.h"
 #include "solver/group_count.h"
 #include "solver/grouped_solver.h"
@@ -270,7 +273,28 @@ int main(int argc, char** argv) {
   app.add_option("--groups", only_groups, "only these group counts; default 1 2 3 4 8 16");
   bool no_headline = false;
   app.add_flag("--no-headline", no_headline, "skip the bisection for the headline");
+  std::vector<int> interleaved;
+  app.add_option("--interleaved", interleaved,
+                 "only the step ratios between --groups (robust, 1 thread) at these k, the "
+                 "solvers stepped in turns (10 rounds of 100 steps each)");
   CLI11_PARSE(app, argc, argv);
+  if (!interleaved.empty()) {
+    const std::vector<int> groups = only_groups.empty() ? std::vector<int>{2, 8, 16} : only_groups;
+    for (int k : interleaved) {
+      const FemModel model = Beam(k);
+      GroupedSolverSettings s;
+      s.factor_precision = o.precision;
+      s.gap_tolerance_rel = o.gap_tolerance_rel;
+      for (const bench::InterleavedRow& r : bench::MeasureInterleaved(model, s, groups, 10, 100))
+        std::printf(
+            "interleaved %7d tets %3d groups  median %8.3f  p99 %8.3f ms  bind it %.1f  "
+            "/ %d groups %.2f\n",
+            model.mesh().num_tets(), r.groups, r.median_ms, r.p99_ms, r.bind_iterations_mean,
+            groups.front(), r.ratio_to_first);
+      std::fflush(stdout);
+    }
+    return 0;
+  }
 
   std::vector<int> resolutions = {4, 6, 8, 10, 15};  // 1.5k, 5.2k, 12k, 24k, 81k tets
   std::vector<int> group_counts = {1, 2, 3, 4, 8, 16};
