@@ -6,6 +6,7 @@
 //   hapfem-sim configs/beam.toml --static
 
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
@@ -75,6 +76,12 @@ void PrintGroupedSetup(const hapfem::GroupedSolver& solver) {
               s.factor_precision == hapfem::FactorPrecision::kSingle ? "single" : "double",
               s.threads, solver.threads_pinned() ? " (workers pinned)" : "",
               hapfem::DescribeGroups(solver.group_summary()).c_str());
+  int64_t factor_entries = 0;
+  for (int g = 0; g < solver.num_groups(); ++g) {
+    if (solver.group(g).factor()) factor_entries += solver.group(g).factor()->factor_nonzeros();
+  }
+  std::printf("factors: %lld entries in all (streamed twice a step)\n",
+              static_cast<long long>(factor_entries));
   const hapfem::BindBounds& b = solver.bind_bounds();
   if (b.sufficient_n_per_m > 0) {
     std::printf(
