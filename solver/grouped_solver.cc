@@ -222,20 +222,26 @@ int GroupedSolver::BindFaithful() {
 
 void GroupedSolver::ApplyInterface(const std::vector<Vec3>& p, std::vector<Vec3>* q) {
   ToCopyForces(p, &copy_force_);
-  // Displacements G f = dt^2 R_j F_j R_j^T f, group by group, into product_.
-  const double dt2 = settings_.timestep_s * settings_.timestep_s;
-  for (int g = 0; g < num_groups(); ++g) {
-    const std::vector<int>& slots = group_copies_[g];
-    if (slots.empty()) continue;
-    const Mat3 r = work_[g].rotation.toRotationMatrix();
-    for (size_t k = 0; k < slots.size(); ++k)
-      slot_in_f_[g].segment<3>(3 * k) = (r.transpose() * copy_force_[slots[k]]).cast<float>();
-    interface_f_[g].Multiply(slot_in_f_[g], &slot_out_f_[g]);
-    for (size_t k = 0; k < slots.size(); ++k)
-      product_[slots[k]].noalias() = dt2 * (r * slot_out_f_[g].segment<3>(3 * k).cast<double>());
-  }
+  // Displacements G f = dt^2 R_j F_j R_j^T f, group by group on the workers, into product_.
+  pool_->Run(num_groups(), &InterfaceProductTask, this);
   // Gap changes B G B^T p.
   ToGaps(product_, q);
+}
+
+void GroupedSolver::InterfaceProductTask(void* self, int g) {
+  // Writes only the entries of group g's copies in product_ (each copy is of one group).
+  auto* s = static_cast<GroupedSolver*>(self);
+  const std::vector<int>& slots = s->group_copies_[g];
+  if (slots.empty()) return;
+  const double dt2 = s->settings_.timestep_s * s->settings_.timestep_s;
+  const Mat3 r = s->work_[g].rotation.toRotationMatrix();
+  Eigen::VectorXf& in = s->slot_in_f_[g];
+  Eigen::VectorXf& out = s->slot_out_f_[g];
+  for (size_t k = 0; k < slots.size(); ++k)
+    in.segment<3>(3 * k) = (r.transpose() * s->copy_force_[slots[k]]).cast<float>();
+  s->interface_f_[g].Multiply(in, &out);
+  for (size_t k = 0; k < slots.size(); ++k)
+    s->product_[slots[k]].noalias() = dt2 * (r * out.segment<3>(3 * k).cast<double>());
 }
 
 void GroupedSolver::ToCopyForces(const std::vector<Vec3>& lambda, std::vector<Vec3>* f) const {

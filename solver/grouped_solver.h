@@ -135,6 +135,7 @@ class GroupedSolver {
   static void PrepareAndSolveTask(void* self, int group);
   static void SolveTask(void* self, int group);
   static void FinishTask(void* self, int group);
+  static void InterfaceProductTask(void* self, int group);
   // Builds the copies and slots and returns every group's interface compliance F_j.
   std::vector<Eigen::MatrixXd> BuildInterface();
   void ComputeBounds(const std::vector<Eigen::MatrixXd>& compliance);
