@@ -66,6 +66,36 @@ TEST(GroupedSolverTest, RobustBindKeepsCopiesTogetherInMotionAndAtRest) {
   EXPECT_EQ(solver.resets(), 0);
 }
 
+TEST(GroupedSolverTest, RobustStepIsTheStepTheFaithfulBindConvergesTo) {
+  // Both binds solve the same coupled step; the faithful one by full solves of every group with
+  // the forces it iterates, the robust one by the interface CG, which takes the interface
+  // positions from its own products with F_j (float) and substitutes only the rest of each
+  // factor. Run to convergence, they agree to the float digits of F_j's products.
+  const FemModel model = ClampedBeam(Vec3(0, 0, -9.81), 5.0);
+  GroupedSolverSettings robust = Settings(4), faithful = Settings(4, BindMode::kFaithful);
+  robust.factor_precision = faithful.factor_precision = FactorPrecision::kDouble;
+  robust.gap_tolerance_rel = 1e-9;
+  faithful.bind_coefficient_n_per_m = 1.0;
+  faithful.bind_coefficient_n_per_m =
+      0.5 * GroupedSolver(&model, faithful).bind_bounds().sufficient_n_per_m;
+  faithful.bind_iterations = 400;
+  GroupedSolver a(&model, robust), b(&model, faithful);
+  BodyState sa = RestState(model), sb = RestState(model);
+  double worst = 0.0, gap = 0.0;
+  for (int step = 0; step < 10; ++step) {
+    a.Step(&sa);
+    gap = std::max(gap, b.Step(&sb).gap_m);
+    worst = std::max(worst, (sa.positions_m - sb.positions_m).cwiseAbs().maxCoeff());
+  }
+  const double displacement = (sb.positions_m - model.rest_positions_m()).cwiseAbs().maxCoeff();
+  std::printf(
+      "  robust vs faithful: largest difference %.3e of the displacement (faithful gap "
+      "%.1e of the size)\n",
+      worst / displacement, gap / b.object_size_m());
+  EXPECT_LE(gap, 1e-9 * b.object_size_m());  // the faithful bind did converge
+  EXPECT_LE(worst, 2e-6 * displacement);     // 2e-7 measured: float epsilon times a few
+}
+
 TEST(GroupedSolverTest, ThreadCountDoesNotChangeResults) {
   const FemModel model = ClampedBeam(Vec3(0, 0, -9.81), 1.0);
   for (BindMode mode : {BindMode::kRobust, BindMode::kFaithful}) {
