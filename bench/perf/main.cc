@@ -21,6 +21,7 @@
 #include <CLI/CLI.hpp>
 
 #include "bench/perf/interleaved.h"
+#include "clients/statistics.h"
 #include "solver/experiments/experiments.h"
 #include "solver/group_count.h"
 #include "solver/grouped_solver.h"
@@ -55,11 +56,10 @@ struct Timing {
 Timing Summarize(std::vector<double> ms) {
   Timing t;
   if (ms.empty()) return t;
-  std::sort(ms.begin(), ms.end());
   t.steps = static_cast<int>(ms.size());
-  t.median_ms = ms[ms.size() / 2];
-  t.p99_ms = ms[std::min(ms.size() - 1, static_cast<size_t>(0.99 * ms.size()))];
-  t.max_ms = ms.back();
+  t.median_ms = client::Percentile(&ms, 0.5);
+  t.p99_ms = client::Percentile(&ms, 0.99);
+  t.max_ms = ms.back();  // sorted by Percentile
   return t;
 }
 
