@@ -125,6 +125,7 @@ GroupWork GroupSystem::MakeWork() const {
   w.rhs_base = Eigen::VectorXd::Zero(3 * f);
   w.rhs = w.u = Eigen::VectorXd::Zero(3 * f);
   w.interface = w.interface_move_m = Eigen::VectorXd::Zero(3 * interface_nodes_.size());
+  w.interface_rhs_f = w.interface_f = Eigen::VectorXf::Zero(3 * interface_nodes_.size());
   if (factor_) w.factor_work = factor_->MakeWorkspace();
   return w;
 }
@@ -209,11 +210,14 @@ void GroupSystem::Solve(GroupWork* w) const {
   for (int f = 0; f < num_free_nodes(); ++f) ToWorld(r, free_nodes_[f], w->u, f, w);
 }
 
-void GroupSystem::SolveInterface(GroupWork* w) const {
+void GroupSystem::SolveInterface(const PackedSymmetricMatrix& compliance, GroupWork* w) const {
   if (num_free_nodes() == 0) return;
   AssembleRhs(w);
-  factor_->Forward(w->rhs, &w->factor_work);
-  factor_->SolveTail(&w->interface, &w->factor_work);
+  factor_->ForwardBeforeTail(w->rhs, &w->factor_work);
+  factor_->TailOfForward(&w->interface, &w->factor_work);
+  w->interface_rhs_f = w->interface.cast<float>();
+  compliance.Multiply(w->interface_rhs_f, &w->interface_f);
+  w->interface = w->interface_f.cast<double>();
   const Mat3 r = w->rotation.toRotationMatrix();
   for (size_t k = 0; k < interface_nodes_.size(); ++k)
     ToWorld(r, interface_nodes_[k], w->interface, static_cast<int>(k), w);

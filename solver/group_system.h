@@ -18,6 +18,7 @@
 
 #include "solver/block_sparse_matrix.h"
 #include "solver/fem_model.h"
+#include "solver/packed_symmetric_matrix.h"
 #include "solver/sparse_cholesky.h"
 
 namespace hapfem {
@@ -49,6 +50,8 @@ struct GroupWork {
   Eigen::VectorXd rhs_base;   // right-hand side without the constraint force, (3 * free nodes)
   Eigen::VectorXd rhs, u;     // right-hand side and solution u = y - X, (3 * free nodes)
   Eigen::VectorXd interface;  // u at the interface nodes (3 * interface nodes), group frame
+  // SolveInterface's scratch: the interface's Schur right-hand side and solution, in float.
+  Eigen::VectorXf interface_rhs_f, interface_f;
   Eigen::VectorXd interface_move_m;  // the bind's move of each interface copy, m, world
   Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();  // R_j, warm start
   int rotation_iterations = 0;
@@ -100,9 +103,12 @@ class GroupSystem {
   void Solve(GroupWork* work) const;
 
   /// The same solve in two halves around a change of the interface forces, at the cost of one
-  /// solve. First half: the forward substitution and the positions of the interface nodes
-  /// only (into work->x). Realtime-safe.
-  void SolveInterface(GroupWork* work) const;
+  /// solve. First half: the forward substitution before the interface block and the positions
+  /// of the interface nodes only (into work->x), as `compliance` (this group's
+  /// InterfaceCompliance(), packed) times what the substitution leaves on the interface DOFs:
+  /// one pass over F_j instead of two over the factor's dense interface triangle.
+  /// Realtime-safe.
+  void SolveInterface(const PackedSymmetricMatrix& compliance, GroupWork* work) const;
   /// Columns of A_j^-1 for copy `local`, scattered to every copy: rows 3i..3i+2 of `out`
   /// ((3 * num_nodes) x 3) are the block (A_j^-1)_(i, local), 1/kg, in the group frame (zero
   /// for fixed copies, and all zero when `local` is fixed). The contact uses them: a force f

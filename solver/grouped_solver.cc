@@ -174,7 +174,7 @@ void GroupedSolver::PrepareAndSolveTask(void* self, int g) {
   if (s->settings_.bind_mode == BindMode::kFaithful) {
     s->groups_[g]->Solve(&s->work_[g]);
   } else {
-    s->groups_[g]->SolveInterface(&s->work_[g]);
+    s->groups_[g]->SolveInterface(s->interface_f_[g], &s->work_[g]);
   }
 }
 

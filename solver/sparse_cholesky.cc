@@ -50,19 +50,26 @@ class SupernodalFactor {
   /// The length of the `gather` scratch the substitutions take.
   Eigen::Index gather_rows() const { return gather_rows_; }
 
-  /// v = L^-1 v over the columns [begin, n), with v zero on the columns before begin (absent
-  /// when base > 0); gather: gather_rows() of scratch.
-  void Forward(Scalar* v, int base, int begin, Vector* gather) const {
-    for (int k = SupernodeOf(begin); k < num_supernodes(); ++k) {
+  /// v = L^-1 v on the columns [begin, end), first to last, with v zero on the columns before
+  /// begin (absent when base > 0); the rows from end on get the columns' updates only, so that
+  /// with begin = 0 they hold v_e - L_eb L_bb^-1 v_b. gather: gather_rows() of scratch.
+  void Forward(Scalar* v, int base, int begin, int end, Vector* gather) const {
+    if (begin >= end) return;
+    for (int k = SupernodeOf(begin); k < num_supernodes() && supernodes_[k].first_col < end; ++k) {
       const Supernode& sn = supernodes_[k];
       const Eigen::Map<const Matrix> block(values_.data() + sn.value_offset, sn.rows, sn.cols);
       const int skip = std::max(begin - sn.first_col, 0);  // columns of sn before begin
-      const int cols = sn.cols - skip;
+      const int cols = std::min(sn.cols, end - sn.first_col) - skip;
+      const int later = sn.cols - skip - cols;  // columns of sn from end on
       Eigen::Map<Vector> xs(v + sn.first_col + skip - base, cols);
       block.block(skip, skip, cols, cols).template triangularView<Eigen::Lower>().solveInPlace(xs);
+      if (later > 0) {
+        Eigen::Map<Vector>(v + sn.first_col + skip + cols - base, later).noalias() -=
+            block.block(skip + cols, skip, later, cols) * xs;
+      }
       const int below = sn.rows - sn.cols;
       if (below == 0) continue;
-      gather->head(below).noalias() = block.bottomRightCorner(below, cols) * xs;
+      gather->head(below).noalias() = block.block(sn.cols, skip, below, cols) * xs;
       const int* row = rows_.data() + sn.row_offset + sn.cols;
       for (int i = 0; i < below; ++i) v[row[i] - base] -= (*gather)[i];
     }
@@ -165,6 +172,15 @@ struct SparseCholesky::Impl {
   std::unique_ptr<SupernodalFactor<double>> factor_d;
   std::unique_ptr<SupernodalFactor<float>> factor_f;
 
+  // z = P b, then the forward substitution over the permuted columns before `end`.
+  void ForwardBefore(int end, const Eigen::VectorXd& b, Workspace* w) const {
+    Dispatch(w, [&](const auto& f, auto& z, auto&, auto& gather) {
+      using Scalar = typename std::decay_t<decltype(z)>::Scalar;
+      for (int k = 0; k < size; ++k) z[k] = static_cast<Scalar>(b[perm[k]]);
+      f.Forward(z.data(), 0, 0, end, &gather);
+    });
+  }
+
   // Calls op(factor, z, tail, gather) with the factor and w's vectors of its precision.
   template <typename Op>
   void Dispatch(Workspace* w, Op&& op) const {
@@ -257,20 +273,17 @@ void SparseCholesky::Solve(const Eigen::VectorXd& b, Eigen::VectorXd* x, Workspa
 }
 
 void SparseCholesky::Forward(const Eigen::VectorXd& b, Workspace* w) const {
-  const Impl& s = *impl_;
-  s.Dispatch(w, [&](const auto& f, auto& z, auto&, auto& gather) {
-    using Scalar = typename std::decay_t<decltype(z)>::Scalar;
-    for (int k = 0; k < s.size; ++k) z[k] = static_cast<Scalar>(b[s.perm[k]]);
-    f.Forward(z.data(), 0, 0, &gather);
-  });
+  impl_->ForwardBefore(impl_->size, b, w);
 }
 
-void SparseCholesky::SolveTail(Eigen::VectorXd* x_tail, Workspace* w) const {
+void SparseCholesky::ForwardBeforeTail(const Eigen::VectorXd& b, Workspace* w) const {
+  impl_->ForwardBefore(impl_->tail_begin, b, w);
+}
+
+void SparseCholesky::TailOfForward(Eigen::VectorXd* c, Workspace* w) const {
   const Impl& s = *impl_;
-  s.Dispatch(w, [&](const auto& f, auto& z, auto& t, auto& gather) {
-    t = z.tail(t.size());
-    f.Backward(t.data(), s.tail_begin, s.tail_begin, s.size, &gather);
-    *x_tail = t.template cast<double>();
+  s.Dispatch(w, [&](const auto&, auto& z, auto&, auto&) {
+    *c = z.tail(s.size - s.tail_begin).template cast<double>();
   });
 }
 
@@ -302,7 +315,7 @@ Eigen::MatrixXd SparseCholesky::TailInverse() const {
     for (int col = 0; col < m; ++col) {
       t.setZero();
       t[col] = 1;
-      f.Forward(t.data(), s.tail_begin, s.tail_begin, &gather);
+      f.Forward(t.data(), s.tail_begin, s.tail_begin, s.size, &gather);
       f.Backward(t.data(), s.tail_begin, s.tail_begin, s.size, &gather);
       inverse.col(col) = t.template cast<double>();
     }

@@ -56,19 +56,24 @@ class SparseCholesky {
   /// x = A^-1 b. x must not alias b.
   void Solve(const Eigen::VectorXd& b, Eigen::VectorXd* x, Workspace* w) const;
 
-  /// Split solve, in this order per right-hand side: Forward(b); then SolveTail (any number of
-  /// times); then Backward(&x), or BackwardGivenTail with other values for the tail (either
-  /// uses up w's z).
+  /// Split solve, in this order per right-hand side: Forward(b), then Backward(&x); or
+  /// ForwardBeforeTail(b), then BackwardGivenTail with the tail's values (either backward
+  /// substitution uses up w's z).
   /// Forward: z = L^-1 P b, kept in w.
   void Forward(const Eigen::VectorXd& b, Workspace* w) const;
-  /// The solution at the tail DOFs (in the order given at construction) for w's z: a
-  /// substitution with the trailing triangle of L only.
-  void SolveTail(Eigen::VectorXd* x_tail, Workspace* w) const;
+  /// The forward substitution of b over the columns before the tail only, kept in w. The tail
+  /// of z then holds c = b_t - A_tr A_rr^-1 b_r, the right-hand side of the tail's Schur
+  /// complement, so the solution at the tail is TailInverse() c, with no substitution over the
+  /// tail's dense triangle.
+  void ForwardBeforeTail(const Eigen::VectorXd& b, Workspace* w) const;
+  /// The tail of w's z, in the tail's order (after ForwardBeforeTail: c).
+  void TailOfForward(Eigen::VectorXd* c, Workspace* w) const;
   /// x = P^T L^-T z.
   void Backward(Eigen::VectorXd* x, Workspace* w) const;
   /// x with x_tail at the tail DOFs and the rest what it is for those values and w's z: the
   /// solution of A x = b + d for the d, zero outside the tail, that puts the tail at x_tail.
-  /// With x_tail from SolveTail it is Backward's x.
+  /// After Forward it needs the tail of Backward's x to give Backward's x; after
+  /// ForwardBeforeTail, TailInverse() c.
   void BackwardGivenTail(const Eigen::VectorXd& x_tail, Eigen::VectorXd* x, Workspace* w) const;
   /// The tail block of A^-1, in the tail's order, by tail-only substitutions. Load time.
   Eigen::MatrixXd TailInverse() const;

@@ -69,12 +69,16 @@ TEST_F(SparseCholeskyTest, SinglePrecisionFactorLosesOnlyFloatDigits) {
 }
 
 TEST_F(SparseCholeskyTest, TailDofsAreOrderedLastAndSplitSolveMatchesTheFullSolve) {
+  // Forward before the tail, the tail's Schur system by the tail block of the inverse, the rest
+  // given the tail: the full solve, with no substitution over the tail's triangle.
   const std::vector<int> tail = Face(kGrid);
   const SparseCholesky factor(a_, tail);
-  Eigen::VectorXd x_tail(tail.size()), x(a_.rows()), x_split(a_.rows());
+  const Eigen::MatrixXd tail_inverse = factor.TailInverse();
+  Eigen::VectorXd c(tail.size()), x(a_.rows()), x_split(a_.rows());
   SparseCholesky::Workspace w = factor.MakeWorkspace();
-  factor.Forward(b_, &w);
-  factor.SolveTail(&x_tail, &w);
+  factor.ForwardBeforeTail(b_, &w);
+  factor.TailOfForward(&c, &w);
+  const Eigen::VectorXd x_tail = tail_inverse * c;
   const Eigen::VectorXd exact = dense_inverse_ * b_;
   for (size_t k = 0; k < tail.size(); ++k) EXPECT_NEAR(x_tail[k], exact[tail[k]], 1e-12);
   factor.BackwardGivenTail(x_tail, &x_split, &w);
@@ -82,6 +86,26 @@ TEST_F(SparseCholeskyTest, TailDofsAreOrderedLastAndSplitSolveMatchesTheFullSolv
   factor.Backward(&x, &w);
   EXPECT_LT((x - exact).norm() / exact.norm(), 1e-13);
   EXPECT_LT((x_split - exact).norm() / exact.norm(), 1e-13);
+}
+
+TEST_F(SparseCholeskyTest, ForwardBeforeTailLeavesTheSchurRightHandSide) {
+  // c = b_t - A_tr A_rr^-1 b_r, for double and single factors (single: float digits times
+  // cond(A_rr) ~ 120, as a whole single solve).
+  const std::vector<int> tail = Face(kGrid);
+  std::vector<int> rest;
+  for (int k = static_cast<int>(tail.size()); k < a_.rows(); ++k) rest.push_back(k);
+  const Eigen::MatrixXd dense(a_);
+  const Eigen::MatrixXd a_rr = dense(rest, rest), a_tr = dense(tail, rest);
+  const Eigen::VectorXd expected = b_(tail) - a_tr * a_rr.llt().solve(Eigen::VectorXd(b_(rest)));
+  for (FactorPrecision precision : {FactorPrecision::kDouble, FactorPrecision::kSingle}) {
+    const SparseCholesky factor(a_, tail, precision);
+    SparseCholesky::Workspace w = factor.MakeWorkspace();
+    Eigen::VectorXd c(tail.size());
+    factor.ForwardBeforeTail(b_, &w);
+    factor.TailOfForward(&c, &w);
+    const double tolerance = precision == FactorPrecision::kDouble ? 1e-13 : 1e-5;
+    EXPECT_LT((c - expected).norm() / expected.norm(), tolerance);
+  }
 }
 
 TEST_F(SparseCholeskyTest, TheRestOfTheSolveFollowsOtherTailValues) {
@@ -116,12 +140,12 @@ TEST_F(SparseCholeskyTest, SolvesAllocateNothing) {
   const std::vector<int> tail = Face(kGrid);
   for (FactorPrecision precision : {FactorPrecision::kDouble, FactorPrecision::kSingle}) {
     const SparseCholesky factor(a_, tail, precision);
-    Eigen::VectorXd x(a_.rows()), x_tail(tail.size());
+    Eigen::VectorXd x(a_.rows()), c(tail.size()), x_tail = Eigen::VectorXd::Zero(tail.size());
     SparseCholesky::Workspace w = factor.MakeWorkspace();
     const testing::AllocationScope scope;
     factor.Solve(b_, &x, &w);
-    factor.Forward(b_, &w);
-    factor.SolveTail(&x_tail, &w);
+    factor.ForwardBeforeTail(b_, &w);
+    factor.TailOfForward(&c, &w);
     factor.BackwardGivenTail(x_tail, &x, &w);
     EXPECT_EQ(scope.count(), 0);
   }
@@ -132,15 +156,16 @@ TEST_F(SparseCholeskyTest, TwoThreadsSolveOnOneFactorEachWithItsWorkspace) {
   // threads, each give their own answer (under TSan or ASan a shared state would show).
   const std::vector<int> tail = Face(kGrid);
   const SparseCholesky factor(a_, tail, FactorPrecision::kSingle);
+  const Eigen::MatrixXd tail_inverse = factor.TailInverse();
   const Eigen::VectorXd b2 = -2.0 * b_;
   Eigen::VectorXd x1(a_.rows()), x2(a_.rows());
   const auto solve = [&](const Eigen::VectorXd& b, Eigen::VectorXd* x) {
     SparseCholesky::Workspace w = factor.MakeWorkspace();
-    Eigen::VectorXd x_tail(tail.size());
+    Eigen::VectorXd c(tail.size());
     for (int i = 0; i < 2000; ++i) {
-      factor.Forward(b, &w);
-      factor.SolveTail(&x_tail, &w);
-      factor.Backward(x, &w);
+      factor.ForwardBeforeTail(b, &w);
+      factor.TailOfForward(&c, &w);
+      factor.BackwardGivenTail(tail_inverse * c, x, &w);
     }
   };
   std::thread other(solve, std::cref(b2), &x2);
