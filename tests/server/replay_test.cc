@@ -6,6 +6,7 @@
 #include <sstream>
 #include <thread>
 
+#include <flatbuffers/flatbuffers.h>
 #include <gtest/gtest.h>
 
 #include "server/recorder.h"
@@ -116,9 +117,16 @@ TEST(ReplayTest, RecordingThenReplayingIsBitExact) {
 }
 
 TEST(ReplayTest, DamagedRecordingIsRefusedNamingTheRecord) {
+  // Cut inside the first record from the middle on (each is a 4-byte size, then the record):
+  // a cut at a fixed fraction of the file can fall between two records.
   const std::string bytes = ReadFile(HAPFEM_TEST_DATA "/poke_beam.hfrec");
+  size_t record = 0;
+  while (record < bytes.size() / 2) {
+    record += 4 + flatbuffers::ReadScalar<uint32_t>(bytes.data() + record);
+  }
+  ASSERT_LT(record + 2, bytes.size());
   const std::filesystem::path cut = TempPath("cut.hfrec");
-  std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  std::ofstream(cut, std::ios::binary) << bytes.substr(0, record + 2);
   try {
     Replay(Options(cut));
     ADD_FAILURE() << "a truncated recording was replayed";
