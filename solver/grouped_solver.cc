@@ -82,8 +82,18 @@ GroupedSolver::GroupedSolver(const FemModel* model, const GroupedSolverSettings&
     slot_in_f_.push_back(Eigen::VectorXf::Zero(f.rows()));
     slot_out_f_.push_back(Eigen::VectorXf::Zero(f.rows()));
   }
+  std::vector<uint8_t> taken(model->num_nodes(), 0);
+  for (const SharedNode& shared : shared_) taken[shared.global] = 1;
+  own_nodes_.assign(num_groups, {});
+  for (int g = 0; g < num_groups; ++g) {
+    for (int local = 0; local < groups_[g]->num_nodes(); ++local) {
+      const int global = groups_[g]->nodes()[local];
+      if (!taken[global]) own_nodes_[g].push_back({local, global});
+      taken[global] = 1;
+    }
+  }
+  own_nodes_healthy_.assign(num_groups, 1);
   pool_ = std::make_unique<WorkerPool>(settings.threads, settings.pin_threads);
-  sum_x_.resize(model->num_dofs());
 }
 
 GroupedSolver::~GroupedSolver() = default;
@@ -351,25 +361,37 @@ void GroupedSolver::AddConstraintForces(const std::vector<Vec3>& lambda) {
 }
 
 bool GroupedSolver::Combine(BodyState* state) {
-  // Mass-weighted mean of the copies (the paper's final correction), then v = dx / dt.
-  sum_x_.setZero();
-  for (int g = 0; g < num_groups(); ++g) {
-    const GroupSystem& group = *groups_[g];
-    for (int i = 0; i < group.num_nodes(); ++i) {
-      NodeOf(sum_x_, group.nodes()[i]) += group.mass_kg()[i] * NodeOf(work_[g].x, i);
+  // Mass-weighted mean of the copies (the paper's final correction), then v = dx / dt: a node
+  // of one group only is its copy, on the workers; a bound node the mean of its copies.
+  pool_->Run(num_groups(), &CombineOwnNodesTask, this);
+  bool healthy = std::all_of(own_nodes_healthy_.begin(), own_nodes_healthy_.end(),
+                             [](uint8_t h) { return h != 0; });
+  for (const SharedNode& shared : shared_) {
+    Vec3 sum = Vec3::Zero();
+    for (int c = shared.first_copy; c < shared.first_copy + shared.count; ++c) {
+      const Copy& copy = copies_[c];
+      sum += groups_[copy.group]->mass_kg()[copy.local] * NodeOf(work_[copy.group].x, copy.local);
     }
-  }
-  const double inv_dt = 1.0 / settings_.timestep_s;
-  const double max_speed_sq = settings_.max_speed_m_per_s * settings_.max_speed_m_per_s;
-  bool healthy = true;
-  for (int i = 0; i < model_->num_nodes(); ++i) {
-    const Vec3 x = NodeOf(sum_x_, i) / model_->node_mass_kg()[i];
-    const Vec3 v = (x - NodeOf(state->positions_m, i)) * inv_dt;
-    healthy = healthy && x.allFinite() && v.squaredNorm() <= max_speed_sq;
-    NodeOf(state->velocities_m_per_s, i) = v;
-    NodeOf(state->positions_m, i) = x;
+    healthy =
+        MoveNode(shared.global, sum / model_->node_mass_kg()[shared.global], state) && healthy;
   }
   return healthy;
+}
+
+void GroupedSolver::CombineOwnNodesTask(void* self, int g) {
+  auto* s = static_cast<GroupedSolver*>(self);
+  bool healthy = true;
+  for (const auto& [local, global] : s->own_nodes_[g])
+    healthy = s->MoveNode(global, NodeOf(s->work_[g].x, local), s->stepping_) && healthy;
+  s->own_nodes_healthy_[g] = healthy;
+}
+
+bool GroupedSolver::MoveNode(int node, const Vec3& x, BodyState* state) const {
+  const Vec3 v = (x - NodeOf(state->positions_m, node)) / settings_.timestep_s;
+  NodeOf(state->velocities_m_per_s, node) = v;
+  NodeOf(state->positions_m, node) = x;
+  const double max_speed = settings_.max_speed_m_per_s;
+  return x.allFinite() && v.squaredNorm() <= max_speed * max_speed;
 }
 
 void GroupedSolver::ResetToRest(BodyState* state) {

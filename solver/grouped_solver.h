@@ -136,6 +136,7 @@ class GroupedSolver {
   static void SolveTask(void* self, int group);
   static void FinishTask(void* self, int group);
   static void InterfaceProductTask(void* self, int group);
+  static void CombineOwnNodesTask(void* self, int group);
   // Builds the copies and slots and returns every group's interface compliance F_j.
   std::vector<Eigen::MatrixXd> BuildInterface();
   void ComputeBounds(const std::vector<Eigen::MatrixXd>& compliance);
@@ -155,6 +156,9 @@ class GroupedSolver {
   // q = S p for constraint vectors indexed by copy (entry of each node's first copy unused).
   void ApplyInterface(const std::vector<Vec3>& p, std::vector<Vec3>* q);
   bool Combine(BodyState* state);
+  // Puts node `node` of `state` at x with v = (x - its position) / dt. @return whether x is
+  // finite and v within the health bound.
+  bool MoveNode(int node, const Vec3& x, BodyState* state) const;
   void MeasureRotationSpread(const Eigen::VectorXd& x);
 
   const FemModel* model_;
@@ -165,6 +169,9 @@ class GroupedSolver {
   std::vector<SharedNode> shared_;
   std::vector<Copy> copies_;
   std::vector<std::vector<int>> group_copies_;  // copy index of each slot, per group
+  // Per group, (local, global) of the nodes whose position is its copy's: the nodes no other
+  // group binds to it (a fixed node of several groups goes to the first, all copies at rest).
+  std::vector<std::vector<std::pair<int, int>>> own_nodes_;
   // F_j in single precision, its lower triangle packed, for the per-step products: they stream
   // the whole matrix, so half the bytes is nearly half the time; the CG itself runs in double
   // (docs/PERFORMANCE.md).
@@ -179,7 +186,8 @@ class GroupedSolver {
 
   // Per-step scratch, sized at construction.
   std::vector<GroupWork> work_;
-  const BodyState* stepping_ = nullptr;  // the state being stepped, for the tasks
+  BodyState* stepping_ = nullptr;           // the state being stepped, for the tasks
+  std::vector<uint8_t> own_nodes_healthy_;  // per group, from CombineOwnNodesTask
   std::vector<Vec3> copy_x_, lambda_, residual_, direction_, q_, product_, copy_force_,
       preconditioned_;
   std::vector<Vec3> predicted_;        // last step's change of lambda, extrapolated into this step
@@ -187,7 +195,6 @@ class GroupedSolver {
   std::vector<Mat3> copy_compliance_;  // F_j's diagonal block of each copy, s^2/kg
   std::vector<Mat3> preconditioner_;   // inverse diagonal blocks of S, per constraint
   std::vector<Eigen::VectorXf> slot_in_f_, slot_out_f_;
-  Eigen::VectorXd sum_x_;
 };
 
 }  // namespace hapfem
