@@ -237,7 +237,7 @@ std::string Json(const std::vector<Row>& rows, const Headline& h, const Options&
 }
 
 // Largest resolution whose robust solver at its defaults (auto group count) has p99 <= the
-// budget, by bisection on k.
+// budget, by bisection on k in [lo, hi) (0 if lo does not hold).
 int LargestWithinBudget(const Options& o, int threads, int lo, int hi) {
   Options probe = o;
   probe.steps = std::min(o.steps, 300);
@@ -332,8 +332,11 @@ int main(int argc, char** argv) {
       }
     }
   }
-  const int max_k1 = no_headline ? 0 : LargestWithinBudget(o, 1, 3, o.quick ? 10 : 16);
-  const int max_k2 = no_headline ? 0 : LargestWithinBudget(o, 2, 3, o.quick ? 10 : 16);
+  // The bisection's upper end is exclusive: k <= 10 (24,000 tets) in the quick run, so that it
+  // can reach the two-thread target (20,000), k <= 15 in the full one.
+  const int k_beyond = o.quick ? 11 : 16;
+  const int max_k1 = no_headline ? 0 : LargestWithinBudget(o, 1, 3, k_beyond);
+  const int max_k2 = no_headline ? 0 : LargestWithinBudget(o, 2, 3, k_beyond);
   Headline h;
   h.max_tets_1thread = 24 * max_k1 * max_k1 * max_k1;
   h.max_tets_2threads = 24 * max_k2 * max_k2 * max_k2;
