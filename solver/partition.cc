@@ -4,22 +4,63 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
+#include <tuple>
 
 #include "solver/validation.h"
 
 namespace hapfem {
 namespace {
 
+// Slabs along `axis` by tet centroid. Each cut goes where, within kCutWindow slab widths of its
+// equal-width position p, it leaves the fewest nodes shared, weighed against its distance: the
+// score is shared nodes x (1 + |c - p| / slab width), least wins. On a mesh of layers a cut
+// through a layer shares two planes of nodes and one between layers a single plane, so the cut
+// goes between layers (each shared node is a row of F_j's products in every bind iteration);
+// on any body it moves toward a thinner cross-section.
+constexpr double kCutWindow = 0.4;
+
 std::vector<int> SlabPartition(const TetMesh& mesh, int groups, int axis) {
   const double lo = mesh.bounds_min()[axis], hi = mesh.bounds_max()[axis];
-  std::vector<int> group_of_tet(mesh.num_tets());
+  const double slab = (hi - lo) / groups;
+  std::vector<double> centroid(mesh.num_tets(), 0.0);
+  std::vector<double> low(mesh.num_nodes(), hi), high(mesh.num_nodes(), lo);
   for (int t = 0; t < mesh.num_tets(); ++t) {
-    double centroid = 0.0;
-    for (int v : mesh.tets()[t]) centroid += 0.25 * mesh.rest_positions()[v][axis];
-    const int g = static_cast<int>(std::floor((centroid - lo) / (hi - lo) * groups));
-    group_of_tet[t] = std::clamp(g, 0, groups - 1);
+    for (int v : mesh.tets()[t]) centroid[t] += 0.25 * mesh.rest_positions()[v][axis];
+    for (int v : mesh.tets()[t]) {
+      low[v] = std::min(low[v], centroid[t]);
+      high[v] = std::max(high[v], centroid[t]);
+    }
   }
+  // A cut at c between two centroid values shares the nodes with low < c < high: those with
+  // low < c less those with high < c (high >= low).
+  std::sort(low.begin(), low.end());
+  std::sort(high.begin(), high.end());
+  const auto shared = [&](double c) {
+    return (std::lower_bound(low.begin(), low.end(), c) - low.begin()) -
+           (std::lower_bound(high.begin(), high.end(), c) - high.begin());
+  };
+  std::vector<double> values = centroid;
+  std::sort(values.begin(), values.end());
+  values.erase(std::unique(values.begin(), values.end()), values.end());
+  std::vector<double> cuts;
+  for (int b = 1; b < groups; ++b) {
+    const double p = lo + b * slab;
+    double best = p, best_score = std::numeric_limits<double>::infinity();
+    for (auto it = std::lower_bound(values.begin(), values.end(), p - kCutWindow * slab);
+         it + 1 < values.end() && *it < p + kCutWindow * slab; ++it) {
+      const double c = 0.5 * (it[0] + it[1]);
+      if (std::abs(c - p) > kCutWindow * slab) continue;
+      const double score = static_cast<double>(shared(c)) * (1.0 + std::abs(c - p) / slab);
+      if (score < best_score) std::tie(best, best_score) = std::tie(c, score);
+    }
+    cuts.push_back(best);
+  }
+  std::vector<int> group_of_tet(mesh.num_tets());
+  for (int t = 0; t < mesh.num_tets(); ++t)
+    group_of_tet[t] =
+        static_cast<int>(std::upper_bound(cuts.begin(), cuts.end(), centroid[t]) - cuts.begin());
   return group_of_tet;
 }
 

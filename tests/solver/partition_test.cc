@@ -37,6 +37,24 @@ TEST(PartitionTest, SlabsSplitTheBeamIntoAChain) {
             "group 0: 40 tets, 27 nodes (9 shared), neighbours 1\n");
 }
 
+TEST(PartitionTest, SlabCutsFallBetweenLayersOfCells) {
+  // 10 cells of 6 tets in 4 slabs: the equal-width cuts (2.5, 5, 7.5 cells) go through layers of
+  // cells and share 12 nodes each (the old partition's: 12 / 21 / 21 / 12 shared); moved to the
+  // nearest layer boundary every cut shares one 3 x 3 plane, and every slab keeps whole cells.
+  const TetMesh mesh = GenerateBoxMesh({{10, 2, 2}, Vec3(0.5, 0.1, 0.1), Vec3::Zero(), 6});
+  const std::vector<int> group = PartitionTets(mesh, {PartitionMethod::kSlabs, 4, 0});
+  const std::vector<GroupSummary> s = SummarizeGroups(mesh, group, 4);
+  EXPECT_EQ(s[0].shared_nodes, 9);
+  EXPECT_EQ(s[1].shared_nodes, 18);
+  EXPECT_EQ(s[2].shared_nodes, 18);
+  EXPECT_EQ(s[3].shared_nodes, 9);
+  constexpr int kTetsPerLayer = 2 * 2 * 6;
+  for (int g = 0; g < 4; ++g) {
+    EXPECT_EQ(s[g].tets % kTetsPerLayer, 0) << "group " << g << " splits a layer";
+    EXPECT_THAT(s[g].tets / kTetsPerLayer, ::testing::AnyOf(2, 3)) << "group " << g;
+  }
+}
+
 TEST(PartitionTest, MetisGivesConnectedNonEmptyGroupsOfSimilarSize) {
   const TetMesh mesh = GenerateBoxMesh({{6, 6, 6}, Vec3(0.1, 0.1, 0.1), Vec3::Zero(), 5});
   for (int groups : {1, 2, 3, 5, 8}) {
