@@ -288,6 +288,7 @@ struct SoftBodyRow {
   bool automatic;
   RotationFit fit;
   double max_error_rel;  // largest node error / largest reference displacement
+  double rms_error_rel;  // rms node error / largest reference displacement
   double max_displacement_m;
   int steps;
   bool settled;
@@ -321,9 +322,9 @@ std::vector<SoftBodyRow> RunSoftBody() {
         BodyState state = RestState(model);
         const experiments::RestRun run =
             experiments::RunToRest([&](BodyState* s) { solver.Step(s); }, &state, rest);
-        rows.push_back({youngs, groups, is_auto, fit,
-                        experiments::CompareNodes(state, reference).max_m / displacement,
-                        displacement, run.steps, run.settled});
+        const experiments::NodeErrors errors = experiments::CompareNodes(state, reference);
+        rows.push_back({youngs, groups, is_auto, fit, errors.max_m / displacement,
+                        errors.rms_m / displacement, displacement, run.steps, run.settled});
       }
     }
   }
@@ -475,6 +476,7 @@ std::string Json(const Results& results) {
     j << "    {\"youngs_modulus_pa\": " << r.youngs_modulus_pa << ", \"groups\": " << r.groups
       << ", \"automatic\": " << (r.automatic ? "true" : "false") << ", \"rotation_fit\": \""
       << FitName(r.fit) << "\", \"max_error_rel\": " << r.max_error_rel
+      << ", \"rms_error_rel\": " << r.rms_error_rel
       << ", \"max_displacement_m\": " << r.max_displacement_m << ", \"steps_to_rest\": " << r.steps
       << ", \"settled\": " << (r.settled ? "true" : "false") << "}"
       << (i + 1 < soft.size() ? "," : "") << "\n";
@@ -584,14 +586,15 @@ std::string Markdown(const Results& results) {
        "gravity, nu = 0.3, rho = 1000 kg/m^3 (solver/experiments/experiments.h, MakeSoftDome); "
        "METIS groups, the robust solver from rest brought to rest (within 3e-5 of the largest "
        "displacement), against the reference's static equilibrium: the largest node error over "
-       "the largest displacement. Both group rotation fits (docs/SOLVER.md, \"Group rotation\"); "
-       "\"auto\" is the automatic count for that fit.\n\n"
+       "the largest displacement, and the rms node error over it. Both group rotation fits "
+       "(docs/SOLVER.md, \"Group rotation\"); \"auto\" is the automatic count for that fit.\n\n"
     << "| E, Pa | largest displacement, m | rotation fit | groups | max node error / max "
-       "displacement | steps to rest |\n|---|---|---|---|---|---|\n";
+       "displacement | rms node error / max displacement | steps to rest |\n"
+       "|---|---|---|---|---|---|---|\n";
   for (const SoftBodyRow& r : soft) {
-    std::snprintf(line, sizeof line, "| %.0f | %.4f | %s | %s%d | %.4f | %d%s |\n",
+    std::snprintf(line, sizeof line, "| %.0f | %.4f | %s | %s%d | %.4f | %.4f | %d%s |\n",
                   r.youngs_modulus_pa, r.max_displacement_m, FitName(r.fit),
-                  r.automatic ? "auto: " : "", r.groups, r.max_error_rel, r.steps,
+                  r.automatic ? "auto: " : "", r.groups, r.max_error_rel, r.rms_error_rel, r.steps,
                   r.settled ? "" : " (not settled)");
     m << line;
   }
