@@ -362,16 +362,15 @@ void GroupedSolver::AddConstraintForces(const std::vector<Vec3>& lambda) {
 
 bool GroupedSolver::Combine(BodyState* state) {
   // Mass-weighted mean of the copies (the paper's final correction), then v = dx / dt: a node
-  // of one group only is its copy, on the workers; a bound node the mean of its copies.
+  // of one group only is its copy, on the workers; a bound node the mean of its copies, whose
+  // positions Step gathered into copy_x_ after the bind.
   pool_->Run(num_groups(), &CombineOwnNodesTask, this);
   bool healthy = std::all_of(own_nodes_healthy_.begin(), own_nodes_healthy_.end(),
                              [](uint8_t h) { return h != 0; });
   for (const SharedNode& shared : shared_) {
     Vec3 sum = Vec3::Zero();
-    for (int c = shared.first_copy; c < shared.first_copy + shared.count; ++c) {
-      const Copy& copy = copies_[c];
-      sum += groups_[copy.group]->mass_kg()[copy.local] * NodeOf(work_[copy.group].x, copy.local);
-    }
+    for (int c = shared.first_copy; c < shared.first_copy + shared.count; ++c)
+      sum += groups_[copies_[c].group]->mass_kg()[copies_[c].local] * copy_x_[c];
     healthy =
         MoveNode(shared.global, sum / model_->node_mass_kg()[shared.global], state) && healthy;
   }

@@ -155,6 +155,7 @@ class GroupedSolver {
   void Precondition(const std::vector<Vec3>& r, std::vector<Vec3>* z) const;
   // q = S p for constraint vectors indexed by copy (entry of each node's first copy unused).
   void ApplyInterface(const std::vector<Vec3>& p, std::vector<Vec3>* q);
+  // The nodes from their copies, into `state` (after GatherCopyPositions). @return healthy.
   bool Combine(BodyState* state);
   // Puts node `node` of `state` at x with v = (x - its position) / dt. @return whether x is
   // finite and v within the health bound.
