@@ -125,7 +125,7 @@ GroupWork GroupSystem::MakeWork() const {
   w.rhs_base = Eigen::VectorXd::Zero(3 * f);
   w.rhs = w.u = Eigen::VectorXd::Zero(3 * f);
   w.interface = w.interface_move_m = Eigen::VectorXd::Zero(3 * interface_nodes_.size());
-  w.interface_rhs_f = w.interface_f = Eigen::VectorXf::Zero(3 * interface_nodes_.size());
+  w.product_in_f = w.product_out_f = Eigen::VectorXf::Zero(3 * interface_nodes_.size());
   if (factor_) w.factor_work = factor_->MakeWorkspace();
   return w;
 }
@@ -215,9 +215,9 @@ void GroupSystem::SolveInterface(const PackedSymmetricMatrix& compliance, GroupW
   AssembleRhs(w);
   factor_->ForwardBeforeTail(w->rhs, &w->factor_work);
   factor_->TailOfForward(&w->interface, &w->factor_work);
-  w->interface_rhs_f = w->interface.cast<float>();
-  compliance.Multiply(w->interface_rhs_f, &w->interface_f);
-  w->interface = w->interface_f.cast<double>();
+  w->product_in_f = w->interface.cast<float>();
+  compliance.Multiply(w->product_in_f, &w->product_out_f);
+  w->interface = w->product_out_f.cast<double>();
   const Mat3 r = w->rotation.toRotationMatrix();
   for (size_t k = 0; k < interface_nodes_.size(); ++k)
     ToWorld(r, interface_nodes_[k], w->interface, static_cast<int>(k), w);

@@ -50,8 +50,9 @@ struct GroupWork {
   Eigen::VectorXd rhs_base;   // right-hand side without the constraint force, (3 * free nodes)
   Eigen::VectorXd rhs, u;     // right-hand side and solution u = y - X, (3 * free nodes)
   Eigen::VectorXd interface;  // u at the interface nodes (3 * interface nodes), group frame
-  // SolveInterface's scratch: the interface's Schur right-hand side and solution, in float.
-  Eigen::VectorXf interface_rhs_f, interface_f;
+  // Scratch of the products with F_j (3 * interface nodes, float), SolveInterface's and the
+  // bind's (GroupedSolver), which never overlap.
+  Eigen::VectorXf product_in_f, product_out_f;
   Eigen::VectorXd interface_move_m;  // the bind's move of each interface copy, m, world
   Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();  // R_j, warm start
   int rotation_iterations = 0;

@@ -77,11 +77,7 @@ GroupedSolver::GroupedSolver(const FemModel* model, const GroupedSolverSettings&
   // F_j in double serves the bounds and the preconditioner's blocks; the step keeps floats.
   const std::vector<Eigen::MatrixXd> compliance = BuildInterface();
   ComputeBounds(compliance);
-  for (const Eigen::MatrixXd& f : compliance) {
-    interface_f_.emplace_back(f);
-    slot_in_f_.push_back(Eigen::VectorXf::Zero(f.rows()));
-    slot_out_f_.push_back(Eigen::VectorXf::Zero(f.rows()));
-  }
+  for (const Eigen::MatrixXd& f : compliance) interface_f_.emplace_back(f);
   std::vector<uint8_t> taken(model->num_nodes(), 0);
   for (const SharedNode& shared : shared_) taken[shared.global] = 1;
   own_nodes_.assign(num_groups, {});
@@ -245,8 +241,8 @@ void GroupedSolver::InterfaceProductTask(void* self, int g) {
   if (slots.empty()) return;
   const double dt2 = s->settings_.timestep_s * s->settings_.timestep_s;
   const Mat3 r = s->work_[g].rotation.toRotationMatrix();
-  Eigen::VectorXf& in = s->slot_in_f_[g];
-  Eigen::VectorXf& out = s->slot_out_f_[g];
+  Eigen::VectorXf& in = s->work_[g].product_in_f;
+  Eigen::VectorXf& out = s->work_[g].product_out_f;
   for (size_t k = 0; k < slots.size(); ++k)
     in.segment<3>(3 * k) = (r.transpose() * s->copy_force_[slots[k]]).cast<float>();
   s->interface_f_[g].Multiply(in, &out);

@@ -195,7 +195,6 @@ class GroupedSolver {
   std::vector<Vec3> copy_move_;        // G B^T lambda: each copy's move by this step's lambda, m
   std::vector<Mat3> copy_compliance_;  // F_j's diagonal block of each copy, s^2/kg
   std::vector<Mat3> preconditioner_;   // inverse diagonal blocks of S, per constraint
-  std::vector<Eigen::VectorXf> slot_in_f_, slot_out_f_;
 };
 
 }  // namespace hapfem
