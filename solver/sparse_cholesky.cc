@@ -174,20 +174,20 @@ struct SparseCholesky::Impl {
 
   // z = P b, then the forward substitution over the permuted columns before `end`.
   void ForwardBefore(int end, const Eigen::VectorXd& b, Workspace* w) const {
-    Dispatch(w, [&](const auto& f, auto& z, auto&, auto& gather) {
+    Dispatch(w, [&](const auto& f, auto& z, auto& gather) {
       using Scalar = typename std::decay_t<decltype(z)>::Scalar;
       for (int k = 0; k < size; ++k) z[k] = static_cast<Scalar>(b[perm[k]]);
       f.Forward(z.data(), 0, 0, end, &gather);
     });
   }
 
-  // Calls op(factor, z, tail, gather) with the factor and w's vectors of its precision.
+  // Calls op(factor, z, gather) with the factor and w's vectors of its precision.
   template <typename Op>
   void Dispatch(Workspace* w, Op&& op) const {
     if (factor_d) {
-      op(*factor_d, w->z_d, w->tail_d, w->gather_d);
+      op(*factor_d, w->z_d, w->gather_d);
     } else {
-      op(*factor_f, w->z_f, w->tail_f, w->gather_f);
+      op(*factor_f, w->z_f, w->gather_f);
     }
   }
 };
@@ -251,9 +251,8 @@ SparseCholesky::SparseCholesky(const Eigen::SparseMatrix<double>& a, const std::
 SparseCholesky::Workspace SparseCholesky::MakeWorkspace() const {
   const Impl& s = *impl_;
   Workspace w;
-  s.Dispatch(&w, [&](auto& f, auto& z, auto& t, auto& gather) {
+  s.Dispatch(&w, [&](auto& f, auto& z, auto& gather) {
     z.setZero(s.size);
-    t.setZero(s.size - s.tail_begin);
     gather.setZero(f.gather_rows());
   });
   return w;
@@ -282,14 +281,14 @@ void SparseCholesky::ForwardBeforeTail(const Eigen::VectorXd& b, Workspace* w) c
 
 void SparseCholesky::TailOfForward(Eigen::VectorXd* c, Workspace* w) const {
   const Impl& s = *impl_;
-  s.Dispatch(w, [&](const auto&, auto& z, auto&, auto&) {
+  s.Dispatch(w, [&](const auto&, auto& z, auto&) {
     *c = z.tail(s.size - s.tail_begin).template cast<double>();
   });
 }
 
 void SparseCholesky::Backward(Eigen::VectorXd* x, Workspace* w) const {
   const Impl& s = *impl_;
-  s.Dispatch(w, [&](const auto& f, auto& z, auto&, auto& gather) {
+  s.Dispatch(w, [&](const auto& f, auto& z, auto& gather) {
     f.Backward(z.data(), 0, 0, s.size, &gather);
     for (int k = 0; k < s.size; ++k) (*x)[s.perm[k]] = static_cast<double>(z[k]);
   });
@@ -298,7 +297,7 @@ void SparseCholesky::Backward(Eigen::VectorXd* x, Workspace* w) const {
 void SparseCholesky::BackwardGivenTail(const Eigen::VectorXd& x_tail, Eigen::VectorXd* x,
                                        Workspace* w) const {
   const Impl& s = *impl_;
-  s.Dispatch(w, [&](const auto& f, auto& z, auto&, auto& gather) {
+  s.Dispatch(w, [&](const auto& f, auto& z, auto& gather) {
     using Scalar = typename std::decay_t<decltype(z)>::Scalar;
     z.tail(x_tail.size()) = x_tail.template cast<Scalar>();
     f.Backward(z.data(), 0, 0, s.tail_begin, &gather);
@@ -311,7 +310,8 @@ Eigen::MatrixXd SparseCholesky::TailInverse() const {
   const int m = s.size - s.tail_begin;
   Eigen::MatrixXd inverse(m, m);
   Workspace w = MakeWorkspace();
-  s.Dispatch(&w, [&](const auto& f, auto&, auto& t, auto& gather) {
+  s.Dispatch(&w, [&](const auto& f, auto& z, auto& gather) {
+    auto t = z.tail(m);  // the substitutions below see only the tail (base tail_begin)
     for (int col = 0; col < m; ++col) {
       t.setZero();
       t[col] = 1;

@@ -35,8 +35,8 @@ class SparseCholesky {
   /// Nonzeros stored in L.
   int64_t factor_nonzeros() const;
 
-  /// What one solve writes: the forward-substitution state z and the scratch of the tail and
-  /// of the supernodes, in the factor's precision. The factor itself is only read, so any
+  /// What one solve writes: the forward-substitution state z and the supernodes' scratch, in
+  /// the factor's precision. The factor itself is only read, so any
   /// number of solves may run on one factor at once, each with a workspace of its own.
   class Workspace {
    public:
@@ -44,8 +44,8 @@ class SparseCholesky {
 
    private:
     friend class SparseCholesky;
-    Eigen::VectorXd z_d, tail_d, gather_d;
-    Eigen::VectorXf z_f, tail_f, gather_f;
+    Eigen::VectorXd z_d, gather_d;
+    Eigen::VectorXf z_f, gather_f;
   };
   /// A workspace sized for this factor. Allocates: load time.
   Workspace MakeWorkspace() const;
