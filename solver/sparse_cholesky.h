@@ -5,11 +5,13 @@
 // different factors are safe whatever BLAS CHOLMOD was linked with) and can keep the factor in
 // single precision.
 //
-// "Tail" DOFs can be ordered last. Then the tail of the solution depends only on the tail of the
-// forward result and the trailing (tail x tail) triangle of L, and the rest of the solution only
-// on the tail's values and the rest of the forward result. The grouped solver's interface DOFs
-// are its tail: it needs their values before the bind, and after the bind, which sets their
-// final values, the rest of the solution (docs/SOLVER.md).
+// "Tail" DOFs can be ordered last. Then the forward substitution over the other columns leaves
+// on the tail the right-hand side of its Schur complement, whose inverse is the tail block of
+// A^-1 (TailInverse), and the rest of the solution depends only on the tail's values and the
+// rest of the forward result. The grouped solver's interface DOFs are its tail: it needs their
+// values before the bind, and after the bind, which sets their final values, the rest of the
+// solution (docs/SOLVER.md).
+
 #include <memory>
 #include <vector>
 
