@@ -174,9 +174,10 @@ void BM_InterfaceProduct(benchmark::State& state) {
   state.counters["slots"] = n;
 }
 
-// What each group's step also pays per interface size: one substitution with the dense tail
-// (interface) block of its factor, single precision, 6 s^2 DOFs; the step does two (the forward
-// substitution's and the interface positions'; the bind's products give the rest).
+// One substitution with the dense tail (interface) block of a factor, single precision, 6 s^2
+// DOFs: the interface positions took two of these before the step took them from one product
+// with F_j (BM_InterfaceProduct<kPacked>, docs/PERFORMANCE.md "Many groups", change 4); the step
+// now does none.
 void BM_InterfaceTailSolve(benchmark::State& state) {
   const int s = static_cast<int>(state.range(0));
   const int n = 6 * s * s;
@@ -215,18 +216,14 @@ BENCHMARK(BM_CholmodSolve)->DenseRange(kFirst, kLast)->Unit(benchmark::kMicrosec
 BENCHMARK(BM_EigenSimplicial)->DenseRange(kFirst, kLast)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Dense<double>)->DenseRange(kFirst, kDenseLast)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Dense<float>)->DenseRange(kFirst, kDenseLast)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_InterfaceProduct<ProductKind::kFull>)
-    ->ArgsProduct({{5, 9, 11}, {0, 1}})
-    ->Iterations(300)  // the flushes are not timed but take milliseconds each
-    ->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_InterfaceProduct<ProductKind::kSelfAdjointView>)
-    ->ArgsProduct({{5, 9, 11}, {0, 1}})
-    ->Iterations(300)  // the flushes are not timed but take milliseconds each
-    ->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_InterfaceProduct<ProductKind::kPacked>)
-    ->ArgsProduct({{5, 9, 11}, {0, 1}})
-    ->Iterations(300)  // the flushes are not timed but take milliseconds each
-    ->Unit(benchmark::kMicrosecond);
+// Interface sizes s = 5, 9, 11, in and out of cache; 300 iterations, since the flushes are not
+// timed but take milliseconds each.
+void InterfaceProductArgs(benchmark::internal::Benchmark* b) {
+  b->ArgsProduct({{5, 9, 11}, {0, 1}})->Iterations(300)->Unit(benchmark::kMicrosecond);
+}
+BENCHMARK(BM_InterfaceProduct<ProductKind::kFull>)->Apply(InterfaceProductArgs);
+BENCHMARK(BM_InterfaceProduct<ProductKind::kSelfAdjointView>)->Apply(InterfaceProductArgs);
+BENCHMARK(BM_InterfaceProduct<ProductKind::kPacked>)->Apply(InterfaceProductArgs);
 BENCHMARK(BM_InterfaceTailSolve)->Arg(5)->Arg(9)->Arg(11)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ShapeMatchingRotation)->Unit(benchmark::kNanosecond);
 
