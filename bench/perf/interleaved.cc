@@ -9,15 +9,14 @@
 namespace hapfem::bench {
 namespace {
 
-constexpr int kWarmupSteps = 50;
 constexpr int kRewarmSteps = 10;
 
 }  // namespace
 
 std::vector<InterleavedRow> MeasureInterleaved(const FemModel& model,
                                                const GroupedSolverSettings& settings,
-                                               const std::vector<int>& group_counts, int rounds,
-                                               int block) {
+                                               const std::vector<int>& group_counts,
+                                               int warmup_steps, int rounds, int block) {
   std::vector<std::unique_ptr<GroupedSolver>> solvers;
   std::vector<BodyState> states;
   for (int groups : group_counts) {
@@ -26,7 +25,7 @@ std::vector<InterleavedRow> MeasureInterleaved(const FemModel& model,
     s.partition.groups = groups;
     solvers.push_back(std::make_unique<GroupedSolver>(&model, s));
     states.push_back(RestState(model));
-    for (int i = 0; i < kWarmupSteps; ++i) solvers.back()->Step(&states.back());
+    for (int i = 0; i < warmup_steps; ++i) solvers.back()->Step(&states.back());
   }
   std::vector<std::vector<double>> ms(solvers.size());
   std::vector<long> iterations(solvers.size(), 0);

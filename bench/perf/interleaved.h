@@ -17,11 +17,12 @@ struct InterleavedRow {
   double ratio_to_first = 0;  // median / the first group count's median
 };
 
-/// Builds one robust solver per group count (settings otherwise as given), warms each up, then
-/// runs `rounds` rounds of `block` timed steps of each in turn (after a few untimed ones).
+/// Builds one robust solver per group count (settings otherwise as given), runs warmup_steps
+/// of each, then `rounds` rounds of `block` timed steps of each in turn (after a few untimed
+/// ones).
 std::vector<InterleavedRow> MeasureInterleaved(const FemModel& model,
                                                const GroupedSolverSettings& settings,
-                                               const std::vector<int>& group_counts, int rounds,
-                                               int block);
+                                               const std::vector<int>& group_counts,
+                                               int warmup_steps, int rounds, int block);
 
 }  // namespace hapfem::bench

@@ -274,9 +274,12 @@ int main(int argc, char** argv) {
   bool no_headline = false;
   app.add_flag("--no-headline", no_headline, "skip the bisection for the headline");
   std::vector<int> interleaved;
+  constexpr int kInterleavedRounds = 10, kInterleavedBlock = 100;
   app.add_option("--interleaved", interleaved,
                  "only the step ratios between --groups (robust, 1 thread) at these k, the "
-                 "solvers stepped in turns (10 rounds of 100 steps each)");
+                 "solvers stepped in turns (" +
+                     std::to_string(kInterleavedRounds) + " rounds of " +
+                     std::to_string(kInterleavedBlock) + " steps each)");
   CLI11_PARSE(app, argc, argv);
   if (!interleaved.empty()) {
     const std::vector<int> groups = only_groups.empty() ? std::vector<int>{2, 8, 16} : only_groups;
@@ -285,7 +288,8 @@ int main(int argc, char** argv) {
       GroupedSolverSettings s;
       s.factor_precision = o.precision;
       s.gap_tolerance_rel = o.gap_tolerance_rel;
-      for (const bench::InterleavedRow& r : bench::MeasureInterleaved(model, s, groups, 10, 100))
+      for (const bench::InterleavedRow& r : bench::MeasureInterleaved(
+               model, s, groups, o.warmup, kInterleavedRounds, kInterleavedBlock))
         std::printf(
             "interleaved %7d tets %3d groups  median %8.3f  p99 %8.3f ms  bind it %.1f  "
             "/ %d groups %.2f\n",
