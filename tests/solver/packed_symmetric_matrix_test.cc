@@ -10,7 +10,9 @@ namespace hapfem {
 namespace {
 
 TEST(PackedSymmetricMatrixTest, MultipliesAsTheFullMatrixToFloatRoundOff) {
-  for (int n : {1, 2, 7, 243}) {
+  // Sizes around the panel (4 columns) and chunk (8 rows) boundaries: a narrow last panel, a
+  // panel with nothing below, whole chunks only, chunks and rows left over.
+  for (int n : {1, 2, 3, 4, 5, 7, 12, 13, 19, 243}) {
     const Eigen::MatrixXd a = Eigen::MatrixXd::Random(n, n);
     const Eigen::MatrixXd symmetric = a + a.transpose();
     const PackedSymmetricMatrix packed(symmetric);
