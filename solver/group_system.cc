@@ -210,7 +210,8 @@ void GroupSystem::Solve(GroupWork* w) const {
   for (int f = 0; f < num_free_nodes(); ++f) ToWorld(r, free_nodes_[f], w->u, f, w);
 }
 
-void GroupSystem::SolveInterface(const PackedSymmetricMatrix& compliance, GroupWork* w) const {
+void GroupSystem::SolveInterface(const PackedSymmetricMatrix<float>& compliance,
+                                 GroupWork* w) const {
   if (num_free_nodes() == 0) return;
   AssembleRhs(w);
   factor_->ForwardBeforeTail(w->rhs, &w->factor_work);

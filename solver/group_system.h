@@ -109,7 +109,7 @@ class GroupSystem {
   /// InterfaceCompliance(), packed) times what the substitution leaves on the interface DOFs:
   /// one pass over F_j instead of two over the factor's dense interface triangle.
   /// Realtime-safe.
-  void SolveInterface(const PackedSymmetricMatrix& compliance, GroupWork* work) const;
+  void SolveInterface(const PackedSymmetricMatrix<float>& compliance, GroupWork* work) const;
   /// Columns of A_j^-1 for copy `local`, scattered to every copy: rows 3i..3i+2 of `out`
   /// ((3 * num_nodes) x 3) are the block (A_j^-1)_(i, local), 1/kg, in the group frame (zero
   /// for fixed copies, and all zero when `local` is fixed). The contact uses them: a force f

@@ -77,7 +77,10 @@ GroupedSolver::GroupedSolver(const FemModel* model, const GroupedSolverSettings&
   // F_j in double serves the bounds and the preconditioner's blocks; the step keeps floats.
   const std::vector<Eigen::MatrixXd> compliance = BuildInterface();
   ComputeBounds(compliance);
-  for (const Eigen::MatrixXd& f : compliance) interface_f_.emplace_back(f);
+  for (const Eigen::MatrixXd& f : compliance) {
+    interface_f_.emplace_back(f);
+    if constexpr (kHalfProducts) interface_half_.emplace_back(f);
+  }
   std::vector<uint8_t> taken(model->num_nodes(), 0);
   for (const SharedNode& shared : shared_) taken[shared.global] = 1;
   own_nodes_.assign(num_groups, {});
@@ -245,7 +248,11 @@ void GroupedSolver::InterfaceProductTask(void* self, int g) {
   Eigen::VectorXf& out = s->work_[g].product_out_f;
   for (size_t k = 0; k < slots.size(); ++k)
     in.segment<3>(3 * k) = (r.transpose() * s->copy_force_[slots[k]]).cast<float>();
-  s->interface_f_[g].Multiply(in, &out);
+  if constexpr (kHalfProducts) {
+    s->interface_half_[g].Multiply(in, &out);
+  } else {
+    s->interface_f_[g].Multiply(in, &out);
+  }
   for (size_t k = 0; k < slots.size(); ++k)
     s->product_[slots[k]].noalias() = dt2 * (r * out.segment<3>(3 * k).cast<double>());
 }

@@ -173,10 +173,16 @@ class GroupedSolver {
   // Per group, (local, global) of the nodes whose position is its copy's: the nodes no other
   // group binds to it (a fixed node of several groups goes to the first, all copies at rest).
   std::vector<std::vector<std::pair<int, int>>> own_nodes_;
-  // F_j in single precision, its lower triangle packed, for the per-step products: they stream
-  // the whole matrix, so half the bytes is nearly half the time; the CG itself runs in double
+  // F_j in single precision, its lower triangle packed, for the interface positions: the
+  // product streams the whole matrix, so half the bytes is nearly half the time
   // (docs/PERFORMANCE.md).
-  std::vector<PackedSymmetricMatrix> interface_f_;
+  std::vector<PackedSymmetricMatrix<float>> interface_f_;
+  // F_j in half precision for the CG's products where the CPU converts half (kHalfProducts;
+  // empty otherwise, and the CG takes interface_f_): they move the copies by the step's change
+  // of the constraint forces only, a few um, so half's 2^-11 relative error is below a
+  // nanometre, while F_j c, the interface positions themselves, keeps float. The CG itself runs
+  // in double.
+  std::vector<PackedSymmetricMatrix<Eigen::half>> interface_half_;
   BindBounds bounds_;
   double object_size_m_ = 0.0;
   int64_t resets_ = 0;

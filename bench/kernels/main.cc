@@ -128,10 +128,10 @@ void BM_Dense(benchmark::State& state) {
 // The robust bind's per-iteration product: F_j (single precision, symmetric) times the slot
 // forces, for an interface of s x s nodes on both sides of a slab (2 s^2 nodes, 6 s^2 DOFs), as
 // eight such matrices (a step's worth with 8 slabs): the full matrix (Eigen), its lower triangle
-// through Eigen's selfadjointView, and the packed triangle (PackedSymmetricMatrix: what the
-// solver uses). Second argument 1: the caches are flushed before each pass, as the step's
-// substitutions flush them between CG iterations.
-enum class ProductKind { kFull, kSelfAdjointView, kPacked };
+// through Eigen's selfadjointView, and the packed triangle in float (PackedSymmetricMatrix<float>:
+// the interface positions) and in half (the CG's products where the CPU converts half). Second
+// argument 1: the caches are flushed before each pass, as the step's substitutions flush them.
+enum class ProductKind { kFull, kSelfAdjointView, kPacked, kPackedHalf };
 
 template <ProductKind kind>
 void BM_InterfaceProduct(benchmark::State& state) {
@@ -140,12 +140,15 @@ void BM_InterfaceProduct(benchmark::State& state) {
   const bool from_memory = state.range(1) != 0;
   const int n = 6 * s * s;
   std::vector<Eigen::MatrixXf> full;
-  std::vector<PackedSymmetricMatrix> packed;
+  std::vector<PackedSymmetricMatrix<float>> packed;
+  std::vector<PackedSymmetricMatrix<Eigen::half>> packed_half;
   for (int m = 0; m < kMatrices; ++m) {
     const Eigen::MatrixXd a = Eigen::MatrixXd::Random(n, n);
     const Eigen::MatrixXd f = a + a.transpose();
     if (kind == ProductKind::kPacked) {
       packed.emplace_back(f);
+    } else if (kind == ProductKind::kPackedHalf) {
+      packed_half.emplace_back(f);
     } else {
       full.push_back(f.cast<float>());
     }
@@ -165,8 +168,10 @@ void BM_InterfaceProduct(benchmark::State& state) {
         out.noalias() = full[m] * in;
       } else if constexpr (kind == ProductKind::kSelfAdjointView) {
         out.noalias() = full[m].selfadjointView<Eigen::Lower>() * in;
-      } else {
+      } else if constexpr (kind == ProductKind::kPacked) {
         packed[m].Multiply(in, &out);
+      } else {
+        packed_half[m].Multiply(in, &out);
       }
       benchmark::DoNotOptimize(out.data());
     }
@@ -224,6 +229,9 @@ void InterfaceProductArgs(benchmark::internal::Benchmark* b) {
 BENCHMARK(BM_InterfaceProduct<ProductKind::kFull>)->Apply(InterfaceProductArgs);
 BENCHMARK(BM_InterfaceProduct<ProductKind::kSelfAdjointView>)->Apply(InterfaceProductArgs);
 BENCHMARK(BM_InterfaceProduct<ProductKind::kPacked>)->Apply(InterfaceProductArgs);
+#ifdef __F16C__
+BENCHMARK(BM_InterfaceProduct<ProductKind::kPackedHalf>)->Apply(InterfaceProductArgs);
+#endif
 BENCHMARK(BM_InterfaceTailSolve)->Arg(5)->Arg(9)->Arg(11)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ShapeMatchingRotation)->Unit(benchmark::kNanosecond);
 
