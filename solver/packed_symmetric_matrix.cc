@@ -52,9 +52,9 @@ void PackedSymmetricMatrix<float>::Multiply(const Eigen::VectorXf& x, Eigen::Vec
   const float* p = panels_.data();
   int j = 0;
   for (; j + kPanelColumns <= size_; j += kPanelColumns) {
-    const Eigen::Map<const Eigen::Vector4f> xj(x.data() + j);
+    const Eigen::Map<const Eigen::Matrix<float, kPanelColumns, 1>> xj(x.data() + j);
     const Eigen::Map<const Square> diagonal(p);
-    Eigen::Vector4f yj = diagonal * xj;
+    Eigen::Matrix<float, kPanelColumns, 1> yj = diagonal * xj;
     p += kPanelColumns * kPanelColumns;
     Chunk sums = Chunk::Zero();
     int i = j + kPanelColumns;
@@ -107,7 +107,6 @@ template <>
 void PackedSymmetricMatrix<Eigen::half>::Multiply(const Eigen::VectorXf& x,
                                                   Eigen::VectorXf* y) const {
   // As the float product, with the chunks in AVX registers (Eigen's packets do not take half).
-  static_assert(kPanelColumns == 4 && kChunkRows == 8, "the registers below are 4 x 8 floats");
   y->setZero();
   const Eigen::half* p = panels_.data();
   const float* xs = x.data();

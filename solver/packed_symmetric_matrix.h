@@ -44,6 +44,8 @@ class PackedSymmetricMatrix {
  private:
   static constexpr int kPanelColumns = 4;
   static constexpr int kChunkRows = 8;  // one AVX register of floats
+  static_assert(kPanelColumns == 4 && kChunkRows == 8,
+                "the products spell out a panel's 4 columns and keep a chunk in one register");
   int size_ = 0;
   float scale_ = 1.0f;  // stored entries are A / scale_
   Eigen::Matrix<Entry, Eigen::Dynamic, 1> panels_;
