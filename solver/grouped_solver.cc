@@ -92,6 +92,7 @@ GroupedSolver::GroupedSolver(const FemModel* model, const GroupedSolverSettings&
     }
   }
   own_nodes_healthy_.assign(num_groups, 1);
+  group_rotation_.assign(num_groups, Mat3::Identity());
   pool_ = std::make_unique<WorkerPool>(settings.threads, settings.pin_threads);
 }
 
@@ -288,12 +289,12 @@ void GroupedSolver::UpdateInterfacePreconditioner() {
   // Block Jacobi: the 3x3 diagonal block of S for constraint (copy c - first copy 0) of a
   // node is dt^2 (R_c F_cc R_c^T + R_0 F_00 R_0^T).
   const double dt2 = settings_.timestep_s * settings_.timestep_s;
+  for (int g = 0; g < num_groups(); ++g) group_rotation_[g] = work_[g].rotation.toRotationMatrix();
   for (const SharedNode& s : shared_) {
-    const Copy& first = copies_[s.first_copy];
-    const Mat3 r0 = work_[first.group].rotation.toRotationMatrix();
+    const Mat3& r0 = group_rotation_[copies_[s.first_copy].group];
     const Mat3 g0 = r0 * copy_compliance_[s.first_copy] * r0.transpose();
     for (int c = 1; c < s.count; ++c) {
-      const Mat3 rc = work_[copies_[s.first_copy + c].group].rotation.toRotationMatrix();
+      const Mat3& rc = group_rotation_[copies_[s.first_copy + c].group];
       preconditioner_[s.first_copy + c] =
           (dt2 * (rc * copy_compliance_[s.first_copy + c] * rc.transpose() + g0)).inverse();
     }
