@@ -244,7 +244,7 @@ void GroupedSolver::InterfaceProductTask(void* self, int g) {
   const std::vector<int>& slots = s->group_copies_[g];
   if (slots.empty()) return;
   const double dt2 = s->settings_.timestep_s * s->settings_.timestep_s;
-  const Mat3 r = s->work_[g].rotation.toRotationMatrix();
+  const Mat3& r = s->group_rotation_[g];
   Eigen::VectorXf& in = s->work_[g].product_in_f;
   Eigen::VectorXf& out = s->work_[g].product_out_f;
   for (size_t k = 0; k < slots.size(); ++k)
@@ -289,7 +289,6 @@ void GroupedSolver::UpdateInterfacePreconditioner() {
   // Block Jacobi: the 3x3 diagonal block of S for constraint (copy c - first copy 0) of a
   // node is dt^2 (R_c F_cc R_c^T + R_0 F_00 R_0^T).
   const double dt2 = settings_.timestep_s * settings_.timestep_s;
-  for (int g = 0; g < num_groups(); ++g) group_rotation_[g] = work_[g].rotation.toRotationMatrix();
   for (const SharedNode& s : shared_) {
     const Mat3& r0 = group_rotation_[copies_[s.first_copy].group];
     const Mat3 g0 = r0 * copy_compliance_[s.first_copy] * r0.transpose();
@@ -337,6 +336,7 @@ int GroupedSolver::SolveInterfaceForces(double tolerance) {
 int GroupedSolver::BindRobust() {
   // Solves S lambda = -g0, S = B G B^T (SPD), from lambda = 0: the warm start is already in
   // the forces the first half of the solve used.
+  for (int g = 0; g < num_groups(); ++g) group_rotation_[g] = work_[g].rotation.toRotationMatrix();
   GatherCopyPositions();
   ToGaps(copy_x_, &residual_);
   for (Vec3& r : residual_) r = -r;

@@ -201,7 +201,7 @@ class GroupedSolver {
   std::vector<Vec3> copy_move_;        // G B^T lambda: each copy's move by this step's lambda, m
   std::vector<Mat3> copy_compliance_;  // F_j's diagonal block of each copy, s^2/kg
   std::vector<Mat3> preconditioner_;   // inverse diagonal blocks of S, per constraint
-  std::vector<Mat3> group_rotation_;   // R_j of each group as a matrix, for the preconditioner
+  std::vector<Mat3> group_rotation_;   // R_j of each group as a matrix, for the bind's CG
 };
 
 }  // namespace hapfem
