@@ -173,9 +173,8 @@ class GroupedSolver {
   // Per group, (local, global) of the nodes whose position is its copy's: the nodes no other
   // group binds to it (a fixed node of several groups goes to the first, all copies at rest).
   std::vector<std::vector<std::pair<int, int>>> own_nodes_;
-  // F_j in single precision, its lower triangle packed, for the interface positions: the
-  // product streams the whole matrix, so half the bytes is nearly half the time
-  // (docs/PERFORMANCE.md).
+  // F_j in single precision (its lower triangle, packed_symmetric_matrix.h) for the interface
+  // positions F_j c, and for the CG's products without kHalfProducts (docs/PERFORMANCE.md).
   std::vector<PackedSymmetricMatrix<float>> interface_f_;
   // F_j in half precision for the CG's products where the CPU converts half (kHalfProducts;
   // empty otherwise, and the CG takes interface_f_): they move the copies by the step's change
